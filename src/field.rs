@@ -1,0 +1,345 @@
+//! The potential-field model in f64: the reference every other evaluator is tested against.
+//!
+//! Terms, in the order `shaders/field.wgsl` computes them:
+//! - attractive: U_a and F_a = −∇U_a (eq. 1–2, or the conic / hybrid laws);
+//! - repulsive, per obstacle: U_r and F_r = −∇U_r (eq. 3–6), zero beyond ρ0;
+//! - vortex, per obstacle: F_v = ±F_r turned by 90° (eq. 10), "+" being counter-clockwise;
+//! - totals: U_t = U_a + Σ U_r (eq. 7) and F_t = F_a + Σ (the mode's share of F_r, F_v) (eq. 9).
+//!
+//! The vortex field is not the gradient of anything, so U_t is the same landscape in every mode:
+//! it is what the robot circulates around in vortex mode and descends in conventional mode.
+
+use glam::DVec2;
+
+use crate::geometry::distance_and_normal;
+use crate::scene::{AttractiveLaw, Direction, FieldMode, Gains, Obstacle, Scene};
+
+/// Every term of the model at one position.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    pub u_a: f64,
+    pub u_r: f64,
+    pub u_t: f64,
+    pub f_a: DVec2,
+    pub f_r: DVec2,
+    pub f_v: DVec2,
+    pub f_t: DVec2,
+}
+
+/// Sign of the vortex turn: +1 counter-clockwise (eq. 10's "+"), −1 clockwise.
+pub const CCW: f64 = 1.0;
+pub const CW: f64 = -1.0;
+
+/// U_a and F_a at `q`.
+pub fn attractive(gains: &Gains, goal: DVec2, q: DVec2) -> (f64, DVec2) {
+    let offset = q - goal;
+    let d = offset.length();
+    let quadratic = || (0.5 * gains.k_a * d * d, -gains.k_a * offset);
+    // Beyond the switch distance the pull has constant size k_a·d_star (continuous with the
+    // quadratic law at d = d_star); the conic law is the same with d_star = 1.
+    let conic = |d_star: f64| {
+        let direction = if d > 0.0 { offset / d } else { DVec2::ZERO };
+        (gains.k_a * d_star * d, -gains.k_a * d_star * direction)
+    };
+    match gains.attractive {
+        AttractiveLaw::Quadratic => quadratic(),
+        AttractiveLaw::Conic => conic(1.0),
+        AttractiveLaw::Hybrid if d <= gains.d_star => quadratic(),
+        AttractiveLaw::Hybrid => {
+            let (u, f) = conic(gains.d_star);
+            (u - 0.5 * gains.k_a * gains.d_star * gains.d_star, f)
+        }
+    }
+}
+
+/// U_r and F_r of one obstacle at `q`. ρ is clamped below at ρ_min, so both stay finite inside
+/// bodies and at a point obstacle's centre (where the direction, and so F_r, is zero).
+pub fn repulsive(gains: &Gains, obstacle: &Obstacle, q: DVec2) -> (f64, DVec2) {
+    let (distance, away) = distance_and_normal(&obstacle.shape, q);
+    let rho = distance.max(gains.rho_min);
+    if rho > obstacle.rho0 {
+        return (0.0, DVec2::ZERO);
+    }
+    let excess = 1.0 / rho - 1.0 / obstacle.rho0;
+    let u = 0.5 * gains.k_r * excess * excess;
+    let f = gains.k_r * excess / (rho * rho) * away;
+    (u, f)
+}
+
+/// F_v from F_r (eq. 10): F_r turned by 90°, counter-clockwise for `sign` = +1.
+pub fn vortex(f_r: DVec2, sign: f64) -> DVec2 {
+    sign * f_r.perp()
+}
+
+/// The static side rule of `auto`: turn toward the side of the obstacle–goal line the robot is
+/// on, so it goes round by the shorter way. Exactly on the line (the SAROG case), clockwise.
+pub fn side_sign(obstacle: &Obstacle, goal: DVec2, q: DVec2) -> f64 {
+    let o = obstacle.centroid();
+    let to_robot = q - o;
+    let to_goal = goal - o;
+    let side = to_robot.perp_dot(to_goal);
+    // Relative tolerance, so the tie-break does not depend on where the scene sits in the plane.
+    let tie = 1e-9 * to_robot.length() * to_goal.length();
+    if side > tie {
+        CCW
+    } else {
+        CW
+    }
+}
+
+/// The fixed sign of a direction, or the side rule for `auto`.
+pub fn direction_sign(direction: Direction, obstacle: &Obstacle, goal: DVec2, q: DVec2) -> f64 {
+    match direction {
+        Direction::Cw => CW,
+        Direction::Ccw => CCW,
+        Direction::Auto => side_sign(obstacle, goal, q),
+    }
+}
+
+/// The field at `q` with the scene's mode and direction, `auto` by the static side rule.
+pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
+    let direction = scene.field.direction;
+    evaluate_with_signs(scene, q, |_, o| direction_sign(direction, o, scene.goal, q))
+}
+
+/// The field at `q` with the vortex sign of obstacle `i` given by `sign(i, obstacle)`; the
+/// planner uses this to keep the signs it latched.
+pub fn evaluate_with_signs(
+    scene: &Scene,
+    q: DVec2,
+    mut sign: impl FnMut(usize, &Obstacle) -> f64,
+) -> Sample {
+    let mode = scene.field.mode;
+    let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
+    let mut s = Sample {
+        u_a,
+        f_a,
+        ..Sample::default()
+    };
+    for (i, obstacle) in scene.obstacles.iter().enumerate() {
+        let (u_r, f_r) = repulsive(&scene.gains, obstacle, q);
+        if u_r == 0.0 && f_r == DVec2::ZERO {
+            continue;
+        }
+        s.u_r += u_r;
+        s.f_r += f_r;
+        if mode.has_vortex() {
+            s.f_v += vortex(f_r, sign(i, obstacle));
+        }
+    }
+    s.u_t = s.u_a + s.u_r;
+    s.f_t = s.f_a
+        + match mode {
+            FieldMode::Conventional => s.f_r,
+            FieldMode::Vortex => s.f_v,
+            FieldMode::Hybrid => s.f_r + s.f_v,
+        };
+    s
+}
+
+/// How a stationary point of F_t behaves, from the real parts of the Jacobian's eigenvalues.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StationaryKind {
+    /// Both real parts negative: nearby robots are drawn in and stop.
+    Minimum,
+    /// Real parts of both signs.
+    Saddle,
+    /// Both real parts positive: nearby robots are pushed away.
+    Maximum,
+}
+
+impl StationaryKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            StationaryKind::Minimum => "minimum",
+            StationaryKind::Saddle => "saddle",
+            StationaryKind::Maximum => "maximum",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stationary {
+    pub kind: StationaryKind,
+    /// Complex eigenvalues: the flow turns around the point while it approaches or leaves.
+    pub spirals: bool,
+}
+
+/// Classifies a stationary point by the Jacobian [[∂Fx/∂x, ∂Fx/∂y], [∂Fy/∂x, ∂Fy/∂y]] of F_t.
+/// In conventional mode J = −Hessian(U_t), so a minimum of U_t comes out as `Minimum`.
+pub fn classify(j: [[f64; 2]; 2]) -> Stationary {
+    let trace = j[0][0] + j[1][1];
+    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    let discriminant = trace * trace - 4.0 * det;
+    let (re1, re2) = if discriminant < 0.0 {
+        (0.5 * trace, 0.5 * trace)
+    } else {
+        let root = discriminant.sqrt();
+        (0.5 * (trace - root), 0.5 * (trace + root))
+    };
+    let kind = if re1 < 0.0 && re2 < 0.0 {
+        StationaryKind::Minimum
+    } else if re1 > 0.0 && re2 > 0.0 {
+        StationaryKind::Maximum
+    } else {
+        StationaryKind::Saddle
+    };
+    Stationary {
+        kind,
+        spirals: discriminant < 0.0,
+    }
+}
+
+/// Central-difference Jacobian of F_t at `q`, with step `h`, for any force function.
+pub fn jacobian(force: impl Fn(DVec2) -> DVec2, q: DVec2, h: f64) -> [[f64; 2]; 2] {
+    let dx = (force(q + DVec2::X * h) - force(q - DVec2::X * h)) / (2.0 * h);
+    let dy = (force(q + DVec2::Y * h) - force(q - DVec2::Y * h)) / (2.0 * h);
+    [[dx.x, dy.x], [dx.y, dy.y]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Shape;
+
+    fn scene_with(mode: &str, attractive: &str) -> Scene {
+        let text = format!(
+            r#"
+            bounds = [0.0, 0.0, 100.0, 100.0]
+            start = [5.0, 5.0]
+            goal = [90.0, 80.0]
+            [gains]
+            k_a = 0.7
+            k_r = 3000.0
+            rho0 = 30.0
+            attractive = "{attractive}"
+            d_star = 40.0
+            [field]
+            mode = "{mode}"
+            direction = "ccw"
+            [[obstacles]]
+            center = [50.0, 50.0]
+            [[obstacles]]
+            center = [30.0, 60.0]
+            radius = 6.0
+            [[obstacles]]
+            vertices = [[60.0, 20.0], [75.0, 25.0], [70.0, 40.0]]
+            rho0 = 20.0
+            "#
+        );
+        Scene::from_toml_str(&text, "test", &[]).unwrap()
+    }
+
+    /// Points that are inside some influence but well clear of every clamp and every kink
+    /// (ρ0 rings, the hybrid switch, polygon corners' normals are smooth outside the body).
+    fn probe_points(scene: &Scene) -> Vec<DVec2> {
+        let mut points = Vec::new();
+        for i in 0..40 {
+            for j in 0..40 {
+                let q = DVec2::new(1.0 + 2.5 * i as f64, 1.0 + 2.5 * j as f64);
+                let clear = scene.obstacles.iter().all(|o| {
+                    let d = crate::geometry::signed_distance(&o.shape, q);
+                    d > 2.0 && (d - o.rho0).abs() > 0.5
+                });
+                let dg = q.distance(scene.goal);
+                if clear && (dg - scene.gains.d_star).abs() > 0.5 && dg > 0.5 {
+                    points.push(q);
+                }
+            }
+        }
+        points
+    }
+
+    #[test]
+    fn forces_are_minus_the_gradient_of_the_potentials() {
+        for law in ["quadratic", "conic", "hybrid"] {
+            let scene = scene_with("conventional", law);
+            let h = 1e-5;
+            let mut checked_inside_influence = 0;
+            for q in probe_points(&scene) {
+                let s = evaluate(&scene, q);
+                let u = |p: DVec2| evaluate(&scene, p).u_t;
+                let grad = DVec2::new(
+                    (u(q + DVec2::X * h) - u(q - DVec2::X * h)) / (2.0 * h),
+                    (u(q + DVec2::Y * h) - u(q - DVec2::Y * h)) / (2.0 * h),
+                );
+                let err = (s.f_t + grad).length();
+                assert!(
+                    err <= 1e-5 * (1.0 + s.f_t.length()),
+                    "{law} at {q}: F_t {:?} vs −∇U {:?}",
+                    s.f_t,
+                    -grad
+                );
+                if s.u_r > 0.0 {
+                    checked_inside_influence += 1;
+                }
+            }
+            assert!(
+                checked_inside_influence > 20,
+                "the probe grid must reach inside the obstacles' influence"
+            );
+        }
+    }
+
+    #[test]
+    fn vortex_is_the_repulsion_turned_a_quarter() {
+        let scene = scene_with("vortex", "quadratic");
+        for q in probe_points(&scene) {
+            let s = evaluate(&scene, q);
+            assert!((s.f_v.length() - s.f_r.length()).abs() <= 1e-9 * (1.0 + s.f_r.length()));
+            assert!(s.f_v.dot(s.f_r).abs() <= 1e-9 * (1.0 + s.f_r.length_squared()));
+            // ccw: F_r × F_v points out of the plane (positive z) for a counter-clockwise turn.
+            if s.f_r.length() > 1e-9 {
+                assert!(s.f_r.perp_dot(s.f_v) > 0.0);
+            }
+            assert_eq!(s.f_t, s.f_a + s.f_v);
+        }
+    }
+
+    #[test]
+    fn everything_is_finite_on_centres_bodies_and_goal() {
+        for mode in ["conventional", "vortex", "hybrid"] {
+            let scene = scene_with(mode, "conic");
+            let mut points = vec![
+                scene.goal,
+                scene.start,
+                DVec2::new(0.0, 0.0),
+                DVec2::new(100.0, 100.0),
+            ];
+            for o in &scene.obstacles {
+                points.push(o.centroid());
+                if let Shape::Polygon { vertices } = &o.shape {
+                    points.extend(vertices.iter().copied());
+                }
+            }
+            for q in points {
+                let s = evaluate(&scene, q);
+                for v in [
+                    s.u_a, s.u_r, s.u_t, s.f_t.x, s.f_t.y, s.f_r.x, s.f_r.y, s.f_v.x, s.f_v.y,
+                ] {
+                    assert!(v.is_finite(), "{mode}: non-finite value at {q}: {s:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn classification_of_simple_flows() {
+        assert_eq!(
+            classify([[-1.0, 0.0], [0.0, -2.0]]).kind,
+            StationaryKind::Minimum
+        );
+        assert_eq!(
+            classify([[-1.0, 0.0], [0.0, 2.0]]).kind,
+            StationaryKind::Saddle
+        );
+        assert_eq!(
+            classify([[1.0, 0.0], [0.0, 2.0]]).kind,
+            StationaryKind::Maximum
+        );
+        let spiral = classify([[-0.1, -1.0], [1.0, -0.1]]);
+        assert_eq!(spiral.kind, StationaryKind::Minimum);
+        assert!(spiral.spirals);
+    }
+}

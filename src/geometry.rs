@@ -1,0 +1,156 @@
+//! Distances from a position to obstacle bodies, with their gradients.
+//!
+//! The repulsive law needs ρ (distance to the body's boundary) and ∇ρ (the unit direction away
+//! from the body). Both are computed here once per shape; `shaders/field.wgsl` mirrors these
+//! functions line for line.
+
+use glam::DVec2;
+
+use crate::scene::Shape;
+
+/// Signed distance from `q` to the body's boundary (negative inside) and the unit vector along
+/// which that distance grows fastest. At a point obstacle's exact centre the direction is zero:
+/// the repulsion has no defined direction there, and a zero keeps every force finite.
+pub fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
+    match shape {
+        Shape::Point { center } => radial(q, *center, 0.0),
+        Shape::Circle { center, radius } => radial(q, *center, *radius),
+        Shape::Polygon { vertices } => polygon(vertices, q),
+    }
+}
+
+pub fn signed_distance(shape: &Shape, q: DVec2) -> f64 {
+    distance_and_normal(shape, q).0
+}
+
+fn radial(q: DVec2, center: DVec2, radius: f64) -> (f64, DVec2) {
+    let offset = q - center;
+    let r = offset.length();
+    let normal = if r > 0.0 { offset / r } else { DVec2::ZERO };
+    (r - radius, normal)
+}
+
+/// Convex polygon, counter-clockwise. Outside: the distance to the nearest boundary point.
+/// Inside: minus the distance to the nearest edge, with that edge's outward normal.
+fn polygon(vertices: &[DVec2], q: DVec2) -> (f64, DVec2) {
+    let mut inside = true;
+    let mut best_outside = f64::INFINITY;
+    let mut best_outside_offset = DVec2::ZERO;
+    let mut best_inside = f64::INFINITY;
+    let mut best_inside_normal = DVec2::ZERO;
+    for (i, &a) in vertices.iter().enumerate() {
+        let b = vertices[(i + 1) % vertices.len()];
+        let edge = b - a;
+        let outward = DVec2::new(edge.y, -edge.x).normalize();
+        let height = (q - a).dot(outward);
+        if height > 0.0 {
+            inside = false;
+        }
+        let t = ((q - a).dot(edge) / edge.length_squared()).clamp(0.0, 1.0);
+        let offset = q - (a + edge * t);
+        let d = offset.length();
+        if d < best_outside {
+            best_outside = d;
+            best_outside_offset = offset;
+        }
+        if -height < best_inside {
+            best_inside = -height;
+            best_inside_normal = outward;
+        }
+    }
+    if inside {
+        (-best_inside, best_inside_normal)
+    } else {
+        (best_outside, best_outside_offset / best_outside)
+    }
+}
+
+/// Checks that the vertices form a convex polygon with positive area and returns them in
+/// counter-clockwise order. The error is a sentence for the scene validator.
+pub fn convex_ccw(vertices: &[DVec2]) -> Result<Vec<DVec2>, String> {
+    if vertices.len() < 3 {
+        return Err(format!(
+            "a polygon needs at least 3 vertices, got {}",
+            vertices.len()
+        ));
+    }
+    let doubled_area: f64 = (0..vertices.len())
+        .map(|i| vertices[i].perp_dot(vertices[(i + 1) % vertices.len()]))
+        .sum();
+    if doubled_area.abs() <= f64::EPSILON * scale(vertices).powi(2) {
+        return Err("the polygon has no area (its vertices are collinear or repeated)".into());
+    }
+    let mut ccw = vertices.to_vec();
+    if doubled_area < 0.0 {
+        ccw.reverse();
+    }
+    let n = ccw.len();
+    for i in 0..n {
+        let (a, b, c) = (ccw[i], ccw[(i + 1) % n], ccw[(i + 2) % n]);
+        if a == b {
+            return Err(format!("vertex {} repeats the one before it", (i + 1) % n));
+        }
+        if (b - a).perp_dot(c - b) <= 0.0 {
+            return Err(format!(
+                "the polygon is not strictly convex at vertex {:?}; split it into convex parts",
+                b.to_array()
+            ));
+        }
+    }
+    Ok(ccw)
+}
+
+fn scale(vertices: &[DVec2]) -> f64 {
+    vertices
+        .iter()
+        .map(|v| v.abs().max_element())
+        .fold(1.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Shape {
+        Shape::Polygon {
+            vertices: vec![
+                DVec2::new(0.0, 0.0),
+                DVec2::new(2.0, 0.0),
+                DVec2::new(2.0, 2.0),
+                DVec2::new(0.0, 2.0),
+            ],
+        }
+    }
+
+    #[test]
+    fn polygon_distances() {
+        let (d, n) = distance_and_normal(&square(), DVec2::new(3.0, 1.0));
+        assert!((d - 1.0).abs() < 1e-12 && (n - DVec2::X).length() < 1e-12);
+        let (d, n) = distance_and_normal(&square(), DVec2::new(3.0, 3.0));
+        assert!((d - 2f64.sqrt()).abs() < 1e-12);
+        assert!((n - DVec2::new(1.0, 1.0).normalize()).length() < 1e-12);
+        let (d, n) = distance_and_normal(&square(), DVec2::new(1.0, 0.5));
+        assert!((d + 0.5).abs() < 1e-12 && (n + DVec2::Y).length() < 1e-12);
+    }
+
+    #[test]
+    fn convexity_is_checked() {
+        let cw = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(0.0, 1.0),
+            DVec2::new(1.0, 0.0),
+        ];
+        let ccw = convex_ccw(&cw).unwrap();
+        assert_eq!(ccw[0], DVec2::new(1.0, 0.0));
+        let dart = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(1.0, 1.0),
+        ];
+        assert!(convex_ccw(&dart)
+            .unwrap_err()
+            .contains("not strictly convex"));
+        assert!(convex_ccw(&cw[..2]).is_err());
+    }
+}

@@ -1,0 +1,13 @@
+//! vortex-apf: artificial potential field path planning with vortex fields.
+//!
+//! The model lives in [`field`] (f64, one position at a time); [`planner`] traces paths through
+//! it; scenes come from TOML through [`scene`].
+
+pub mod field;
+pub mod geometry;
+pub mod planner;
+pub mod scene;
+
+pub use field::{evaluate, Sample};
+pub use planner::{plan, Outcome, PlanResult};
+pub use scene::{Direction, FieldMode, Scene, SceneError};

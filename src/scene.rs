@@ -1,0 +1,900 @@
+//! Scenes: the world, the robot's start and goal, the obstacles and every gain.
+//!
+//! A scene is read from TOML in two steps: serde fills the `raw` structs (which reject unknown
+//! keys and wrong types), then [`Scene::validate`] checks what serde cannot (finite numbers,
+//! positive gains, convex polygons, start and goal in free space) and builds the typed model.
+
+use std::fmt;
+use std::path::Path;
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry;
+
+/// The built-in scenes, embedded in the binary. The first one is the default.
+pub const BUILTIN_SCENES: &[(&str, &str)] = &[
+    ("sarog", include_str!("../assets/scenes/sarog.toml")),
+    ("near-goal", include_str!("../assets/scenes/near-goal.toml")),
+    (
+        "narrow-gap",
+        include_str!("../assets/scenes/narrow-gap.toml"),
+    ),
+    ("u-trap", include_str!("../assets/scenes/u-trap.toml")),
+];
+
+pub const DEFAULT_SCENE: &str = "sarog";
+
+/// Smallest distance the repulsive law ever sees. Every evaluator clamps ρ to this, so the field is
+/// finite at a point obstacle's centre and inside bodies. A point obstacle's body is the disc of
+/// this radius.
+pub const DEFAULT_RHO_MIN: f64 = 0.01;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AttractiveLaw {
+    /// U_a = ½ k_a d² (the paper's eq. 1).
+    Quadratic,
+    /// U_a = k_a d: constant pull, whatever the distance.
+    Conic,
+    /// Quadratic within `d_star` of the goal, conic (with matching slope) beyond.
+    Hybrid,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FieldMode {
+    /// F_t = F_a + Σ F_r.
+    Conventional,
+    /// F_t = F_a + Σ F_v (eq. 10): repulsion replaced by its 90° rotation.
+    Vortex,
+    /// F_t = F_a + Σ (F_r + F_v).
+    Hybrid,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// F_r turned by −90°: clockwise about the obstacle (y-up).
+    Cw,
+    /// F_r turned by +90° (eq. 10's "+" sign): counter-clockwise about the obstacle.
+    Ccw,
+    /// Per obstacle, toward the side of the obstacle–goal line the robot is on.
+    Auto,
+}
+
+impl FieldMode {
+    pub const ALL: [FieldMode; 3] = [
+        FieldMode::Conventional,
+        FieldMode::Vortex,
+        FieldMode::Hybrid,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FieldMode::Conventional => "conventional",
+            FieldMode::Vortex => "vortex",
+            FieldMode::Hybrid => "hybrid",
+        }
+    }
+
+    /// Whether the mode uses the rotated (vortex) part of the repulsion.
+    pub fn has_vortex(self) -> bool {
+        self != FieldMode::Conventional
+    }
+
+    /// Whether the mode uses the plain repulsive part.
+    pub fn has_repulsion(self) -> bool {
+        self != FieldMode::Vortex
+    }
+}
+
+impl Direction {
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Cw => "cw",
+            Direction::Ccw => "ccw",
+            Direction::Auto => "auto",
+        }
+    }
+}
+
+impl AttractiveLaw {
+    pub fn name(self) -> &'static str {
+        match self {
+            AttractiveLaw::Quadratic => "quadratic",
+            AttractiveLaw::Conic => "conic",
+            AttractiveLaw::Hybrid => "hybrid",
+        }
+    }
+}
+
+impl fmt::Display for FieldMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl fmt::Display for Direction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The shape of an obstacle's body.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    Point {
+        center: DVec2,
+    },
+    Circle {
+        center: DVec2,
+        radius: f64,
+    },
+    /// Convex, vertices in counter-clockwise order (validation reorders clockwise input).
+    Polygon {
+        vertices: Vec<DVec2>,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    pub shape: Shape,
+    /// Influence distance ρ0 of this obstacle (the scene's unless overridden).
+    pub rho0: f64,
+    /// Whether ρ0 was set on the obstacle itself (kept so a scene writes back as it was read).
+    pub rho0_overridden: bool,
+}
+
+impl Obstacle {
+    /// A point that is representative of the obstacle: its centre or its vertices' mean.
+    pub fn centroid(&self) -> DVec2 {
+        match &self.shape {
+            Shape::Point { center } | Shape::Circle { center, .. } => *center,
+            Shape::Polygon { vertices } => {
+                vertices.iter().copied().sum::<DVec2>() / vertices.len() as f64
+            }
+        }
+    }
+
+    /// Radius of the smallest disc about [`Obstacle::centroid`] that holds the body.
+    pub fn extent(&self) -> f64 {
+        match &self.shape {
+            Shape::Point { .. } => 0.0,
+            Shape::Circle { radius, .. } => *radius,
+            Shape::Polygon { vertices } => {
+                let c = self.centroid();
+                vertices.iter().map(|v| v.distance(c)).fold(0.0, f64::max)
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gains {
+    pub k_a: f64,
+    pub k_r: f64,
+    pub rho0: f64,
+    pub attractive: AttractiveLaw,
+    /// Where the hybrid attractive law switches from quadratic to conic.
+    pub d_star: f64,
+    pub rho_min: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldConfig {
+    pub mode: FieldMode,
+    pub direction: Direction,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    pub step: f64,
+    pub max_iterations: usize,
+    pub goal_tolerance: f64,
+    /// Steps over which the planner looks for net progress before it calls the robot stalled.
+    pub stall_window: usize,
+}
+
+/// Axis-aligned world rectangle, y-up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub min: DVec2,
+    pub max: DVec2,
+}
+
+impl Bounds {
+    pub fn contains(&self, p: DVec2) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+
+    pub fn size(&self) -> DVec2 {
+        self.max - self.min
+    }
+}
+
+/// A validated scene: every number finite, every constraint of the model met.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub bounds: Bounds,
+    pub start: DVec2,
+    pub goal: DVec2,
+    pub gains: Gains,
+    pub field: FieldConfig,
+    pub planner: PlannerConfig,
+    pub obstacles: Vec<Obstacle>,
+}
+
+/// What went wrong while reading a scene. `Display` gives the one-line message users see.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{source_name}: cannot read the scene file: {message}")]
+    Io {
+        source_name: String,
+        message: String,
+    },
+    #[error("{source_name}:{line}:{column}: {message}")]
+    Syntax {
+        source_name: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{source_name}: key `{key}`: {message}")]
+    Invalid {
+        source_name: String,
+        key: String,
+        message: String,
+    },
+    #[error("unknown scene `{name}`: not a file, and not a built-in scene (built-in: {known})")]
+    UnknownBuiltin { name: String, known: String },
+    #[error("--set {assignment}: {message}")]
+    Override { assignment: String, message: String },
+}
+
+mod raw {
+    //! The file format exactly as written: what serde reads and writes.
+    use super::*;
+
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Scene {
+        #[serde(default = "default_name")]
+        pub name: String,
+        pub bounds: [f64; 4],
+        pub start: [f64; 2],
+        pub goal: [f64; 2],
+        pub gains: Gains,
+        #[serde(default)]
+        pub field: Field,
+        #[serde(default)]
+        pub planner: Planner,
+        #[serde(default)]
+        pub obstacles: Vec<Obstacle>,
+    }
+
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Gains {
+        pub k_a: f64,
+        pub k_r: f64,
+        pub rho0: f64,
+        #[serde(default = "default_attractive")]
+        pub attractive: AttractiveLaw,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub d_star: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub rho_min: Option<f64>,
+    }
+
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Field {
+        #[serde(default = "default_mode")]
+        pub mode: FieldMode,
+        #[serde(default = "default_direction")]
+        pub direction: Direction,
+    }
+
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Planner {
+        #[serde(default = "default_step")]
+        pub step: f64,
+        #[serde(default = "default_max_iterations")]
+        pub max_iterations: i64,
+        #[serde(default = "default_goal_tolerance")]
+        pub goal_tolerance: f64,
+        #[serde(default = "default_stall_window")]
+        pub stall_window: i64,
+    }
+
+    #[derive(Debug, Clone, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Obstacle {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub center: Option<[f64; 2]>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub radius: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub vertices: Option<Vec<[f64; 2]>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub rho0: Option<f64>,
+    }
+
+    impl Default for Field {
+        fn default() -> Self {
+            Field {
+                mode: default_mode(),
+                direction: default_direction(),
+            }
+        }
+    }
+
+    impl Default for Planner {
+        fn default() -> Self {
+            Planner {
+                step: default_step(),
+                max_iterations: default_max_iterations(),
+                goal_tolerance: default_goal_tolerance(),
+                stall_window: default_stall_window(),
+            }
+        }
+    }
+
+    fn default_name() -> String {
+        "unnamed".to_string()
+    }
+    fn default_attractive() -> AttractiveLaw {
+        AttractiveLaw::Quadratic
+    }
+    fn default_mode() -> FieldMode {
+        FieldMode::Vortex
+    }
+    fn default_direction() -> Direction {
+        Direction::Auto
+    }
+    fn default_step() -> f64 {
+        1.0
+    }
+    fn default_max_iterations() -> i64 {
+        1000
+    }
+    fn default_goal_tolerance() -> f64 {
+        1.0
+    }
+    pub fn default_stall_window() -> i64 {
+        12
+    }
+}
+
+/// Default switch distance of the hybrid attractive law, as a multiple of ρ0.
+const D_STAR_PER_RHO0: f64 = 2.0;
+
+impl Scene {
+    /// The built-in default scene (the paper's SAROG configuration).
+    pub fn default_scene() -> Scene {
+        Scene::builtin(DEFAULT_SCENE).expect("the built-in default scene is valid")
+    }
+
+    /// A built-in scene by name.
+    pub fn builtin(name: &str) -> Result<Scene, SceneError> {
+        let text = builtin_text(name)?;
+        Scene::from_toml_str(text, &format!("<built-in {name}>"), &[])
+    }
+
+    /// Reads `--scene` as the user gave it: a path when such a file exists (or the argument looks
+    /// like one), otherwise the name of a built-in scene.
+    pub fn load(arg: Option<&str>, overrides: &[String]) -> Result<Scene, SceneError> {
+        let arg = arg.unwrap_or(DEFAULT_SCENE);
+        let looks_like_path = arg.contains('/') || arg.contains('\\') || arg.ends_with(".toml");
+        if !looks_like_path && !Path::new(arg).exists() {
+            let text = builtin_text(arg)?;
+            return Scene::from_toml_str(text, &format!("<built-in {arg}>"), overrides);
+        }
+        let text = std::fs::read_to_string(arg).map_err(|e| SceneError::Io {
+            source_name: arg.to_string(),
+            message: e.to_string(),
+        })?;
+        Scene::from_toml_str(&text, arg, overrides)
+    }
+
+    /// Parses and validates a scene. `source_name` is what error messages call the input;
+    /// `overrides` are `section.key=value` assignments applied before validation.
+    pub fn from_toml_str(
+        text: &str,
+        source_name: &str,
+        overrides: &[String],
+    ) -> Result<Scene, SceneError> {
+        let mut table: toml::Table =
+            toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?;
+        for assignment in overrides {
+            apply_override(&mut table, assignment)?;
+        }
+        // With overrides, the text the user wrote no longer matches the table, so report errors
+        // from re-serialised text, which still names the key.
+        let raw: raw::Scene = if overrides.is_empty() {
+            toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?
+        } else {
+            let merged = toml::to_string(&table).map_err(|e| SceneError::Override {
+                assignment: overrides.join(" "),
+                message: e.to_string(),
+            })?;
+            let name = format!("{source_name} (after --set)");
+            toml::from_str(&merged).map_err(|e| syntax_error(&e, &merged, &name))?
+        };
+        Scene::validate(raw, source_name)
+    }
+
+    /// Writes the scene in the file format; reading the text back gives an equal scene.
+    pub fn to_toml_string(&self) -> String {
+        let raw = self.to_raw();
+        toml::to_string(&raw).expect("a validated scene always serialises")
+    }
+
+    fn to_raw(&self) -> raw::Scene {
+        let obstacles = self
+            .obstacles
+            .iter()
+            .map(|o| {
+                let mut r = raw::Obstacle {
+                    rho0: o.rho0_overridden.then_some(o.rho0),
+                    ..Default::default()
+                };
+                match &o.shape {
+                    Shape::Point { center } => r.center = Some(center.to_array()),
+                    Shape::Circle { center, radius } => {
+                        r.center = Some(center.to_array());
+                        r.radius = Some(*radius);
+                    }
+                    Shape::Polygon { vertices } => {
+                        r.vertices = Some(vertices.iter().map(|v| v.to_array()).collect())
+                    }
+                }
+                r
+            })
+            .collect();
+        raw::Scene {
+            name: self.name.clone(),
+            bounds: [
+                self.bounds.min.x,
+                self.bounds.min.y,
+                self.bounds.max.x,
+                self.bounds.max.y,
+            ],
+            start: self.start.to_array(),
+            goal: self.goal.to_array(),
+            gains: raw::Gains {
+                k_a: self.gains.k_a,
+                k_r: self.gains.k_r,
+                rho0: self.gains.rho0,
+                attractive: self.gains.attractive,
+                d_star: Some(self.gains.d_star),
+                rho_min: Some(self.gains.rho_min),
+            },
+            field: raw::Field {
+                mode: self.field.mode,
+                direction: self.field.direction,
+            },
+            planner: raw::Planner {
+                step: self.planner.step,
+                max_iterations: self.planner.max_iterations as i64,
+                goal_tolerance: self.planner.goal_tolerance,
+                stall_window: self.planner.stall_window as i64,
+            },
+            obstacles,
+        }
+    }
+
+    fn validate(raw: raw::Scene, source_name: &str) -> Result<Scene, SceneError> {
+        let invalid = |key: &str, message: String| SceneError::Invalid {
+            source_name: source_name.to_string(),
+            key: key.to_string(),
+            message,
+        };
+        let finite = |key: &str, values: &[f64]| {
+            if values.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(invalid(
+                    key,
+                    "must be a finite number (not nan or inf)".into(),
+                ))
+            }
+        };
+        let positive = |key: &str, v: f64| {
+            finite(key, &[v])?;
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(key, format!("must be greater than 0, got {v}")))
+            }
+        };
+
+        finite("bounds", &raw.bounds)?;
+        let [x0, y0, x1, y1] = raw.bounds;
+        if x1 <= x0 || y1 <= y0 {
+            return Err(invalid(
+                "bounds",
+                format!(
+                    "must be [xmin, ymin, xmax, ymax] with xmax > xmin and ymax > ymin, got {:?}",
+                    raw.bounds
+                ),
+            ));
+        }
+        let bounds = Bounds {
+            min: DVec2::new(x0, y0),
+            max: DVec2::new(x1, y1),
+        };
+        finite("start", &raw.start)?;
+        finite("goal", &raw.goal)?;
+        let start = DVec2::from_array(raw.start);
+        let goal = DVec2::from_array(raw.goal);
+        for (key, p) in [("start", start), ("goal", goal)] {
+            if !bounds.contains(p) {
+                return Err(invalid(
+                    key,
+                    format!(
+                        "{:?} lies outside the bounds {:?}",
+                        p.to_array(),
+                        raw.bounds
+                    ),
+                ));
+            }
+        }
+        if start == goal {
+            return Err(invalid("goal", "must differ from start".into()));
+        }
+
+        let g = &raw.gains;
+        positive("gains.k_a", g.k_a)?;
+        finite("gains.k_r", &[g.k_r])?;
+        if g.k_r < 0.0 {
+            return Err(invalid(
+                "gains.k_r",
+                format!("must not be negative, got {}", g.k_r),
+            ));
+        }
+        positive("gains.rho0", g.rho0)?;
+        let d_star = g.d_star.unwrap_or(D_STAR_PER_RHO0 * g.rho0);
+        positive("gains.d_star", d_star)?;
+        let rho_min = g.rho_min.unwrap_or(DEFAULT_RHO_MIN);
+        positive("gains.rho_min", rho_min)?;
+        if rho_min >= g.rho0 {
+            return Err(invalid(
+                "gains.rho_min",
+                format!("must be smaller than rho0 ({}), got {rho_min}", g.rho0),
+            ));
+        }
+        let gains = Gains {
+            k_a: g.k_a,
+            k_r: g.k_r,
+            rho0: g.rho0,
+            attractive: g.attractive,
+            d_star,
+            rho_min,
+        };
+
+        let p = &raw.planner;
+        positive("planner.step", p.step)?;
+        positive("planner.goal_tolerance", p.goal_tolerance)?;
+        if p.max_iterations < 1 {
+            return Err(invalid(
+                "planner.max_iterations",
+                format!("must be at least 1, got {}", p.max_iterations),
+            ));
+        }
+        if p.stall_window < 2 {
+            return Err(invalid(
+                "planner.stall_window",
+                format!("must be at least 2, got {}", p.stall_window),
+            ));
+        }
+        let planner = PlannerConfig {
+            step: p.step,
+            max_iterations: p.max_iterations as usize,
+            goal_tolerance: p.goal_tolerance,
+            stall_window: p.stall_window as usize,
+        };
+
+        let mut obstacles = Vec::with_capacity(raw.obstacles.len());
+        for (i, o) in raw.obstacles.iter().enumerate() {
+            let key = |k: &str| format!("obstacles[{i}].{k}");
+            let shape = match (&o.center, o.radius, &o.vertices) {
+                (Some(c), None, None) => {
+                    finite(&key("center"), c)?;
+                    Shape::Point { center: DVec2::from_array(*c) }
+                }
+                (Some(c), Some(r), None) => {
+                    finite(&key("center"), c)?;
+                    positive(&key("radius"), r)?;
+                    Shape::Circle { center: DVec2::from_array(*c), radius: r }
+                }
+                (None, None, Some(vs)) => {
+                    for v in vs {
+                        finite(&key("vertices"), v)?;
+                    }
+                    let pts: Vec<DVec2> = vs.iter().map(|v| DVec2::from_array(*v)).collect();
+                    let ccw = geometry::convex_ccw(&pts).map_err(|m| invalid(&key("vertices"), m))?;
+                    Shape::Polygon { vertices: ccw }
+                }
+                (None, Some(_), _) => return Err(invalid(&key("radius"), "needs a `center`".into())),
+                (Some(_), _, Some(_)) => {
+                    return Err(invalid(&key("vertices"), "give either `center` (point or disc) or `vertices` (polygon), not both".into()))
+                }
+                (None, None, None) => {
+                    return Err(invalid(&format!("obstacles[{i}]"), "needs `center` (a point; add `radius` for a disc) or `vertices` (a convex polygon)".into()))
+                }
+            };
+            let rho0 = match o.rho0 {
+                Some(r) => {
+                    positive(&key("rho0"), r)?;
+                    r
+                }
+                None => gains.rho0,
+            };
+            obstacles.push(Obstacle {
+                shape,
+                rho0,
+                rho0_overridden: o.rho0.is_some(),
+            });
+        }
+
+        let scene = Scene {
+            name: raw.name,
+            bounds,
+            start,
+            goal,
+            gains,
+            field: FieldConfig {
+                mode: raw.field.mode,
+                direction: raw.field.direction,
+            },
+            planner,
+            obstacles,
+        };
+        for (key, p) in [("start", start), ("goal", goal)] {
+            if let Some(i) = scene.obstacle_containing(p) {
+                return Err(invalid(
+                    key,
+                    format!("{:?} lies inside the body of obstacles[{i}]", p.to_array()),
+                ));
+            }
+        }
+        Ok(scene)
+    }
+
+    /// The index of the first obstacle whose body holds `p` (a point obstacle's body being the
+    /// disc of radius ρ_min).
+    pub fn obstacle_containing(&self, p: DVec2) -> Option<usize> {
+        self.obstacles
+            .iter()
+            .position(|o| geometry::signed_distance(&o.shape, p) < self.body_margin(o))
+    }
+
+    /// Distance from an obstacle's boundary below which a position counts as inside its body.
+    pub fn body_margin(&self, o: &Obstacle) -> f64 {
+        match o.shape {
+            Shape::Point { .. } => self.gains.rho_min,
+            _ => 0.0,
+        }
+    }
+
+    /// The same scene moved rigidly: rotated by `angle` (radians, about the origin), then shifted.
+    /// Bounds become the axis-aligned box around the moved corners.
+    pub fn transformed(&self, angle: f64, shift: DVec2) -> Scene {
+        let rot = DVec2::from_angle(angle);
+        let map = |p: DVec2| rot.rotate(p) + shift;
+        let corners = [
+            self.bounds.min,
+            self.bounds.max,
+            DVec2::new(self.bounds.min.x, self.bounds.max.y),
+            DVec2::new(self.bounds.max.x, self.bounds.min.y),
+        ]
+        .map(map);
+        let min = corners
+            .iter()
+            .copied()
+            .fold(DVec2::splat(f64::INFINITY), DVec2::min);
+        let max = corners
+            .iter()
+            .copied()
+            .fold(DVec2::splat(f64::NEG_INFINITY), DVec2::max);
+        let obstacles = self
+            .obstacles
+            .iter()
+            .map(|o| Obstacle {
+                shape: match &o.shape {
+                    Shape::Point { center } => Shape::Point {
+                        center: map(*center),
+                    },
+                    Shape::Circle { center, radius } => Shape::Circle {
+                        center: map(*center),
+                        radius: *radius,
+                    },
+                    Shape::Polygon { vertices } => Shape::Polygon {
+                        vertices: vertices.iter().copied().map(map).collect(),
+                    },
+                },
+                ..o.clone()
+            })
+            .collect();
+        Scene {
+            bounds: Bounds { min, max },
+            start: map(self.start),
+            goal: map(self.goal),
+            obstacles,
+            ..self.clone()
+        }
+    }
+}
+
+/// The TOML text of a built-in scene.
+pub fn builtin_text(name: &str) -> Result<&'static str, SceneError> {
+    BUILTIN_SCENES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
+        .ok_or_else(|| SceneError::UnknownBuiltin {
+            name: name.to_string(),
+            known: BUILTIN_SCENES
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+}
+
+/// Turns toml's multi-line report into `file:line:column: key `k`: message`.
+fn syntax_error(e: &toml::de::Error, text: &str, source_name: &str) -> SceneError {
+    let (line, column) = e
+        .span()
+        .map(|span| line_column(text, span.start))
+        .unwrap_or((1, 1));
+    let message = e.message().trim().replace('\n', " ");
+    let message = match key_at_line(text, line) {
+        Some(key) if !message.contains(&key) => format!("key `{key}`: {message}"),
+        _ => message,
+    };
+    SceneError::Syntax {
+        source_name: source_name.to_string(),
+        line,
+        column,
+        message,
+    }
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// The dotted key assigned on `line` (1-based), prefixed with its `[section]`, if the line is an
+/// assignment. Lets type errors name the key even though toml reports only a position.
+fn key_at_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?;
+    let (key, _) = here.split_once('=')?;
+    let key = key.trim();
+    if key.is_empty() || key.starts_with('[') {
+        return None;
+    }
+    let section = lines[..line - 1]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    Some(match section {
+        Some(s) => format!("{s}.{key}"),
+        None => key.to_string(),
+    })
+}
+
+/// Applies one `section.key=value` (or `key=value` at the top level; `obstacles.N.key` indexes
+/// an array) to the parsed table. The value is read as TOML, and as a plain string if that fails,
+/// so `field.mode=vortex` needs no quotes.
+fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), SceneError> {
+    let fail = |message: String| SceneError::Override {
+        assignment: assignment.to_string(),
+        message,
+    };
+    let (path, value_text) = assignment
+        .split_once('=')
+        .ok_or_else(|| fail("expected section.key=value".into()))?;
+    let value = parse_override_value(value_text.trim());
+    let parts: Vec<&str> = path.trim().split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(fail("empty key".into()));
+    }
+    let (last, parents) = parts.split_last().expect("split yields at least one part");
+    let mut node = toml::Value::Table(std::mem::take(table));
+    let result = (|| {
+        let mut cursor = &mut node;
+        for part in parents {
+            cursor = match cursor {
+                toml::Value::Table(t) => t
+                    .entry(part.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new())),
+                toml::Value::Array(a) => {
+                    let i: usize = part
+                        .parse()
+                        .map_err(|_| fail(format!("`{part}` is not an array index")))?;
+                    let len = a.len();
+                    a.get_mut(i)
+                        .ok_or_else(|| fail(format!("index {i} is out of range (length {len})")))?
+                }
+                _ => return Err(fail(format!("`{part}` is not a section"))),
+            };
+        }
+        match cursor {
+            toml::Value::Table(t) => {
+                t.insert(last.to_string(), value);
+                Ok(())
+            }
+            _ => Err(fail(format!(
+                "cannot set `{last}` inside a value that is not a section"
+            ))),
+        }
+    })();
+    if let toml::Value::Table(t) = node {
+        *table = t;
+    }
+    result
+}
+
+fn parse_override_value(text: &str) -> toml::Value {
+    let wrapped = format!("v = {text}");
+    match toml::from_str::<toml::Table>(&wrapped) {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(text.to_string())),
+        Err(_) => toml::Value::String(text.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_scenes_are_valid_and_round_trip() {
+        for (name, _) in BUILTIN_SCENES {
+            let scene = Scene::builtin(name).unwrap();
+            let text = scene.to_toml_string();
+            let again = Scene::from_toml_str(&text, "round-trip", &[]).unwrap();
+            assert_eq!(scene, again, "scene {name} changed on a round trip");
+        }
+    }
+
+    #[test]
+    fn overrides_change_keys() {
+        let s = Scene::from_toml_str(
+            builtin_text("sarog").unwrap(),
+            "t",
+            &[
+                "gains.rho0=40".into(),
+                "field.mode=conventional".into(),
+                "obstacles.1.radius=5".into(),
+            ],
+        )
+        .unwrap();
+        assert_eq!(s.gains.rho0, 40.0);
+        assert_eq!(s.field.mode, FieldMode::Conventional);
+        assert!(matches!(s.obstacles[1].shape, Shape::Circle { radius, .. } if radius == 5.0));
+    }
+
+    #[test]
+    fn syntax_errors_name_line_and_key() {
+        let text = "name = \"x\"\nbounds = [0.0, 0.0, 1.0, 1.0]\nstart = [0.1, 0.1]\ngoal = [0.9, 0.9]\n[gains]\nk_a = \"one\"\nk_r = 1.0\nrho0 = 0.2\n";
+        let e = Scene::from_toml_str(text, "bad.toml", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("bad.toml:6:"), "{e}");
+        assert!(e.contains("gains.k_a"), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+}

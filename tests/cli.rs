@@ -1,0 +1,148 @@
+//! The command line as users meet it: outputs, JSON keys, exit codes and error messages.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+fn cli() -> Command {
+    Command::cargo_bin("vortex-apf").expect("the binary is built")
+}
+
+fn plan_json(args: &[&str]) -> serde_json::Value {
+    let out = cli().arg("plan").args(args).arg("--json").output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("plan --json prints one JSON object")
+}
+
+#[test]
+fn plan_prints_the_three_paper_outcomes() {
+    let conventional = plan_json(&["--mode", "conventional"]);
+    assert_eq!(conventional["outcome"], "trapped");
+    assert_eq!(conventional["trap"]["kind"], "saddle");
+    for direction in ["cw", "ccw"] {
+        let v = plan_json(&["--mode", "vortex", "--direction", direction]);
+        assert_eq!(v["outcome"], "reached", "vortex {direction}");
+        assert_eq!(v["direction"], direction);
+        assert_eq!(v["mode"], "vortex");
+    }
+}
+
+#[test]
+fn plan_json_has_the_documented_keys() {
+    let v = plan_json(&["--mode", "conventional"]);
+    for key in [
+        "outcome",
+        "iterations",
+        "path_length",
+        "distance_to_goal",
+        "min_clearance",
+        "trap",
+        "path",
+        "mode",
+        "direction",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(v["min_clearance"].as_array().unwrap().len(), 3);
+    let first = &v["path"][0];
+    assert_eq!(first[0].as_f64(), Some(50.0));
+    assert_eq!(first[1].as_f64(), Some(350.0));
+    assert_eq!(v["trap"]["position"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn set_overrides_scene_keys() {
+    let v = plan_json(&["--set", "field.mode=conventional", "--set", "gains.rho0=40"]);
+    assert_eq!(v["mode"], "conventional");
+    let readable = cli()
+        .args(["plan", "--set", "field.direction=ccw"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&readable.stdout).contains("direction ccw"));
+}
+
+#[test]
+fn scenes_show_reads_back_unchanged() {
+    let list = cli().arg("scenes").output().unwrap();
+    let list = String::from_utf8(list.stdout).unwrap();
+    let dir = tempdir();
+    for line in list.lines() {
+        let name = line.split_whitespace().next().unwrap();
+        let shown = cli().args(["scenes", "--show", name]).output().unwrap();
+        assert!(shown.status.success());
+        let file = dir.join(format!("{name}.toml"));
+        std::fs::write(&file, &shown.stdout).unwrap();
+        let from_file = plan_json(&["--scene", file.to_str().unwrap()]);
+        let builtin = plan_json(&["--scene", name]);
+        assert_eq!(from_file, builtin, "scene {name} read back differently");
+    }
+    assert!(list.lines().count() >= 4);
+}
+
+#[test]
+fn bad_scenes_fail_with_one_clear_line_and_exit_2() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_scenes");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expected = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .unwrap();
+        let out = cli()
+            .args(["--scene", path.to_str().unwrap(), "plan"])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let name = path.file_name().unwrap().to_string_lossy();
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(
+            out.stdout.is_empty(),
+            "{name}: nothing may be printed on stdout"
+        );
+        assert!(
+            stderr.contains(name.as_ref()),
+            "{name}: the message names the file: {stderr}"
+        );
+        assert!(
+            stderr.contains(expected),
+            "{name}: expected `{expected}` in: {stderr}"
+        );
+        assert!(
+            (1..=3).contains(&stderr.trim_end().lines().count()),
+            "{name}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"));
+        checked += 1;
+    }
+    assert!(checked >= 20);
+}
+
+#[test]
+fn missing_file_and_unknown_names_exit_2() {
+    for args in [
+        vec!["--scene", "no/such/scene.toml", "plan"],
+        vec!["--scene", "no-such-builtin", "plan"],
+        vec!["scenes", "--show", "no-such-builtin"],
+        vec!["plan", "--mode", "swirl"],
+        vec!["plan", "--set", "gains.k_a"],
+        vec!["plan", "--set", "gains.k_a=-3"],
+    ] {
+        let out = cli().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.starts_with("error"), "{args:?}: {stderr}");
+    }
+}
+
+fn tempdir() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
