@@ -3,10 +3,15 @@
 //! The model lives in [`field`] (f64, one position at a time); [`planner`] traces paths through
 //! it; scenes come from TOML through [`scene`].
 
+pub mod astar;
 pub mod field;
 pub mod geometry;
+pub mod output;
 pub mod planner;
+pub mod random_scene;
+pub mod rng;
 pub mod scene;
+pub mod sweep;
 
 pub use field::{evaluate, Sample};
 pub use planner::{plan, Outcome, PlanResult};

@@ -5,8 +5,13 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+use vortex_apf::output::{prepare_output_dir, write_atomic, OutputError};
 use vortex_apf::planner::{self, PlanResult};
+use vortex_apf::random_scene::ShapeKind;
 use vortex_apf::scene::{self, Direction, FieldMode, Scene, SceneError};
+use vortex_apf::sweep::{self, SweepConfig};
 
 #[derive(Parser)]
 #[command(
@@ -39,6 +44,8 @@ enum Command {
     Plan(PlanArgs),
     /// List the built-in scenes, or print one as TOML.
     Scenes(ScenesArgs),
+    /// Plan seeded random scenes with every mode and direction and compare them with A*.
+    Sweep(SweepArgs),
 }
 
 #[derive(Args)]
@@ -59,6 +66,33 @@ struct ScenesArgs {
     /// Print this built-in scene as TOML (readable back with `--scene FILE`).
     #[arg(long, value_name = "NAME")]
     show: Option<String>,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// Random scenes generated for each obstacle count.
+    #[arg(long, default_value_t = 100)]
+    scenes: usize,
+    /// Seed of the study: the same seed gives the same scenes and the same runs.csv.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Obstacle counts to study, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "5,10,20,40")]
+    obstacles: Vec<usize>,
+    /// Put one obstacle exactly on the start–goal line in every scene (the SAROG case).
+    #[arg(long)]
+    aligned: bool,
+    /// Obstacle shapes to draw from: points, discs, polygons (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "points,discs,polygons", value_parser = parse_shape)]
+    shapes: Vec<ShapeKind>,
+    /// Folder for runs.csv, summary.md and success.png (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out_dir: PathBuf,
+}
+
+fn parse_shape(s: &str) -> Result<ShapeKind, String> {
+    ShapeKind::parse(s)
+        .ok_or_else(|| format!("unknown shape `{s}` (expected points, discs or polygons)"))
 }
 
 fn parse_mode(s: &str) -> Result<FieldMode, String> {
@@ -86,9 +120,14 @@ fn main() -> ExitCode {
     }
 }
 
+/// A command-line value that parses but makes no sense (clap handles the rest).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct UsageError(String);
+
 /// 2 for anything the user can fix in their input, 1 for failures at run time.
 fn exit_code(err: &anyhow::Error) -> u8 {
-    if err.is::<SceneError>() {
+    if err.is::<SceneError>() || err.is::<UsageError>() || err.is::<OutputError>() {
         2
     } else {
         1
@@ -99,6 +138,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Plan(args) => run_plan(&cli.global, args),
         Command::Scenes(args) => run_scenes(args),
+        Command::Sweep(args) => run_sweep(args),
     }
 }
 
@@ -182,6 +222,60 @@ fn run_scenes(args: ScenesArgs) -> Result<()> {
                 writeln!(out, "{name:<12} {summary}")?;
             }
         }
+    }
+    Ok(())
+}
+
+fn run_sweep(args: SweepArgs) -> Result<()> {
+    if args.scenes == 0 {
+        return Err(UsageError("--scenes must be at least 1".into()).into());
+    }
+    if args.obstacles.is_empty() || args.shapes.is_empty() {
+        return Err(
+            UsageError("--obstacles and --shapes need at least one value each".into()).into(),
+        );
+    }
+    prepare_output_dir(&args.out_dir)?;
+    let cfg = SweepConfig {
+        scenes: args.scenes,
+        seed: args.seed,
+        obstacle_counts: args.obstacles,
+        aligned: args.aligned,
+        shapes: args.shapes,
+    };
+    let total = (cfg.scenes * cfg.obstacle_counts.len()) as u64;
+    let bar = indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} scenes, {eta} left",
+        )
+        .expect("the progress template is valid")
+        .progress_chars("=> "),
+    );
+    let started = std::time::Instant::now();
+    let runs = sweep::run_sweep(&cfg, || bar.inc(1));
+    bar.finish_and_clear();
+    let cells = sweep::summarise(&cfg, &runs);
+    let summary = sweep::summary_markdown(&cfg, &cells);
+    write_atomic(
+        &args.out_dir.join("runs.csv"),
+        sweep::runs_csv(&cfg, &runs).as_bytes(),
+    )?;
+    write_atomic(&args.out_dir.join("summary.md"), summary.as_bytes())?;
+    println!(
+        "{} scenes x {} variants in {:.1} s; wrote {}",
+        total,
+        sweep::Variant::ALL.len(),
+        started.elapsed().as_secs_f64(),
+        args.out_dir.display()
+    );
+    println!("{:>9}  {:<14} {:>8}", "obstacles", "variant", "success");
+    for c in &cells {
+        println!(
+            "{:>9}  {:<14} {:>7.1}%",
+            c.obstacles,
+            c.variant.label(),
+            100.0 * c.success_rate()
+        );
     }
     Ok(())
 }

@@ -146,3 +146,71 @@ fn tempdir() -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+#[test]
+fn sweep_writes_its_results_and_refuses_bad_arguments() {
+    let dir = tempdir().join("sweep");
+    let out = cli()
+        .args([
+            "sweep",
+            "--scenes",
+            "3",
+            "--obstacles",
+            "5",
+            "--seed",
+            "9",
+            "--out-dir",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 * 5);
+    assert!(std::fs::read_to_string(dir.join("summary.md"))
+        .unwrap()
+        .contains("## 5 obstacles"));
+
+    let file = dir.join("runs.csv");
+    for args in [
+        vec![
+            "sweep",
+            "--scenes",
+            "0",
+            "--out-dir",
+            "/tmp/vortex-apf-never",
+        ],
+        vec![
+            "sweep",
+            "--scenes",
+            "-4",
+            "--out-dir",
+            "/tmp/vortex-apf-never",
+        ],
+        vec![
+            "sweep",
+            "--obstacles",
+            "5,-1",
+            "--out-dir",
+            "/tmp/vortex-apf-never",
+        ],
+        vec![
+            "sweep",
+            "--shapes",
+            "stars",
+            "--out-dir",
+            "/tmp/vortex-apf-never",
+        ],
+        vec!["sweep", "--out-dir", file.to_str().unwrap()],
+    ] {
+        let out = cli().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+    assert!(!std::path::Path::new("/tmp/vortex-apf-never").exists());
+}
