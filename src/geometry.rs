@@ -58,7 +58,9 @@ fn polygon(vertices: &[DVec2], q: DVec2) -> (f64, DVec2) {
             best_inside_normal = outward;
         }
     }
-    if inside {
+    // On the boundary itself (a vertex, by round-off "outside") the offset is zero and has no
+    // direction: the nearest edge's normal does.
+    if inside || best_outside == 0.0 {
         (-best_inside, best_inside_normal)
     } else {
         (best_outside, best_outside_offset / best_outside)
