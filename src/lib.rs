@@ -4,14 +4,24 @@
 //! it; scenes come from TOML through [`scene`].
 
 pub mod astar;
+pub mod basins;
+pub mod bench;
+pub mod cli_render;
+pub mod critical;
+pub mod export;
 pub mod field;
 pub mod geometry;
+pub mod gpu;
+pub mod grid;
 pub mod output;
+pub mod overlays;
 pub mod planner;
 pub mod random_scene;
+pub mod render;
 pub mod rng;
 pub mod scene;
 pub mod sweep;
+pub mod viewer;
 
 pub use field::{evaluate, Sample};
 pub use planner::{plan, Outcome, PlanResult};

@@ -7,11 +7,18 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
+use vortex_apf::cli_render;
+use vortex_apf::export::ExportFormat;
+use vortex_apf::grid::{Backend, GridSpec};
 use vortex_apf::output::{prepare_output_dir, write_atomic, OutputError};
 use vortex_apf::planner::{self, PlanResult};
 use vortex_apf::random_scene::ShapeKind;
+use vortex_apf::render::{self, RenderError};
 use vortex_apf::scene::{self, Direction, FieldMode, Scene, SceneError};
 use vortex_apf::sweep::{self, SweepConfig};
+use vortex_apf::viewer::app::{ViewOptions, ViewerError};
+use vortex_apf::viewer::script::ScriptError;
+use vortex_apf::{bench, critical, export, gpu, grid};
 
 #[derive(Parser)]
 #[command(
@@ -36,6 +43,10 @@ struct GlobalArgs {
     /// (repeatable; `obstacles.N.key` addresses obstacle N, counting from 0).
     #[arg(long = "set", global = true, value_name = "SECTION.KEY=VALUE")]
     overrides: Vec<String>,
+    /// Field grid evaluator: `auto` uses the GPU and falls back to the CPU (with a warning) when
+    /// no adapter can be had; `gpu` fails instead; `cpu` uses the f64 reference.
+    #[arg(long, global = true, value_enum, default_value_t = Backend::Auto)]
+    backend: Backend,
 }
 
 #[derive(Subcommand)]
@@ -46,6 +57,20 @@ enum Command {
     Scenes(ScenesArgs),
     /// Plan seeded random scenes with every mode and direction and compare them with A*.
     Sweep(SweepArgs),
+    /// Print the GPU adapter, backend, driver and the limits that matter.
+    Info(InfoArgs),
+    /// List the stationary points of the field (minima, saddles, maxima).
+    Critical(CriticalArgs),
+    /// Write the field grid to .npz (NumPy) or CSV.
+    Export(ExportArgs),
+    /// Time the field evaluators (GPU binned, GPU all-pairs, CPU) on three fixed cases.
+    Bench(BenchArgs),
+    /// Draw the field, the obstacles and the planner's paths as a PNG figure (on the GPU).
+    Render(cli_render::RenderArgs),
+    /// Compare two images perceptually (NVIDIA FLIP): exit 0 within the threshold, 1 if not.
+    Compare(cli_render::CompareArgs),
+    /// Open an interactive window on the field; drag start, goal and obstacles to replan live.
+    View(ViewArgs),
 }
 
 #[derive(Args)]
@@ -90,6 +115,28 @@ struct SweepArgs {
     out_dir: PathBuf,
 }
 
+#[derive(Args)]
+struct ViewArgs {
+    /// Window size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "1280x800")]
+    size: String,
+    /// Save what the window shows to this PNG after `--frames` frames (and the script), then exit.
+    #[arg(long, value_name = "FILE")]
+    screenshot: Option<PathBuf>,
+    /// Frames to draw before `--screenshot` is taken.
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "screenshot")]
+    frames: u32,
+    /// Replay timed input events from this file (see README), then go on as usual.
+    #[arg(long, value_name = "FILE")]
+    script: Option<PathBuf>,
+    /// Drive N frames of a scripted obstacle drag, print frame-time percentiles, exit.
+    #[arg(long, value_name = "N", conflicts_with = "screenshot")]
+    bench_frames: Option<u32>,
+    /// Where the `w` key saves the edited scene (default: SCENE-edited.toml).
+    #[arg(long, value_name = "FILE")]
+    scene_out: Option<PathBuf>,
+}
+
 fn parse_shape(s: &str) -> Result<ShapeKind, String> {
     ShapeKind::parse(s)
         .ok_or_else(|| format!("unknown shape `{s}` (expected points, discs or polygons)"))
@@ -127,7 +174,17 @@ struct UsageError(String);
 
 /// 2 for anything the user can fix in their input, 1 for failures at run time.
 fn exit_code(err: &anyhow::Error) -> u8 {
-    if err.is::<SceneError>() || err.is::<UsageError>() || err.is::<OutputError>() {
+    if err.is::<SceneError>()
+        || err.is::<UsageError>()
+        || err.is::<ScriptError>()
+        || err
+            .downcast_ref::<ViewerError>()
+            .is_some_and(ViewerError::is_bad_input)
+        || err.is::<OutputError>()
+        || err
+            .downcast_ref::<RenderError>()
+            .is_some_and(RenderError::is_bad_input)
+    {
         2
     } else {
         1
@@ -139,6 +196,20 @@ fn run(cli: Cli) -> Result<()> {
         Command::Plan(args) => run_plan(&cli.global, args),
         Command::Scenes(args) => run_scenes(args),
         Command::Sweep(args) => run_sweep(args),
+        Command::View(args) => run_view(&cli.global, args),
+        Command::Info(args) => run_info(args),
+        Command::Critical(args) => run_critical(&cli.global, args),
+        Command::Export(args) => run_export(&cli.global, args),
+        Command::Bench(args) => run_bench(&cli.global, args),
+        Command::Render(args) => {
+            cli_render::run_render(&load_scene(&cli.global)?, cli.global.backend, &args)
+        }
+        Command::Compare(args) => match cli_render::run_compare(&args)? {
+            true => Ok(()),
+            false => Err(anyhow::anyhow!(
+                "the images differ by more than the threshold"
+            )),
+        },
     }
 }
 
@@ -261,6 +332,11 @@ fn run_sweep(args: SweepArgs) -> Result<()> {
         sweep::runs_csv(&cfg, &runs).as_bytes(),
     )?;
     write_atomic(&args.out_dir.join("summary.md"), summary.as_bytes())?;
+    // The plot needs a GPU adapter; without one the tables are still the study's result.
+    match render::render_line_chart(&sweep::success_chart(&cfg, &cells), 1000, 640) {
+        Ok(image) => render::write_png_atomic(&image, &args.out_dir.join("success.png"))?,
+        Err(e) => eprintln!("warning: success.png not drawn: {e}"),
+    }
     println!(
         "{} scenes x {} variants in {:.1} s; wrote {}",
         total,
@@ -275,6 +351,172 @@ fn run_sweep(args: SweepArgs) -> Result<()> {
             c.obstacles,
             c.variant.label(),
             100.0 * c.success_rate()
+        );
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct GridArgs {
+    /// Grid size in cells, WxH (a single number for a square grid).
+    #[arg(long, default_value = "512x512", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Visit every obstacle from every cell instead of only the cell's bin (GPU only; for
+    /// comparison).
+    #[arg(long)]
+    all_pairs: bool,
+}
+
+#[derive(Args)]
+struct CriticalArgs {
+    #[command(flatten)]
+    grid: GridArgs,
+    /// Print a JSON list of {position, kind, potential, spirals}.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct ExportArgs {
+    #[command(flatten)]
+    grid: GridArgs,
+    /// File to write.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    #[arg(long, value_enum, default_value_t = ExportFormat::Npz)]
+    format: ExportFormat,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Timed repetitions per measurement (after one warm-up); the median is reported.
+    #[arg(long, default_value_t = 3)]
+    repetitions: usize,
+    /// Print a JSON list of records.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    GridSpec::parse_size(s).map_err(|e| e.to_string())
+}
+
+fn run_info(args: InfoArgs) -> Result<()> {
+    let ctx = gpu::GpuContext::headless()?;
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &ctx.info)?;
+        writeln!(out)?;
+    } else {
+        writeln!(out, "{}", ctx.info)?;
+    }
+    Ok(())
+}
+
+/// The scene's field over its bounds at `--size`, by `--backend`.
+fn field_grid(global: &GlobalArgs, args: &GridArgs) -> Result<(Scene, grid::FieldGrid)> {
+    let scene = load_scene(global)?;
+    let (width, height) = args.size;
+    let spec = GridSpec::new(scene.bounds, width, height).map_err(|e| UsageError(e.to_string()))?;
+    let grid = grid::compute_grid(&scene, spec, global.backend, args.all_pairs)?;
+    Ok((scene, grid))
+}
+
+fn run_critical(global: &GlobalArgs, args: CriticalArgs) -> Result<()> {
+    let (scene, grid) = field_grid(global, &args.grid)?;
+    let points = critical::find(&scene, &grid);
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &points)?;
+        writeln!(out)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "scene {}: mode {}, direction {}: {} stationary points",
+        scene.name,
+        scene.field.mode,
+        scene.field.direction,
+        points.len()
+    )?;
+    for p in &points {
+        let turning = if p.spirals { ", spiralling" } else { "" };
+        writeln!(
+            out,
+            "{:<8} at ({:.3}, {:.3}), potential {:.6e}{turning}",
+            p.kind.name(),
+            p.position[0],
+            p.position[1],
+            p.potential
+        )?;
+    }
+    Ok(())
+}
+
+fn run_export(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
+    vortex_apf::output::check_output_file(&args.out)?;
+    let (_, grid) = field_grid(global, &args.grid)?;
+    export::export(&grid, &args.out, args.format)?;
+    Ok(())
+}
+
+fn run_bench(global: &GlobalArgs, args: BenchArgs) -> Result<()> {
+    let records = bench::run(global.backend, args.repetitions)?;
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &records)?;
+        writeln!(out)?;
+    } else {
+        write!(out, "{}", bench::Table(&records))?;
+    }
+    Ok(())
+}
+
+fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
+    let scene = load_scene(global)?;
+    let (width, height) =
+        GridSpec::parse_size(&args.size).map_err(|e| UsageError(format!("--size: {e}")))?;
+    let script = match &args.script {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                UsageError(format!("{}: cannot read the script: {e}", path.display()))
+            })?;
+            vortex_apf::viewer::script::parse(&text, &path.display().to_string())?
+        }
+        None => Vec::new(),
+    };
+    if let Some(path) = &args.screenshot {
+        render::png::check_output_path(path)?;
+    }
+    let options = ViewOptions {
+        size: (width, height),
+        screenshot: args.screenshot,
+        frames: Some(args.frames),
+        script,
+        bench_frames: args.bench_frames,
+        scene_out: args
+            .scene_out
+            .unwrap_or_else(|| PathBuf::from(format!("{}-edited.toml", scene.name))),
+    };
+    let bench = options.bench_frames;
+    let state = vortex_apf::viewer::state::ViewerState::new(scene, render::Style::default());
+    let times = vortex_apf::viewer::app::run(state, options)?;
+    if let Some(n) = bench {
+        let mean = times.0.iter().sum::<f64>() / times.0.len().max(1) as f64;
+        println!(
+            "{n} frames at {width}x{height}: p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms ({:.1} frames/s mean)",
+            times.percentile(50.0),
+            times.percentile(90.0),
+            times.percentile(99.0),
+            times.percentile(100.0),
+            1e3 / mean
         );
     }
     Ok(())

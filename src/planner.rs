@@ -81,10 +81,20 @@ const VANISHED_FORCE: f64 = 1e-9;
 
 /// Traces the path for the scene's mode and direction.
 pub fn plan(scene: &Scene) -> PlanResult {
+    plan_from(scene, scene.start)
+}
+
+/// Traces the path from `start` instead of the scene's start (the basin map starts a robot in
+/// every cell). A start inside a body is a collision before the first step.
+pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
     let cfg = &scene.planner;
-    let mut tracer = Tracer::new(scene);
-    let mut q = scene.start;
+    let mut tracer = Tracer::new(scene, start);
+    let mut q = start;
     let mut outcome = None;
+    if let Some(i) = scene.obstacle_containing(start) {
+        tracer.collided_with = Some(i);
+        return tracer.finish(Outcome::Collided);
+    }
     for _ in 0..cfg.max_iterations {
         if q.distance(scene.goal) <= cfg.goal_tolerance {
             outcome = Some(Outcome::Reached);
@@ -132,10 +142,10 @@ struct Tracer<'a> {
 }
 
 impl<'a> Tracer<'a> {
-    fn new(scene: &'a Scene) -> Self {
+    fn new(scene: &'a Scene, start: DVec2) -> Self {
         let mut tracer = Tracer {
             scene,
-            path: vec![scene.start],
+            path: vec![start],
             path_length: 0.0,
             turning: 0.0,
             min_clearance: vec![f64::INFINITY; scene.obstacles.len()],
@@ -143,7 +153,7 @@ impl<'a> Tracer<'a> {
             trap: None,
             collided_with: None,
         };
-        tracer.update_clearance(scene.start);
+        tracer.update_clearance(start);
         tracer
     }
 

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use crate::astar::{reference_length, AstarConfig};
 use crate::planner::{plan, Outcome};
 use crate::random_scene::{RandomSceneSpec, ShapeKind};
+use crate::render::figure::LineChart;
 use crate::rng::Rng;
 use crate::scene::{Direction, FieldMode};
 
@@ -299,6 +300,32 @@ pub fn summary_markdown(cfg: &SweepConfig, cells: &[Cell]) -> String {
         }
     }
     out
+}
+
+/// Success rate (%) against obstacle count, one series per variant.
+pub fn success_chart(cfg: &SweepConfig, cells: &[Cell]) -> LineChart {
+    let series = Variant::ALL
+        .iter()
+        .map(|&variant| {
+            let points = cells
+                .iter()
+                .filter(|c| c.variant == variant && c.solvable > 0)
+                .map(|c| (c.obstacles as f64, 100.0 * c.success_rate()))
+                .collect();
+            (variant.label(), points)
+        })
+        .collect();
+    LineChart {
+        title: format!(
+            "Success rate, {} scenes per count{}",
+            cfg.scenes,
+            if cfg.aligned { ", SAROG-aligned" } else { "" }
+        ),
+        x_label: "obstacles".into(),
+        y_label: "reached the goal (%)".into(),
+        series,
+        y_range: Some((0.0, 100.0)),
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,57 @@
+//! Basin maps: a robot started at every cell centre, each run to its outcome, so a map shows from
+//! where a method reaches the goal and where it is trapped, orbits or collides.
+//!
+//! The CPU version here runs the f64 planner itself and is the reference for the GPU version.
+
+use glam::DVec2;
+use rayon::prelude::*;
+
+use crate::grid::GridSpec;
+use crate::planner::{plan_from, Outcome};
+use crate::scene::Scene;
+
+/// Per-cell results, row-major with row index = y index, as every grid in the crate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasinMap {
+    pub spec: GridSpec,
+    pub outcomes: Vec<Outcome>,
+    pub iterations: Vec<u32>,
+    pub ends: Vec<DVec2>,
+}
+
+impl BasinMap {
+    /// Fraction of cells ending in each outcome, in [`Outcome::ALL`] order.
+    pub fn shares(&self) -> [f64; 4] {
+        let mut counts = [0usize; 4];
+        for o in &self.outcomes {
+            counts[outcome_index(*o)] += 1;
+        }
+        counts.map(|c| c as f64 / self.outcomes.len().max(1) as f64)
+    }
+}
+
+pub fn outcome_index(o: Outcome) -> usize {
+    Outcome::ALL
+        .iter()
+        .position(|x| *x == o)
+        .expect("ALL lists every outcome")
+}
+
+/// Plans from every cell centre of `spec` with the scene's mode and direction, on all cores.
+pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
+    let runs: Vec<(Outcome, u32, DVec2)> = (0..spec.cells())
+        .into_par_iter()
+        .map(|index| {
+            let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+            let r = plan_from(scene, spec.position(i, j));
+            let end = *r.path.last().expect("a path holds its start");
+            (r.outcome, r.iterations as u32, end)
+        })
+        .collect();
+    BasinMap {
+        spec,
+        outcomes: runs.iter().map(|r| r.0).collect(),
+        iterations: runs.iter().map(|r| r.1).collect(),
+        ends: runs.iter().map(|r| r.2).collect(),
+    }
+}

@@ -1,0 +1,301 @@
+//! The `render` and `compare` commands: argument parsing (clap) and execution, kept in the
+//! library so `main.rs` only wires them in and tests can call them directly.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use glam::DVec2;
+
+use crate::critical;
+use crate::field::StationaryKind;
+use crate::gpu::{FieldPipeline, GpuContext, Kernel};
+use crate::grid::{Backend, FieldGrid, GridSpec};
+use crate::planner;
+use crate::render::png::{check_output_path, read_image};
+use crate::render::{
+    check_size, compare_images, field_draw_list, offscreen, write_png_atomic, Colormap,
+    FieldFigure, FigureRenderer, Layer, Layers, Limits, Marker, MarkerKind, PathOverlay,
+    RenderError, Scale, Style, SERIES_COLORS,
+};
+use crate::scene::{FieldMode, Scene};
+
+/// Grid cells along the plot's longer side by default: about one per pixel, capped.
+const MAX_DEFAULT_GRID: u32 = 1024;
+
+#[derive(Debug, Clone, Args)]
+pub struct RenderArgs {
+    /// The PNG to write (replaced atomically; its folder must exist).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Figure size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "1600x1200")]
+    pub size: String,
+    /// Layers to draw: a list (`heatmap,contours,paths`) or changes to the default set
+    /// (`+streamlines,-arrows`). Layers: heatmap, contours, arrows, streamlines, obstacles,
+    /// endpoints, paths, markers, axes, colorbar, title, legend; also `all`, `none`.
+    #[arg(long, value_name = "LIST")]
+    pub layers: Option<String>,
+    /// viridis, magma, inferno, plasma, cividis, or bluered (diverging).
+    #[arg(long, default_value = "viridis")]
+    pub colormap: String,
+    /// How potential maps to colour: linear, log or asinh.
+    #[arg(long, default_value = "log")]
+    pub scale: String,
+    /// Colour limits: percentiles `p1,p99` (the default) or values `0,5000`.
+    #[arg(long, value_name = "LO,HI")]
+    pub limits: Option<String>,
+    /// Overlay the planner's path for each of these modes (default: the scene's mode).
+    #[arg(long, value_name = "LIST")]
+    pub modes: Option<String>,
+    /// Field grid size (default: about one cell per plot pixel, at most 1024 a side).
+    #[arg(long, value_name = "WxH")]
+    pub grid: Option<String>,
+    /// Title (default: names the scene and the field).
+    #[arg(long)]
+    pub title: Option<String>,
+    /// Largest tile drawn at once, in pixels; bigger figures are drawn in tiles.
+    #[arg(long, value_name = "PX", default_value_t = crate::render::DEFAULT_TILE)]
+    pub tile: u32,
+}
+
+/// Everything `render` was asked for, checked.
+struct RenderRequest {
+    width: u32,
+    height: u32,
+    style: Style,
+    modes: Vec<FieldMode>,
+}
+
+fn parse_request(scene: &Scene, args: &RenderArgs) -> Result<RenderRequest, RenderError> {
+    let (width, height) = parse_size(&args.size, "figure size")?;
+    check_size(width, height)?;
+    check_output_path(&args.out)?;
+    if args.tile == 0 {
+        return Err(RenderError::BadInput(
+            "--tile must be at least 1 pixel".into(),
+        ));
+    }
+    let style = Style {
+        layers: args
+            .layers
+            .as_deref()
+            .map(Layers::parse)
+            .transpose()?
+            .unwrap_or_default(),
+        colormap: args.colormap.parse::<Colormap>()?,
+        scale: args.scale.parse::<Scale>()?,
+        limits: args
+            .limits
+            .as_deref()
+            .map(str::parse::<Limits>)
+            .transpose()?
+            .unwrap_or_default(),
+        ..Style::default()
+    };
+    let modes = match &args.modes {
+        None => vec![scene.field.mode],
+        Some(list) => list
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(|name| {
+                FieldMode::ALL
+                    .into_iter()
+                    .find(|m| m.name() == name)
+                    .ok_or_else(|| {
+                        RenderError::BadInput(format!(
+                            "unknown mode `{name}` (expected conventional, vortex or hybrid)"
+                        ))
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    Ok(RenderRequest {
+        width,
+        height,
+        style,
+        modes,
+    })
+}
+
+/// `WxH` (also `W×H`) with both sides positive.
+fn parse_size(text: &str, what: &str) -> Result<(u32, u32), RenderError> {
+    let bad = || {
+        RenderError::BadInput(format!(
+            "{what} `{text}`: expected WIDTHxHEIGHT in pixels, e.g. 1600x1200"
+        ))
+    };
+    let (w, h) = text.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+    let side = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
+    Ok((side(w)?, side(h)?))
+}
+
+/// Renders the scene's field with the requested layers and paths, and writes the PNG. The field
+/// grid comes from `backend` (the command line's global `--backend`).
+pub fn run_render(scene: &Scene, backend: Backend, args: &RenderArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let request = parse_request(scene, args)?;
+    let ctx = GpuContext::headless().map_err(RenderError::from)?;
+    let grid = field_grid(&ctx, scene, backend, args, &request)?;
+
+    let mut figure = FieldFigure::new(&grid);
+    figure.obstacles = &scene.obstacles;
+    figure.start = Some(scene.start);
+    figure.goal = Some(scene.goal);
+    figure.title = args
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("Total potential Uₜ — scene {}", scene.name));
+    figure.colorbar_label = match request.style.scale {
+        Scale::Linear => "Uₜ".to_string(),
+        other => format!("Uₜ ({} scale)", other.name()),
+    };
+    if request.style.layers.contains(Layer::Paths) || request.style.layers.contains(Layer::Markers)
+    {
+        add_paths(&mut figure, scene, &request.modes);
+    }
+    if request.style.layers.contains(Layer::Markers) {
+        add_critical_points(&mut figure, scene, &grid);
+    }
+    let list = field_draw_list(&figure, &request.style, request.width, request.height)?;
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    let frame = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
+    let image = offscreen::render_tiled(&ctx, &renderer, &frame, args.tile)?;
+    write_png_atomic(&image, &args.out)?;
+    eprintln!(
+        "wrote {} ({}x{}) in {:.2} s on {} ({})",
+        args.out.display(),
+        request.width,
+        request.height,
+        started.elapsed().as_secs_f64(),
+        ctx.info.name,
+        ctx.info.backend
+    );
+    Ok(())
+}
+
+fn field_grid(
+    ctx: &GpuContext,
+    scene: &Scene,
+    backend: Backend,
+    args: &RenderArgs,
+    request: &RenderRequest,
+) -> Result<FieldGrid, RenderError> {
+    let (gw, gh) = match &args.grid {
+        Some(text) => parse_size(text, "grid size")?,
+        None => {
+            // About one cell per pixel of the plot, which is a little smaller than the figure.
+            let size = scene.bounds.size();
+            let long =
+                (request.width.max(request.height) as f64 * 0.8).min(MAX_DEFAULT_GRID as f64);
+            let scale = long / size.max_element();
+            (
+                ((size.x * scale).round() as u32).max(2),
+                ((size.y * scale).round() as u32).max(2),
+            )
+        }
+    };
+    let spec =
+        GridSpec::new(scene.bounds, gw, gh).map_err(|e| RenderError::BadInput(e.to_string()))?;
+    let on_gpu = || FieldPipeline::new(ctx).compute(ctx, scene, spec, Kernel::Binned);
+    Ok(match backend {
+        Backend::Cpu => FieldGrid::cpu(scene, spec),
+        Backend::Gpu => on_gpu()?,
+        Backend::Auto => on_gpu().unwrap_or_else(|e| {
+            eprintln!("warning: {e}; computing the field on the CPU instead");
+            FieldGrid::cpu(scene, spec)
+        }),
+    })
+}
+
+/// One path per mode (in the scene's direction), coloured by mode, and where each got trapped.
+fn add_paths(figure: &mut FieldFigure, scene: &Scene, modes: &[FieldMode]) {
+    for (i, &mode) in modes.iter().enumerate() {
+        let mut s = scene.clone();
+        s.field.mode = mode;
+        let result = planner::plan(&s);
+        let name = if mode.has_vortex() {
+            format!("{mode} ({})", s.field.direction)
+        } else {
+            mode.to_string()
+        };
+        figure.paths.push(PathOverlay {
+            label: format!("{name}: {}", result.outcome.name()),
+            points: result.path,
+            color: SERIES_COLORS[i % SERIES_COLORS.len()],
+        });
+        if let Some(trap) = result.trap {
+            figure.markers.push(Marker {
+                position: trap.position,
+                kind: MarkerKind::Trap,
+                label: "trap".into(),
+            });
+        }
+    }
+}
+
+/// The drawn field's saddles and its minima other than the goal (maxima sit on point obstacles,
+/// which are drawn already).
+fn add_critical_points(figure: &mut FieldFigure, scene: &Scene, grid: &FieldGrid) {
+    let near_goal = grid.spec.cell_size().max_element();
+    for p in critical::find(scene, grid) {
+        let position = DVec2::from(p.position);
+        let (kind, label) = match p.kind {
+            StationaryKind::Saddle => (MarkerKind::Saddle, "saddle"),
+            StationaryKind::Minimum if position.distance(scene.goal) > near_goal => {
+                (MarkerKind::Minimum, "local minimum")
+            }
+            _ => continue,
+        };
+        figure.markers.push(Marker {
+            position,
+            kind,
+            label: label.into(),
+        });
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct CompareArgs {
+    /// The reference image.
+    pub reference: PathBuf,
+    /// The image to check against it.
+    pub test: PathBuf,
+    /// Largest mean FLIP error (0..1) still counted as a match.
+    #[arg(long, default_value_t = 0.01)]
+    pub threshold: f32,
+    /// Also write the error map (FLIP's magma colours) to this PNG.
+    #[arg(long, value_name = "FILE")]
+    pub diff: Option<PathBuf>,
+}
+
+/// Outcome of `compare`, for the exit status: 0 within tolerance, 1 not.
+pub fn run_compare(args: &CompareArgs) -> anyhow::Result<bool> {
+    if !(0.0..=1.0).contains(&args.threshold) {
+        return Err(RenderError::BadInput(format!(
+            "--threshold {} must be between 0 and 1",
+            args.threshold
+        ))
+        .into());
+    }
+    if let Some(diff) = &args.diff {
+        check_output_path(diff)?;
+    }
+    let reference = read_image(&args.reference)?;
+    let test = read_image(&args.test)?;
+    let comparison = compare_images(&reference, &test)?;
+    if let Some(diff) = &args.diff {
+        write_png_atomic(&comparison.diff, diff)?;
+    }
+    let within = comparison.mean <= args.threshold;
+    println!(
+        "FLIP mean {:.5} (threshold {}), {:.3}% of pixels visibly different: {}",
+        comparison.mean,
+        args.threshold,
+        100.0 * comparison.visible_fraction,
+        if within { "match" } else { "differ" }
+    );
+    Ok(within)
+}

@@ -1,0 +1,166 @@
+//! One wgpu device for every GPU stage: opened headless, on whatever adapter wgpu finds.
+//!
+//! `WGPU_BACKEND` (vulkan, gl, …) is honoured through the instance descriptor's `from_env`, and
+//! `WGPU_ADAPTER_NAME` (a case-insensitive substring of the adapter's name) here, because wgpu's
+//! own helper panics when the name matches nothing.
+
+use std::fmt;
+
+use super::GpuError;
+
+/// An open device and its queue, with what the adapter reported about itself.
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: AdapterSummary,
+}
+
+/// What `vortex-apf info` prints: the adapter, and the limits that size our tiles and dispatches.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct AdapterSummary {
+    pub name: String,
+    pub backend: String,
+    pub device_type: String,
+    pub driver: String,
+    pub driver_info: String,
+    pub max_storage_buffer_binding_size: u64,
+    pub max_buffer_size: u64,
+    pub max_storage_buffers_per_shader_stage: u32,
+    pub max_compute_workgroups_per_dimension: u32,
+    pub max_compute_invocations_per_workgroup: u32,
+}
+
+impl GpuContext {
+    /// Opens a device with no window, honouring `WGPU_BACKEND` and `WGPU_ADAPTER_NAME`.
+    pub fn headless() -> Result<GpuContext, GpuError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(pick_adapter(&instance))?;
+        GpuContext::from_adapter(&adapter)
+    }
+
+    /// Opens a device that can present to `surface` (a window's), from the instance that made it.
+    /// The adapter comes back too: configuring the surface asks it what the surface supports.
+    pub fn for_surface(
+        instance: &wgpu::Instance,
+        surface: &wgpu::Surface<'_>,
+    ) -> Result<(GpuContext, wgpu::Adapter), GpuError> {
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+            compatible_surface: Some(surface),
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::NoAdapter {
+            message: e.to_string(),
+        })?;
+        let ctx = GpuContext::from_adapter(&adapter)?;
+        Ok((ctx, adapter))
+    }
+
+    fn from_adapter(adapter: &wgpu::Adapter) -> Result<GpuContext, GpuError> {
+        let info = adapter.get_info();
+        if !adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+        {
+            return Err(GpuError::NoComputeShaders { adapter: info.name });
+        }
+        // The adapter's own limits, not the WebGPU defaults: they allow larger storage bindings,
+        // so the field needs fewer tiles.
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("vortex-apf"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits,
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| GpuError::Device {
+            adapter: info.name.clone(),
+            message: e.to_string(),
+        })?;
+        let info = AdapterSummary::new(&info, &device.limits());
+        Ok(GpuContext {
+            device,
+            queue,
+            info,
+        })
+    }
+}
+
+async fn pick_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, GpuError> {
+    if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
+        let wanted_lower = wanted.to_lowercase();
+        let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        return adapters
+            .into_iter()
+            .find(|a| a.get_info().name.to_lowercase().contains(&wanted_lower))
+            .ok_or(GpuError::NoMatchingAdapter {
+                wanted,
+                found: names,
+            });
+    }
+    instance
+        .request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+            ..Default::default()
+        })
+        .await
+        .map_err(|e| GpuError::NoAdapter {
+            message: e.to_string(),
+        })
+}
+
+impl AdapterSummary {
+    fn new(info: &wgpu::AdapterInfo, limits: &wgpu::Limits) -> AdapterSummary {
+        AdapterSummary {
+            name: info.name.clone(),
+            backend: info.backend.to_str().to_string(),
+            device_type: format!("{:?}", info.device_type),
+            driver: info.driver.clone(),
+            driver_info: info.driver_info.clone(),
+            max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,
+            max_buffer_size: limits.max_buffer_size,
+            max_storage_buffers_per_shader_stage: limits.max_storage_buffers_per_shader_stage,
+            max_compute_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
+            max_compute_invocations_per_workgroup: limits.max_compute_invocations_per_workgroup,
+        }
+    }
+}
+
+impl fmt::Display for AdapterSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "adapter:  {} ({})", self.name, self.device_type)?;
+        writeln!(f, "backend:  {}", self.backend)?;
+        writeln!(f, "driver:   {} {}", self.driver, self.driver_info)?;
+        writeln!(f, "limits:")?;
+        writeln!(
+            f,
+            "  max_storage_buffer_binding_size      {}",
+            self.max_storage_buffer_binding_size
+        )?;
+        writeln!(
+            f,
+            "  max_buffer_size                      {}",
+            self.max_buffer_size
+        )?;
+        writeln!(
+            f,
+            "  max_storage_buffers_per_shader_stage {}",
+            self.max_storage_buffers_per_shader_stage
+        )?;
+        writeln!(
+            f,
+            "  max_compute_workgroups_per_dimension {}",
+            self.max_compute_workgroups_per_dimension
+        )?;
+        write!(
+            f,
+            "  max_compute_invocations_per_workgroup {}",
+            self.max_compute_invocations_per_workgroup
+        )
+    }
+}

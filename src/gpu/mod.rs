@@ -1,0 +1,32 @@
+//! The GPU side: one device ([`context`]), the field compute pipeline ([`field`]) and the
+//! obstacle bins it reads ([`bins`]).
+
+pub mod bins;
+pub mod context;
+pub mod field;
+
+pub use context::{AdapterSummary, GpuContext};
+pub use field::{FieldPipeline, Kernel};
+
+/// Where to get a software adapter on a machine without a GPU.
+const MESA_HINT: &str =
+    "install Mesa's software drivers (Debian/Ubuntu: `apt-get install mesa-vulkan-drivers` \
+     for Vulkan, `libegl-mesa0 libgl1-mesa-dri` for GL), or use `--backend cpu`";
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error("no GPU adapter found ({message}); {MESA_HINT}")]
+    NoAdapter { message: String },
+    #[error("WGPU_ADAPTER_NAME={wanted:?} matches none of the adapters found ({}); unset it or pick one of those", found.join(", "))]
+    NoMatchingAdapter { wanted: String, found: Vec<String> },
+    #[error("the adapter `{adapter}` cannot run compute shaders; {MESA_HINT}")]
+    NoComputeShaders { adapter: String },
+    #[error("cannot open a device on `{adapter}`: {message}")]
+    Device { adapter: String, message: String },
+    #[error("{0}; use `--backend cpu` for this scene")]
+    OutOfF32Range(String),
+    #[error("the grid does not fit the adapter: {0}")]
+    TooLarge(String),
+    #[error("reading the field back from the GPU failed: {0}")]
+    Readback(String),
+}

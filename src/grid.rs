@@ -1,0 +1,216 @@
+//! Dense grids of the field: where the cells are ([`GridSpec`]), what each holds ([`FieldGrid`]),
+//! and which evaluator fills them ([`Backend`], [`compute_grid`]).
+//!
+//! A grid of W×H samples the bounds at cell centres, x_i = xmin + (i + 0.5)·(xmax − xmin)/W;
+//! arrays are row-major with row index = y index (row 0 = ymin).
+
+use glam::DVec2;
+use rayon::prelude::*;
+
+use crate::field;
+use crate::gpu::{FieldPipeline, GpuContext, GpuError, Kernel};
+use crate::scene::{Bounds, Scene};
+
+/// Largest grid side accepted: 3 arrays of 32768² f32 are already 12 GiB of host memory.
+pub const MAX_SIDE: u32 = 32768;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridSpec {
+    pub bounds: Bounds,
+    pub width: u32,
+    pub height: u32,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum GridError {
+    #[error("grid size `{0}`: expected WxH, e.g. 512x512")]
+    BadSize(String),
+    #[error("grid size {width}x{height}: each side must be between 1 and {MAX_SIDE}")]
+    SizeOutOfRange { width: u32, height: u32 },
+}
+
+impl GridSpec {
+    pub fn new(bounds: Bounds, width: u32, height: u32) -> Result<GridSpec, GridError> {
+        if !(1..=MAX_SIDE).contains(&width) || !(1..=MAX_SIDE).contains(&height) {
+            return Err(GridError::SizeOutOfRange { width, height });
+        }
+        Ok(GridSpec {
+            bounds,
+            width,
+            height,
+        })
+    }
+
+    /// Parses `--size WxH` (also `W×H`, or a single number for a square grid).
+    pub fn parse_size(text: &str) -> Result<(u32, u32), GridError> {
+        let bad = || GridError::BadSize(text.to_string());
+        let parse = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
+        let (w, h) = match text.split_once(['x', 'X', '×']) {
+            Some((w, h)) => (parse(w)?, parse(h)?),
+            None => {
+                let n = parse(text)?;
+                (n, n)
+            }
+        };
+        if !(1..=MAX_SIDE).contains(&w) || !(1..=MAX_SIDE).contains(&h) {
+            return Err(GridError::SizeOutOfRange {
+                width: w,
+                height: h,
+            });
+        }
+        Ok((w, h))
+    }
+
+    pub fn cells(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+
+    pub fn cell_size(&self) -> DVec2 {
+        self.bounds.size() / DVec2::new(self.width as f64, self.height as f64)
+    }
+
+    /// x of column `i`'s cell centre.
+    pub fn x(&self, i: u32) -> f64 {
+        self.bounds.min.x + (i as f64 + 0.5) * self.cell_size().x
+    }
+
+    /// y of row `j`'s cell centre.
+    pub fn y(&self, j: u32) -> f64 {
+        self.bounds.min.y + (j as f64 + 0.5) * self.cell_size().y
+    }
+
+    pub fn position(&self, i: u32, j: u32) -> DVec2 {
+        DVec2::new(self.x(i), self.y(j))
+    }
+
+    /// Index of cell (i, j) in the row-major arrays.
+    pub fn index(&self, i: u32, j: u32) -> usize {
+        j as usize * self.width as usize + i as usize
+    }
+}
+
+/// U_t and F_t at every cell centre, in f32 whichever evaluator filled it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldGrid {
+    pub spec: GridSpec,
+    pub potential: Vec<f32>,
+    pub force_x: Vec<f32>,
+    pub force_y: Vec<f32>,
+}
+
+impl FieldGrid {
+    /// A grid of zeros, for an evaluator to fill.
+    pub fn zeroed(spec: GridSpec) -> FieldGrid {
+        let n = spec.cells();
+        FieldGrid {
+            spec,
+            potential: vec![0.0; n],
+            force_x: vec![0.0; n],
+            force_y: vec![0.0; n],
+        }
+    }
+
+    /// The f64 reference model at every cell, rows in parallel (`auto` by the static side rule).
+    pub fn cpu(scene: &Scene, spec: GridSpec) -> FieldGrid {
+        let mut grid = FieldGrid::zeroed(spec);
+        let w = spec.width as usize;
+        grid.potential
+            .par_chunks_mut(w)
+            .zip(grid.force_x.par_chunks_mut(w))
+            .zip(grid.force_y.par_chunks_mut(w))
+            .enumerate()
+            .for_each(|(j, ((u, fx), fy))| {
+                let y = spec.y(j as u32);
+                for i in 0..w {
+                    let s = field::evaluate(scene, DVec2::new(spec.x(i as u32), y));
+                    u[i] = s.u_t as f32;
+                    fx[i] = s.f_t.x as f32;
+                    fy[i] = s.f_t.y as f32;
+                }
+            });
+        grid
+    }
+}
+
+/// Which evaluator fills a grid (`--backend`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Backend {
+    /// The GPU when an adapter can be had, else the CPU (with one warning line).
+    #[default]
+    Auto,
+    /// The GPU, or an error.
+    Gpu,
+    /// The f64 reference model on the CPU.
+    Cpu,
+}
+
+/// The field over `spec` by the chosen backend. With `Auto`, any GPU failure (no adapter, a
+/// scene beyond f32's range, a device error) falls back to the CPU after one line on stderr.
+pub fn compute_grid(
+    scene: &Scene,
+    spec: GridSpec,
+    backend: Backend,
+    all_pairs: bool,
+) -> Result<FieldGrid, GpuError> {
+    let kernel = if all_pairs {
+        Kernel::AllPairs
+    } else {
+        Kernel::Binned
+    };
+    let on_gpu = || {
+        let ctx = GpuContext::headless()?;
+        FieldPipeline::new(&ctx).compute(&ctx, scene, spec, kernel)
+    };
+    match backend {
+        Backend::Cpu => Ok(FieldGrid::cpu(scene, spec)),
+        Backend::Gpu => on_gpu(),
+        Backend::Auto => on_gpu().or_else(|e| {
+            eprintln!("warning: {e}; computing the field on the CPU instead");
+            Ok(FieldGrid::cpu(scene, spec))
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cell_centres_and_row_order() {
+        let bounds = Bounds {
+            min: DVec2::new(10.0, -4.0),
+            max: DVec2::new(14.0, 4.0),
+        };
+        let spec = GridSpec::new(bounds, 4, 2).unwrap();
+        assert_eq!(spec.x(0), 10.5);
+        assert_eq!(spec.x(3), 13.5);
+        assert_eq!(spec.y(0), -2.0);
+        assert_eq!(spec.y(1), 2.0);
+        assert_eq!(spec.index(3, 1), 7);
+    }
+
+    #[test]
+    fn sizes_parse_and_are_checked() {
+        assert_eq!(GridSpec::parse_size("640x480").unwrap(), (640, 480));
+        assert_eq!(GridSpec::parse_size("256").unwrap(), (256, 256));
+        assert!(GridSpec::parse_size("0x4").is_err());
+        assert!(GridSpec::parse_size("4x").is_err());
+        assert!(GridSpec::parse_size("99999x4").is_err());
+    }
+
+    #[test]
+    fn cpu_grid_matches_the_model_cell_by_cell() {
+        let scene = Scene::default_scene();
+        let spec = GridSpec::new(scene.bounds, 37, 23).unwrap();
+        let grid = FieldGrid::cpu(&scene, spec);
+        for (i, j) in [(0, 0), (36, 0), (0, 22), (18, 11)] {
+            let s = field::evaluate(&scene, spec.position(i, j));
+            let k = spec.index(i, j);
+            assert_eq!(grid.potential[k], s.u_t as f32);
+            assert_eq!(
+                (grid.force_x[k], grid.force_y[k]),
+                (s.f_t.x as f32, s.f_t.y as f32)
+            );
+        }
+    }
+}

@@ -1,0 +1,988 @@
+//! Figures as draw lists: a field figure (heatmap, contours, flow, obstacles, paths, markers,
+//! axes, colorbar, legend) and a line chart, both laid out by [`super::layout`].
+
+use glam::DVec2;
+
+use super::draw_list::{ContourStyle, DrawList, HeatQuad, HeatmapLayer, MarkerShape};
+use super::flow;
+use super::layout::{
+    linear_ticks, nice_step, scale_ticks, Frame, Metrics, PlotLayout, Rect, Tick, WorldToPixel,
+};
+use super::style::{rgb8, Layer, Limits, Rgba, Scale, ScaleFn, Style};
+use super::text::{Fonts, HAlign, TextItem, VAlign};
+use super::RenderError;
+use crate::geometry::signed_distance;
+use crate::grid::FieldGrid;
+use crate::scene::{Obstacle, Shape};
+
+const INK: Rgba = [0.12, 0.12, 0.12, 1.0];
+const BODY: Rgba = rgb8(0x2b, 0x2b, 0x2b);
+const START: Rgba = rgb8(0x2c, 0xa0, 0x2c);
+const GOAL: Rgba = rgb8(0x1f, 0x60, 0xd0);
+const HALO: Rgba = [0.08, 0.08, 0.08, 0.9];
+
+/// A polyline in world coordinates, drawn in `color` and listed in the legend as `label`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathOverlay {
+    pub label: String,
+    pub points: Vec<DVec2>,
+    pub color: Rgba,
+}
+
+/// What a point marker stands for, which picks its shape and colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkerKind {
+    /// Where a path got stuck: a red cross.
+    Trap,
+    /// A local minimum of the field: a white disc.
+    Minimum,
+    /// A saddle of the field: an orange diamond.
+    Saddle,
+}
+
+impl MarkerKind {
+    fn look(self) -> (MarkerShape, Rgba) {
+        match self {
+            MarkerKind::Trap => (MarkerShape::Cross, rgb8(0xe4, 0x1a, 0x1c)),
+            MarkerKind::Minimum => (MarkerShape::Disc, rgb8(0xff, 0xff, 0xff)),
+            MarkerKind::Saddle => (MarkerShape::Diamond, rgb8(0xff, 0x9f, 0x1c)),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    pub position: DVec2,
+    pub kind: MarkerKind,
+    /// Legend text; markers with the same label share one entry.
+    pub label: String,
+}
+
+/// What a field figure shows. The world extent is the grid's bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldFigure<'a> {
+    pub grid: &'a FieldGrid,
+    pub obstacles: &'a [Obstacle],
+    pub start: Option<DVec2>,
+    pub goal: Option<DVec2>,
+    pub paths: Vec<PathOverlay>,
+    pub markers: Vec<Marker>,
+    pub title: String,
+    pub colorbar_label: String,
+}
+
+impl<'a> FieldFigure<'a> {
+    /// Just the field, untitled.
+    pub fn new(grid: &'a FieldGrid) -> FieldFigure<'a> {
+        FieldFigure {
+            grid,
+            obstacles: &[],
+            start: None,
+            goal: None,
+            paths: Vec::new(),
+            markers: Vec::new(),
+            title: String::new(),
+            colorbar_label: "potential".into(),
+        }
+    }
+}
+
+/// The colour mapping a figure settled on: limits and the scale's constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColorRange {
+    pub scale: ScaleFn,
+    /// Scaled values at the colormap's ends.
+    pub low: f64,
+    pub high: f64,
+}
+
+/// Resolves the style's limits against the data: percentiles of the finite values (positive
+/// ones for a log scale), centred on zero for a diverging map.
+pub fn color_range(values: &[f32], style: &Style) -> ColorRange {
+    let (mut lo, mut hi) = match style.limits {
+        Limits::Values { min, max } => (min, max),
+        Limits::Percentiles { low, high } => {
+            let mut v: Vec<f64> = values
+                .iter()
+                .map(|&v| v as f64)
+                .filter(|v| v.is_finite() && (style.scale != Scale::Log || *v > 0.0))
+                .collect();
+            (percentile(&mut v, low), percentile(&mut v, high))
+        }
+    };
+    if style.colormap.is_diverging() && lo < 0.0 && hi > 0.0 {
+        hi = hi.max(-lo);
+        lo = -hi;
+    }
+    let knee = match style.scale {
+        Scale::Linear => 1.0,
+        Scale::Log if lo > 0.0 => lo,
+        Scale::Log => (hi.abs() * 1e-6).max(f64::MIN_POSITIVE),
+        Scale::Asinh => ((hi - lo).abs() * 0.01).max(f64::MIN_POSITIVE),
+    };
+    let scale = ScaleFn {
+        scale: style.scale,
+        knee,
+    };
+    let (mut low, mut high) = (scale.forward(lo), scale.forward(hi));
+    if high <= low || !low.is_finite() || !high.is_finite() {
+        // A constant (or empty) field: any non-empty range shows it as one colour.
+        low = if low.is_finite() { low } else { 0.0 };
+        high = low + 1.0;
+    }
+    ColorRange { scale, low, high }
+}
+
+/// The `p`-th percentile (0..=100) by nearest rank; 0 for no values.
+fn percentile(values: &mut [f64], p: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let k = ((p / 100.0) * (values.len() - 1) as f64).round() as usize;
+    *values
+        .select_nth_unstable_by(k.min(values.len() - 1), f64::total_cmp)
+        .1
+}
+
+/// Lays out and lists everything a field figure draws.
+pub fn field_draw_list(
+    fig: &FieldFigure,
+    style: &Style,
+    width: u32,
+    height: u32,
+) -> Result<DrawList, RenderError> {
+    let grid = fig.grid;
+    let spec = grid.spec;
+    let n = spec.width as usize * spec.height as usize;
+    if grid.potential.len() != n || grid.force_x.len() != n || grid.force_y.len() != n {
+        return Err(RenderError::BadInput(format!(
+            "a {}x{} grid must hold {n} values per array",
+            spec.width, spec.height
+        )));
+    }
+    let layers = style.layers;
+    let m = Metrics::for_size(width, height);
+    let (wmin, wmax) = (spec.bounds.min, spec.bounds.max);
+    let range = color_range(&grid.potential, style);
+    let shows_colors = layers.contains(Layer::Heatmap);
+
+    let x_ticks = linear_ticks(wmin.x, wmax.x, tick_target(width, &m));
+    let y_ticks = linear_ticks(wmin.y, wmax.y, tick_target(height, &m));
+    let bar_ticks = scale_ticks(
+        &range.scale,
+        range.low,
+        range.high,
+        tick_target(height, &m) + 2,
+    );
+    let colorbar = shows_colors && layers.contains(Layer::Colorbar);
+    let axes = layers.contains(Layer::Axes);
+    let title =
+        (layers.contains(Layer::Title) && !fig.title.is_empty()).then_some(fig.title.as_str());
+    let frame = Frame {
+        title,
+        x_label: axes.then_some("x"),
+        y_label: axes.then_some("y"),
+        x_ticks: if axes { &x_ticks } else { &[] },
+        y_ticks: if axes { &y_ticks } else { &[] },
+        colorbar: colorbar.then_some((bar_ticks.as_slice(), fig.colorbar_label.as_str())),
+        aspect: Some((wmax.x - wmin.x) / (wmax.y - wmin.y)),
+    };
+    let layout = PlotLayout::compute(width, height, &m, &frame);
+    let to_px = WorldToPixel {
+        world_min: wmin,
+        world_max: wmax,
+        rect: layout.plot,
+    };
+    let mut list = DrawList::new(width, height);
+    list.plot = Some(layout.plot);
+    let ink_on_plot = if shows_colors {
+        style.colormap.overlay_ink()
+    } else {
+        INK
+    };
+
+    // The heatmap and contours, and the colorbar's gradient.
+    if shows_colors || layers.contains(Layer::Contours) {
+        let values = grid
+            .potential
+            .iter()
+            .map(|&v| {
+                let s = range.scale.forward(v as f64);
+                // NaN or ±∞ (a singular cell) shows as the top colour, like a clipped spike.
+                if s.is_finite() {
+                    s as f32
+                } else {
+                    range.high as f32
+                }
+            })
+            .collect();
+        let contours = layers.contains(Layer::Contours).then(|| ContourStyle {
+            first: 0.0,
+            spacing: nice_step(range.high - range.low, style.contour_levels as usize) as f32,
+            width: m.line,
+            color: [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.45],
+        });
+        list.heatmap = Some(HeatmapLayer {
+            width: spec.width,
+            height: spec.height,
+            values,
+            colormap: style.colormap,
+            low: range.low as f32,
+            high: range.high as f32,
+            fill: shows_colors,
+            contours,
+        });
+        list.heat_quads.push(HeatQuad::field(layout.plot));
+        if let Some(bar) = layout.colorbar {
+            list.heat_quads.push(HeatQuad::colorbar(bar));
+        }
+    }
+
+    let outside_bodies = |p: DVec2| {
+        fig.obstacles
+            .iter()
+            .all(|o| signed_distance(&o.shape, p) > 0.0)
+    };
+    let long_side = (wmax - wmin).max_element();
+    if layers.contains(Layer::Streamlines) {
+        // Sparser than the arrows: a streamline carries more ink than an arrow.
+        let separation = long_side / (0.6 * style.arrow_count.max(2) as f64);
+        let color = [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.6];
+        let head = 3.0 * m.line + 4.0;
+        for line in flow::streamlines(grid, separation, outside_bodies) {
+            let points: Vec<[f32; 2]> = line.iter().map(|&p| to_px.map(p)).collect();
+            list.thin_polyline(&points, m.line, color);
+            // An arrowhead halfway along says which way the force points.
+            let mid = points.len() / 2;
+            if mid >= 1 && mid + 1 < points.len() {
+                let (a, b) = (points[mid - 1], points[mid + 1]);
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let len = (dx * dx + dy * dy).sqrt().max(1e-6);
+                let u = [dx / len, dy / len];
+                let tip = [
+                    points[mid][0] + u[0] * 0.5 * head,
+                    points[mid][1] + u[1] * 0.5 * head,
+                ];
+                list.arrowhead(tip, u, head, color);
+            }
+        }
+    }
+    if layers.contains(Layer::Arrows) {
+        let spacing = long_side / style.arrow_count.max(2) as f64;
+        let length = 0.7 * spacing as f32 * to_px.scale_x();
+        let color = [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.7];
+        for (p, d) in flow::arrow_lattice(grid, spacing, outside_bodies) {
+            let c = to_px.map(p);
+            // World y-up to pixel y-down.
+            let (dx, dy) = (d.x as f32 * 0.5 * length, -d.y as f32 * 0.5 * length);
+            list.arrow(
+                [c[0] - dx, c[1] - dy],
+                [c[0] + dx, c[1] + dy],
+                m.line,
+                0.35 * length,
+                color,
+            );
+        }
+    }
+    if layers.contains(Layer::Obstacles) {
+        draw_obstacles(&mut list, fig.obstacles, &to_px, &m, ink_on_plot);
+    }
+    if layers.contains(Layer::Paths) {
+        for path in &fig.paths {
+            let points: Vec<[f32; 2]> = path.points.iter().map(|&p| to_px.map(p)).collect();
+            list.polyline(&points, 2.6 * m.line + 2.0 * m.line, HALO);
+            list.polyline(&points, 2.6 * m.line, path.color);
+        }
+    }
+    let marker_size = m.font * 0.9;
+    if layers.contains(Layer::Markers) {
+        for marker in &fig.markers {
+            let (shape, color) = marker.kind.look();
+            list.marker(shape, to_px.map(marker.position), marker_size, color, INK);
+        }
+    }
+    if layers.contains(Layer::Endpoints) {
+        for (at, color) in [(fig.start, START), (fig.goal, GOAL)] {
+            if let Some(p) = at {
+                list.marker(
+                    MarkerShape::Disc,
+                    to_px.map(p),
+                    marker_size * 1.15,
+                    color,
+                    [1.0; 4],
+                );
+            }
+        }
+    }
+    if axes {
+        draw_axes(&mut list, &layout.plot, &m, &to_px, &x_ticks, &y_ticks);
+    }
+    if let (true, Some(bar)) = (colorbar, layout.colorbar) {
+        draw_colorbar(&mut list, &bar, &m, &range, &bar_ticks, &fig.colorbar_label);
+    }
+    if let Some(title) = title {
+        let mut t = TextItem::new(
+            title,
+            layout.title_at,
+            m.title_font,
+            HAlign::Center,
+            VAlign::Top,
+        );
+        t.bold = true;
+        list.texts.push(t);
+    }
+    if layers.contains(Layer::Legend) {
+        let mut entries: Vec<LegendEntry> = Vec::new();
+        if layers.contains(Layer::Paths) {
+            entries.extend(
+                fig.paths
+                    .iter()
+                    .map(|p| LegendEntry::line(&p.label, p.color)),
+            );
+        }
+        if layers.contains(Layer::Endpoints) {
+            if fig.start.is_some() {
+                entries.push(LegendEntry::marker(
+                    "start",
+                    MarkerShape::Disc,
+                    START,
+                    [1.0; 4],
+                ));
+            }
+            if fig.goal.is_some() {
+                entries.push(LegendEntry::marker(
+                    "goal",
+                    MarkerShape::Disc,
+                    GOAL,
+                    [1.0; 4],
+                ));
+            }
+        }
+        if layers.contains(Layer::Markers) {
+            for marker in &fig.markers {
+                if !entries.iter().any(|e| e.label == marker.label) {
+                    let (shape, color) = marker.kind.look();
+                    entries.push(LegendEntry::marker(&marker.label, shape, color, INK));
+                }
+            }
+        }
+        let mut occupied: Vec<[f32; 2]> = fig
+            .paths
+            .iter()
+            .flat_map(|p| p.points.iter().map(|&q| to_px.map(q)))
+            .collect();
+        occupied.extend(
+            fig.start
+                .iter()
+                .chain(fig.goal.iter())
+                .map(|&p| to_px.map(p)),
+        );
+        occupied.extend(fig.obstacles.iter().map(|o| to_px.map(o.centroid())));
+        occupied.extend(fig.markers.iter().map(|mk| to_px.map(mk.position)));
+        draw_legend(&mut list, &entries, &layout.plot, &m, &occupied);
+    }
+    Ok(list)
+}
+
+/// About one tick per five label heights of `side` pixels.
+fn tick_target(side: u32, m: &Metrics) -> usize {
+    ((side as f32 * 0.75) / (m.font * 5.0)).clamp(3.0, 10.0) as usize
+}
+
+fn draw_obstacles(
+    list: &mut DrawList,
+    obstacles: &[Obstacle],
+    to_px: &WorldToPixel,
+    m: &Metrics,
+    ring_ink: Rgba,
+) {
+    let ring = [ring_ink[0], ring_ink[1], ring_ink[2], 0.85];
+    let (dash, gap) = (3.0 * m.line + 3.0, 2.0 * m.line + 2.0);
+    for o in obstacles {
+        let outline = influence_outline(o);
+        let points: Vec<[f32; 2]> = outline.iter().map(|&p| to_px.map(p)).collect();
+        list.dashed_polyline(&points, m.line, ring, dash, gap);
+    }
+    for o in obstacles {
+        match &o.shape {
+            // A point has no body: a dot big enough to see.
+            Shape::Point { center } => list.circle(
+                to_px.map(*center),
+                0.3 * m.font,
+                BODY,
+                m.line,
+                [1.0, 1.0, 1.0, 0.9],
+            ),
+            Shape::Circle { center, radius } => list.circle(
+                to_px.map(*center),
+                (*radius as f32 * to_px.scale_x()).max(1.0),
+                BODY,
+                m.line,
+                [1.0, 1.0, 1.0, 0.9],
+            ),
+            Shape::Polygon { vertices } => {
+                let points: Vec<[f32; 2]> = vertices.iter().map(|&v| to_px.map(v)).collect();
+                list.convex_polygon(&points, BODY);
+            }
+        }
+    }
+}
+
+/// The closed curve at distance ρ0 from the obstacle's body: a circle, or for a convex polygon
+/// its edges pushed out by ρ0 joined by arcs about the vertices.
+fn influence_outline(o: &Obstacle) -> Vec<DVec2> {
+    const ARC_STEPS: usize = 96;
+    let circle = |c: DVec2, r: f64| -> Vec<DVec2> {
+        (0..=ARC_STEPS * 2)
+            .map(|k| {
+                c + r * DVec2::from_angle(k as f64 * std::f64::consts::TAU / (ARC_STEPS * 2) as f64)
+            })
+            .collect()
+    };
+    match &o.shape {
+        Shape::Point { center } => circle(*center, o.rho0),
+        Shape::Circle { center, radius } => circle(*center, radius + o.rho0),
+        Shape::Polygon { vertices } => {
+            let n = vertices.len();
+            // Counter-clockwise vertices: the outward normal of edge a→b is (b − a) turned clockwise.
+            let normal = |i: usize| {
+                let e = vertices[(i + 1) % n] - vertices[i];
+                DVec2::new(e.y, -e.x).normalize_or_zero()
+            };
+            let mut points = Vec::new();
+            for (i, &vertex) in vertices.iter().enumerate() {
+                let (n0, n1) = (normal((i + n - 1) % n), normal(i));
+                let (a0, mut a1) = (n0.to_angle(), n1.to_angle());
+                if a1 < a0 {
+                    a1 += std::f64::consts::TAU;
+                }
+                let steps = ((a1 - a0) / std::f64::consts::TAU * ARC_STEPS as f64)
+                    .ceil()
+                    .max(1.0) as usize;
+                points.extend((0..=steps).map(|k| {
+                    vertex + o.rho0 * DVec2::from_angle(a0 + (a1 - a0) * k as f64 / steps as f64)
+                }));
+            }
+            points.push(points[0]);
+            points
+        }
+    }
+}
+
+fn draw_axes(
+    list: &mut DrawList,
+    plot: &Rect,
+    m: &Metrics,
+    to_px: &WorldToPixel,
+    x_ticks: &[Tick],
+    y_ticks: &[Tick],
+) {
+    list.rect(*plot, [0.0; 4], m.line, INK, 0.0);
+    let gap = m.tick_length + 0.6 * m.pad;
+    for t in x_ticks {
+        let x = to_px.map(DVec2::new(t.at, to_px.world_min.y))[0];
+        list.segment(
+            [x, plot.bottom()],
+            [x, plot.bottom() + m.tick_length],
+            m.line,
+            INK,
+            false,
+        );
+        list.texts.push(TextItem::new(
+            &t.label,
+            [x, plot.bottom() + gap],
+            m.font,
+            HAlign::Center,
+            VAlign::Top,
+        ));
+    }
+    for t in y_ticks {
+        let y = to_px.map(DVec2::new(to_px.world_min.x, t.at))[1];
+        list.segment([plot.x - m.tick_length, y], [plot.x, y], m.line, INK, false);
+        list.texts.push(TextItem::new(
+            &t.label,
+            [plot.x - gap, y],
+            m.font,
+            HAlign::Right,
+            VAlign::Middle,
+        ));
+    }
+    axis_labels(list, plot, m, "x", "y", y_ticks);
+}
+
+/// The axis titles: below the x tick labels, and left of the y tick labels reading upwards.
+fn axis_labels(
+    list: &mut DrawList,
+    plot: &Rect,
+    m: &Metrics,
+    x_label: &str,
+    y_label: &str,
+    y_ticks: &[Tick],
+) {
+    let fonts = Fonts::get();
+    let cap = fonts.cap_height(m.font);
+    let x_at = [
+        plot.x + 0.5 * plot.w,
+        plot.bottom() + m.tick_length + 0.6 * m.pad + cap + 0.6 * m.font,
+    ];
+    list.texts.push(TextItem::new(
+        x_label,
+        x_at,
+        m.font,
+        HAlign::Center,
+        VAlign::Top,
+    ));
+    let widest = y_ticks
+        .iter()
+        .map(|t| fonts.width(&t.label, m.font, false))
+        .fold(0.0, f32::max);
+    let mut y = TextItem::new(
+        y_label,
+        [
+            plot.x - m.tick_length - 0.6 * m.pad - widest - 0.6 * m.font,
+            plot.y + 0.5 * plot.h,
+        ],
+        m.font,
+        HAlign::Center,
+        VAlign::Baseline,
+    );
+    y.vertical = true;
+    list.texts.push(y);
+}
+
+fn draw_colorbar(
+    list: &mut DrawList,
+    bar: &Rect,
+    m: &Metrics,
+    range: &ColorRange,
+    ticks: &[Tick],
+    label: &str,
+) {
+    list.rect(*bar, [0.0; 4], m.line, INK, 0.0);
+    let span = range.high - range.low;
+    let fonts = Fonts::get();
+    let mut widest = 0.0f32;
+    for t in ticks {
+        let y = bar.bottom() - ((t.at - range.low) / span) as f32 * bar.h;
+        list.segment(
+            [bar.right(), y],
+            [bar.right() + m.tick_length, y],
+            m.line,
+            INK,
+            false,
+        );
+        let at = [bar.right() + m.tick_length + 0.6 * m.pad, y];
+        list.texts.push(TextItem::new(
+            &t.label,
+            at,
+            m.font,
+            HAlign::Left,
+            VAlign::Middle,
+        ));
+        widest = widest.max(fonts.width(&t.label, m.font, false));
+    }
+    let x = bar.right() + m.tick_length + 0.6 * m.pad + widest + 0.5 * m.font;
+    let mut text = TextItem::new(
+        label,
+        [x, bar.y + 0.5 * bar.h],
+        m.font,
+        HAlign::Center,
+        VAlign::Top,
+    );
+    text.vertical = true;
+    // Turned text's "top" faces left, towards the tick labels.
+    list.texts.push(text);
+}
+
+/// One legend row: a line sample or a marker, and its text.
+struct LegendEntry {
+    label: String,
+    symbol: LegendSymbol,
+}
+
+enum LegendSymbol {
+    Line(Rgba),
+    Marker(MarkerShape, Rgba, Rgba),
+}
+
+impl LegendEntry {
+    fn line(label: &str, color: Rgba) -> LegendEntry {
+        LegendEntry {
+            label: label.to_string(),
+            symbol: LegendSymbol::Line(color),
+        }
+    }
+    fn marker(label: &str, shape: MarkerShape, color: Rgba, outline: Rgba) -> LegendEntry {
+        LegendEntry {
+            label: label.to_string(),
+            symbol: LegendSymbol::Marker(shape, color, outline),
+        }
+    }
+}
+
+/// A boxed legend in the plot's corner that covers the fewest of `occupied`'s points.
+fn draw_legend(
+    list: &mut DrawList,
+    entries: &[LegendEntry],
+    plot: &Rect,
+    m: &Metrics,
+    occupied: &[[f32; 2]],
+) {
+    if entries.is_empty() {
+        return;
+    }
+    let fonts = Fonts::get();
+    let size = 0.9 * m.font;
+    let row = 1.45 * size;
+    let sample = 2.2 * size;
+    let text_w = entries
+        .iter()
+        .map(|e| fonts.width(&e.label, size, false))
+        .fold(0.0, f32::max);
+    let (w, h) = (
+        m.pad * 2.0 + sample + 0.6 * m.pad + text_w,
+        m.pad * 1.4 + row * entries.len() as f32,
+    );
+    let inset = m.pad;
+    let corners = [
+        (plot.right() - inset - w, plot.y + inset),
+        (plot.x + inset, plot.y + inset),
+        (plot.right() - inset - w, plot.bottom() - inset - h),
+        (plot.x + inset, plot.bottom() - inset - h),
+    ];
+    let covered = |&(x, y): &(f32, f32)| {
+        occupied
+            .iter()
+            .filter(|p| p[0] >= x && p[0] <= x + w && p[1] >= y && p[1] <= y + h)
+            .count()
+    };
+    let (x, y) = corners
+        .iter()
+        .copied()
+        .min_by_key(covered)
+        .unwrap_or(corners[0]);
+    let frame = Rect { x, y, w, h };
+    list.rect(
+        frame,
+        [1.0, 1.0, 1.0, 0.88],
+        m.line,
+        [0.5, 0.5, 0.5, 1.0],
+        0.4 * m.pad,
+    );
+    for (i, e) in entries.iter().enumerate() {
+        let cy = y + 0.7 * m.pad + (i as f32 + 0.5) * row;
+        let x0 = x + m.pad;
+        match e.symbol {
+            LegendSymbol::Line(color) => {
+                list.segment(
+                    [x0, cy],
+                    [x0 + sample, cy],
+                    2.6 * m.line + 2.0 * m.line,
+                    HALO,
+                    true,
+                );
+                list.segment([x0, cy], [x0 + sample, cy], 2.6 * m.line, color, true);
+            }
+            LegendSymbol::Marker(shape, color, outline) => {
+                list.marker(shape, [x0 + 0.5 * sample, cy], 0.8 * size, color, outline)
+            }
+        }
+        list.texts.push(TextItem::new(
+            &e.label,
+            [x0 + sample + 0.6 * m.pad, cy],
+            size,
+            HAlign::Left,
+            VAlign::Middle,
+        ));
+    }
+}
+
+/// A chart of named polylines over x and y.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    /// Each series: its legend name and its (x, y) points, drawn in order.
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+    /// The y axis' range; `None` fits the data.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// Lays out and lists everything a line chart draws.
+pub fn chart_draw_list(
+    chart: &LineChart,
+    width: u32,
+    height: u32,
+) -> Result<DrawList, RenderError> {
+    let points = || chart.series.iter().flat_map(|(_, p)| p.iter().copied());
+    if points().any(|(x, y)| !x.is_finite() || !y.is_finite()) {
+        return Err(RenderError::BadInput(
+            "a line chart's points must be finite".into(),
+        ));
+    }
+    let extent = |values: &mut dyn Iterator<Item = f64>| {
+        values.fold(None, |r: Option<(f64, f64)>, v| {
+            Some(r.map_or((v, v), |(a, b)| (a.min(v), b.max(v))))
+        })
+    };
+    let widen = |(a, b): (f64, f64)| if b > a { (a, b) } else { (a - 0.5, a + 0.5) };
+    let (x0, x1) = widen(extent(&mut points().map(|p| p.0)).unwrap_or((0.0, 1.0)));
+    let (y0, y1) = match chart.y_range {
+        Some((a, b)) if a.is_finite() && b.is_finite() && b > a => (a, b),
+        Some(r) => {
+            return Err(RenderError::BadInput(format!(
+                "y range {r:?} must be finite and increasing"
+            )))
+        }
+        None => {
+            let (a, b) = widen(extent(&mut points().map(|p| p.1)).unwrap_or((0.0, 1.0)));
+            let pad = 0.05 * (b - a);
+            (a - pad, b + pad)
+        }
+    };
+    let m = Metrics::for_size(width, height);
+    let x_ticks = linear_ticks(x0, x1, tick_target(width, &m));
+    let y_ticks = linear_ticks(y0, y1, tick_target(height, &m));
+    let frame = Frame {
+        title: (!chart.title.is_empty()).then_some(chart.title.as_str()),
+        x_label: Some(&chart.x_label),
+        y_label: Some(&chart.y_label),
+        x_ticks: &x_ticks,
+        y_ticks: &y_ticks,
+        colorbar: None,
+        aspect: None,
+    };
+    let layout = PlotLayout::compute(width, height, &m, &frame);
+    let plot = layout.plot;
+    let to_px = WorldToPixel {
+        world_min: DVec2::new(x0, y0),
+        world_max: DVec2::new(x1, y1),
+        rect: plot,
+    };
+    let mut list = DrawList::new(width, height);
+
+    let grid_ink = [0.0, 0.0, 0.0, 0.1];
+    for t in &x_ticks {
+        let x = to_px.map(DVec2::new(t.at, y0))[0];
+        list.segment([x, plot.y], [x, plot.bottom()], m.line, grid_ink, false);
+    }
+    for t in &y_ticks {
+        let y = to_px.map(DVec2::new(x0, t.at))[1];
+        list.segment([plot.x, y], [plot.right(), y], m.line, grid_ink, false);
+    }
+    let mut occupied = Vec::new();
+    let mut entries = Vec::new();
+    for (i, (name, data)) in chart.series.iter().enumerate() {
+        let color = super::style::SERIES_COLORS[i % super::style::SERIES_COLORS.len()];
+        let pixels: Vec<[f32; 2]> = data
+            .iter()
+            .map(|&(x, y)| to_px.map(DVec2::new(x, y)))
+            .collect();
+        for w in pixels.windows(2) {
+            if let Some((a, b)) = clip_segment(w[0], w[1], &plot) {
+                list.segment(a, b, 2.0 * m.line, color, true);
+            }
+        }
+        for &p in pixels.iter().filter(|p| inside(p, &plot)) {
+            list.circle(p, 2.2 * m.line, color, m.line, [1.0; 4]);
+        }
+        occupied.extend(pixels);
+        entries.push(LegendEntry::line(name, color));
+    }
+    draw_chart_axes(&mut list, &plot, &m, &to_px, &x_ticks, &y_ticks, chart);
+    if let Some(title) = frame.title {
+        let mut t = TextItem::new(
+            title,
+            layout.title_at,
+            m.title_font,
+            HAlign::Center,
+            VAlign::Top,
+        );
+        t.bold = true;
+        list.texts.push(t);
+    }
+    draw_legend(&mut list, &entries, &plot, &m, &occupied);
+    Ok(list)
+}
+
+fn draw_chart_axes(
+    list: &mut DrawList,
+    plot: &Rect,
+    m: &Metrics,
+    to_px: &WorldToPixel,
+    x_ticks: &[Tick],
+    y_ticks: &[Tick],
+    chart: &LineChart,
+) {
+    list.rect(*plot, [0.0; 4], m.line, INK, 0.0);
+    let gap = m.tick_length + 0.6 * m.pad;
+    for t in x_ticks {
+        let x = to_px.map(DVec2::new(t.at, to_px.world_min.y))[0];
+        list.segment(
+            [x, plot.bottom()],
+            [x, plot.bottom() + m.tick_length],
+            m.line,
+            INK,
+            false,
+        );
+        list.texts.push(TextItem::new(
+            &t.label,
+            [x, plot.bottom() + gap],
+            m.font,
+            HAlign::Center,
+            VAlign::Top,
+        ));
+    }
+    for t in y_ticks {
+        let y = to_px.map(DVec2::new(to_px.world_min.x, t.at))[1];
+        list.segment([plot.x - m.tick_length, y], [plot.x, y], m.line, INK, false);
+        list.texts.push(TextItem::new(
+            &t.label,
+            [plot.x - gap, y],
+            m.font,
+            HAlign::Right,
+            VAlign::Middle,
+        ));
+    }
+    axis_labels(list, plot, m, &chart.x_label, &chart.y_label, y_ticks);
+}
+
+fn inside(p: &[f32; 2], r: &Rect) -> bool {
+    p[0] >= r.x - 0.5 && p[0] <= r.right() + 0.5 && p[1] >= r.y - 0.5 && p[1] <= r.bottom() + 0.5
+}
+
+/// The part of a→b inside `r` (Liang–Barsky), if any.
+fn clip_segment(a: [f32; 2], b: [f32; 2], r: &Rect) -> Option<([f32; 2], [f32; 2])> {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (p, q) in [
+        (-d[0], a[0] - r.x),
+        (d[0], r.right() - a[0]),
+        (-d[1], a[1] - r.y),
+        (d[1], r.bottom() - a[1]),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then(|| {
+        (
+            [a[0] + t0 * d[0], a[1] + t0 * d[1]],
+            [a[0] + t1 * d[0], a[1] + t1 * d[1]],
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::GridSpec;
+    use crate::scene::Scene;
+
+    #[test]
+    fn percentile_limits_ignore_the_spikes() {
+        let mut values: Vec<f32> = (0..990).map(|i| i as f32 / 990.0).collect();
+        values.extend(std::iter::repeat_n(1e9, 10));
+        let style = Style {
+            scale: Scale::Linear,
+            ..Style::default()
+        };
+        let r = color_range(&values, &style);
+        assert!(r.high < 1.0 && r.low > 0.0, "{r:?}");
+        let style = Style {
+            limits: Limits::Values {
+                min: 0.0,
+                max: 10.0,
+            },
+            scale: Scale::Linear,
+            ..Style::default()
+        };
+        assert_eq!(
+            (
+                color_range(&values, &style).low,
+                color_range(&values, &style).high
+            ),
+            (0.0, 10.0)
+        );
+    }
+
+    #[test]
+    fn log_limits_skip_zeros_and_constant_fields_get_a_range() {
+        let values = [0.0f32, 10.0, 100.0, 1000.0];
+        let style = Style {
+            limits: Limits::Percentiles {
+                low: 0.0,
+                high: 100.0,
+            },
+            ..Style::default()
+        };
+        let r = color_range(&values, &style);
+        assert!(
+            (r.low - 1.0).abs() < 1e-9 && (r.high - 3.0).abs() < 1e-9,
+            "{r:?}"
+        );
+        let r = color_range(
+            &[5.0; 4],
+            &Style {
+                scale: Scale::Linear,
+                ..Style::default()
+            },
+        );
+        assert!(r.high > r.low);
+    }
+
+    #[test]
+    fn influence_outline_of_a_square_keeps_its_distance() {
+        let square = Obstacle {
+            shape: Shape::Polygon {
+                vertices: vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y],
+            },
+            rho0: 0.5,
+            rho0_overridden: true,
+        };
+        for p in influence_outline(&square) {
+            let d = signed_distance(&square.shape, p);
+            assert!((d - 0.5).abs() < 1e-3, "{p} is {d} from the square");
+        }
+    }
+
+    #[test]
+    fn field_figure_lists_every_layer() {
+        let scene = Scene::default_scene();
+        let grid = FieldGrid::cpu(&scene, GridSpec::new(scene.bounds, 40, 40).unwrap());
+        let mut fig = FieldFigure::new(&grid);
+        fig.obstacles = &scene.obstacles;
+        fig.start = Some(scene.start);
+        fig.goal = Some(scene.goal);
+        fig.title = "t".into();
+        let list = field_draw_list(&fig, &Style::default(), 400, 300).unwrap();
+        assert!(list.heatmap.is_some() && list.heat_quads.len() == 2);
+        assert!(list.texts.iter().any(|t| t.text == "t" && t.bold));
+        assert!(list.texts.iter().any(|t| t.text == "goal"));
+    }
+
+    #[test]
+    fn segments_are_clipped_to_the_plot() {
+        let r = Rect {
+            x: 0.0,
+            y: 0.0,
+            w: 10.0,
+            h: 10.0,
+        };
+        assert_eq!(
+            clip_segment([-5.0, 5.0], [5.0, 5.0], &r),
+            Some(([0.0, 5.0], [5.0, 5.0]))
+        );
+        assert_eq!(clip_segment([-5.0, -5.0], [-1.0, 5.0], &r), None);
+    }
+}

@@ -1,0 +1,129 @@
+//! Drawing a frame into offscreen textures, a tile at a time, and reading the pixels back.
+
+use std::sync::mpsc;
+
+use image::RgbaImage;
+
+use super::renderer::{FigureRenderer, PreparedFrame};
+use super::RenderError;
+use crate::gpu::GpuContext;
+
+/// Offscreen targets are plain RGBA8: the PNG's bytes are the texture's bytes.
+pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Largest tile side, whatever the adapter allows: bounds the target and staging memory.
+const MAX_TILE: u32 = 4096;
+
+/// Draws `frame` to an image, in tiles of at most `tile` pixels a side (clamped to the adapter's
+/// texture limit), so the figure may be larger than any texture.
+pub fn render_tiled(
+    ctx: &GpuContext,
+    renderer: &FigureRenderer,
+    frame: &PreparedFrame,
+    tile: u32,
+) -> Result<RgbaImage, RenderError> {
+    let (width, height) = (frame.width, frame.height);
+    let tile = tile.clamp(
+        1,
+        ctx.device.limits().max_texture_dimension_2d.min(MAX_TILE),
+    );
+    let (tw, th) = (tile.min(width), tile.min(height));
+    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("figure tile"),
+        size: wgpu::Extent3d {
+            width: tw,
+            height: th,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+    let padded_row = (tw * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("figure readback"),
+        size: padded_row as u64 * th as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+
+    let mut image = RgbaImage::new(width, height);
+    for y0 in (0..height).step_by(th as usize) {
+        for x0 in (0..width).step_by(tw as usize) {
+            let mut encoder = ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("figure tile"),
+                });
+            renderer.draw(&ctx.queue, &mut encoder, &view, [tw, th], [x0, y0], frame);
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &target,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &staging,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(padded_row),
+                        rows_per_image: None,
+                    },
+                },
+                wgpu::Extent3d {
+                    width: tw,
+                    height: th,
+                    depth_or_array_layers: 1,
+                },
+            );
+            ctx.queue.submit([encoder.finish()]);
+            read_tile(ctx, &staging, padded_row, [x0, y0], [tw, th], &mut image)?;
+        }
+    }
+    Ok(image)
+}
+
+/// Maps the staging buffer and copies the part of the tile that lies inside the image.
+fn read_tile(
+    ctx: &GpuContext,
+    staging: &wgpu::Buffer,
+    padded_row: u32,
+    origin: [u32; 2],
+    size: [u32; 2],
+    image: &mut RgbaImage,
+) -> Result<(), RenderError> {
+    let (sender, receiver) = mpsc::channel();
+    staging
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver waits below, so it is still there to receive.
+            let _ = sender.send(result);
+        });
+    ctx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    {
+        let data = staging
+            .get_mapped_range(..)
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let w = size[0].min(image.width() - origin[0]) as usize;
+        let h = size[1].min(image.height() - origin[1]);
+        let image_width = image.width() as usize;
+        let pixels: &mut [u8] = image;
+        for row in 0..h {
+            let src = &data[(row * padded_row) as usize..][..w * 4];
+            let start = (((origin[1] + row) as usize) * image_width + origin[0] as usize) * 4;
+            pixels[start..start + w * 4].copy_from_slice(src);
+        }
+    }
+    staging.unmap();
+    Ok(())
+}

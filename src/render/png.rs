@@ -1,0 +1,120 @@
+//! PNG files, written atomically: encoded into a temporary file in the destination's folder,
+//! then renamed over it, so a failure never leaves a truncated image behind.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use image::codecs::png::PngEncoder;
+use image::{ImageEncoder, RgbaImage};
+
+use super::RenderError;
+use crate::output::write_atomic_with;
+
+/// Fails (as bad input) unless `path`'s folder exists, so a long render is not wasted on a typo.
+pub fn check_output_path(path: &Path) -> Result<(), RenderError> {
+    let folder = folder_of(path);
+    if !folder.is_dir() {
+        return Err(RenderError::BadInput(format!(
+            "{}: the folder {} does not exist; create it first",
+            path.display(),
+            folder.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(RenderError::BadInput(format!(
+            "{}: is a folder; give a file name such as field.png",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Writes `image` to `path` as PNG; an existing file is replaced only once the new one is
+/// complete (through [`crate::output::write_atomic_with`]).
+pub fn write_png_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
+    check_output_path(path)?;
+    write_atomic_with(path, |out| {
+        PngEncoder::new(out)
+            .write_image(
+                image.as_raw(),
+                image.width(),
+                image.height(),
+                image::ExtendedColorType::Rgba8,
+            )
+            .map_err(io::Error::other)
+    })
+    .map_err(|e| RenderError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Reads a PNG (or any format the `image` crate is built with) as RGBA8.
+pub fn read_image(path: &Path) -> Result<RgbaImage, RenderError> {
+    if !path.is_file() {
+        return Err(RenderError::BadInput(format!(
+            "{}: no such file",
+            path.display()
+        )));
+    }
+    image::open(path).map(|i| i.to_rgba8()).map_err(|e| {
+        RenderError::BadInput(format!("{}: not a readable image: {e}", path.display()))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::fs;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("vortex-apf-png-{}-{name}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn writes_and_replaces_without_leaving_temporaries() {
+        let dir = scratch("replace");
+        let path = dir.join("a.png");
+        write_png_atomic(
+            &RgbaImage::from_pixel(3, 2, image::Rgba([1, 2, 3, 255])),
+            &path,
+        )
+        .unwrap();
+        write_png_atomic(
+            &RgbaImage::from_pixel(5, 4, image::Rgba([9, 9, 9, 255])),
+            &path,
+        )
+        .unwrap();
+        assert_eq!(read_image(&path).unwrap().dimensions(), (5, 4));
+        let names: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+        fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn a_missing_folder_is_bad_input_and_creates_nothing() {
+        let dir = scratch("missing");
+        let path = dir.join("nope").join("a.png");
+        let err = write_png_atomic(&RgbaImage::new(1, 1), &path).unwrap_err();
+        assert!(
+            err.is_bad_input() && err.to_string().contains("does not exist"),
+            "{err}"
+        );
+        assert!(!dir.join("nope").exists());
+        assert!(read_image(&path).unwrap_err().is_bad_input());
+        fs::remove_dir_all(dir).unwrap();
+    }
+}

@@ -1,0 +1,139 @@
+//! The text pipeline: glyph quads sampling the frame's coverage atlas.
+
+use super::renderer::{instance_buffer, quad_pipeline, texture_with_data};
+use super::text::{GlyphAtlas, GlyphInstance, TextItem};
+use super::RenderError;
+
+const SHADER: &str = include_str!("../../shaders/text.wgsl");
+
+pub struct TextPass {
+    pipeline: wgpu::RenderPipeline,
+    atlas_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+}
+
+pub struct TextFrame {
+    atlas: wgpu::BindGroup,
+    glyphs: wgpu::Buffer,
+    count: u32,
+}
+
+const ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
+    0 => Float32x2, 1 => Float32x2, 2 => Float32x2, 3 => Float32x2, 4 => Float32x2, 5 => Float32x4,
+];
+
+impl TextPass {
+    pub fn new(
+        device: &wgpu::Device,
+        viewport: &wgpu::BindGroupLayout,
+        format: wgpu::TextureFormat,
+    ) -> TextPass {
+        let atlas_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glyph atlas"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        // Glyphs sit on whole pixels, so linear filtering reads texels exactly; it only blends
+        // for text turned by anything but a multiple of 90°.
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("glyph atlas"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let instance = wgpu::VertexBufferLayout {
+            array_stride: size_of::<GlyphInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &ATTRIBUTES,
+        };
+        let pipeline = quad_pipeline(
+            device,
+            "text",
+            SHADER,
+            &[Some(viewport), Some(&atlas_layout)],
+            instance,
+            format,
+        );
+        TextPass {
+            pipeline,
+            atlas_layout,
+            sampler,
+        }
+    }
+
+    /// Rasterises the frame's glyphs into an atlas and uploads it with the quads.
+    pub fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        texts: &[TextItem],
+    ) -> Result<Option<TextFrame>, RenderError> {
+        let atlas = GlyphAtlas::build(texts);
+        let Some((glyphs, count)) = instance_buffer(device, "glyphs", &atlas.glyphs) else {
+            return Ok(None);
+        };
+        let texture = texture_with_data(
+            device,
+            queue,
+            "glyph atlas",
+            wgpu::TextureFormat::R8Unorm,
+            [atlas.width, atlas.height],
+            1,
+            &atlas.coverage,
+        )?;
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("glyph atlas"),
+            layout: &self.atlas_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        });
+        Ok(Some(TextFrame {
+            atlas: group,
+            glyphs,
+            count,
+        }))
+    }
+
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &TextFrame) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(1, &frame.atlas, &[]);
+        pass.set_vertex_buffer(0, frame.glyphs.slice(..));
+        pass.draw(0..6, 0..frame.count);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shader_validates_and_attributes_cover_the_instance() {
+        super::super::renderer::tests::check_shader(SHADER, &[]);
+        assert_eq!(ATTRIBUTES[5].offset + 16, size_of::<GlyphInstance>() as u64);
+    }
+}

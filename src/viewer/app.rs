@@ -1,0 +1,636 @@
+//! The window: winit events in, [`ViewerState`] updated, the field recomputed on the GPU when the
+//! scene or view changed, and the same figure as `render` drawn to the window's surface.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use glam::DVec2;
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key, ModifiersState, NamedKey};
+use winit::window::{Window, WindowId};
+
+use super::input::{Input, KEYMAP};
+use super::script::{Action, TimedAction};
+use super::state::{Request, ViewerState};
+use crate::gpu::{FieldPipeline, GpuContext, GpuError, Kernel};
+use crate::grid::{FieldGrid, GridSpec};
+use crate::output::write_atomic;
+use crate::overlays::{plan_label, scene_figure};
+use crate::render::draw_list::DrawList;
+use crate::render::figure::field_draw_list;
+use crate::render::layout::Rect;
+use crate::render::text::{HAlign, TextItem, VAlign};
+use crate::render::{render_draw_list, write_png_atomic, FigureRenderer, RenderError};
+
+/// How the window should run: interactively, or driven to a screenshot or a benchmark.
+#[derive(Debug, Clone, Default)]
+pub struct ViewOptions {
+    pub size: (u32, u32),
+    /// Save what the window shows here, then exit (after `frames` frames and the script).
+    pub screenshot: Option<PathBuf>,
+    pub frames: Option<u32>,
+    pub script: Vec<TimedAction>,
+    /// Drive this many frames of a scripted obstacle drag and report frame times.
+    pub bench_frames: Option<u32>,
+    /// Where `w` saves the edited scene.
+    pub scene_out: PathBuf,
+}
+
+/// Frame times of a `--bench-frames` run, in milliseconds, sorted.
+#[derive(Debug, Clone, Default)]
+pub struct FrameTimes(pub Vec<f64>);
+
+impl FrameTimes {
+    pub fn percentile(&self, p: f64) -> f64 {
+        let n = self.0.len();
+        if n == 0 {
+            return f64::NAN;
+        }
+        self.0[((p / 100.0) * (n - 1) as f64).round() as usize]
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ViewerError {
+    #[error("no display to open a window on ({0}); use `vortex-apf render --out FILE.png` for images, or run under Xvfb (`xvfb-run -a vortex-apf view`)")]
+    NoDisplay(String),
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error("the window's surface failed: {0}")]
+    Surface(String),
+    #[error("{0}")]
+    Io(String),
+}
+
+impl ViewerError {
+    /// Whether the user can fix this (exit status 2): no display is a matter of where it ran.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            ViewerError::NoDisplay(_) => true,
+            ViewerError::Render(e) => e.is_bad_input(),
+            _ => false,
+        }
+    }
+}
+
+/// Opens the window and runs until it is closed (or the screenshot / benchmark is done).
+pub fn run(state: ViewerState, options: ViewOptions) -> Result<FrameTimes, ViewerError> {
+    if cfg!(target_os = "linux")
+        && std::env::var_os("DISPLAY").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+    {
+        return Err(ViewerError::NoDisplay("DISPLAY is not set".into()));
+    }
+    let event_loop = EventLoop::new().map_err(|e| ViewerError::NoDisplay(e.to_string()))?;
+    let mut app = App::new(state, options);
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| ViewerError::Surface(e.to_string()))?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(FrameTimes({
+            let mut t = app.frame_times;
+            t.sort_by(f64::total_cmp);
+            t
+        })),
+    }
+}
+
+/// Everything that exists only once the window does.
+struct Graphics {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    ctx: GpuContext,
+    renderer: FigureRenderer,
+    field: FieldPipeline,
+}
+
+struct App {
+    state: ViewerState,
+    options: ViewOptions,
+    gfx: Option<Graphics>,
+    grid: Option<FieldGrid>,
+    field_stale: bool,
+    /// The plot rectangle of the last frame: how pointer pixels map to the world.
+    plot: Rect,
+    last_list: Option<DrawList>,
+    modifiers: ModifiersState,
+    started: Instant,
+    script_next: usize,
+    frames_drawn: u32,
+    frame_times: Vec<f64>,
+    /// Where the benchmark's dragged obstacle started.
+    bench_home: Option<DVec2>,
+    error: Option<ViewerError>,
+}
+
+/// Grid cells per window pixel: the heatmap is smooth at half resolution and costs a quarter.
+const GRID_PER_PIXEL: f64 = 0.5;
+/// Mouse moves a scripted drag is split into.
+const DRAG_STEPS: usize = 8;
+
+impl App {
+    fn new(state: ViewerState, options: ViewOptions) -> App {
+        App {
+            state,
+            options,
+            gfx: None,
+            grid: None,
+            field_stale: true,
+            plot: Rect {
+                x: 0.0,
+                y: 0.0,
+                w: 1.0,
+                h: 1.0,
+            },
+            last_list: None,
+            modifiers: ModifiersState::empty(),
+            started: Instant::now(),
+            script_next: 0,
+            frames_drawn: 0,
+            frame_times: Vec::new(),
+            bench_home: None,
+            error: None,
+        }
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: ViewerError) {
+        self.error.get_or_insert(error);
+        event_loop.exit();
+    }
+
+    /// Whether frames are drawn back to back (a scripted run) instead of only on change.
+    fn driven(&self) -> bool {
+        self.options.screenshot.is_some() || self.options.bench_frames.is_some()
+    }
+
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<Graphics, ViewerError> {
+        let (w, h) = self.options.size;
+        let attributes = Window::default_attributes()
+            .with_title(format!("vortex-apf — {}", self.state.scene.name))
+            .with_inner_size(PhysicalSize::new(w, h));
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| ViewerError::NoDisplay(e.to_string()))?,
+        );
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(|e| ViewerError::Surface(e.to_string()))?;
+        let (ctx, adapter) = GpuContext::for_surface(&instance, &surface)?;
+        let size = window.inner_size();
+        let mut config = surface
+            .get_default_config(&adapter, size.width.max(1), size.height.max(1))
+            .ok_or_else(|| {
+                ViewerError::Surface(format!("`{}` cannot present to this window", ctx.info.name))
+            })?;
+        config.present_mode = wgpu::PresentMode::AutoVsync;
+        surface.configure(&ctx.device, &config);
+        let renderer = FigureRenderer::new(&ctx.device, config.format);
+        let field = FieldPipeline::new(&ctx);
+        Ok(Graphics {
+            window,
+            surface,
+            config,
+            ctx,
+            renderer,
+            field,
+        })
+    }
+
+    fn apply(&mut self, input: Input, event_loop: &ActiveEventLoop) {
+        let response = self.state.handle(input, self.plot);
+        self.field_stale |= response.field_changed;
+        if let Some(request) = response.request {
+            if let Err(e) = self.serve(request, event_loop) {
+                self.fail(event_loop, e);
+                return;
+            }
+        }
+        if response.redraw {
+            if let Some(g) = &self.gfx {
+                g.window.request_redraw();
+            }
+        }
+    }
+
+    fn serve(&mut self, request: Request, event_loop: &ActiveEventLoop) -> Result<(), ViewerError> {
+        match request {
+            Request::Quit => event_loop.exit(),
+            Request::Screenshot => {
+                let path = PathBuf::from(format!("vortex-apf-{}.png", self.state.scene.name));
+                self.save_screenshot(&path)?;
+                eprintln!("saved {}", path.display());
+            }
+            Request::SaveScene => {
+                let path = &self.options.scene_out;
+                write_atomic(path, self.state.scene.to_toml_string().as_bytes())
+                    .map_err(|e| ViewerError::Io(format!("{}: {e}", path.display())))?;
+                eprintln!("saved {}", path.display());
+            }
+        }
+        Ok(())
+    }
+
+    /// Saves what the window shows: the last frame's draw list, drawn offscreen by the same
+    /// renderer code, so it equals `render` of the same view.
+    fn save_screenshot(&self, path: &std::path::Path) -> Result<(), ViewerError> {
+        let (Some(g), Some(list)) = (&self.gfx, &self.last_list) else {
+            return Err(ViewerError::Io("nothing has been drawn yet".into()));
+        };
+        let image = render_draw_list(&g.ctx, list)?;
+        write_png_atomic(&image, path)?;
+        Ok(())
+    }
+
+    /// Recomputes the field for the current view.
+    fn refresh_field(&mut self) -> Result<(), ViewerError> {
+        let g = self.gfx.as_ref().expect("the window is open");
+        let size = g.window.inner_size();
+        let cells = |px: u32| ((px as f64 * GRID_PER_PIXEL) as u32).clamp(16, 1024);
+        let spec = GridSpec::new(
+            self.state.camera.view,
+            cells(size.width),
+            cells(size.height),
+        )
+        .map_err(|e| ViewerError::Io(e.to_string()))?;
+        self.grid = Some(
+            g.field
+                .compute(&g.ctx, &self.state.scene, spec, Kernel::Binned)?,
+        );
+        self.field_stale = false;
+        Ok(())
+    }
+
+    fn draw_list(&self, width: u32, height: u32) -> Result<DrawList, ViewerError> {
+        let grid = self
+            .grid
+            .as_ref()
+            .expect("the field is computed before drawing");
+        let scene = &self.state.scene;
+        let plans = std::slice::from_ref(&self.state.plan);
+        let mut figure = scene_figure(grid, scene, plans, self.state.style.scale);
+        figure.title = format!(
+            "{} — {} ({})",
+            scene.name, scene.field.mode, scene.field.direction
+        );
+        let mut list = field_draw_list(&figure, &self.state.style, width, height)?;
+        self.add_status(&mut list);
+        if self.state.show_help {
+            add_help(&mut list);
+        }
+        Ok(list)
+    }
+
+    /// The planner's outcome and metrics, in the plot's top-left corner.
+    fn add_status(&self, list: &mut DrawList) {
+        let Some(plot) = list.plot else { return };
+        let r = &self.state.plan;
+        let clearance = r
+            .min_clearance
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let lines = [
+            format!("{} in {} steps", plan_label(r), r.iterations),
+            format!(
+                "length {:.1}   to goal {:.1}   clearance {:.1}   turning {:.2} rad",
+                r.path_length, r.distance_to_goal, clearance, r.turning
+            ),
+            "? for keys".to_string(),
+        ];
+        let size = 13.0;
+        let box_rect = Rect {
+            x: plot.x + 6.0,
+            y: plot.y + 6.0,
+            w: 430.0,
+            h: 3.0 * size * 1.35 + 10.0,
+        };
+        list.rect(
+            box_rect,
+            [1.0, 1.0, 1.0, 0.82],
+            1.0,
+            [0.2, 0.2, 0.2, 0.6],
+            4.0,
+        );
+        for (i, line) in lines.iter().enumerate() {
+            list.texts.push(TextItem::new(
+                line.clone(),
+                [box_rect.x + 8.0, box_rect.y + 6.0 + i as f32 * size * 1.35],
+                size,
+                HAlign::Left,
+                VAlign::Top,
+            ));
+        }
+    }
+
+    fn frame(&mut self) -> Result<(), ViewerError> {
+        let begun = Instant::now();
+        if self.field_stale {
+            self.refresh_field()?;
+        }
+        let g = self.gfx.as_ref().expect("the window is open");
+        let (width, height) = (g.config.width, g.config.height);
+        let list = self.draw_list(width, height)?;
+        let g = self.gfx.as_mut().expect("the window is open");
+        let texture = match g.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(())
+            }
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                g.surface.configure(&g.ctx.device, &g.config);
+                g.window.request_redraw();
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return Err(ViewerError::Surface(
+                    "validation error while acquiring a frame".into(),
+                ))
+            }
+        };
+        let prepared = g.renderer.prepare(&g.ctx.device, &g.ctx.queue, &list)?;
+        let view = texture
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = g
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("viewer frame"),
+            });
+        g.renderer.draw(
+            &g.ctx.queue,
+            &mut encoder,
+            &view,
+            [width, height],
+            [0, 0],
+            &prepared,
+        );
+        g.ctx.queue.submit([encoder.finish()]);
+        g.ctx.queue.present(texture);
+        if self.options.bench_frames.is_some() {
+            // Count the GPU's work in the frame time, not just its recording.
+            let _ = g.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+            self.frame_times.push(begun.elapsed().as_secs_f64() * 1e3);
+        }
+        if let Some(plot) = list.plot {
+            self.plot = plot;
+        }
+        self.last_list = Some(list);
+        self.frames_drawn += 1;
+        Ok(())
+    }
+
+    /// Replays the script's actions that are due, through the same path as real input.
+    fn replay_due(&mut self, event_loop: &ActiveEventLoop) {
+        let elapsed = self.started.elapsed().as_millis() as u64;
+        while let Some(next) = self.options.script.get(self.script_next) {
+            if next.at_ms > elapsed || self.frames_drawn == 0 {
+                break;
+            }
+            let action = next.action.clone();
+            self.script_next += 1;
+            for input in self.expand(&action) {
+                self.apply(input, event_loop);
+            }
+        }
+    }
+
+    /// The window pixel showing world point `p` in the last frame.
+    fn to_px(&self, p: DVec2) -> DVec2 {
+        let [x, y] = self.state.camera.transform(self.plot).map(p);
+        DVec2::new(x as f64, y as f64)
+    }
+
+    fn expand(&self, action: &Action) -> Vec<Input> {
+        let to_px = |p: DVec2| self.to_px(p);
+        match *action {
+            Action::Move(p) => vec![Input::CursorMoved(to_px(p))],
+            Action::Press { modifier } => vec![Input::Button {
+                pressed: true,
+                modifier,
+            }],
+            Action::Release => vec![Input::Button {
+                pressed: false,
+                modifier: false,
+            }],
+            Action::Drag { from, to } => {
+                let mut inputs = vec![
+                    Input::CursorMoved(to_px(from)),
+                    Input::Button {
+                        pressed: true,
+                        modifier: false,
+                    },
+                ];
+                inputs.extend((1..=DRAG_STEPS).map(|k| {
+                    Input::CursorMoved(to_px(from.lerp(to, k as f64 / DRAG_STEPS as f64)))
+                }));
+                inputs.push(Input::Button {
+                    pressed: false,
+                    modifier: false,
+                });
+                inputs
+            }
+            Action::Key(c) => vec![Input::Key(c)],
+            Action::Delete => vec![Input::Delete],
+            Action::Escape => vec![Input::Escape],
+            Action::Wheel(lines) => vec![Input::Wheel(lines)],
+        }
+    }
+
+    /// One step of the benchmark's drag: obstacle 2 (or the first) circles its home position.
+    fn bench_step(&mut self, event_loop: &ActiveEventLoop) {
+        let obstacles = &self.state.scene.obstacles;
+        let Some(home) = self
+            .bench_home
+            .or_else(|| obstacles.get(1).or(obstacles.first()).map(|o| o.centroid()))
+        else {
+            return;
+        };
+        self.bench_home = Some(home);
+        let k = self.frames_drawn as f64;
+        let radius = 0.04 * self.state.scene.bounds.size().max_element();
+        if self.frames_drawn == 1 {
+            self.apply(Input::CursorMoved(self.to_px(home)), event_loop);
+            self.apply(
+                Input::Button {
+                    pressed: true,
+                    modifier: false,
+                },
+                event_loop,
+            );
+        }
+        let at = home + radius * DVec2::from_angle(0.15 * k) * (1.0 - (-0.2 * k).exp());
+        self.apply(Input::CursorMoved(self.to_px(at)), event_loop);
+    }
+
+    /// In a driven run: whether everything asked for has been done.
+    fn finished(&self) -> bool {
+        let script_done = self.script_next >= self.options.script.len();
+        let frames = self.options.frames.unwrap_or(1).max(1);
+        match self.options.bench_frames {
+            Some(n) => self.frames_drawn > n,
+            None => script_done && self.frames_drawn >= frames,
+        }
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_some() {
+            return;
+        }
+        match self.open(event_loop) {
+            Ok(g) => {
+                g.window.request_redraw();
+                self.gfx = Some(g);
+                self.started = Instant::now();
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let input = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                None
+            }
+            WindowEvent::Resized(size) => {
+                if let Some(g) = &mut self.gfx {
+                    g.config.width = size.width.max(1);
+                    g.config.height = size.height.max(1);
+                    g.surface.configure(&g.ctx.device, &g.config);
+                    g.window.request_redraw();
+                }
+                self.field_stale = true;
+                None
+            }
+            WindowEvent::ModifiersChanged(m) => {
+                self.modifiers = m.state();
+                None
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                Some(Input::CursorMoved(DVec2::new(position.x, position.y)))
+            }
+            WindowEvent::MouseInput {
+                state,
+                button: MouseButton::Left,
+                ..
+            } => Some(Input::Button {
+                pressed: state == ElementState::Pressed,
+                modifier: self.modifiers.control_key() || self.modifiers.shift_key(),
+            }),
+            WindowEvent::MouseWheel { delta, .. } => Some(Input::Wheel(match delta {
+                MouseScrollDelta::LineDelta(_, y) => y as f64,
+                MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
+            })),
+            WindowEvent::KeyboardInput {
+                event:
+                    KeyEvent {
+                        logical_key,
+                        state: ElementState::Pressed,
+                        ..
+                    },
+                ..
+            } => match logical_key {
+                Key::Named(NamedKey::Delete | NamedKey::Backspace) => Some(Input::Delete),
+                Key::Named(NamedKey::Escape) => Some(Input::Escape),
+                Key::Character(s) => s.chars().next().map(Input::Key),
+                _ => None,
+            },
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.frame() {
+                    self.fail(event_loop, e);
+                }
+                None
+            }
+            _ => None,
+        };
+        if let Some(input) = input {
+            self.apply(input, event_loop);
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_none() || self.error.is_some() {
+            return;
+        }
+        self.replay_due(event_loop);
+        if !self.driven() {
+            // Redraw only on change; wake for the next scripted event, if any.
+            match self.options.script.get(self.script_next) {
+                Some(next) => {
+                    event_loop.set_control_flow(ControlFlow::WaitUntil(
+                        self.started + Duration::from_millis(next.at_ms),
+                    ));
+                }
+                None => event_loop.set_control_flow(ControlFlow::Wait),
+            }
+            return;
+        }
+        if self.finished() {
+            if let Some(path) = self.options.screenshot.clone() {
+                if let Err(e) = self.save_screenshot(&path) {
+                    self.fail(event_loop, e);
+                    return;
+                }
+            }
+            event_loop.exit();
+            return;
+        }
+        if self.options.bench_frames.is_some() && self.frames_drawn > 0 {
+            self.bench_step(event_loop);
+        }
+        event_loop.set_control_flow(ControlFlow::Poll);
+        if let Some(g) = &self.gfx {
+            g.window.request_redraw();
+        }
+    }
+}
+
+/// The key map, in a panel over the plot.
+fn add_help(list: &mut DrawList) {
+    let Some(plot) = list.plot else { return };
+    let size = 13.0;
+    let line = size * 1.4;
+    let panel = Rect {
+        x: plot.x + 0.5 * plot.w - 260.0,
+        y: plot.y + 0.5 * plot.h - 0.5 * line * (KEYMAP.len() as f32 + 1.0),
+        w: 520.0,
+        h: line * (KEYMAP.len() as f32 + 1.0),
+    };
+    list.rect(panel, [1.0, 1.0, 1.0, 0.92], 1.0, [0.1, 0.1, 0.1, 0.8], 6.0);
+    for (i, (keys, what)) in KEYMAP.iter().enumerate() {
+        let y = panel.y + 0.5 * line + i as f32 * line;
+        let mut key = TextItem::new(
+            *keys,
+            [panel.x + 150.0, y],
+            size,
+            HAlign::Right,
+            VAlign::Top,
+        );
+        key.bold = true;
+        list.texts.push(key);
+        list.texts.push(TextItem::new(
+            *what,
+            [panel.x + 165.0, y],
+            size,
+            HAlign::Left,
+            VAlign::Top,
+        ));
+    }
+}

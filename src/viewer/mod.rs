@@ -1,0 +1,9 @@
+//! The interactive viewer: state and input handling (testable without a window) and, in
+//! [`app`], the winit window that shows it.
+
+pub mod app;
+pub mod camera;
+pub mod edit;
+pub mod input;
+pub mod script;
+pub mod state;

@@ -1,0 +1,193 @@
+//! Rendered figures against reference PNGs in tests/snapshots/, compared perceptually (FLIP).
+//! A missing reference fails; `UPDATE_SNAPSHOTS=1` writes it. A failure leaves NAME.actual.png
+//! and NAME.diff.png beside the reference. They run on whatever adapter wgpu finds (lavapipe
+//! with WGPU_BACKEND=vulkan, llvmpipe with WGPU_BACKEND=gl) and fail when there is none.
+
+use std::path::PathBuf;
+
+use glam::DVec2;
+use image::RgbaImage;
+use vortex_apf::gpu::GpuContext;
+use vortex_apf::grid::{FieldGrid, GridSpec};
+use vortex_apf::render::{
+    compare_images, render_draw_list_tiled, render_field, render_line_chart, write_png_atomic,
+    Colormap, FieldFigure, Layer, Layers, LineChart, Marker, MarkerKind, PathOverlay, Scale, Style,
+    SERIES_COLORS,
+};
+use vortex_apf::{plan, FieldMode, Scene};
+
+/// Mean FLIP error allowed: lavapipe and llvmpipe differ by about 1e-4 on these figures.
+const MAX_MEAN: f32 = 0.003;
+/// Share of plainly different pixels allowed.
+const MAX_VISIBLE: f32 = 0.001;
+
+fn gpu() -> GpuContext {
+    GpuContext::headless()
+        .unwrap_or_else(|e| panic!("the snapshot tests need a GPU adapter and found none: {e}"))
+}
+
+fn check_snapshot(name: &str, actual: &RgbaImage) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let reference_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
+        write_png_atomic(actual, &reference_path).unwrap();
+        return;
+    }
+    let reference = match image::open(&reference_path) {
+        Ok(i) => i.to_rgba8(),
+        Err(e) => panic!(
+            "no reference image {} ({e}); run with UPDATE_SNAPSHOTS=1 to create it, then look at it",
+            reference_path.display()
+        ),
+    };
+    let write_evidence = |diff: Option<&RgbaImage>| {
+        let actual_path = dir.join(format!("{name}.actual.png"));
+        write_png_atomic(actual, &actual_path).unwrap();
+        if let Some(diff) = diff {
+            write_png_atomic(diff, &dir.join(format!("{name}.diff.png"))).unwrap();
+        }
+        actual_path
+    };
+    if reference.dimensions() != actual.dimensions() {
+        let path = write_evidence(None);
+        panic!(
+            "{name}: the reference is {:?}, the render {:?} (written to {})",
+            reference.dimensions(),
+            actual.dimensions(),
+            path.display()
+        );
+    }
+    let c = compare_images(&reference, actual).unwrap();
+    if c.mean > MAX_MEAN || c.visible_fraction > MAX_VISIBLE {
+        let path = write_evidence(Some(&c.diff));
+        panic!(
+            "{name}: FLIP mean {:.5} (max {MAX_MEAN}), {:.4}% visibly different (max {}%); see {} and its .diff.png",
+            c.mean,
+            100.0 * c.visible_fraction,
+            100.0 * MAX_VISIBLE,
+            path.display()
+        );
+    }
+}
+
+/// The CPU grid: the same on every adapter, so only the drawing is under test.
+fn grid_of(scene: &Scene, w: u32, h: u32) -> FieldGrid {
+    FieldGrid::cpu(scene, GridSpec::new(scene.bounds, w, h).unwrap())
+}
+
+fn figure_of<'a>(scene: &'a Scene, grid: &'a FieldGrid, modes: &[FieldMode]) -> FieldFigure<'a> {
+    let mut fig = FieldFigure::new(grid);
+    fig.obstacles = &scene.obstacles;
+    fig.start = Some(scene.start);
+    fig.goal = Some(scene.goal);
+    fig.title = format!("scene {}", scene.name);
+    fig.colorbar_label = "Uₜ".into();
+    for (i, &mode) in modes.iter().enumerate() {
+        let mut s = scene.clone();
+        s.field.mode = mode;
+        let result = plan(&s);
+        fig.paths.push(PathOverlay {
+            label: format!("{mode}: {}", result.outcome.name()),
+            points: result.path,
+            color: SERIES_COLORS[i],
+        });
+        if let Some(trap) = result.trap {
+            fig.markers.push(Marker {
+                position: trap.position,
+                kind: MarkerKind::Trap,
+                label: "trap".into(),
+            });
+        }
+    }
+    fig
+}
+
+#[test]
+fn default_field_figure() {
+    let scene = Scene::default_scene();
+    let grid = grid_of(&scene, 256, 256);
+    let fig = figure_of(&scene, &grid, &[FieldMode::Conventional, FieldMode::Vortex]);
+    let image = render_field(&gpu(), &fig, &Style::default(), 480, 360).unwrap();
+    check_snapshot("field_default", &image);
+}
+
+#[test]
+fn streamlines_magma_linear_with_markers() {
+    let scene = Scene::default_scene();
+    let grid = grid_of(&scene, 200, 200);
+    let mut fig = figure_of(&scene, &grid, &[FieldMode::Vortex]);
+    fig.markers.push(Marker {
+        position: DVec2::new(320.0, 60.0),
+        kind: MarkerKind::Saddle,
+        label: "saddle".into(),
+    });
+    fig.markers.push(Marker {
+        position: DVec2::new(60.0, 60.0),
+        kind: MarkerKind::Minimum,
+        label: "minimum".into(),
+    });
+    let style = Style {
+        layers: Layers::default()
+            .with(Layer::Streamlines)
+            .without(Layer::Arrows),
+        colormap: Colormap::Magma,
+        scale: Scale::Asinh,
+        ..Style::default()
+    };
+    let image = render_field(&gpu(), &fig, &style, 400, 400).unwrap();
+    check_snapshot("field_streamlines_magma", &image);
+}
+
+#[test]
+fn polygons_and_circles_without_heatmap() {
+    let scene = Scene::builtin("u-trap").unwrap();
+    let grid = grid_of(&scene, 160, 160);
+    let fig = figure_of(&scene, &grid, &[FieldMode::Conventional, FieldMode::Vortex]);
+    let style = Style {
+        layers: Layers::parse("obstacles,endpoints,paths,markers,axes,title,legend,contours")
+            .unwrap(),
+        ..Style::default()
+    };
+    let image = render_field(&gpu(), &fig, &style, 400, 400).unwrap();
+    check_snapshot("configuration_space_u_trap", &image);
+}
+
+#[test]
+fn line_chart() {
+    let chart = LineChart {
+        title: "Success rate".into(),
+        x_label: "obstacles".into(),
+        y_label: "reached goal (%)".into(),
+        series: vec![
+            (
+                "conventional".into(),
+                vec![(1.0, 90.0), (2.0, 71.0), (4.0, 40.0), (8.0, 12.0)],
+            ),
+            (
+                "vortex".into(),
+                vec![(1.0, 100.0), (2.0, 96.0), (4.0, 88.0), (8.0, 70.0)],
+            ),
+        ],
+        y_range: Some((0.0, 100.0)),
+    };
+    let image = render_line_chart(&chart, 480, 320).unwrap();
+    check_snapshot("line_chart", &image);
+}
+
+#[test]
+fn tiles_join_without_seams() {
+    let scene = Scene::default_scene();
+    let grid = grid_of(&scene, 96, 96);
+    let fig = figure_of(&scene, &grid, &[FieldMode::Vortex]);
+    let list = vortex_apf::render::field_draw_list(&fig, &Style::default(), 300, 200).unwrap();
+    let ctx = gpu();
+    let whole = render_draw_list_tiled(&ctx, &list, 4096).unwrap();
+    let tiled = render_draw_list_tiled(&ctx, &list, 64).unwrap();
+    let c = compare_images(&whole, &tiled).unwrap();
+    assert!(
+        c.mean < 1e-3 && c.visible_fraction < 1e-3,
+        "tiles differ: mean {} visible {}",
+        c.mean,
+        c.visible_fraction
+    );
+}
