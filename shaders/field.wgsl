@@ -125,16 +125,12 @@ fn polygon(first: u32, count: u32, q: vec2<f32>) -> DistanceNormal {
             best_inside_normal = outward;
         }
     }
-    if inside {
+    // On the boundary itself (a vertex, by round-off "outside") the offset is zero and has no
+    // direction: the nearest edge's normal does.
+    if inside || best_outside == 0.0 {
         return DistanceNormal(-best_inside, best_inside_normal);
     }
-    // f32 rounding can call a vertex "outside" at distance 0; keep the normal finite there,
-    // as radial() does at a point obstacle's centre.
-    var normal = vec2<f32>(0.0);
-    if best_outside > 0.0 {
-        normal = best_outside_offset / best_outside;
-    }
-    return DistanceNormal(best_outside, normal);
+    return DistanceNormal(best_outside, best_outside_offset / best_outside);
 }
 
 // ---- field.rs ----

@@ -6,18 +6,13 @@ use std::time::Instant;
 
 use clap::Args;
 
-use glam::DVec2;
-
-use crate::critical;
-use crate::field::StationaryKind;
 use crate::gpu::{FieldPipeline, GpuContext, Kernel};
 use crate::grid::{Backend, FieldGrid, GridSpec};
-use crate::planner;
+use crate::overlays::{plan_modes, scene_figure};
 use crate::render::png::{check_output_path, read_image};
 use crate::render::{
     check_size, compare_images, field_draw_list, offscreen, write_png_atomic, Colormap,
-    FieldFigure, FigureRenderer, Layer, Layers, Limits, Marker, MarkerKind, PathOverlay,
-    RenderError, Scale, Style, SERIES_COLORS,
+    FigureRenderer, Layer, Layers, Limits, RenderError, Scale, Style,
 };
 use crate::scene::{FieldMode, Scene};
 
@@ -140,24 +135,17 @@ pub fn run_render(scene: &Scene, backend: Backend, args: &RenderArgs) -> anyhow:
     let ctx = GpuContext::headless().map_err(RenderError::from)?;
     let grid = field_grid(&ctx, scene, backend, args, &request)?;
 
-    let mut figure = FieldFigure::new(&grid);
-    figure.obstacles = &scene.obstacles;
-    figure.start = Some(scene.start);
-    figure.goal = Some(scene.goal);
-    figure.title = args
-        .title
-        .clone()
-        .unwrap_or_else(|| format!("Total potential Uₜ — scene {}", scene.name));
-    figure.colorbar_label = match request.style.scale {
-        Scale::Linear => "Uₜ".to_string(),
-        other => format!("Uₜ ({} scale)", other.name()),
+    let shows_paths = [Layer::Paths, Layer::Markers]
+        .iter()
+        .any(|&l| request.style.layers.contains(l));
+    let plans = if shows_paths {
+        plan_modes(scene, &request.modes)
+    } else {
+        Vec::new()
     };
-    if request.style.layers.contains(Layer::Paths) || request.style.layers.contains(Layer::Markers)
-    {
-        add_paths(&mut figure, scene, &request.modes);
-    }
-    if request.style.layers.contains(Layer::Markers) {
-        add_critical_points(&mut figure, scene, &grid);
+    let mut figure = scene_figure(&grid, scene, &plans, &request.style);
+    if let Some(title) = &args.title {
+        figure.title = title.clone();
     }
     let list = field_draw_list(&figure, &request.style, request.width, request.height)?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
@@ -208,53 +196,6 @@ fn field_grid(
             FieldGrid::cpu(scene, spec)
         }),
     })
-}
-
-/// One path per mode (in the scene's direction), coloured by mode, and where each got trapped.
-fn add_paths(figure: &mut FieldFigure, scene: &Scene, modes: &[FieldMode]) {
-    for (i, &mode) in modes.iter().enumerate() {
-        let mut s = scene.clone();
-        s.field.mode = mode;
-        let result = planner::plan(&s);
-        let name = if mode.has_vortex() {
-            format!("{mode} ({})", s.field.direction)
-        } else {
-            mode.to_string()
-        };
-        figure.paths.push(PathOverlay {
-            label: format!("{name}: {}", result.outcome.name()),
-            points: result.path,
-            color: SERIES_COLORS[i % SERIES_COLORS.len()],
-        });
-        if let Some(trap) = result.trap {
-            figure.markers.push(Marker {
-                position: trap.position,
-                kind: MarkerKind::Trap,
-                label: "trap".into(),
-            });
-        }
-    }
-}
-
-/// The drawn field's saddles and its minima other than the goal (maxima sit on point obstacles,
-/// which are drawn already).
-fn add_critical_points(figure: &mut FieldFigure, scene: &Scene, grid: &FieldGrid) {
-    let near_goal = grid.spec.cell_size().max_element();
-    for p in critical::find(scene, grid) {
-        let position = DVec2::from(p.position);
-        let (kind, label) = match p.kind {
-            StationaryKind::Saddle => (MarkerKind::Saddle, "saddle"),
-            StationaryKind::Minimum if position.distance(scene.goal) > near_goal => {
-                (MarkerKind::Minimum, "local minimum")
-            }
-            _ => continue,
-        };
-        figure.markers.push(Marker {
-            position,
-            kind,
-            label: label.into(),
-        });
-    }
 }
 
 #[derive(Debug, Clone, Args)]

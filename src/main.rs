@@ -18,7 +18,7 @@ use vortex_apf::scene::{self, Direction, FieldMode, Scene, SceneError};
 use vortex_apf::sweep::{self, SweepConfig};
 use vortex_apf::viewer::app::{ViewOptions, ViewerError};
 use vortex_apf::viewer::script::ScriptError;
-use vortex_apf::{bench, critical, export, gpu, grid};
+use vortex_apf::{bench, critical, export, gpu, grid, overlays};
 
 #[derive(Parser)]
 #[command(
@@ -507,7 +507,8 @@ fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
     };
     let bench = options.bench_frames;
     let state = vortex_apf::viewer::state::ViewerState::new(scene, render::Style::default());
-    let times = vortex_apf::viewer::app::run(state, options)?;
+    let session = vortex_apf::viewer::app::run(state, options)?;
+    let times = &session.frame_times;
     if let Some(n) = bench {
         let mean = times.0.iter().sum::<f64>() / times.0.len().max(1) as f64;
         println!(
@@ -519,5 +520,13 @@ fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
             1e3 / mean
         );
     }
+    // The last plan, so scripted sessions can be checked from their output.
+    let r = &session.plan;
+    println!(
+        "{} after {} iterations, path length {:.2}",
+        overlays::plan_label(r),
+        r.iterations,
+        r.path_length
+    );
     Ok(())
 }

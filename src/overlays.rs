@@ -2,10 +2,14 @@
 //! figure (obstacles, start, goal, paths, trap markers), the same way for `render`, the figures
 //! and the viewer, so all three draw a scene identically.
 
+use glam::DVec2;
+
+use crate::critical;
+use crate::field::StationaryKind;
 use crate::grid::FieldGrid;
-use crate::planner::PlanResult;
+use crate::planner::{self, PlanResult};
 use crate::render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay};
-use crate::render::style::{Rgba, Scale, SERIES_COLORS};
+use crate::render::style::{Layer, Rgba, Scale, Style, SERIES_COLORS};
 use crate::scene::{Direction, FieldMode, Scene};
 
 /// Each planner set-up keeps its colour in every figure, whichever others are shown with it.
@@ -38,20 +42,36 @@ pub fn potential_label(scale: Scale) -> String {
     }
 }
 
-/// A figure of `grid` with the scene drawn over it and one path (plus its trap, if any) per
-/// planner result, coloured by set-up.
+/// The scene planned once per mode, each in the scene's direction.
+pub fn plan_modes(scene: &Scene, modes: &[FieldMode]) -> Vec<PlanResult> {
+    modes
+        .iter()
+        .map(|&mode| {
+            let mut s = scene.clone();
+            s.field.mode = mode;
+            planner::plan(&s)
+        })
+        .collect()
+}
+
+/// A figure of `grid` with the scene drawn over it, one path (plus its trap, if any) per
+/// planner result coloured by set-up, and — when the style shows markers — the field's saddles
+/// and its minima other than the goal.
 pub fn scene_figure<'a>(
     grid: &'a FieldGrid,
     scene: &'a Scene,
     plans: &[PlanResult],
-    scale: Scale,
+    style: &Style,
 ) -> FieldFigure<'a> {
     let mut figure = FieldFigure::new(grid);
     figure.obstacles = &scene.obstacles;
     figure.start = Some(scene.start);
     figure.goal = Some(scene.goal);
     figure.title = format!("Total potential Uₜ — scene {}", scene.name);
-    figure.colorbar_label = potential_label(scale);
+    figure.colorbar_label = potential_label(style.scale);
+    if style.layers.contains(Layer::Markers) {
+        figure.markers.extend(critical_markers(scene, grid));
+    }
     for result in plans {
         figure.paths.push(PathOverlay {
             label: plan_label(result),
@@ -67,4 +87,28 @@ pub fn scene_figure<'a>(
         }
     }
     figure
+}
+
+/// Saddles and non-goal minima of the drawn field (maxima sit on point obstacles, which are
+/// drawn already).
+fn critical_markers(scene: &Scene, grid: &FieldGrid) -> Vec<Marker> {
+    let near_goal = grid.spec.cell_size().max_element();
+    critical::find(scene, grid)
+        .into_iter()
+        .filter_map(|p| {
+            let position = DVec2::from(p.position);
+            let (kind, label) = match p.kind {
+                StationaryKind::Saddle => (MarkerKind::Saddle, "saddle"),
+                StationaryKind::Minimum if position.distance(scene.goal) > near_goal => {
+                    (MarkerKind::Minimum, "local minimum")
+                }
+                _ => return None,
+            };
+            Some(Marker {
+                position,
+                kind,
+                label: label.into(),
+            })
+        })
+        .collect()
 }

@@ -21,7 +21,24 @@ pub fn render_tiled(
     frame: &PreparedFrame,
     tile: u32,
 ) -> Result<RgbaImage, RenderError> {
-    let (width, height) = (frame.width, frame.height);
+    render_tiles(
+        ctx,
+        [frame.width, frame.height],
+        tile,
+        |encoder, view, size, origin| renderer.draw(&ctx.queue, encoder, view, size, origin, frame),
+    )
+}
+
+/// Reads back a `size` image drawn a tile at a time by `draw(encoder, target, tile_size,
+/// tile_origin)`, which records passes into a [`FORMAT`] target of `tile_size` showing the part
+/// of the figure at `tile_origin`. Any renderer that can draw a tile shares this readback.
+pub fn render_tiles(
+    ctx: &GpuContext,
+    size: [u32; 2],
+    tile: u32,
+    mut draw: impl FnMut(&mut wgpu::CommandEncoder, &wgpu::TextureView, [u32; 2], [u32; 2]),
+) -> Result<RgbaImage, RenderError> {
+    let [width, height] = size;
     let tile = tile.clamp(
         1,
         ctx.device.limits().max_texture_dimension_2d.min(MAX_TILE),
@@ -58,7 +75,7 @@ pub fn render_tiled(
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("figure tile"),
                 });
-            renderer.draw(&ctx.queue, &mut encoder, &view, [tw, th], [x0, y0], frame);
+            draw(&mut encoder, &view, [tw, th], [x0, y0]);
             encoder.copy_texture_to_buffer(
                 wgpu::TexelCopyTextureInfo {
                     texture: &target,

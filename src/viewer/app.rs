@@ -79,8 +79,16 @@ impl ViewerError {
     }
 }
 
+/// What a viewer session ended with: the scene as edited, its last plan, and (for
+/// `--bench-frames`) the frame times.
+pub struct Session {
+    pub scene: crate::scene::Scene,
+    pub plan: crate::planner::PlanResult,
+    pub frame_times: FrameTimes,
+}
+
 /// Opens the window and runs until it is closed (or the screenshot / benchmark is done).
-pub fn run(state: ViewerState, options: ViewOptions) -> Result<FrameTimes, ViewerError> {
+pub fn run(state: ViewerState, options: ViewOptions) -> Result<Session, ViewerError> {
     if cfg!(target_os = "linux")
         && std::env::var_os("DISPLAY").is_none()
         && std::env::var_os("WAYLAND_DISPLAY").is_none()
@@ -92,14 +100,16 @@ pub fn run(state: ViewerState, options: ViewOptions) -> Result<FrameTimes, Viewe
     event_loop
         .run_app(&mut app)
         .map_err(|e| ViewerError::Surface(e.to_string()))?;
-    match app.error {
-        Some(e) => Err(e),
-        None => Ok(FrameTimes({
-            let mut t = app.frame_times;
-            t.sort_by(f64::total_cmp);
-            t
-        })),
+    if let Some(e) = app.error {
+        return Err(e);
     }
+    let mut times = app.frame_times;
+    times.sort_by(f64::total_cmp);
+    Ok(Session {
+        scene: app.state.scene,
+        plan: app.state.plan,
+        frame_times: FrameTimes(times),
+    })
 }
 
 /// Everything that exists only once the window does.
@@ -131,8 +141,11 @@ struct App {
     error: Option<ViewerError>,
 }
 
-/// Grid cells per window pixel: the heatmap is smooth at half resolution and costs a quarter.
+/// Grid cells per window pixel: the heatmap is smooth at half resolution and costs a quarter;
+/// while something is being dragged a coarser grid keeps the frame rate up, and the fine one
+/// comes back on release.
 const GRID_PER_PIXEL: f64 = 0.5;
+const DRAG_GRID_PER_PIXEL: f64 = 0.25;
 /// Mouse moves a scripted drag is split into.
 const DRAG_STEPS: usize = 8;
 
@@ -258,7 +271,12 @@ impl App {
     fn refresh_field(&mut self) -> Result<(), ViewerError> {
         let g = self.gfx.as_ref().expect("the window is open");
         let size = g.window.inner_size();
-        let cells = |px: u32| ((px as f64 * GRID_PER_PIXEL) as u32).clamp(16, 1024);
+        let per_pixel = if self.state.is_dragging() {
+            DRAG_GRID_PER_PIXEL
+        } else {
+            GRID_PER_PIXEL
+        };
+        let cells = |px: u32| ((px as f64 * per_pixel) as u32).clamp(16, 1024);
         let spec = GridSpec::new(
             self.state.camera.view,
             cells(size.width),
@@ -280,13 +298,11 @@ impl App {
             .expect("the field is computed before drawing");
         let scene = &self.state.scene;
         let plans = std::slice::from_ref(&self.state.plan);
-        let mut figure = scene_figure(grid, scene, plans, self.state.style.scale);
-        figure.title = format!(
-            "{} — {} ({})",
-            scene.name, scene.field.mode, scene.field.direction
-        );
+        let figure = scene_figure(grid, scene, plans, &self.state.style);
         let mut list = field_draw_list(&figure, &self.state.style, width, height)?;
-        self.add_status(&mut list);
+        if self.state.show_status {
+            self.add_status(&mut list);
+        }
         if self.state.show_help {
             add_help(&mut list);
         }
@@ -308,7 +324,7 @@ impl App {
                 "length {:.1}   to goal {:.1}   clearance {:.1}   turning {:.2} rad",
                 r.path_length, r.distance_to_goal, clearance, r.turning
             ),
-            "? for keys".to_string(),
+            "? keys   t hide this box".to_string(),
         ];
         let size = 13.0;
         let box_rect = Rect {

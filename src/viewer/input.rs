@@ -35,6 +35,7 @@ pub const KEYMAP: &[(&str, &str)] = &[
     ),
     ("r", "reset the view"),
     ("i / w", "save a screenshot / the scene (TOML)"),
+    ("t", "show or hide the outcome box"),
     ("?", "this help"),
     ("q, esc", "quit"),
 ];

@@ -44,6 +44,8 @@ pub struct ViewerState {
     pub camera: Camera,
     pub style: Style,
     pub show_help: bool,
+    /// The box with the plan's outcome and metrics.
+    pub show_status: bool,
     /// The latest plan of the current scene, mode and direction.
     pub plan: PlanResult,
     cursor: DVec2,
@@ -63,6 +65,7 @@ impl ViewerState {
             scene,
             style,
             show_help: false,
+            show_status: true,
             plan,
             cursor: DVec2::ZERO,
             drag: None,
@@ -82,7 +85,8 @@ impl ViewerState {
                 modifier,
             } => self.press(modifier, plot, &mut response),
             Input::Button { pressed: false, .. } => {
-                self.drag = None;
+                // The drag drew a coarse field; the fine one is due now.
+                response.field_changed = self.drag.take().is_some();
                 false
             }
             Input::Wheel(lines) => {
@@ -104,6 +108,11 @@ impl ViewerState {
         }
         response.redraw |= response.field_changed || scene_changed;
         response
+    }
+
+    /// Whether the pointer is dragging a handle or the view.
+    pub fn is_dragging(&self) -> bool {
+        self.drag.is_some()
     }
 
     fn world_cursor(&self, plot: Rect) -> DVec2 {
@@ -198,6 +207,11 @@ impl ViewerState {
             'r' => {
                 self.camera = Camera::fit(self.scene.bounds);
                 response.field_changed = true;
+                return false;
+            }
+            't' => {
+                self.show_status = !self.show_status;
+                response.redraw = true;
                 return false;
             }
             '?' => {

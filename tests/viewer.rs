@@ -1,0 +1,208 @@
+//! The viewer end to end, in a real window: on the display CI starts (Xvfb), or on one these
+//! tests start themselves when none is set. No Xvfb and no display is a failure, not a skip.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command as Process, Stdio};
+use std::sync::OnceLock;
+
+use assert_cmd::Command;
+use vortex_apf::planner::{plan, Outcome};
+use vortex_apf::render::compare_images;
+use vortex_apf::render::png::read_image;
+use vortex_apf::Scene;
+
+/// A display for the whole test binary: `$DISPLAY`, or an Xvfb started here. A small shell
+/// watchdog stops that Xvfb once this process is gone, since statics are never dropped.
+fn display() -> &'static str {
+    static DISPLAY: OnceLock<String> = OnceLock::new();
+    DISPLAY.get_or_init(|| {
+        if let Ok(d) = std::env::var("DISPLAY") {
+            return d;
+        }
+        let number = 90 + std::process::id() % 500;
+        let watchdog = format!(
+            "Xvfb :{number} -screen 0 1600x1200x24 -nolisten tcp >/dev/null 2>&1 & x=$!; \
+             while kill -0 {} 2>/dev/null && kill -0 $x 2>/dev/null; do sleep 1; done; kill $x 2>/dev/null",
+            std::process::id()
+        );
+        assert!(
+            Process::new("sh").arg("-c").arg("command -v Xvfb").status().is_ok_and(|s| s.success()),
+            "the viewer tests need Xvfb (apt-get install xvfb) or a DISPLAY"
+        );
+        Process::new("sh")
+            .arg("-c")
+            .arg(watchdog)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("sh starts");
+        let socket = format!("/tmp/.X11-unix/X{number}");
+        for _ in 0..100 {
+            if Path::new(&socket).exists() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        assert!(Path::new(&socket).exists(), "Xvfb did not start on :{number}");
+        format!(":{number}")
+    })
+}
+
+fn viewer() -> Command {
+    let mut cmd = Command::cargo_bin("vortex-apf").unwrap();
+    cmd.env("DISPLAY", display());
+    cmd
+}
+
+fn workdir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-viewer-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn the_window_shows_what_render_draws() {
+    let dir = workdir("match");
+    let shot = dir.join("window.png");
+    let script = dir.join("hide-status.txt");
+    std::fs::write(&script, "0 key t\n").unwrap();
+    let out = viewer()
+        .args(["view", "--size", "800x600", "--frames", "3"])
+        .args([
+            "--screenshot",
+            shot.to_str().unwrap(),
+            "--script",
+            script.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    // The viewer's grid is half the window's resolution over the scene's bounds.
+    let rendered = dir.join("render.png");
+    let out = Command::cargo_bin("vortex-apf")
+        .unwrap()
+        .args([
+            "render",
+            "--size",
+            "800x600",
+            "--grid",
+            "400x300",
+            "--out",
+            rendered.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let comparison =
+        compare_images(&read_image(&rendered).unwrap(), &read_image(&shot).unwrap()).unwrap();
+    assert!(
+        comparison.mean <= 0.003 && comparison.visible_fraction <= 0.001,
+        "window and render differ: FLIP mean {}, {} of pixels",
+        comparison.mean,
+        comparison.visible_fraction
+    );
+}
+
+#[test]
+fn a_scripted_drag_frees_the_conventional_robot() {
+    let dir = workdir("drag");
+    let script = dir.join("drag.txt");
+    let saved = dir.join("edited.toml");
+    // Obstacle 2 sits on the start–goal line; drag it off, then save the scene.
+    std::fs::write(&script, "0 drag 200 200 235 245\n50 key w\n").unwrap();
+    let out = viewer()
+        .args([
+            "--set",
+            "field.mode=conventional",
+            "view",
+            "--size",
+            "640x480",
+        ])
+        .args([
+            "--screenshot",
+            dir.join("after.png").to_str().unwrap(),
+            "--frames",
+            "2",
+        ])
+        .args([
+            "--script",
+            script.to_str().unwrap(),
+            "--scene-out",
+            saved.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let mut before = Scene::default_scene();
+    before.field.mode = vortex_apf::FieldMode::Conventional;
+    assert_eq!(plan(&before).outcome, Outcome::Trapped);
+
+    let edited = Scene::load(Some(saved.to_str().unwrap()), &[]).unwrap();
+    let moved = edited.obstacles[1].centroid();
+    assert!(
+        moved.distance(glam::DVec2::new(235.0, 245.0)) < 1.0,
+        "obstacle 2 is at {moved}"
+    );
+    let after = plan(&edited);
+    assert_eq!(
+        after.outcome,
+        Outcome::Reached,
+        "the planner frees the robot once obstacle 2 is off the line"
+    );
+    assert!(
+        stdout.contains("conventional: reached"),
+        "the viewer's last plan: {stdout}"
+    );
+}
+
+#[test]
+fn no_display_is_a_clear_error() {
+    let out = Command::cargo_bin("vortex-apf")
+        .unwrap()
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .arg("view")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("render"),
+        "{stderr}"
+    );
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+}
+
+#[test]
+fn bad_scripts_are_refused_before_a_window_opens() {
+    let dir = workdir("bad-script");
+    let script = dir.join("bad.txt");
+    std::fs::write(&script, "0 move 10 10\n5 fly 3\n").unwrap();
+    let out = viewer()
+        .args(["view", "--script", script.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("bad.txt:2: unknown event `fly`"),
+        "{stderr}"
+    );
+}
