@@ -11,10 +11,10 @@ use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::overlays::{plan_modes, scene_figure};
 use crate::render::png::{check_output_path, read_image};
 use crate::render::{
-    check_size, compare_images, field_draw_list, offscreen, write_png_atomic, Colormap,
-    FigureRenderer, Layer, Layers, Limits, RenderError, Scale, Style,
+    check_size, compare_images, field_draw_list, offscreen, write_png_atomic, FigureRenderer,
+    Layer, RenderError, Style,
 };
-use crate::scene::{FieldMode, Scene};
+use crate::scene::{FieldMode, RenderSettings, Scene};
 
 /// Grid cells along the plot's longer side by default: about one per pixel, capped.
 const MAX_DEFAULT_GRID: u32 = 1024;
@@ -32,12 +32,12 @@ pub struct RenderArgs {
     /// endpoints, paths, markers, axes, colorbar, title, legend; also `all`, `none`.
     #[arg(long, value_name = "LIST")]
     pub layers: Option<String>,
-    /// viridis, magma, inferno, plasma, cividis, or bluered (diverging).
-    #[arg(long, default_value = "viridis")]
-    pub colormap: String,
-    /// How potential maps to colour: linear, log or asinh.
-    #[arg(long, default_value = "log")]
-    pub scale: String,
+    /// viridis (default), magma, inferno, plasma, cividis, or bluered (diverging).
+    #[arg(long)]
+    pub colormap: Option<String>,
+    /// How potential maps to colour: linear, log (default) or asinh.
+    #[arg(long)]
+    pub scale: Option<String>,
     /// Colour limits: percentiles `p1,p99` (the default) or values `0,5000`.
     #[arg(long, value_name = "LO,HI")]
     pub limits: Option<String>,
@@ -72,23 +72,13 @@ fn parse_request(scene: &Scene, args: &RenderArgs) -> Result<RenderRequest, Rend
             "--tile must be at least 1 pixel".into(),
         ));
     }
-    let style = Style {
-        layers: args
-            .layers
-            .as_deref()
-            .map(Layers::parse)
-            .transpose()?
-            .unwrap_or_default(),
-        colormap: args.colormap.parse::<Colormap>()?,
-        scale: args.scale.parse::<Scale>()?,
-        limits: args
-            .limits
-            .as_deref()
-            .map(str::parse::<Limits>)
-            .transpose()?
-            .unwrap_or_default(),
-        ..Style::default()
-    };
+    // The command line wins over the scene file's [render] section, key by key.
+    let style = scene.render.style(&RenderSettings {
+        layers: args.layers.clone(),
+        colormap: args.colormap.clone(),
+        scale: args.scale.clone(),
+        limits: args.limits.clone(),
+    })?;
     let modes = match &args.modes {
         None => vec![scene.field.mode],
         Some(list) => list

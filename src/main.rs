@@ -506,7 +506,8 @@ fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
             .unwrap_or_else(|| PathBuf::from(format!("{}-edited.toml", scene.name))),
     };
     let bench = options.bench_frames;
-    let state = vortex_apf::viewer::state::ViewerState::new(scene, render::Style::default());
+    let style = scene.render.style(&scene::RenderSettings::default())?;
+    let state = vortex_apf::viewer::state::ViewerState::new(scene, style);
     let session = vortex_apf::viewer::app::run(state, options)?;
     let times = &session.frame_times;
     if let Some(n) = bench {

@@ -120,6 +120,7 @@ impl RandomSceneSpec {
                 stall_window: 12,
             },
             obstacles,
+            render: Default::default(),
         }
     }
 }

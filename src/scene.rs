@@ -11,6 +11,8 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry;
+use crate::render::style::{Colormap, Layers, Limits, Scale, Style};
+use crate::render::RenderError;
 
 /// The built-in scenes, embedded in the binary. The first one is the default.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
@@ -224,6 +226,46 @@ pub struct Scene {
     pub field: FieldConfig,
     pub planner: PlannerConfig,
     pub obstacles: Vec<Obstacle>,
+    /// How figures of this scene look unless the command line says otherwise.
+    pub render: RenderSettings,
+}
+
+/// The scene file's `[render]` section: text in the command line's own syntax, checked when the
+/// scene is read, so `render`, `figures` and `view` start from the same look.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSettings {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layers: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub colormap: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<String>,
+}
+
+impl RenderSettings {
+    /// The style these settings describe, with `overrides` (the command line's) taking
+    /// precedence key by key.
+    pub fn style(&self, overrides: &RenderSettings) -> Result<Style, RenderError> {
+        let pick =
+            |cli: &Option<String>, file: &Option<String>| cli.clone().or_else(|| file.clone());
+        let mut style = Style::default();
+        if let Some(layers) = pick(&overrides.layers, &self.layers) {
+            style.layers = Layers::parse(&layers)?;
+        }
+        if let Some(colormap) = pick(&overrides.colormap, &self.colormap) {
+            style.colormap = colormap.parse::<Colormap>()?;
+        }
+        if let Some(scale) = pick(&overrides.scale, &self.scale) {
+            style.scale = scale.parse::<Scale>()?;
+        }
+        if let Some(limits) = pick(&overrides.limits, &self.limits) {
+            style.limits = limits.parse::<Limits>()?;
+        }
+        Ok(style)
+    }
 }
 
 /// What went wrong while reading a scene. `Display` gives the one-line message users see.
@@ -272,6 +314,12 @@ mod raw {
         pub planner: Planner,
         #[serde(default)]
         pub obstacles: Vec<Obstacle>,
+        #[serde(default, skip_serializing_if = "is_default")]
+        pub render: RenderSettings,
+    }
+
+    fn is_default(r: &RenderSettings) -> bool {
+        *r == RenderSettings::default()
     }
 
     #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -484,6 +532,7 @@ impl Scene {
                 stall_window: self.planner.stall_window as i64,
             },
             obstacles,
+            render: self.render.clone(),
         }
     }
 
@@ -641,6 +690,23 @@ impl Scene {
             });
         }
 
+        let r = &raw.render;
+        let check = |key: &str, result: Result<(), RenderError>| {
+            result.map_err(|e| invalid(key, e.to_string()))
+        };
+        if let Some(v) = &r.layers {
+            check("render.layers", Layers::parse(v).map(drop))?;
+        }
+        if let Some(v) = &r.colormap {
+            check("render.colormap", v.parse::<Colormap>().map(drop))?;
+        }
+        if let Some(v) = &r.scale {
+            check("render.scale", v.parse::<Scale>().map(drop))?;
+        }
+        if let Some(v) = &r.limits {
+            check("render.limits", v.parse::<Limits>().map(drop))?;
+        }
+
         let scene = Scene {
             name: raw.name,
             bounds,
@@ -653,6 +719,7 @@ impl Scene {
             },
             planner,
             obstacles,
+            render: raw.render,
         };
         for (key, p) in [("start", start), ("goal", goal)] {
             if let Some(i) = scene.obstacle_containing(p) {
