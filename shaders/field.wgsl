@@ -256,7 +256,7 @@ fn start(q: vec2<f32>) -> Sample {
 }
 
 // Every obstacle for every cell: the reference kernel for `--all-pairs`.
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn field_all_pairs(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.width || id.y >= params.tile_rows {
         return;
@@ -270,7 +270,7 @@ fn field_all_pairs(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 // Only the obstacles registered in the cell's bin: every obstacle whose support reaches the bin.
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn field_binned(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.width || id.y >= params.tile_rows {
         return;

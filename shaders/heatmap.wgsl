@@ -9,7 +9,7 @@ struct Heatmap {
     contour_first: f32,
     contour_spacing: f32,
     contour_width: f32,
-    // bit 0: fill with colours; bit 1: draw contours.
+    // bit 0: fill with colours; bit 1: draw contours; bit 2: the values are packed colours.
     flags: u32,
     contour_color: vec4<f32>,
 }
@@ -68,8 +68,20 @@ fn lookup(t: f32) -> vec3<f32> {
     return mix(a, b, x - floor(x));
 }
 
+// The colour packed as r·65536 + g·256 + b in the cell under `uv`, with no interpolation.
+fn raster_color(uv: vec2<f32>) -> vec4<f32> {
+    let size = vec2<i32>(heat.grid_size);
+    let cell = clamp(vec2<i32>(floor(vec2<f32>(uv.x, 1.0 - uv.y) * heat.grid_size)), vec2<i32>(0), size - vec2<i32>(1));
+    let packed = u32(textureLoad(values, cell, 0).r);
+    let rgb = vec3<f32>(f32((packed >> 16u) & 255u), f32((packed >> 8u) & 255u), f32(packed & 255u)) / 255.0;
+    return vec4<f32>(rgb, 1.0);
+}
+
 @fragment
 fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
+    if (heat.flags & 4u) != 0u {
+        return output(raster_color(in.uv));
+    }
     var s: f32;
     if in.is_colorbar == 1u {
         s = mix(heat.high, heat.low, in.uv.y);

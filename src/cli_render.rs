@@ -14,7 +14,7 @@ use crate::render::{
     check_size, compare_images, field_draw_list, offscreen, write_png_atomic, FigureRenderer,
     Layer, RenderError, Style,
 };
-use crate::scene::{FieldMode, RenderSettings, Scene};
+use crate::scene::{parse_mode_list, FieldMode, RenderSettings, Scene};
 
 /// Grid cells along the plot's longer side by default: about one per pixel, capped.
 const MAX_DEFAULT_GRID: u32 = 1024;
@@ -81,21 +81,7 @@ fn parse_request(scene: &Scene, args: &RenderArgs) -> Result<RenderRequest, Rend
     })?;
     let modes = match &args.modes {
         None => vec![scene.field.mode],
-        Some(list) => list
-            .split(',')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .map(|name| {
-                FieldMode::ALL
-                    .into_iter()
-                    .find(|m| m.name() == name)
-                    .ok_or_else(|| {
-                        RenderError::BadInput(format!(
-                            "unknown mode `{name}` (expected conventional, vortex or hybrid)"
-                        ))
-                    })
-            })
-            .collect::<Result<_, _>>()?,
+        Some(list) => parse_mode_list(list).map_err(RenderError::BadInput)?,
     };
     Ok(RenderRequest {
         width,

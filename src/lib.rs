@@ -6,6 +6,7 @@
 pub mod astar;
 pub mod basins;
 pub mod bench;
+pub mod cli_basins;
 pub mod cli_render;
 pub mod critical;
 pub mod export;

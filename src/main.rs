@@ -7,7 +7,6 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
-use vortex_apf::cli_render;
 use vortex_apf::export::ExportFormat;
 use vortex_apf::grid::{Backend, GridSpec};
 use vortex_apf::output::{prepare_output_dir, write_atomic, OutputError};
@@ -19,6 +18,7 @@ use vortex_apf::sweep::{self, SweepConfig};
 use vortex_apf::viewer::app::{ViewOptions, ViewerError};
 use vortex_apf::viewer::script::ScriptError;
 use vortex_apf::{bench, critical, export, gpu, grid, overlays};
+use vortex_apf::{cli_basins, cli_render};
 
 #[derive(Parser)]
 #[command(
@@ -71,6 +71,9 @@ enum Command {
     Compare(cli_render::CompareArgs),
     /// Open an interactive window on the field; drag start, goal and obstacles to replan live.
     View(ViewArgs),
+    /// Start a robot in every cell and map where each mode reaches the goal, gets trapped,
+    /// orbits or collides.
+    Basins(cli_basins::BasinsArgs),
 }
 
 #[derive(Args)]
@@ -143,9 +146,7 @@ fn parse_shape(s: &str) -> Result<ShapeKind, String> {
 }
 
 fn parse_mode(s: &str) -> Result<FieldMode, String> {
-    FieldMode::ALL
-        .into_iter()
-        .find(|m| m.name() == s)
+    FieldMode::parse(s)
         .ok_or_else(|| format!("unknown mode `{s}` (expected conventional, vortex or hybrid)"))
 }
 
@@ -197,6 +198,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Scenes(args) => run_scenes(args),
         Command::Sweep(args) => run_sweep(args),
         Command::View(args) => run_view(&cli.global, args),
+        Command::Basins(args) => cli_basins::run_basins(&load_scene(&cli.global)?, &args),
         Command::Info(args) => run_info(args),
         Command::Critical(args) => run_critical(&cli.global, args),
         Command::Export(args) => run_export(&cli.global, args),

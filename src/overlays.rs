@@ -4,11 +4,13 @@
 
 use glam::DVec2;
 
+use crate::basins::{outcome_color, BasinMap};
 use crate::critical;
 use crate::field::StationaryKind;
 use crate::grid::FieldGrid;
+use crate::planner::Outcome;
 use crate::planner::{self, PlanResult};
-use crate::render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay};
+use crate::render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay, Raster};
 use crate::render::style::{Layer, Rgba, Scale, Style, SERIES_COLORS};
 use crate::scene::{Direction, FieldMode, Scene};
 
@@ -111,4 +113,41 @@ fn critical_markers(scene: &Scene, grid: &FieldGrid) -> Vec<Marker> {
             })
         })
         .collect()
+}
+
+/// A basin map of `scene` as a figure: cells coloured by outcome over the scene's bodies, start
+/// and goal. `extent` gives the figure its axes (its values are not drawn).
+pub fn basin_figure<'a>(
+    extent: &'a FieldGrid,
+    scene: &'a Scene,
+    map: &BasinMap,
+) -> FieldFigure<'a> {
+    let mut figure = FieldFigure::new(extent);
+    figure.obstacles = &scene.obstacles;
+    figure.goal = Some(scene.goal);
+    let setup = if scene.field.mode.has_vortex() {
+        format!("{} ({})", scene.field.mode, scene.field.direction)
+    } else {
+        scene.field.mode.to_string()
+    };
+    figure.title = format!("Basins — {setup}");
+    figure.raster = Some(Raster {
+        width: map.spec.width,
+        height: map.spec.height,
+        colors: map.colors(scene.planner.max_iterations),
+    });
+    let shares = map.shares();
+    figure.swatches = Outcome::ALL
+        .iter()
+        .zip(shares)
+        .map(|(&o, share)| {
+            let [r, g, b] = outcome_color(o);
+            let label = format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share);
+            (
+                label,
+                [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0],
+            )
+        })
+        .collect();
+    figure
 }

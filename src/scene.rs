@@ -72,6 +72,10 @@ impl FieldMode {
         FieldMode::Hybrid,
     ];
 
+    pub fn parse(name: &str) -> Option<FieldMode> {
+        FieldMode::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             FieldMode::Conventional => "conventional",
@@ -89,6 +93,24 @@ impl FieldMode {
     pub fn has_repulsion(self) -> bool {
         self != FieldMode::Vortex
     }
+}
+
+/// A comma-separated list of modes, as `--modes` takes it; the error is a sentence.
+pub fn parse_mode_list(list: &str) -> Result<Vec<FieldMode>, String> {
+    let modes = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|name| {
+            FieldMode::parse(name).ok_or_else(|| {
+                format!("unknown mode `{name}` (expected conventional, vortex or hybrid)")
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if modes.is_empty() {
+        return Err("--modes needs at least one mode".into());
+    }
+    Ok(modes)
 }
 
 impl Direction {

@@ -21,7 +21,7 @@ use crate::scene::{AttractiveLaw, Direction, FieldMode, Scene, Shape};
 pub const SHADER: &str = include_str!("../../shaders/field.wgsl");
 
 /// Workgroup size of both entry points (`@workgroup_size(8, 8)`).
-const WORKGROUP: u32 = 8;
+const WORKGROUP: u32 = 16;
 /// Largest output binding, whatever the adapter allows: bounds GPU memory to about
 /// 2 slots × (3 outputs + 3 staging planes) × this.
 const MAX_TILE_BYTES: u64 = 32 << 20;
@@ -215,10 +215,15 @@ struct Tiling {
 impl FieldPipeline {
     pub fn new(ctx: &GpuContext) -> FieldPipeline {
         let device = &ctx.device;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("field.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
+        let module = unsafe {
+            device.create_shader_module_trusted(
+                wgpu::ShaderModuleDescriptor {
+                    label: Some("field.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+                },
+                wgpu::ShaderRuntimeChecks::unchecked(),
+            )
+        };
         let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::COMPUTE,

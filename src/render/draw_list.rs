@@ -65,6 +65,9 @@ pub struct HeatmapLayer {
     pub high: f32,
     /// Whether the colours are drawn (off: contours alone over the background).
     pub fill: bool,
+    /// The values are opaque colours, r·65536 + g·256 + b (exact in f32), drawn cell by cell
+    /// without interpolation: categorical maps such as basins.
+    pub raster: bool,
     pub contours: Option<ContourStyle>,
 }
 
@@ -285,6 +288,15 @@ impl DrawList {
         let outline = (size / 9.0).max(1.0);
         match kind {
             MarkerShape::Disc => self.circle(at, r, color, outline, ink),
+            MarkerShape::Square => {
+                let side = Rect {
+                    x: at[0] - r,
+                    y: at[1] - r,
+                    w: size,
+                    h: size,
+                };
+                self.rect(side, color, outline, ink, 0.0);
+            }
             MarkerShape::Cross => {
                 for (dx, dy) in [(r, r), (r, -r)] {
                     let (a, b) = ([at[0] - dx, at[1] - dy], [at[0] + dx, at[1] + dy]);
@@ -306,6 +318,8 @@ impl DrawList {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MarkerShape {
     Disc,
+    /// A filled square: a colour swatch in a legend.
+    Square,
     Cross,
     Diamond,
 }

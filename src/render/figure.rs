@@ -15,11 +15,11 @@ use crate::geometry::signed_distance;
 use crate::grid::FieldGrid;
 use crate::scene::{Obstacle, Shape};
 
-const INK: Rgba = [0.12, 0.12, 0.12, 1.0];
+pub(super) const INK: Rgba = [0.12, 0.12, 0.12, 1.0];
 const BODY: Rgba = rgb8(0x2b, 0x2b, 0x2b);
-const START: Rgba = rgb8(0x2c, 0xa0, 0x2c);
-const GOAL: Rgba = rgb8(0x1f, 0x60, 0xd0);
-const HALO: Rgba = [0.08, 0.08, 0.08, 0.9];
+pub(super) const START: Rgba = rgb8(0x2c, 0xa0, 0x2c);
+pub(super) const GOAL: Rgba = rgb8(0x1f, 0x60, 0xd0);
+pub(super) const HALO: Rgba = [0.08, 0.08, 0.08, 0.9];
 
 /// A polyline in world coordinates, drawn in `color` and listed in the legend as `label`.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,7 +41,7 @@ pub enum MarkerKind {
 }
 
 impl MarkerKind {
-    fn look(self) -> (MarkerShape, Rgba) {
+    pub(super) fn look(self) -> (MarkerShape, Rgba) {
         match self {
             MarkerKind::Trap => (MarkerShape::Cross, rgb8(0xe4, 0x1a, 0x1c)),
             MarkerKind::Minimum => (MarkerShape::Disc, rgb8(0xff, 0xff, 0xff)),
@@ -69,6 +69,18 @@ pub struct FieldFigure<'a> {
     pub markers: Vec<Marker>,
     pub title: String,
     pub colorbar_label: String,
+    /// Drawn instead of the potential's heatmap when set (a categorical map), without a colorbar.
+    pub raster: Option<Raster>,
+    /// Legend entries for the raster's colours.
+    pub swatches: Vec<(String, Rgba)>,
+}
+
+/// Opaque colours over the grid's cells, row-major with row 0 at the bottom (world ymin).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Raster {
+    pub width: u32,
+    pub height: u32,
+    pub colors: Vec<[u8; 3]>,
 }
 
 impl<'a> FieldFigure<'a> {
@@ -83,6 +95,8 @@ impl<'a> FieldFigure<'a> {
             markers: Vec::new(),
             title: String::new(),
             colorbar_label: "potential".into(),
+            raster: None,
+            swatches: Vec::new(),
         }
     }
 }
@@ -174,7 +188,7 @@ pub fn field_draw_list(
         range.high,
         tick_target(height, &m) + 2,
     );
-    let colorbar = shows_colors && layers.contains(Layer::Colorbar);
+    let colorbar = shows_colors && fig.raster.is_none() && layers.contains(Layer::Colorbar);
     let axes = layers.contains(Layer::Axes);
     let title =
         (layers.contains(Layer::Title) && !fig.title.is_empty()).then_some(fig.title.as_str());
@@ -201,8 +215,22 @@ pub fn field_draw_list(
         INK
     };
 
-    // The heatmap and contours, and the colorbar's gradient.
-    if shows_colors || layers.contains(Layer::Contours) {
+    // The heatmap and contours, and the colorbar's gradient; or the raster in their place.
+    if let (Some(raster), true) = (&fig.raster, shows_colors) {
+        let pack = |c: &[u8; 3]| (c[0] as u32 * 65536 + c[1] as u32 * 256 + c[2] as u32) as f32;
+        list.heatmap = Some(HeatmapLayer {
+            width: raster.width,
+            height: raster.height,
+            values: raster.colors.iter().map(pack).collect(),
+            colormap: style.colormap,
+            low: 0.0,
+            high: 1.0,
+            fill: true,
+            raster: true,
+            contours: None,
+        });
+        list.heat_quads.push(HeatQuad::field(layout.plot));
+    } else if shows_colors || layers.contains(Layer::Contours) {
         let values = grid
             .potential
             .iter()
@@ -230,6 +258,7 @@ pub fn field_draw_list(
             low: range.low as f32,
             high: range.high as f32,
             fill: shows_colors,
+            raster: false,
             contours,
         });
         list.heat_quads.push(HeatQuad::field(layout.plot));
@@ -358,6 +387,11 @@ pub fn field_draw_list(
                 ));
             }
         }
+        entries.extend(
+            fig.swatches
+                .iter()
+                .map(|(label, color)| LegendEntry::marker(label, MarkerShape::Square, *color, INK)),
+        );
         if layers.contains(Layer::Markers) {
             for marker in &fig.markers {
                 if !entries.iter().any(|e| e.label == marker.label) {
@@ -595,7 +629,7 @@ fn draw_colorbar(
 }
 
 /// One legend row: a line sample or a marker, and its text.
-struct LegendEntry {
+pub(super) struct LegendEntry {
     label: String,
     symbol: LegendSymbol,
 }
@@ -606,13 +640,18 @@ enum LegendSymbol {
 }
 
 impl LegendEntry {
-    fn line(label: &str, color: Rgba) -> LegendEntry {
+    pub(super) fn line(label: &str, color: Rgba) -> LegendEntry {
         LegendEntry {
             label: label.to_string(),
             symbol: LegendSymbol::Line(color),
         }
     }
-    fn marker(label: &str, shape: MarkerShape, color: Rgba, outline: Rgba) -> LegendEntry {
+    pub(super) fn marker(
+        label: &str,
+        shape: MarkerShape,
+        color: Rgba,
+        outline: Rgba,
+    ) -> LegendEntry {
         LegendEntry {
             label: label.to_string(),
             symbol: LegendSymbol::Marker(shape, color, outline),
@@ -621,7 +660,7 @@ impl LegendEntry {
 }
 
 /// A boxed legend in the plot's corner that covers the fewest of `occupied`'s points.
-fn draw_legend(
+pub(super) fn draw_legend(
     list: &mut DrawList,
     entries: &[LegendEntry],
     plot: &Rect,

@@ -28,6 +28,8 @@ pub struct HeatmapUniform {
 
 const FILL: u32 = 1;
 const CONTOURS: u32 = 2;
+/// Values are packed colours, shown cell by cell (see `HeatmapLayer::raster`).
+const RASTER: u32 = 4;
 
 pub struct HeatmapPass {
     pipeline: wgpu::RenderPipeline,
@@ -137,6 +139,7 @@ impl HeatmapPass {
             contour_spacing: contours.map_or(1.0, |c| c.spacing),
             contour_width: contours.map_or(0.0, |c| c.width),
             flags: if layer.fill { FILL } else { 0 }
+                | if layer.raster { RASTER } else { 0 }
                 | if contours.is_some() { CONTOURS } else { 0 },
             contour_color: contours.map_or([0.0; 4], |c| c.color),
         };

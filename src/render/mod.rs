@@ -34,10 +34,12 @@ pub mod flow;
 mod heatmap_pass;
 pub mod layout;
 pub mod offscreen;
+pub mod panels;
 pub mod png;
 pub mod renderer;
 mod shape_pass;
 pub mod style;
+pub mod surface;
 pub mod text;
 mod text_pass;
 

@@ -142,6 +142,36 @@ impl FigureRenderer {
         origin: [u32; 2],
         frame: &PreparedFrame,
     ) {
+        let clear = wgpu::LoadOp::Clear(frame.background);
+        self.record(queue, encoder, target, target_size, origin, frame, clear);
+    }
+
+    /// [`FigureRenderer::draw`] over what the target already holds (its background is not
+    /// drawn): for labels and overlays on a picture another pass drew, such as a 3-D surface.
+    pub fn draw_over(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        target_size: [u32; 2],
+        origin: [u32; 2],
+        frame: &PreparedFrame,
+    ) {
+        let keep = wgpu::LoadOp::Load;
+        self.record(queue, encoder, target, target_size, origin, frame, keep);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        target_size: [u32; 2],
+        origin: [u32; 2],
+        frame: &PreparedFrame,
+        load: wgpu::LoadOp<wgpu::Color>,
+    ) {
         let viewport = Viewport {
             origin: origin.map(|v| v as f32),
             size: target_size.map(|v| v as f32),
@@ -156,7 +186,7 @@ impl FigureRenderer {
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(frame.background),
+                    load,
                     store: wgpu::StoreOp::Store,
                 },
             })],

@@ -1,0 +1,115 @@
+//! The `basins` command: a basin map per mode, drawn side by side, with each outcome's share.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use crate::basins::{basins_cpu, BasinMap};
+use crate::gpu::GpuContext;
+use crate::grid::{FieldGrid, GridSpec};
+use crate::overlays::basin_figure;
+use crate::planner::Outcome;
+use crate::render::panels::side_by_side;
+use crate::render::png::check_output_path;
+use crate::render::{render_field, write_png_atomic, Layer, Layers, RenderError, Scale, Style};
+use crate::scene::{parse_mode_list, FieldMode, Scene};
+
+#[derive(Debug, Clone, Args)]
+pub struct BasinsArgs {
+    /// Cells of the map (one robot starts at each cell centre).
+    #[arg(long, value_name = "WxH", default_value = "256x256")]
+    pub size: String,
+    /// Modes to map, one panel each, in the scene's direction.
+    #[arg(
+        long,
+        value_name = "LIST",
+        default_value = "conventional,vortex,hybrid"
+    )]
+    pub modes: String,
+    /// The PNG to write (replaced atomically; its folder must exist).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Print the shares as JSON: {mode: {outcome: share}}.
+    #[arg(long)]
+    pub json: bool,
+    /// Side of each panel in pixels.
+    #[arg(long, value_name = "PX", default_value_t = 640)]
+    pub panel: u32,
+}
+
+/// The basin maps of `scene` for each mode, traced with the CPU planner.
+pub fn basin_maps(scene: &Scene, spec: GridSpec, modes: &[FieldMode]) -> Vec<(Scene, BasinMap)> {
+    modes
+        .iter()
+        .map(|&mode| {
+            let mut s = scene.clone();
+            s.field.mode = mode;
+            let map = basins_cpu(&s, spec);
+            (s, map)
+        })
+        .collect()
+}
+
+pub fn run_basins(scene: &Scene, args: &BasinsArgs) -> anyhow::Result<()> {
+    let bad = |m: String| RenderError::BadInput(m);
+    let (w, h) = GridSpec::parse_size(&args.size).map_err(|e| bad(format!("--size: {e}")))?;
+    let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| bad(format!("--size: {e}")))?;
+    let modes = parse_mode_list(&args.modes).map_err(bad)?;
+    check_output_path(&args.out)?;
+    crate::render::check_size(args.panel * modes.len() as u32, args.panel)?;
+
+    let maps = basin_maps(scene, spec, &modes);
+    let ctx = GpuContext::headless()?;
+    let extent =
+        FieldGrid::zeroed(GridSpec::new(scene.bounds, 2, 2).map_err(|e| bad(e.to_string()))?);
+    let style = Style {
+        layers: Layers::NONE
+            .with(Layer::Heatmap)
+            .with(Layer::Obstacles)
+            .with(Layer::Endpoints)
+            .with(Layer::Axes)
+            .with(Layer::Title)
+            .with(Layer::Legend),
+        scale: Scale::Linear,
+        ..Style::default()
+    };
+    let panels = maps
+        .iter()
+        .map(|(s, map)| {
+            render_field(
+                &ctx,
+                &basin_figure(&extent, s, map),
+                &style,
+                args.panel,
+                args.panel,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    write_png_atomic(&side_by_side(&panels), &args.out)?;
+
+    if args.json {
+        let shares: BTreeMap<&str, BTreeMap<&str, f64>> = maps
+            .iter()
+            .map(|(s, map)| {
+                let by_outcome = Outcome::ALL
+                    .iter()
+                    .map(|o| o.name())
+                    .zip(map.shares())
+                    .collect();
+                (s.field.mode.name(), by_outcome)
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&shares)?);
+    } else {
+        for (s, map) in &maps {
+            let parts: Vec<String> = Outcome::ALL
+                .iter()
+                .zip(map.shares())
+                .map(|(o, share)| format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share))
+                .collect();
+            println!("{:<12} {}", s.field.mode.name(), parts.join(", "));
+        }
+    }
+    Ok(())
+}

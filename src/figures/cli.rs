@@ -1,0 +1,172 @@
+//! The `figures` command: its arguments, checked before any work starts, and the loop that
+//! draws the set under a progress bar and writes the report.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use super::study::Study;
+use super::{catalog, write_figure, FigureOptions, FigureSpec, Painter};
+use crate::grid::{Backend, GridSpec};
+use crate::output::prepare_output_dir;
+use crate::render::surface::{Clip, View};
+use crate::render::{check_size, RenderError, Scale};
+use crate::report;
+use crate::scene::Scene;
+
+#[derive(Debug, Clone, Args)]
+pub struct FiguresArgs {
+    /// Folder for the PNGs (and report.html); created if missing.
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    pub out_dir: PathBuf,
+    /// Also write report.html: the scene, every figure with its caption, and the planners'
+    /// outcomes, in one self-contained file.
+    #[arg(long)]
+    pub report: bool,
+    /// Size of one panel in pixels (two-panel figures are twice as wide).
+    #[arg(long, value_name = "WxH", default_value = "1200x900")]
+    pub size: String,
+    /// 3-D view: the camera's direction in degrees, counter-clockwise from +x seen from above.
+    #[arg(long, value_name = "DEG", default_value_t = -60.0, allow_negative_numbers = true)]
+    pub azimuth: f64,
+    /// 3-D view: the camera's height above the ground plane, in degrees (1 to 89).
+    #[arg(long, value_name = "DEG", default_value_t = 30.0)]
+    pub elevation: f64,
+    /// Where the 3-D surfaces stop rising: `auto` (each figure's own: none for the attractive
+    /// bowl, the 99th percentile where obstacles spike), `none`, a percentile `p95`, or a value.
+    #[arg(long, value_name = "CLIP", default_value = "auto")]
+    pub clip: String,
+    /// How surface heights follow the potential: linear or log.
+    #[arg(long, value_name = "SCALE", default_value = "linear")]
+    pub heights: String,
+    /// Field grid cells along the longer side for the 2-D figures.
+    #[arg(long, value_name = "CELLS", default_value_t = 512)]
+    pub grid: u32,
+    /// Mesh cells along the longer side for the 3-D surfaces.
+    #[arg(long, value_name = "CELLS", default_value_t = 200)]
+    pub mesh: u32,
+    /// Draw only these figures: names such as `fig4` or `comparison`, comma-separated.
+    #[arg(long, value_name = "LIST")]
+    pub only: Option<String>,
+}
+
+const GRID_RANGE: std::ops::RangeInclusive<u32> = 16..=4096;
+const MESH_RANGE: std::ops::RangeInclusive<u32> = 8..=1024;
+
+impl FiguresArgs {
+    fn options(&self) -> Result<FigureOptions, RenderError> {
+        let (w, h) = GridSpec::parse_size(&self.size)
+            .map_err(|e| RenderError::BadInput(format!("--size: {e}")))?;
+        check_size(w, h)?;
+        let cells = |value: u32, range: std::ops::RangeInclusive<u32>, flag: &str| {
+            if range.contains(&value) {
+                Ok(value)
+            } else {
+                Err(RenderError::BadInput(format!(
+                    "{flag} {value}: expected {} to {} cells",
+                    range.start(),
+                    range.end()
+                )))
+            }
+        };
+        let heights: Scale = self.heights.parse()?;
+        if heights == Scale::Asinh {
+            return Err(RenderError::BadInput(
+                "--heights asinh: expected linear or log".into(),
+            ));
+        }
+        Ok(FigureOptions {
+            size: (w, h),
+            grid: cells(self.grid, GRID_RANGE, "--grid")?,
+            mesh: cells(self.mesh, MESH_RANGE, "--mesh")?,
+            view: View::checked(self.azimuth, self.elevation)?,
+            clip: match self.clip.trim() {
+                "auto" => None,
+                text => Some(text.parse::<Clip>()?),
+            },
+            heights,
+        })
+    }
+
+    /// The catalog, or the part of it `--only` names.
+    fn selected(&self) -> Result<Vec<FigureSpec>, RenderError> {
+        let all = catalog();
+        let Some(list) = &self.only else {
+            return Ok(all);
+        };
+        let wanted: Vec<&str> = list
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
+        let matches = |spec: &FigureSpec, name: &str| {
+            spec.stem() == name || spec.stem().split('_').next() == Some(name)
+        };
+        if let Some(unknown) = wanted
+            .iter()
+            .find(|name| !all.iter().any(|s| matches(s, name)))
+        {
+            let names: Vec<&str> = all.iter().map(FigureSpec::stem).collect();
+            return Err(RenderError::BadInput(format!(
+                "--only: no figure `{unknown}` (expected some of: {})",
+                names.join(", ")
+            )));
+        }
+        Ok(all
+            .into_iter()
+            .filter(|s| wanted.iter().any(|name| matches(s, name)))
+            .collect())
+    }
+}
+
+/// Draws the figure set of `scene` into `--out-dir`, and the report with `--report`. The field
+/// grids come from `backend`; the drawing always needs a GPU adapter (a software one will do).
+pub fn run_figures(scene: &Scene, backend: Backend, args: &FiguresArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let options = args.options()?;
+    let specs = args.selected()?;
+    prepare_output_dir(&args.out_dir)?;
+    let painter = Painter::new(backend)?;
+    let study = Study::new(scene);
+
+    let steps = specs.len() as u64 + u64::from(args.report);
+    let bar = indicatif::ProgressBar::new(steps).with_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+            .expect("the progress template is valid")
+            .progress_chars("=> "),
+    );
+    let mut written = Vec::new();
+    for spec in &specs {
+        bar.set_message(spec.file);
+        written.push(write_figure(
+            &painter,
+            &study,
+            &options,
+            spec,
+            &args.out_dir,
+        )?);
+        bar.inc(1);
+    }
+    if args.report {
+        bar.set_message(report::FILE_NAME);
+        let about = report::About {
+            adapter: format!("{} ({})", painter.ctx.info.name, painter.ctx.info.backend),
+            options,
+        };
+        report::write(&args.out_dir, &study, &written, &about)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    eprintln!(
+        "wrote {} figure{}{} to {} in {:.1} s on {} ({})",
+        written.len(),
+        if written.len() == 1 { "" } else { "s" },
+        if args.report { " and report.html" } else { "" },
+        args.out_dir.display(),
+        started.elapsed().as_secs_f64(),
+        painter.ctx.info.name,
+        painter.ctx.info.backend
+    );
+    Ok(())
+}

@@ -1,0 +1,190 @@
+//! The paper's figure set: figures 1–8 and a comparison of every planner, drawn on the GPU from
+//! the same scene, planner and overlays as `render`, and optionally a self-contained report page
+//! ([`crate::report`]).
+//!
+//! A figure is a [`FigureSpec`]: a file name, a title, a drawing function and a caption written
+//! from the study's numbers. [`catalog`] lists them in order; a figure added there (the basin
+//! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
+
+mod cli;
+mod painter;
+mod paper;
+pub mod study;
+
+use std::path::Path;
+
+use image::RgbaImage;
+
+pub use cli::{run_figures, FiguresArgs};
+pub use painter::Painter;
+use study::Study;
+
+use crate::render::surface::{Clip, View};
+use crate::render::{write_png_atomic, RenderError, Scale};
+
+/// How the figures are drawn (the command line's settings).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FigureOptions {
+    /// One panel's size in pixels; two-panel figures are twice as wide.
+    pub size: (u32, u32),
+    /// Field grid cells along the longer side, for the 2-D figures.
+    pub grid: u32,
+    /// Mesh cells along the longer side, for the 3-D surfaces.
+    pub mesh: u32,
+    pub view: View,
+    /// Replaces every surface's own clip when set.
+    pub clip: Option<Clip>,
+    /// How the surfaces' heights follow the potential: linear or log.
+    pub heights: Scale,
+}
+
+impl Default for FigureOptions {
+    fn default() -> FigureOptions {
+        FigureOptions {
+            size: (1200, 900),
+            grid: 512,
+            mesh: 200,
+            view: View::default(),
+            clip: None,
+            heights: Scale::Linear,
+        }
+    }
+}
+
+/// Draws one figure.
+pub type DrawFn = fn(&Painter, &Study, &FigureOptions) -> Result<RgbaImage, RenderError>;
+/// Writes one figure's caption from the study's numbers.
+pub type CaptionFn = fn(&Study) -> String;
+
+/// One figure of the set.
+pub struct FigureSpec {
+    /// The PNG's name in the output folder.
+    pub file: &'static str,
+    /// What the report calls it, e.g. "Figure 4. The SAROG local minimum".
+    pub title: &'static str,
+    pub draw: DrawFn,
+    pub caption: CaptionFn,
+}
+
+impl FigureSpec {
+    /// The file name without `.png`, which `--only` matches (also its `figN` prefix).
+    pub fn stem(&self) -> &'static str {
+        self.file.trim_end_matches(".png")
+    }
+}
+
+impl FigureSpec {
+    fn new(file: &'static str, title: &'static str, draw: DrawFn, caption: CaptionFn) -> Self {
+        FigureSpec {
+            file,
+            title,
+            draw,
+            caption,
+        }
+    }
+}
+
+/// The figures in the order the report shows them.
+pub fn catalog() -> Vec<FigureSpec> {
+    use paper::*;
+    vec![
+        FigureSpec::new(
+            "fig1_attractive.png",
+            "Figure 1. Attractive potential",
+            attractive,
+            attractive_caption,
+        ),
+        FigureSpec::new(
+            "fig2_repulsive.png",
+            "Figure 2. Repulsive potential",
+            repulsive,
+            repulsive_caption,
+        ),
+        FigureSpec::new(
+            "fig3_total.png",
+            "Figure 3. Total potential",
+            total,
+            total_caption,
+        ),
+        FigureSpec::new(
+            "fig4_sarog_minimum.png",
+            "Figure 4. The SAROG local minimum",
+            sarog,
+            sarog_caption,
+        ),
+        FigureSpec::new(
+            "fig5_vortex_direction.png",
+            "Figure 5. Vortex field direction",
+            vortex_direction,
+            vortex_direction_caption,
+        ),
+        FigureSpec::new(
+            "fig6_configuration.png",
+            "Figure 6. Configuration space",
+            configuration,
+            configuration_caption,
+        ),
+        FigureSpec::new(
+            "fig7_conventional.png",
+            "Figure 7. Path of conventional APF",
+            conventional,
+            conventional_caption,
+        ),
+        FigureSpec::new(
+            "fig8_vortex.png",
+            "Figure 8. Paths of APF with the vortex field",
+            vortex,
+            vortex_caption,
+        ),
+        FigureSpec::new(
+            "comparison.png",
+            "Comparison of every planner",
+            comparison,
+            comparison_caption,
+        ),
+    ]
+}
+
+/// A figure as written: where, and what the report says about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WrittenFigure {
+    pub file: &'static str,
+    pub title: &'static str,
+    pub caption: String,
+}
+
+/// Draws `spec` and writes it into `dir` atomically. Errors name the file.
+pub fn write_figure(
+    painter: &Painter,
+    study: &Study,
+    options: &FigureOptions,
+    spec: &FigureSpec,
+    dir: &Path,
+) -> Result<WrittenFigure, RenderError> {
+    let name = |e: RenderError| match e {
+        RenderError::BadInput(message) => RenderError::BadInput(format!("{}: {message}", spec.file)),
+        other => other,
+    };
+    let image = (spec.draw)(painter, study, options).map_err(name)?;
+    write_png_atomic(&image, &dir.join(spec.file))?;
+    Ok(WrittenFigure {
+        file: spec.file,
+        title: spec.title,
+        caption: (spec.caption)(study),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_catalog_has_the_papers_figures_in_order() {
+        let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
+        assert_eq!(files.len(), 9);
+        for (i, file) in files.iter().take(8).enumerate() {
+            assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
+        }
+        assert_eq!(files[8], "comparison.png");
+    }
+}

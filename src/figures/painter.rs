@@ -1,0 +1,100 @@
+//! One GPU device, the field evaluator and the renderers, made once and shared by every figure
+//! of a set (building pipelines is the slow part on a software adapter).
+
+use std::cell::Cell;
+
+use image::RgbaImage;
+
+use crate::gpu::{FieldPipeline, GpuContext, Kernel};
+use crate::grid::{Backend, FieldGrid, GridSpec};
+use crate::render::surface::{SurfaceFigure, SurfaceRenderer};
+use crate::render::{
+    field_draw_list, offscreen, DrawList, FieldFigure, FigureRenderer, RenderError, Style, DEFAULT_TILE,
+};
+use crate::scene::Scene;
+
+pub struct Painter {
+    pub ctx: GpuContext,
+    /// Who fills field grids; `Auto` turns into `Cpu` after the first GPU failure (warned once).
+    backend: Cell<Backend>,
+    field: Option<FieldPipeline>,
+    figures: FigureRenderer,
+    surfaces: SurfaceRenderer,
+}
+
+impl Painter {
+    /// Opens the device. The figures are drawn on it whatever `backend` says; `backend` only
+    /// picks who computes the field grids.
+    pub fn new(backend: Backend) -> Result<Painter, RenderError> {
+        let ctx = GpuContext::headless()?;
+        let field = (backend != Backend::Cpu).then(|| FieldPipeline::new(&ctx));
+        Ok(Painter {
+            figures: FigureRenderer::new(&ctx.device, offscreen::FORMAT),
+            surfaces: SurfaceRenderer::new(&ctx.device),
+            field,
+            backend: Cell::new(backend),
+            ctx,
+        })
+    }
+
+    /// The scene's field over its bounds, `cells` along the longer side.
+    pub fn grid(&self, scene: &Scene, cells: u32) -> Result<FieldGrid, RenderError> {
+        let size = scene.bounds.size();
+        let scale = cells as f64 / size.max_element();
+        let spec = GridSpec::new(
+            scene.bounds,
+            ((size.x * scale).round() as u32).max(2),
+            ((size.y * scale).round() as u32).max(2),
+        )
+        .map_err(|e| RenderError::BadInput(e.to_string()))?;
+        let on_gpu = || match &self.field {
+            Some(pipeline) => pipeline.compute(&self.ctx, scene, spec, Kernel::Binned),
+            None => Ok(FieldGrid::cpu(scene, spec)),
+        };
+        Ok(match self.backend.get() {
+            Backend::Cpu => FieldGrid::cpu(scene, spec),
+            Backend::Gpu => on_gpu()?,
+            Backend::Auto => on_gpu().unwrap_or_else(|e| {
+                eprintln!("warning: {e}; computing the fields on the CPU instead");
+                self.backend.set(Backend::Cpu);
+                FieldGrid::cpu(scene, spec)
+            }),
+        })
+    }
+
+    pub fn field(
+        &self,
+        figure: &FieldFigure,
+        style: &Style,
+        size: (u32, u32),
+    ) -> Result<RgbaImage, RenderError> {
+        self.list(&field_draw_list(figure, style, size.0, size.1)?)
+    }
+
+    /// A field figure with `extra` drawn into its list before rendering (numbers, guide lines).
+    pub fn field_with(
+        &self,
+        figure: &FieldFigure,
+        style: &Style,
+        size: (u32, u32),
+        extra: impl FnOnce(&mut DrawList),
+    ) -> Result<RgbaImage, RenderError> {
+        let mut list = field_draw_list(figure, style, size.0, size.1)?;
+        extra(&mut list);
+        self.list(&list)
+    }
+
+    pub fn surface(
+        &self,
+        figure: &SurfaceFigure,
+        size: (u32, u32),
+    ) -> Result<RgbaImage, RenderError> {
+        self.surfaces
+            .render(&self.ctx, &self.figures, figure, size.0, size.1)
+    }
+
+    fn list(&self, list: &DrawList) -> Result<RgbaImage, RenderError> {
+        let frame = self.figures.prepare(&self.ctx.device, &self.ctx.queue, list)?;
+        offscreen::render_tiled(&self.ctx, &self.figures, &frame, DEFAULT_TILE)
+    }
+}

@@ -1,0 +1,125 @@
+//! Basin maps: which starts reach the goal, and how the others fail.
+
+use assert_cmd::Command;
+use glam::DVec2;
+use vortex_apf::basins::basins_cpu;
+use vortex_apf::grid::GridSpec;
+use vortex_apf::planner::{plan_from, Outcome};
+use vortex_apf::{Direction, FieldMode, Scene};
+
+fn scene(mode: FieldMode, direction: Direction) -> Scene {
+    let mut s = Scene::default_scene();
+    s.field.mode = mode;
+    s.field.direction = direction;
+    s
+}
+
+#[test]
+fn conventional_fails_exactly_on_the_aligned_lines() {
+    let s = scene(FieldMode::Conventional, Direction::Cw);
+    // An even grid puts cell centres exactly on the diagonal x + y = 400 through obstacle 2.
+    let spec = GridSpec::new(s.bounds, 80, 80).unwrap();
+    let map = basins_cpu(&s, spec);
+    let trapped: Vec<DVec2> = (0..spec.cells())
+        .filter(|&k| map.outcomes[k] == Outcome::Trapped)
+        .map(|k| spec.position(k as u32 % 80, k as u32 / 80))
+        .collect();
+    assert!(!trapped.is_empty());
+    // Every trapped start lies on a line from the goal through an obstacle, behind the obstacle.
+    for p in &trapped {
+        let on_shadow_line = s.obstacles.iter().any(|o| {
+            let (to_obstacle, to_start) = (o.centroid() - s.goal, *p - s.goal);
+            to_obstacle.perp_dot(to_start).abs() < 1e-6 * to_obstacle.length() * to_start.length()
+                && to_start.length() > to_obstacle.length()
+        });
+        assert!(
+            on_shadow_line,
+            "trapped start {p} is not behind an obstacle as seen from the goal"
+        );
+    }
+    let [reached, ..] = map.shares();
+    assert!(reached > 0.95);
+}
+
+#[test]
+fn pure_vortex_lets_some_robots_orbit_obstacle_2() {
+    let s = scene(FieldMode::Vortex, Direction::Cw);
+    let spec = GridSpec::new(s.bounds, 64, 64).unwrap();
+    let map = basins_cpu(&s, spec);
+    let o2 = s.obstacles[1].centroid();
+    let orbiting: Vec<usize> = (0..spec.cells())
+        .filter(|&k| map.outcomes[k] == Outcome::IterationLimit)
+        .collect();
+    assert!(
+        !orbiting.is_empty(),
+        "the orbit band is part of what the map must show"
+    );
+    for &k in &orbiting {
+        assert!(
+            map.ends[k].distance(o2) < s.obstacles[1].rho0,
+            "an endless run ends circling obstacle 2"
+        );
+        // The map is the planner's verdict, cell by cell.
+        let r = plan_from(&s, spec.position(k as u32 % 64, k as u32 / 64));
+        assert_eq!(r.outcome, Outcome::IterationLimit);
+    }
+    let hybrid = basins_cpu(&scene(FieldMode::Hybrid, Direction::Cw), spec);
+    assert_eq!(
+        hybrid.shares()[0],
+        1.0,
+        "repulsion plus vortex reaches the goal from every cell here"
+    );
+}
+
+#[test]
+fn basins_command_prints_shares_and_refuses_bad_input() {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-basins-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("basins.png");
+    let out = Command::cargo_bin("vortex-apf")
+        .unwrap()
+        .args([
+            "basins",
+            "--size",
+            "48x48",
+            "--panel",
+            "320",
+            "--json",
+            "--out",
+            png.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for mode in ["conventional", "vortex", "hybrid"] {
+        let shares = v[mode].as_object().unwrap();
+        let total: f64 = shares.values().map(|x| x.as_f64().unwrap()).sum();
+        assert!((total - 1.0).abs() < 1e-9, "{mode}: {shares:?}");
+        assert_eq!(shares.len(), 4);
+    }
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (960, 320));
+
+    for args in [
+        vec!["basins", "--modes", "swirl", "--out", png.to_str().unwrap()],
+        vec!["basins", "--size", "0x4", "--out", png.to_str().unwrap()],
+        vec!["basins", "--out", "/no/such/folder/b.png"],
+    ] {
+        let out = Command::cargo_bin("vortex-apf")
+            .unwrap()
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
