@@ -67,6 +67,9 @@ enum Command {
     Bench(BenchArgs),
     /// Draw the field, the obstacles and the planner's paths as a PNG figure (on the GPU).
     Render(cli_render::RenderArgs),
+    /// Draw the paper's figures 1–8 and a comparison of every planner as PNGs (and, with
+    /// `--report`, a self-contained report.html).
+    Figures(vortex_apf::figures::FiguresArgs),
     /// Compare two images perceptually (NVIDIA FLIP): exit 0 within the threshold, 1 if not.
     Compare(cli_render::CompareArgs),
     /// Open an interactive window on the field; drag start, goal and obstacles to replan live.
@@ -158,6 +161,7 @@ fn parse_direction(s: &str) -> Result<Direction, String> {
 }
 
 fn main() -> ExitCode {
+    quiet_mesa_runtime_dir_warning();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -166,6 +170,42 @@ fn main() -> ExitCode {
             ExitCode::from(exit_code(&err))
         }
     }
+}
+
+/// Mesa prints "error: XDG_RUNTIME_DIR is invalid or not set" on every device it opens when the
+/// variable is missing (containers, CI, ssh). That line reads like one of ours, so give Mesa a
+/// private folder of its own before any GPU work starts.
+#[cfg(unix)]
+fn quiet_mesa_runtime_dir_warning() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("vortex-apf-runtime-{}", whoami_uid()));
+    let private = std::fs::create_dir_all(&dir).is_ok() && {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).is_ok()
+    };
+    if private {
+        // Still single-threaded: nothing else reads the environment yet.
+        std::env::set_var("XDG_RUNTIME_DIR", dir);
+    }
+}
+
+#[cfg(not(unix))]
+fn quiet_mesa_runtime_dir_warning() {}
+
+/// The real user id, from /proc (no libc dependency for one number).
+#[cfg(unix)]
+fn whoami_uid() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("Uid:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .map(str::to_string)
+        })
+        .unwrap_or_else(|| "user".into())
 }
 
 /// A command-line value that parses but makes no sense (clap handles the rest).
@@ -205,6 +245,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Bench(args) => run_bench(&cli.global, args),
         Command::Render(args) => {
             cli_render::run_render(&load_scene(&cli.global)?, cli.global.backend, &args)
+        }
+        Command::Figures(args) => {
+            vortex_apf::figures::run_figures(&load_scene(&cli.global)?, cli.global.backend, &args)
         }
         Command::Compare(args) => match cli_render::run_compare(&args)? {
             true => Ok(()),
