@@ -131,15 +131,20 @@ pub fn basin_figure<'a>(
         scene.field.mode.to_string()
     };
     figure.title = format!("Basins — {setup}");
+    add_basins(&mut figure, map, scene.planner.max_iterations);
+    figure
+}
+
+/// Shows `map` in place of the heatmap, with each outcome's share in the legend.
+pub fn add_basins(figure: &mut FieldFigure, map: &BasinMap, max_iterations: usize) {
     figure.raster = Some(Raster {
         width: map.spec.width,
         height: map.spec.height,
-        colors: map.colors(scene.planner.max_iterations),
+        colors: map.colors(max_iterations),
     });
-    let shares = map.shares();
     figure.swatches = Outcome::ALL
         .iter()
-        .zip(shares)
+        .zip(map.shares())
         .map(|(&o, share)| {
             let [r, g, b] = outcome_color(o);
             let label = format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share);
@@ -149,5 +154,4 @@ pub fn basin_figure<'a>(
             )
         })
         .collect();
-    figure
 }

@@ -16,10 +16,11 @@ use winit::window::{Window, WindowId};
 use super::input::{Input, KEYMAP};
 use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
+use crate::basins::{basins_cpu, BasinMap};
 use crate::gpu::{FieldPipeline, GpuContext, GpuError, Kernel};
 use crate::grid::{FieldGrid, GridSpec};
 use crate::output::write_atomic;
-use crate::overlays::{plan_label, scene_figure};
+use crate::overlays::{add_basins, plan_label, scene_figure};
 use crate::render::draw_list::DrawList;
 use crate::render::figure::field_draw_list;
 use crate::render::layout::Rect;
@@ -127,6 +128,8 @@ struct App {
     options: ViewOptions,
     gfx: Option<Graphics>,
     grid: Option<FieldGrid>,
+    /// The basin map of the current scene and view, while that layer is on.
+    basins: Option<BasinMap>,
     field_stale: bool,
     /// The plot rectangle of the last frame: how pointer pixels map to the world.
     plot: Rect,
@@ -146,6 +149,16 @@ struct App {
 /// comes back on release.
 const GRID_PER_PIXEL: f64 = 0.5;
 const DRAG_GRID_PER_PIXEL: f64 = 0.25;
+/// Basin map cells along the view's longer side: one planner run each.
+const BASIN_CELLS: u32 = 160;
+
+/// A basin grid over the field grid's bounds with the same aspect and BASIN_CELLS on its longer side.
+fn basin_spec(field: GridSpec) -> Result<GridSpec, ViewerError> {
+    let longer = field.width.max(field.height) as f64;
+    let side = |n: u32| ((BASIN_CELLS as f64 * n as f64 / longer).round() as u32).max(8);
+    GridSpec::new(field.bounds, side(field.width), side(field.height))
+        .map_err(|e| ViewerError::Io(e.to_string()))
+}
 /// Mouse moves a scripted drag is split into.
 const DRAG_STEPS: usize = 8;
 
@@ -156,6 +169,7 @@ impl App {
             options,
             gfx: None,
             grid: None,
+            basins: None,
             field_stale: true,
             plot: Rect {
                 x: 0.0,
@@ -267,7 +281,8 @@ impl App {
         Ok(())
     }
 
-    /// Recomputes the field for the current view.
+    /// Recomputes the field for the current view, and the basin map when it is shown and
+    /// nothing is being dragged (a map per mouse move would stall the drag).
     fn refresh_field(&mut self) -> Result<(), ViewerError> {
         let g = self.gfx.as_ref().expect("the window is open");
         let size = g.window.inner_size();
@@ -287,6 +302,11 @@ impl App {
             g.field
                 .compute(&g.ctx, &self.state.scene, spec, Kernel::Binned)?,
         );
+        self.basins = if self.state.show_basins && !self.state.is_dragging() {
+            Some(basins_cpu(&self.state.scene, basin_spec(spec)?))
+        } else {
+            None
+        };
         self.field_stale = false;
         Ok(())
     }
@@ -298,7 +318,10 @@ impl App {
             .expect("the field is computed before drawing");
         let scene = &self.state.scene;
         let plans = std::slice::from_ref(&self.state.plan);
-        let figure = scene_figure(grid, scene, plans, &self.state.style);
+        let mut figure = scene_figure(grid, scene, plans, &self.state.style);
+        if let Some(map) = &self.basins {
+            add_basins(&mut figure, map, scene.planner.max_iterations);
+        }
         let mut list = field_draw_list(&figure, &self.state.style, width, height)?;
         if self.state.show_status {
             self.add_status(&mut list);

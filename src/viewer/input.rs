@@ -33,6 +33,7 @@ pub const KEYMAP: &[(&str, &str)] = &[
         "h k a l o p",
         "heatmap, contours, arrows, streamlines, obstacles, paths",
     ),
+    ("b", "basin map: outcome from every start (after each edit)"),
     ("r", "reset the view"),
     ("i / w", "save a screenshot / the scene (TOML)"),
     ("t", "show or hide the outcome box"),

@@ -46,6 +46,8 @@ pub struct ViewerState {
     pub show_help: bool,
     /// The box with the plan's outcome and metrics.
     pub show_status: bool,
+    /// The basin map in place of the heatmap.
+    pub show_basins: bool,
     /// The latest plan of the current scene, mode and direction.
     pub plan: PlanResult,
     cursor: DVec2,
@@ -66,6 +68,7 @@ impl ViewerState {
             style,
             show_help: false,
             show_status: true,
+            show_basins: false,
             plan,
             cursor: DVec2::ZERO,
             drag: None,
@@ -206,6 +209,11 @@ impl ViewerState {
             }
             'r' => {
                 self.camera = Camera::fit(self.scene.bounds);
+                response.field_changed = true;
+                return false;
+            }
+            'b' => {
+                self.show_basins = !self.show_basins;
                 response.field_changed = true;
                 return false;
             }
