@@ -1,24 +1,38 @@
-//! `vortex-apf bench`: the field evaluators side by side on three fixed cases, after a warm-up,
-//! median of several repetitions.
+//! `vortex-apf bench`: the field evaluators side by side on three fixed cases, and the basin map
+//! on the GPU and with the CPU planner, after a warm-up, median of several repetitions.
 //!
-//! The slow evaluators (CPU reference, GPU all-pairs) would take many minutes on the large
-//! random cases on a 2-core machine, so each is timed on a centred band of the grid's rows sized
-//! to a time budget and scaled to the whole grid; `measured_cells` says how many cells were
-//! actually computed, so the extrapolation is never hidden.
+//! The slow evaluators (CPU reference, GPU all-pairs, the CPU planner's basin map) would take
+//! many minutes on the large cases on a 2-core machine, so each is timed on a centred band of
+//! the grid's rows sized to a work budget and scaled to the whole grid; `measured_cells` says
+//! how many cells were actually computed, and the table marks such lines "(extrapolated)", so
+//! the extrapolation is never hidden.
 
 use std::fmt;
 use std::time::Instant;
 
 use glam::DVec2;
 
-use crate::gpu::{FieldPipeline, GpuContext, GpuError, Kernel};
+use crate::basins::basins_cpu;
+use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::rng::Rng;
 use crate::scene::{Bounds, Obstacle, Scene, Shape};
 
-/// Cell–obstacle pairs one timed run of a slow evaluator may cover (a few seconds at the
-/// ~0.03–0.2 G pairs/s of a 2-core machine).
-const PAIR_BUDGET: f64 = 1e8;
+/// Cell–obstacle pairs one timed run of a slow evaluator may cover (a fraction of a second at
+/// the ~0.1–0.2 G pairs/s of a 2-core machine).
+const PAIR_BUDGET: f64 = 5e7;
+/// Robots the CPU planner's basin map is timed on (a band of the 512² map).
+const BASIN_CPU_CELLS: usize = 512 * 8;
+/// The basin case: the paper's scene at this size.
+const BASIN_SIDE: u32 = 512;
+
+/// Every case name, in the order they run (`--case` picks among them).
+pub const CASE_NAMES: [&str; 4] = [
+    "paper-2048",
+    "random-1k-2048",
+    "random-10k-4096",
+    "basins-512",
+];
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Record {
@@ -36,6 +50,12 @@ pub struct Record {
     pub cells_per_second: f64,
     /// cells × obstacles / seconds: the all-pairs work rate (binning beats it by skipping pairs).
     pub pairs_per_second: f64,
+    /// Basin map only: steps taken, summed over the grid's robots (scaled like `seconds`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<f64>,
+    /// Basin map only: robot steps per second.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cell_iterations_per_second: Option<f64>,
     /// The adapter for GPU records, "cpu (N threads)" for the reference.
     pub device: String,
 }
@@ -91,30 +111,36 @@ fn random_points(base: &Scene, count: usize, side: f64, seed: u64) -> Scene {
     }
 }
 
-/// Times every evaluator the backend allows on every case. `Cpu` times the reference only;
-/// `Auto` does too, after one warning, when no adapter can be had.
-pub fn run(backend: Backend, repetitions: usize) -> Result<Vec<Record>, GpuError> {
+/// Times every evaluator the backend allows on the cases named in `only` (every case when it
+/// is empty; names are [`CASE_NAMES`]). `Cpu` times the CPU evaluators only; `Auto` does too,
+/// after one warning, when no adapter can be had.
+pub fn run(backend: Backend, repetitions: usize, only: &[String]) -> Result<Vec<Record>, GpuError> {
     let gpu = match backend {
         Backend::Cpu => None,
         Backend::Gpu => Some(open_gpu()?),
         Backend::Auto => open_gpu()
-            .map_err(|e| eprintln!("warning: {e}; timing the CPU reference only"))
+            .map_err(|e| eprintln!("warning: {e}; timing the CPU evaluators only"))
             .ok(),
     };
     let repetitions = repetitions.max(1);
+    let wanted = |name: &str| only.is_empty() || only.iter().any(|o| o == name);
     let mut records = Vec::new();
-    for case in cases() {
-        if let Some((ctx, pipeline)) = &gpu {
+    for case in cases().into_iter().filter(|c| wanted(c.name)) {
+        if let Some(gpu) = &gpu {
             for (kernel, evaluator) in [
                 (Kernel::Binned, "gpu-binned"),
                 (Kernel::AllPairs, "gpu-all-pairs"),
             ] {
                 let band = band(&case, kernel == Kernel::AllPairs);
-                let with = median_seconds(repetitions, || {
-                    pipeline.compute(ctx, &case.scene, band, kernel).map(drop)
+                let with = median_seconds(repetitions, true, || {
+                    gpu.field
+                        .compute(&gpu.ctx, &case.scene, band, kernel)
+                        .map(drop)
                 })?;
-                let without = median_seconds(repetitions, || {
-                    pipeline.compute_without_readback(ctx, &case.scene, band, kernel)
+                // The run above has compiled the pipeline and warmed the caches.
+                let without = median_seconds(repetitions, false, || {
+                    gpu.field
+                        .compute_without_readback(&gpu.ctx, &case.scene, band, kernel)
                 })?;
                 records.push(record(
                     &case,
@@ -122,25 +148,103 @@ pub fn run(backend: Backend, repetitions: usize) -> Result<Vec<Record>, GpuError
                     band,
                     with,
                     Some(without),
-                    &ctx.info.name,
+                    &gpu.ctx.info.name,
                 ));
             }
         }
         let band = band(&case, true);
-        let seconds = median_seconds(repetitions, || {
+        let seconds = median_seconds(repetitions, true, || {
             FieldGrid::cpu(&case.scene, band);
             Ok(())
         })?;
-        let device = format!("cpu ({} threads)", rayon::current_num_threads());
-        records.push(record(&case, "cpu", band, seconds, None, &device));
+        records.push(record(&case, "cpu", band, seconds, None, &cpu_name()));
+    }
+    if wanted("basins-512") {
+        records.extend(basin_records(gpu.as_ref(), repetitions)?);
     }
     Ok(records)
 }
 
-fn open_gpu() -> Result<(GpuContext, FieldPipeline), GpuError> {
+fn cpu_name() -> String {
+    format!("cpu ({} threads)", rayon::current_num_threads())
+}
+
+/// The basin map of the paper's scene at 512²: the whole map on the GPU, a band of it with the
+/// CPU planner (`basins_cpu`), both as robot steps per second.
+fn basin_records(gpu: Option<&Gpu>, repetitions: usize) -> Result<Vec<Record>, GpuError> {
+    let scene = Scene::default_scene();
+    let spec = GridSpec::new(scene.bounds, BASIN_SIDE, BASIN_SIDE).expect("bench sizes are valid");
+    let case = Case {
+        name: "basins-512",
+        scene,
+        spec,
+    };
+    let steps = |map: &crate::basins::BasinMap| map.iterations.iter().map(|&i| i as f64).sum();
+    let mut records = Vec::new();
+    if let Some(gpu) = gpu {
+        // Warm up (compile the pipeline) on a small map rather than a full extra run.
+        let small = GridSpec::new(case.scene.bounds, 64, 64).expect("bench sizes are valid");
+        gpu.basins.compute(&gpu.ctx, &case.scene, small)?;
+        let mut total = 0.0;
+        let seconds = median_seconds(repetitions, false, || {
+            total = steps(&gpu.basins.compute(&gpu.ctx, &case.scene, spec)?);
+            Ok(())
+        })?;
+        records.push(basin_record(
+            &case,
+            "gpu-basins",
+            spec,
+            seconds,
+            total,
+            &gpu.ctx.info.name,
+        ));
+    }
+    let rows = (BASIN_CPU_CELLS / spec.width as usize).clamp(1, spec.height as usize) as u32;
+    let band = centred_rows(&spec, rows);
+    let mut total = 0.0;
+    let seconds = median_seconds(repetitions, false, || {
+        total = steps(&basins_cpu(&case.scene, band));
+        Ok(())
+    })?;
+    records.push(basin_record(
+        &case,
+        "cpu-basins",
+        band,
+        seconds,
+        total,
+        &cpu_name(),
+    ));
+    Ok(records)
+}
+
+fn basin_record(
+    case: &Case,
+    evaluator: &'static str,
+    band: GridSpec,
+    seconds: f64,
+    steps: f64,
+    device: &str,
+) -> Record {
+    let scale = case.spec.cells() as f64 / band.cells() as f64;
+    Record {
+        iterations: Some(steps * scale),
+        cell_iterations_per_second: Some(steps / seconds),
+        ..record(case, evaluator, band, seconds, None, device)
+    }
+}
+
+/// What the GPU evaluators need: one device and each pipeline, built once for every case.
+struct Gpu {
+    ctx: GpuContext,
+    field: FieldPipeline,
+    basins: BasinPipeline,
+}
+
+fn open_gpu() -> Result<Gpu, GpuError> {
     let ctx = GpuContext::headless()?;
-    let pipeline = FieldPipeline::new(&ctx);
-    Ok((ctx, pipeline))
+    let field = FieldPipeline::new(&ctx);
+    let basins = BasinPipeline::new(&ctx);
+    Ok(Gpu { ctx, field, basins })
 }
 
 /// The whole grid, or for an evaluator that visits every obstacle from every cell, a centred
@@ -152,6 +256,11 @@ fn band(case: &Case, visits_every_obstacle: bool) -> GridSpec {
         return spec;
     }
     let rows = ((PAIR_BUDGET / pairs_per_row) as u32).clamp(1, spec.height);
+    centred_rows(&spec, rows)
+}
+
+/// `rows` whole rows from the middle of `spec`: the same cells, at the same places.
+fn centred_rows(spec: &GridSpec, rows: u32) -> GridSpec {
     let row0 = (spec.height - rows) / 2;
     let dy = spec.cell_size().y;
     let bounds = Bounds {
@@ -164,16 +273,19 @@ fn band(case: &Case, visits_every_obstacle: bool) -> GridSpec {
     GridSpec {
         bounds,
         height: rows,
-        ..spec
+        ..*spec
     }
 }
 
-/// One warm-up run, then the median of `repetitions` timed runs.
+/// A warm-up run (when asked for), then the median of `repetitions` timed runs.
 fn median_seconds(
     repetitions: usize,
+    warm_up: bool,
     mut f: impl FnMut() -> Result<(), GpuError>,
 ) -> Result<f64, GpuError> {
-    f()?;
+    if warm_up {
+        f()?;
+    }
     let mut times = Vec::with_capacity(repetitions);
     for _ in 0..repetitions {
         let t = Instant::now();
@@ -207,6 +319,8 @@ fn record(
         seconds_without_readback: without.map(|s| s * scale),
         cells_per_second: cells as f64 / seconds,
         pairs_per_second: (cells * obstacles.max(1)) as f64 / seconds,
+        iterations: None,
+        cell_iterations_per_second: None,
         device: device.to_string(),
     }
 }
@@ -228,18 +342,17 @@ impl fmt::Display for Table<'_> {
             "Mcells/s",
             "Gpairs/s"
         )?;
-        for r in self.0 {
+        for r in self
+            .0
+            .iter()
+            .filter(|r| r.cell_iterations_per_second.is_none())
+        {
             let without = r
                 .seconds_without_readback
                 .map_or("-".to_string(), |s| format!("{s:.4}"));
-            let extrapolated = if r.measured_cells < r.cells {
-                " (extrapolated)"
-            } else {
-                ""
-            };
             writeln!(
                 f,
-                "{:<16} {:<14} {:>9} {:>9} {:>10.4} {:>10} {:>10.1} {:>10.3}  {}{extrapolated}",
+                "{:<16} {:<14} {:>9} {:>9} {:>10.4} {:>10} {:>10.1} {:>10.3}  {}{}",
                 r.case,
                 r.evaluator,
                 r.cells,
@@ -248,10 +361,45 @@ impl fmt::Display for Table<'_> {
                 without,
                 r.cells_per_second / 1e6,
                 r.pairs_per_second / 1e9,
-                r.device
+                r.device,
+                extrapolated(r)
+            )?;
+        }
+        let basins: Vec<&Record> = self
+            .0
+            .iter()
+            .filter(|r| r.cell_iterations_per_second.is_some())
+            .collect();
+        if !basins.is_empty() {
+            writeln!(
+                f,
+                "\n{:<16} {:<14} {:>9} {:>10} {:>12} {:>10}  device",
+                "case", "evaluator", "cells", "seconds", "steps", "Msteps/s"
+            )?;
+        }
+        for r in basins {
+            writeln!(
+                f,
+                "{:<16} {:<14} {:>9} {:>10.3} {:>12.3e} {:>10.2}  {}{}",
+                r.case,
+                r.evaluator,
+                r.cells,
+                r.seconds,
+                r.iterations.unwrap_or(0.0),
+                r.cell_iterations_per_second.unwrap_or(0.0) / 1e6,
+                r.device,
+                extrapolated(r)
             )?;
         }
         Ok(())
+    }
+}
+
+fn extrapolated(r: &Record) -> &'static str {
+    if r.measured_cells < r.cells {
+        " (extrapolated)"
+    } else {
+        ""
     }
 }
 

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::basins::{basins_cpu, BasinMap};
-use crate::gpu::GpuContext;
-use crate::grid::{FieldGrid, GridSpec};
+use crate::gpu::{BasinPipeline, GpuContext, GpuError};
+use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::overlays::basin_figure;
 use crate::planner::Outcome;
 use crate::render::panels::side_by_side;
@@ -38,20 +38,52 @@ pub struct BasinsArgs {
     pub panel: u32,
 }
 
-/// The basin maps of `scene` for each mode, traced with the CPU planner.
-pub fn basin_maps(scene: &Scene, spec: GridSpec, modes: &[FieldMode]) -> Vec<(Scene, BasinMap)> {
-    modes
-        .iter()
-        .map(|&mode| {
-            let mut s = scene.clone();
-            s.field.mode = mode;
-            let map = basins_cpu(&s, spec);
-            (s, map)
-        })
-        .collect()
+/// The basin maps of `scene` for each mode: on the GPU, or with the CPU planner for
+/// `--backend cpu` (and under `auto` when the GPU cannot be had or cannot take the scene).
+pub fn basin_maps(
+    scene: &Scene,
+    spec: GridSpec,
+    modes: &[FieldMode],
+    backend: Backend,
+) -> Result<Vec<(Scene, BasinMap)>, RenderError> {
+    let with_mode = |mode: FieldMode| {
+        let mut s = scene.clone();
+        s.field.mode = mode;
+        s
+    };
+    let on_cpu = || {
+        modes
+            .iter()
+            .map(|&m| with_mode(m))
+            .map(|s| {
+                let map = basins_cpu(&s, spec);
+                (s, map)
+            })
+            .collect()
+    };
+    let on_gpu = || -> Result<Vec<(Scene, BasinMap)>, GpuError> {
+        let ctx = GpuContext::headless()?;
+        let pipeline = BasinPipeline::new(&ctx);
+        modes
+            .iter()
+            .map(|&m| {
+                let s = with_mode(m);
+                let map = pipeline.compute(&ctx, &s, spec)?;
+                Ok((s, map))
+            })
+            .collect()
+    };
+    Ok(match backend {
+        Backend::Cpu => on_cpu(),
+        Backend::Gpu => on_gpu()?,
+        Backend::Auto => on_gpu().unwrap_or_else(|e| {
+            eprintln!("warning: {e}; tracing the basins on the CPU instead");
+            on_cpu()
+        }),
+    })
 }
 
-pub fn run_basins(scene: &Scene, args: &BasinsArgs) -> anyhow::Result<()> {
+pub fn run_basins(scene: &Scene, backend: Backend, args: &BasinsArgs) -> anyhow::Result<()> {
     let bad = |m: String| RenderError::BadInput(m);
     let (w, h) = GridSpec::parse_size(&args.size).map_err(|e| bad(format!("--size: {e}")))?;
     let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| bad(format!("--size: {e}")))?;
@@ -59,7 +91,7 @@ pub fn run_basins(scene: &Scene, args: &BasinsArgs) -> anyhow::Result<()> {
     check_output_path(&args.out)?;
     crate::render::check_size(args.panel * modes.len() as u32, args.panel)?;
 
-    let maps = basin_maps(scene, spec, &modes);
+    let maps = basin_maps(scene, spec, &modes, backend)?;
     let ctx = GpuContext::headless()?;
     let extent =
         FieldGrid::zeroed(GridSpec::new(scene.bounds, 2, 2).map_err(|e| bad(e.to_string()))?);

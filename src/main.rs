@@ -238,7 +238,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Scenes(args) => run_scenes(args),
         Command::Sweep(args) => run_sweep(args),
         Command::View(args) => run_view(&cli.global, args),
-        Command::Basins(args) => cli_basins::run_basins(&load_scene(&cli.global)?, &args),
+        Command::Basins(args) => {
+            cli_basins::run_basins(&load_scene(&cli.global)?, cli.global.backend, &args)
+        }
         Command::Info(args) => run_info(args),
         Command::Critical(args) => run_critical(&cli.global, args),
         Command::Export(args) => run_export(&cli.global, args),
@@ -444,9 +446,24 @@ struct BenchArgs {
     /// Timed repetitions per measurement (after one warm-up); the median is reported.
     #[arg(long, default_value_t = 3)]
     repetitions: usize,
+    /// Only these cases (comma-separated or repeated): paper-2048, random-1k-2048,
+    /// random-10k-4096, basins-512. Default: all of them.
+    #[arg(long = "case", value_name = "NAME", value_delimiter = ',', value_parser = parse_case)]
+    cases: Vec<String>,
     /// Print a JSON list of records.
     #[arg(long)]
     json: bool,
+}
+
+fn parse_case(s: &str) -> Result<String, String> {
+    if bench::CASE_NAMES.contains(&s) {
+        Ok(s.to_string())
+    } else {
+        Err(format!(
+            "unknown case `{s}` (expected one of {})",
+            bench::CASE_NAMES.join(", ")
+        ))
+    }
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -513,7 +530,7 @@ fn run_export(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
 }
 
 fn run_bench(global: &GlobalArgs, args: BenchArgs) -> Result<()> {
-    let records = bench::run(global.backend, args.repetitions)?;
+    let records = bench::run(global.backend, args.repetitions, &args.cases)?;
     let mut out = std::io::stdout().lock();
     if args.json {
         serde_json::to_writer_pretty(&mut out, &records)?;

@@ -44,7 +44,7 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "CELLS", default_value_t = 512)]
     pub grid: u32,
     /// Mesh cells along the longer side for the 3-D surfaces.
-    #[arg(long, value_name = "CELLS", default_value_t = 200)]
+    #[arg(long, value_name = "CELLS", default_value_t = 256)]
     pub mesh: u32,
     /// Draw only these figures: names such as `fig4` or `comparison`, comma-separated.
     #[arg(long, value_name = "LIST")]

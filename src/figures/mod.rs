@@ -19,8 +19,9 @@ pub use cli::{run_figures, FiguresArgs};
 pub use painter::Painter;
 use study::Study;
 
+use crate::render::png::write_png_compact_atomic;
 use crate::render::surface::{Clip, View};
-use crate::render::{write_png_atomic, RenderError, Scale};
+use crate::render::{RenderError, Scale};
 
 /// How the figures are drawn (the command line's settings).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,7 +44,7 @@ impl Default for FigureOptions {
         FigureOptions {
             size: (1200, 900),
             grid: 512,
-            mesh: 200,
+            mesh: 256,
             view: View::default(),
             clip: None,
             heights: Scale::Linear,
@@ -153,7 +154,8 @@ pub struct WrittenFigure {
     pub caption: String,
 }
 
-/// Draws `spec` and writes it into `dir` atomically. Errors name the file.
+/// Draws `spec` and writes it into `dir` atomically, compressed as far as PNG goes (the
+/// figures are kept and embedded in the report). Errors name the file.
 pub fn write_figure(
     painter: &Painter,
     study: &Study,
@@ -162,11 +164,13 @@ pub fn write_figure(
     dir: &Path,
 ) -> Result<WrittenFigure, RenderError> {
     let name = |e: RenderError| match e {
-        RenderError::BadInput(message) => RenderError::BadInput(format!("{}: {message}", spec.file)),
+        RenderError::BadInput(message) => {
+            RenderError::BadInput(format!("{}: {message}", spec.file))
+        }
         other => other,
     };
     let image = (spec.draw)(painter, study, options).map_err(name)?;
-    write_png_atomic(&image, &dir.join(spec.file))?;
+    write_png_compact_atomic(&image, &dir.join(spec.file))?;
     Ok(WrittenFigure {
         file: spec.file,
         title: spec.title,

@@ -9,7 +9,8 @@ use crate::gpu::{FieldPipeline, GpuContext, Kernel};
 use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::render::surface::{SurfaceFigure, SurfaceRenderer};
 use crate::render::{
-    field_draw_list, offscreen, DrawList, FieldFigure, FigureRenderer, RenderError, Style, DEFAULT_TILE,
+    field_draw_list, offscreen, DrawList, FieldFigure, FigureRenderer, RenderError, Style,
+    DEFAULT_TILE,
 };
 use crate::scene::Scene;
 
@@ -26,15 +27,19 @@ impl Painter {
     /// Opens the device. The figures are drawn on it whatever `backend` says; `backend` only
     /// picks who computes the field grids.
     pub fn new(backend: Backend) -> Result<Painter, RenderError> {
-        let ctx = GpuContext::headless()?;
+        Ok(Painter::on(GpuContext::headless()?, backend))
+    }
+
+    /// A painter on a device already open.
+    pub fn on(ctx: GpuContext, backend: Backend) -> Painter {
         let field = (backend != Backend::Cpu).then(|| FieldPipeline::new(&ctx));
-        Ok(Painter {
+        Painter {
             figures: FigureRenderer::new(&ctx.device, offscreen::FORMAT),
             surfaces: SurfaceRenderer::new(&ctx.device),
             field,
             backend: Cell::new(backend),
             ctx,
-        })
+        }
     }
 
     /// The scene's field over its bounds, `cells` along the longer side.
@@ -94,7 +99,9 @@ impl Painter {
     }
 
     fn list(&self, list: &DrawList) -> Result<RgbaImage, RenderError> {
-        let frame = self.figures.prepare(&self.ctx.device, &self.ctx.queue, list)?;
+        let frame = self
+            .figures
+            .prepare(&self.ctx.device, &self.ctx.queue, list)?;
         offscreen::render_tiled(&self.ctx, &self.figures, &frame, DEFAULT_TILE)
     }
 }

@@ -7,15 +7,16 @@ use image::RgbaImage;
 use super::painter::Painter;
 use super::study::{SceneVariants, Study, COMPARED};
 use super::FigureOptions;
-use crate::overlays::{plan_color, plan_label, scene_figure};
+use crate::field;
+use crate::overlays::{plan_color, plan_label, potential_label, scene_figure};
 use crate::planner::{Outcome, PlanResult};
 use crate::render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay};
-use crate::render::layout::{Metrics, WorldToPixel};
+use crate::render::layout::{Metrics, Rect, WorldToPixel};
 use crate::render::panels::side_by_side;
 use crate::render::surface::{Clip, Heights, SurfaceFigure};
-use crate::render::text::{HAlign, TextItem, VAlign};
+use crate::render::text::{Fonts, HAlign, TextItem, VAlign};
 use crate::render::{DrawList, Layer, Layers, RenderError, Rgba, Scale, Style};
-use crate::scene::{Bounds, Direction, FieldMode, Scene};
+use crate::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Obstacle, Scene};
 
 /// The start–goal line's colour: light, to stand out on the dark end of the colormap.
 const GUIDE: Rgba = [0.96, 0.96, 0.96, 1.0];
@@ -25,7 +26,11 @@ const SPIKE_CLIP: Clip = Clip::Percentile(99.0);
 
 // ---- fig1–fig3: the three potentials as surfaces ----
 
-pub(super) fn attractive(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
+pub(super) fn attractive(
+    p: &Painter,
+    s: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
     let grid = p.grid(&s.scene.attraction_only(), o.mesh)?;
     let mut fig = surface(&grid, o, Clip::None);
     fig.title = "Attractive potential Uₐ".into();
@@ -37,9 +42,9 @@ pub(super) fn attractive(p: &Painter, s: &Study, o: &FigureOptions) -> Result<Rg
 pub(super) fn attractive_caption(s: &Study) -> String {
     let g = &s.scene.gains;
     let shape = match g.attractive {
-        crate::scene::AttractiveLaw::Quadratic => "a paraboloid, Uₐ = ½ kₐ d²",
-        crate::scene::AttractiveLaw::Conic => "a cone, Uₐ = kₐ d",
-        crate::scene::AttractiveLaw::Hybrid => "a paraboloid near the goal that opens into a cone",
+        AttractiveLaw::Quadratic => "a paraboloid, Uₐ = ½ kₐ d²",
+        AttractiveLaw::Conic => "a cone, Uₐ = kₐ d",
+        AttractiveLaw::Hybrid => "a paraboloid near the goal that opens into a cone",
     };
     format!(
         "The attractive potential over the whole scene is {shape} in the distance d to the goal \
@@ -50,7 +55,11 @@ pub(super) fn attractive_caption(s: &Study) -> String {
     )
 }
 
-pub(super) fn repulsive(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
+pub(super) fn repulsive(
+    p: &Painter,
+    s: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
     let grid = p.grid(&s.scene.repulsion_only(), o.mesh)?;
     let mut fig = surface(&grid, o, SPIKE_CLIP);
     fig.title = format!("Repulsive potential Uᵣ of the {}", obstacles_word(&s.scene));
@@ -63,17 +72,18 @@ pub(super) fn repulsive_caption(s: &Study) -> String {
     format!(
         "The repulsive potential of the {} (kᵣ = {}, influence distance ρ₀ = {}). Each obstacle \
          raises a spike that is exactly zero beyond ρ₀ and grows without bound towards the \
-         obstacle; the heights are clipped ({}) so the spikes do not flatten everything else.",
+         obstacle; the heights are clipped at {} (unless the --clip option says otherwise) so the spikes \
+         do not flatten everything else.",
         obstacles_word(&s.scene),
         g.k_r,
         g.rho0,
-        CLIP_NOTE
+        clip_words(SPIKE_CLIP)
     )
 }
 
 pub(super) fn total(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let grid = p.grid(&s.scene, o.mesh)?;
-    let mut fig = surface(&grid, o, SPIKE_CLIP);
+    let mut fig = surface(&grid, o, bowl_clip(&s.scene));
     fig.title = "Total potential Uₜ = Uₐ + ΣUᵣ".into();
     fig.z_label = "Uₜ".into();
     fig.start = Some(s.scene.start);
@@ -81,19 +91,52 @@ pub(super) fn total(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaIma
     p.surface(&fig, o.size)
 }
 
-pub(super) fn total_caption(_: &Study) -> String {
+pub(super) fn total_caption(s: &Study) -> String {
     format!(
         "The total potential is the sum of the two: the attractive bowl with the obstacles' \
-         spikes standing on it (clipped, {CLIP_NOTE}). Start (green) and goal (blue) are marked. \
-         Conventional APF slides down this surface; the vortex field does not change it, only \
-         the direction in which the robot moves across it."
+         spikes standing on it. The spikes are cut off at the bowl's highest point ({}) unless \
+         the --clip option says otherwise. Start (green) and goal (blue) are marked. Conventional APF \
+         slides down this surface; the vortex field leaves the surface as it is and changes \
+         only the direction in which the robot crosses it.",
+        clip_words(bowl_clip(&s.scene))
     )
 }
 
-const CLIP_NOTE: &str = "by default at the 99th percentile of the grid's values; see `--clip`";
+fn clip_words(clip: Clip) -> String {
+    match clip {
+        Clip::None => "no clipping".into(),
+        Clip::Percentile(p) => format!("the {p}th percentile of the grid's values"),
+        Clip::Value(v) => format!("Uₜ = {v:.0}"),
+    }
+}
+
+/// Spikes of the total potential stop at the attractive bowl's highest point (a corner of the
+/// bounds, since U_a grows with the distance to the goal), so the bowl is never cut.
+fn bowl_clip(scene: &Scene) -> Clip {
+    let b = scene.bounds;
+    let corners = [
+        b.min,
+        b.max,
+        DVec2::new(b.min.x, b.max.y),
+        DVec2::new(b.max.x, b.min.y),
+    ];
+    let top = corners
+        .iter()
+        .map(|&c| field::attractive(&scene.gains, scene.goal, c).0)
+        .fold(0.0, f64::max);
+    if top > 0.0 {
+        Clip::Value(top)
+    } else {
+        SPIKE_CLIP
+    }
+}
 
 /// A surface figure of `grid` with the command line's view and height settings.
-fn surface<'a>(grid: &'a crate::grid::FieldGrid, o: &FigureOptions, clip: Clip) -> SurfaceFigure<'a> {
+fn surface<'a>(
+    grid: &'a crate::grid::FieldGrid,
+    o: &FigureOptions,
+    clip: Clip,
+) -> SurfaceFigure<'a> {
     let mut fig = SurfaceFigure::new(grid);
     fig.view = o.view;
     fig.heights = Heights {
@@ -106,39 +149,66 @@ fn surface<'a>(grid: &'a crate::grid::FieldGrid, o: &FigureOptions, clip: Clip) 
 // ---- fig4: the SAROG trap ----
 
 pub(super) fn sarog(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
-    let scene = s.scene.with_setup(FieldMode::Conventional, s.scene.field.direction);
-    let conventional = s.plan(FieldMode::Conventional, s.scene.field.direction);
-    let trap = conventional.trap.map(|t| Marker {
+    let direction = s.scene.field.direction;
+    let scene = s.scene.with_setup(FieldMode::Conventional, direction);
+    let plan = s.plan(FieldMode::Conventional, direction);
+    let trap = plan.trap.map(|t| Marker {
         position: t.position,
         kind: MarkerKind::Trap,
         label: "conventional APF stops".into(),
     });
+
+    // Left: the path laid on the surface it descends, up to where it stops.
+    let grid = p.grid(&scene, o.mesh)?;
+    let mut left = surface(&grid, o, bowl_clip(&scene));
+    left.title = "Conventional APF descending the total potential".into();
+    left.z_label = "Uₜ".into();
+    left.start = Some(scene.start);
+    left.goal = Some(scene.goal);
+    left.paths.push(PathOverlay {
+        label: "conventional path".into(),
+        points: plan.path.clone(),
+        color: plan_color(FieldMode::Conventional, direction),
+    });
+    left.markers.extend(trap.clone());
+    let left = p.surface(&left, o.size)?;
+
+    // Right: a top view around the blocking obstacle with the conventional force's
+    // streamlines, which run into the trap along the line and away from it across.
+    let mut window = scene.clone();
+    window.bounds = match s.blocking_obstacle() {
+        Some(i) => {
+            let o = &scene.obstacles[i];
+            square_around(o.centroid(), 1.2 * (o.extent() + o.rho0))
+        }
+        None => square_around(
+            scene.start.lerp(scene.goal, 0.5),
+            0.2 * scene.bounds.size().max_element(),
+        ),
+    };
+    // Obstacles are drawn only where their influence ring fits the window: the renderer does
+    // not clip outlines to the plot.
+    let inside: Vec<Obstacle> = scene
+        .obstacles
+        .iter()
+        .filter(|o| {
+            let reach = DVec2::splat(o.extent() + o.rho0);
+            let (lo, hi) = (o.centroid() - reach, o.centroid() + reach);
+            window.bounds.contains(lo) && window.bounds.contains(hi)
+        })
+        .cloned()
+        .collect();
+    let size = panel_of_two(o.size);
+    let zoom = p.grid(&window, o.grid)?;
+    let mut top = FieldFigure::new(&zoom);
+    top.obstacles = &inside;
+    top.title = "Seen from above, with the conventional force".into();
+    top.colorbar_label = potential_label(Scale::Log);
     let guide = PathOverlay {
         label: "start–goal line".into(),
         points: vec![scene.start, scene.goal],
         color: GUIDE,
     };
-
-    let grid = p.grid(&scene, o.mesh)?;
-    let mut surface_fig = surface(&grid, o, SPIKE_CLIP);
-    surface_fig.title = "Total potential Uₜ along the aligned start and goal".into();
-    surface_fig.z_label = "Uₜ".into();
-    surface_fig.start = Some(scene.start);
-    surface_fig.goal = Some(scene.goal);
-    surface_fig.paths.push(guide.clone());
-    surface_fig.markers.extend(trap.clone());
-    let left = p.surface(&surface_fig, o.size)?;
-
-    // A top view of the neighbourhood where the robot stops, with the conventional force's
-    // streamlines: they run into the trap along the line and away from it across.
-    let focus = trap.as_ref().map_or(scene.start.lerp(scene.goal, 0.5), |t| t.position);
-    let mut window = scene.clone();
-    window.bounds = square_around(focus, zoom_half_size(&s.scene, s.blocking_obstacle()));
-    let zoom = p.grid(&window, o.grid)?;
-    let mut top = FieldFigure::new(&zoom);
-    top.obstacles = &window.obstacles;
-    top.title = "Around the trap, seen from above".into();
-    top.colorbar_label = crate::overlays::potential_label(Scale::Log);
     top.paths.extend(clip_line(&guide, &window.bounds));
     top.markers.extend(trap);
     let style = Style {
@@ -148,40 +218,33 @@ pub(super) fn sarog(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaIma
             .without(Layer::Endpoints),
         ..Style::default()
     };
-    let right = p.field(&top, &style, o.size)?;
+    let right = p.field(&top, &style, size)?;
     Ok(side_by_side(&[left, right]))
 }
 
 pub(super) fn sarog_caption(s: &Study) -> String {
     let r = s.plan(FieldMode::Conventional, s.scene.field.direction);
-    let aligned = aligned_obstacle(s);
-    let line = match aligned {
-        Some(k) => format!("Start, obstacle {k} and goal lie on one line (white)."),
-        None => "No obstacle lies on the start–goal line (white) in this scene.".to_string(),
+    let line = match aligned_obstacle(s) {
+        Some(k) => format!("Start, obstacle {k} and goal lie on one line."),
+        None => "No obstacle lies on the start–goal line in this scene.".to_string(),
     };
     let stop = match r.trap {
         Some(t) => format!(
-            "Descending Uₜ from the start, conventional APF stops at {} (red cross), where the \
-             attraction and the repulsion cancel exactly. Along the line that point is the lowest \
-             one; across it the potential falls away on both sides, so it is a saddle of Uₜ — but \
-             a robot that starts on the line is pushed only along it and never leaves. Right: a \
-             top view around that point, with the streamlines of the conventional force.",
+            "Left: descending the total potential from the start, conventional APF (red) stops \
+             at {} (red cross), in front of the obstacle's spike, where attraction and repulsion \
+             cancel. Right: the same place from above, with the conventional force's \
+             streamlines and the start–goal line (white). Along the line the stopping point is \
+             the lowest one; across it the potential falls away on both sides, so it is a \
+             saddle of Uₜ, but a robot that starts on the line is pushed only along it and \
+             never leaves it.",
             point(t.position)
         ),
         None => format!(
-            "Conventional APF does not get trapped here (it ends {}).",
+            "Conventional APF does not get trapped here: it {}.",
             outcome_words(r)
         ),
     };
     format!("{line} {stop}")
-}
-
-/// Half the side of fig4's zoomed window: the blocking obstacle's influence ring and a margin.
-fn zoom_half_size(scene: &Scene, blocking: Option<usize>) -> f64 {
-    blocking.map_or(0.15 * scene.bounds.size().max_element(), |i| {
-        let o = &scene.obstacles[i];
-        1.2 * (o.extent() + o.rho0)
-    })
 }
 
 // ---- fig5: the vortex field's direction ----
@@ -210,7 +273,7 @@ pub(super) fn vortex_direction(
         fig.obstacles = &scene.obstacles;
         fig.title = format!("Vortex field around obstacle {}, {words}", index + 1);
         fig.colorbar_label = "Uᵣ (log scale)".into();
-        panels.push(p.field(&fig, &style, o.size)?);
+        panels.push(p.field(&fig, &style, panel_of_two(o.size))?);
     }
     Ok(side_by_side(&panels))
 }
@@ -228,9 +291,13 @@ pub(super) fn vortex_direction_caption(s: &Study) -> String {
 
 // ---- fig6: the configuration space ----
 
-pub(super) fn configuration(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
+pub(super) fn configuration(
+    p: &Painter,
+    s: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
     let scene = &s.scene;
-    let grid = p.grid(scene, 2)?;
+    let grid = p.grid(scene, 16)?;
     let mut fig = FieldFigure::new(&grid);
     fig.obstacles = &scene.obstacles;
     fig.start = Some(scene.start);
@@ -254,7 +321,10 @@ pub(super) fn configuration(p: &Painter, s: &Study, o: &FigureOptions) -> Result
             3.0 * m.line + 2.0,
         );
         list.shapes.splice(0..0, guide.shapes);
-        number_obstacles(list, scene, bounds);
+        let on_guide: Vec<DVec2> = (0..=32)
+            .map(|k| scene.start.lerp(scene.goal, k as f64 / 32.0))
+            .collect();
+        number_obstacles(list, scene, bounds, &on_guide);
     })
 }
 
@@ -285,8 +355,21 @@ pub(super) fn configuration_caption(s: &Study) -> String {
 
 // ---- fig7, fig8 and the comparison: paths over the total potential ----
 
-pub(super) fn conventional(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
-    path_panel(p, s, o, FieldMode::Conventional, s.scene.field.direction, "Conventional APF")
+pub(super) fn conventional(
+    p: &Painter,
+    s: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
+    let direction = s.scene.field.direction;
+    path_panel(
+        p,
+        s,
+        o,
+        o.size,
+        FieldMode::Conventional,
+        direction,
+        "Conventional APF",
+    )
 }
 
 pub(super) fn conventional_caption(s: &Study) -> String {
@@ -302,8 +385,10 @@ pub(super) fn conventional_caption(s: &Study) -> String {
 }
 
 pub(super) fn vortex(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
-    let cw = path_panel(p, s, o, FieldMode::Vortex, Direction::Cw, "APF with vortex field, cw")?;
-    let ccw = path_panel(p, s, o, FieldMode::Vortex, Direction::Ccw, "APF with vortex field, ccw")?;
+    let size = panel_of_two(o.size);
+    let panel = |direction, title| path_panel(p, s, o, size, FieldMode::Vortex, direction, title);
+    let cw = panel(Direction::Cw, "Vortex APF, clockwise")?;
+    let ccw = panel(Direction::Ccw, "Vortex APF, counter-clockwise")?;
     Ok(side_by_side(&[cw, ccw]))
 }
 
@@ -318,7 +403,11 @@ pub(super) fn vortex_caption(s: &Study) -> String {
                 })
             })
             .unwrap_or_default();
-        format!("turning {words} ({}) it {}{passes}", direction, outcome_words(r))
+        format!(
+            "turning {words} ({}) it {}{passes}",
+            direction,
+            outcome_words(r)
+        )
     };
     format!(
         "Paths of APF with the vortex field in place of the repulsion, with the vortex-mode \
@@ -328,7 +417,11 @@ pub(super) fn vortex_caption(s: &Study) -> String {
     )
 }
 
-pub(super) fn comparison(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
+pub(super) fn comparison(
+    p: &Painter,
+    s: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
     let grid = p.grid(&s.scene, o.grid)?;
     let plans: Vec<PlanResult> = COMPARED
         .iter()
@@ -343,8 +436,13 @@ pub(super) fn comparison(p: &Painter, s: &Study, o: &FigureOptions) -> Result<Rg
     fig.title = format!("Every planner on scene {}", s.scene.name);
     // The field's critical points depend on the mode; only the traps belong to every path.
     fig.markers.retain(|m| m.kind == MarkerKind::Trap);
+    // The paths share their first stretch: nested bands keep every one of them in sight.
+    fig.stacked_paths = true;
+    let avoid = occupied(&fig);
     let bounds = s.scene.bounds;
-    p.field_with(&fig, &style, o.size, |list| number_obstacles(list, &s.scene, bounds))
+    p.field_with(&fig, &style, o.size, |list| {
+        number_obstacles(list, &s.scene, bounds, &avoid)
+    })
 }
 
 pub(super) fn comparison_caption(s: &Study) -> String {
@@ -365,10 +463,12 @@ pub(super) fn comparison_caption(s: &Study) -> String {
 }
 
 /// One planner's path over the total potential, with that mode's force as arrows.
+#[allow(clippy::too_many_arguments)]
 fn path_panel(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
+    size: (u32, u32),
     mode: FieldMode,
     direction: Direction,
     title: &str,
@@ -378,10 +478,12 @@ fn path_panel(
     let plan = s.plan(mode, direction).clone();
     let style = Style::default();
     let mut fig = scene_figure(&grid, &scene, std::slice::from_ref(&plan), &style);
-    fig.title = title.to_string();
-    debug_assert_eq!(fig.paths[0].color, plan_color(mode, direction));
+    fig.title = format!("{title}: {}", outcome_title(&plan));
+    let avoid = occupied(&fig);
     let bounds = scene.bounds;
-    p.field_with(&fig, &style, o.size, |list| number_obstacles(list, &scene, bounds))
+    p.field_with(&fig, &style, size, |list| {
+        number_obstacles(list, &scene, bounds, &avoid)
+    })
 }
 
 // ---- shared helpers ----
@@ -391,7 +493,7 @@ fn plot_transform(list: &DrawList, bounds: Bounds) -> WorldToPixel {
     WorldToPixel {
         world_min: bounds.min,
         world_max: bounds.max,
-        rect: list.plot.unwrap_or(crate::render::layout::Rect {
+        rect: list.plot.unwrap_or(Rect {
             x: 0.0,
             y: 0.0,
             w: list.width as f32,
@@ -400,22 +502,82 @@ fn plot_transform(list: &DrawList, bounds: Bounds) -> WorldToPixel {
     }
 }
 
-/// Numbers the obstacles from 1, as the paper's text does, just below and right of each.
-fn number_obstacles(list: &mut DrawList, scene: &Scene, bounds: Bounds) {
+/// Numbers the obstacles from 1, as the paper's text does, beside each on the diagonal that
+/// keeps the number farthest from `avoid` (world points: paths, markers).
+fn number_obstacles(list: &mut DrawList, scene: &Scene, bounds: Bounds, avoid: &[DVec2]) {
     let to_px = plot_transform(list, bounds);
     let m = Metrics::for_size(list.width, list.height);
+    let avoid: Vec<[f32; 2]> = avoid.iter().map(|&p| to_px.map(p)).collect();
     for (i, o) in scene.obstacles.iter().enumerate() {
         let [x, y] = to_px.map(o.centroid());
-        let r = o.extent() as f32 * to_px.scale_x();
-        let mut t = TextItem::new(
-            (i + 1).to_string(),
-            [x + r + 0.45 * m.font, y + r + 0.45 * m.font],
-            m.font,
-            HAlign::Left,
-            VAlign::Top,
-        );
+        let r = o.extent() as f32 * to_px.scale_x() + 0.45 * m.font;
+        // Centre of the number for each diagonal, and its alignment there.
+        let sides = [
+            (1.0, 1.0, HAlign::Left, VAlign::Top),
+            (-1.0, 1.0, HAlign::Right, VAlign::Top),
+            (1.0, -1.0, HAlign::Left, VAlign::Baseline),
+            (-1.0, -1.0, HAlign::Right, VAlign::Baseline),
+        ];
+        let clearance = |&(sx, sy, _, _): &(f32, f32, HAlign, VAlign)| {
+            let c = [x + sx * (r + 0.3 * m.font), y + sy * (r + 0.4 * m.font)];
+            avoid
+                .iter()
+                .map(|p| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2))
+                .fold(f32::INFINITY, f32::min)
+        };
+        let (sx, sy, h, v) = sides
+            .iter()
+            .copied()
+            .max_by(|a, b| clearance(a).total_cmp(&clearance(b)))
+            .unwrap_or(sides[0]);
+        let anchor = [x + sx * r, y + sy * r];
+        let label = (i + 1).to_string();
+        // A pale tab behind the number keeps it readable over paths and the heatmap.
+        let fonts = Fonts::get();
+        let (w, cap) = (fonts.width(&label, m.font, true), fonts.cap_height(m.font));
+        let left = if sx > 0.0 { anchor[0] } else { anchor[0] - w };
+        let top = if sy > 0.0 { anchor[1] } else { anchor[1] - cap };
+        let pad = 0.25 * m.font;
+        let tab = Rect {
+            x: left - pad,
+            y: top - pad,
+            w: w + 2.0 * pad,
+            h: cap + 2.0 * pad,
+        };
+        list.rect(tab, [1.0, 1.0, 1.0, 0.75], 0.0, [0.0; 4], pad);
+        let mut t = TextItem::new(label, anchor, m.font, h, v);
         t.bold = true;
         list.texts.push(t);
+    }
+}
+
+/// Everything drawn on a field figure's plot that a label should not cover.
+fn occupied(fig: &FieldFigure) -> Vec<DVec2> {
+    let mut points: Vec<DVec2> = fig
+        .paths
+        .iter()
+        .flat_map(|p| p.points.iter().copied())
+        .collect();
+    points.extend(fig.markers.iter().map(|m| m.position));
+    points.extend(fig.start.iter().chain(fig.goal.iter()));
+    points
+}
+
+/// One panel of a two-panel figure: no wider than a square plot with its colorbar needs, so
+/// the pair is not mostly margin.
+fn panel_of_two((w, h): (u32, u32)) -> (u32, u32) {
+    (w.min(h + h / 5), h)
+}
+
+/// "trapped after 203 steps", for a panel's title.
+fn outcome_title(r: &PlanResult) -> String {
+    match r.outcome {
+        Outcome::Reached => format!("reached the goal in {} steps", r.iterations),
+        other => format!(
+            "{} after {} steps",
+            other.name().replace('_', " "),
+            r.iterations
+        ),
     }
 }
 
@@ -534,11 +696,21 @@ mod tests {
     #[test]
     fn captions_tell_the_paper_scene_as_it_is() {
         let study = Study::new(&Scene::default_scene());
-        assert!(sarog_caption(&study).contains("obstacle 2"), "{}", sarog_caption(&study));
+        assert!(
+            sarog_caption(&study).contains("obstacle 2"),
+            "{}",
+            sarog_caption(&study)
+        );
         let conv = conventional_caption(&study);
-        assert!(conv.contains("trapped") && conv.contains("obstacle 2"), "{conv}");
+        assert!(
+            conv.contains("trapped") && conv.contains("obstacle 2"),
+            "{conv}"
+        );
         let vortex = vortex_caption(&study);
-        assert!(vortex.contains("obstacle 3's side") && vortex.contains("obstacle 1's side"), "{vortex}");
+        assert!(
+            vortex.contains("obstacle 3's side") && vortex.contains("obstacle 1's side"),
+            "{vortex}"
+        );
         assert_eq!(point(DVec2::new(250.0, 150.5)), "(250, 150.5)");
     }
 }

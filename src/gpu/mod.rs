@@ -1,10 +1,14 @@
-//! The GPU side: one device ([`context`]), the field compute pipeline ([`field`]) and the
-//! obstacle bins it reads ([`bins`]).
+//! The GPU side: one device ([`context`]), the model every kernel shares ([`model`]), the field
+//! compute pipeline ([`field`]), the basin map ([`basins`]) and the obstacle bins they read
+//! ([`bins`]).
 
+pub mod basins;
 pub mod bins;
 pub mod context;
 pub mod field;
+pub mod model;
 
+pub use basins::{basins_gpu, BasinPipeline};
 pub use context::{AdapterSummary, GpuContext};
 pub use field::{FieldPipeline, Kernel};
 
@@ -27,6 +31,8 @@ pub enum GpuError {
     OutOfF32Range(String),
     #[error("the grid does not fit the adapter: {0}")]
     TooLarge(String),
+    #[error("{0}; use `--backend cpu` for this scene")]
+    Unsupported(String),
     #[error("reading the field back from the GPU failed: {0}")]
     Readback(String),
 }

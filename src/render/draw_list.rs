@@ -180,7 +180,10 @@ impl DrawList {
             let mut start = 0.0;
             while start < length {
                 let phase = (along + start) % period;
-                if phase < dash {
+                // Leftovers of a dash or gap thinner than rounding are skipped: in f32 they
+                // may not move `start` at all, which would loop for ever.
+                const HAIR: f32 = 1e-3;
+                if phase < dash - HAIR {
                     let end = (start + dash - phase).min(length);
                     self.segment(
                         lerp(start / length),
@@ -191,7 +194,7 @@ impl DrawList {
                     );
                     start = end;
                 } else {
-                    start += period - phase;
+                    start += (period - phase).max(HAIR);
                 }
             }
             along += length;
@@ -345,6 +348,24 @@ mod tests {
             .map(|s| ((s.p1[0] - s.p0[0]).powi(2) + (s.p1[1] - s.p0[1]).powi(2)).sqrt())
             .sum();
         assert!((ink - 11.0).abs() < 1e-4, "{ink}");
+    }
+
+    #[test]
+    fn dashes_end_when_rounding_leaves_a_sliver() {
+        // Lengths and periods like a figure's guide line, where f32 rounding once left a dash
+        // remainder too thin to move along and the loop never ended.
+        let (dash, gap) = (8.844_f32, 6.922_f32);
+        for k in 0..400 {
+            let length = 250.0 + 0.731 * k as f32;
+            let mut list = DrawList::new(10, 10);
+            list.dashed_polyline(&[[0.0, 0.0], [length, 0.0]], 1.0, [1.0; 4], dash, gap);
+            let dashes = (length / (dash + gap)).ceil() as usize;
+            assert!(
+                list.shapes.len() <= dashes + 1,
+                "{length}: {}",
+                list.shapes.len()
+            );
+        }
     }
 
     #[test]

@@ -73,6 +73,9 @@ pub struct FieldFigure<'a> {
     pub raster: Option<Raster>,
     /// Legend entries for the raster's colours.
     pub swatches: Vec<(String, Rgba)>,
+    /// Draw each path wider than the ones after it, so paths that run together (several
+    /// planners from one start) all stay visible as nested bands.
+    pub stacked_paths: bool,
 }
 
 /// Opaque colours over the grid's cells, row-major with row 0 at the bottom (world ymin).
@@ -97,6 +100,7 @@ impl<'a> FieldFigure<'a> {
             colorbar_label: "potential".into(),
             raster: None,
             swatches: Vec::new(),
+            stacked_paths: false,
         }
     }
 }
@@ -317,10 +321,32 @@ pub fn field_draw_list(
         draw_obstacles(&mut list, fig.obstacles, &to_px, &m, ink_on_plot);
     }
     if layers.contains(Layer::Paths) {
-        for path in &fig.paths {
-            let points: Vec<[f32; 2]> = path.points.iter().map(|&p| to_px.map(p)).collect();
-            list.polyline(&points, 2.6 * m.line + 2.0 * m.line, HALO);
-            list.polyline(&points, 2.6 * m.line, path.color);
+        let count = fig.paths.len();
+        let drawn: Vec<(Vec<[f32; 2]>, f32, Rgba)> = fig
+            .paths
+            .iter()
+            .enumerate()
+            .map(|(i, path)| {
+                let points = path.points.iter().map(|&p| to_px.map(p)).collect();
+                let widen = if fig.stacked_paths {
+                    1.0 + 0.75 * (count - 1 - i) as f32
+                } else {
+                    1.0
+                };
+                (points, 2.6 * m.line * widen, path.color)
+            })
+            .collect();
+        // Stacked paths share one dark outline underneath, so no halo covers the bands.
+        if fig.stacked_paths {
+            for (points, width, _) in &drawn {
+                list.polyline(points, width + 2.0 * m.line, HALO);
+            }
+        }
+        for (points, width, color) in &drawn {
+            if !fig.stacked_paths {
+                list.polyline(points, width + 2.0 * m.line, HALO);
+            }
+            list.polyline(points, *width, *color);
         }
     }
     let marker_size = m.font * 0.9;

@@ -4,7 +4,7 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
-use image::codecs::png::PngEncoder;
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageEncoder, RgbaImage};
 
 use super::RenderError;
@@ -39,9 +39,29 @@ fn folder_of(path: &Path) -> PathBuf {
 /// Writes `image` to `path` as PNG; an existing file is replaced only once the new one is
 /// complete (through [`crate::output::write_atomic_with`]).
 pub fn write_png_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
+    write_png(
+        image,
+        path,
+        CompressionType::default(),
+        FilterType::default(),
+    )
+}
+
+/// [`write_png_atomic`] with the smallest file the encoder can make (several times slower):
+/// for figures that are kept and shared, whose smooth colour gradients compress poorly.
+pub fn write_png_compact_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
+    write_png(image, path, CompressionType::Best, FilterType::Adaptive)
+}
+
+fn write_png(
+    image: &RgbaImage,
+    path: &Path,
+    compression: CompressionType,
+    filter: FilterType,
+) -> Result<(), RenderError> {
     check_output_path(path)?;
     write_atomic_with(path, |out| {
-        PngEncoder::new(out)
+        PngEncoder::new_with_quality(out, compression, filter)
             .write_image(
                 image.as_raw(),
                 image.width(),

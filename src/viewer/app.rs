@@ -17,7 +17,7 @@ use super::input::{Input, KEYMAP};
 use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
 use crate::basins::{basins_cpu, BasinMap};
-use crate::gpu::{FieldPipeline, GpuContext, GpuError, Kernel};
+use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use crate::grid::{FieldGrid, GridSpec};
 use crate::output::write_atomic;
 use crate::overlays::{add_basins, plan_label, scene_figure};
@@ -121,6 +121,7 @@ struct Graphics {
     ctx: GpuContext,
     renderer: FigureRenderer,
     field: FieldPipeline,
+    basins: BasinPipeline,
 }
 
 struct App {
@@ -226,6 +227,7 @@ impl App {
         surface.configure(&ctx.device, &config);
         let renderer = FigureRenderer::new(&ctx.device, config.format);
         let field = FieldPipeline::new(&ctx);
+        let basins = BasinPipeline::new(&ctx);
         Ok(Graphics {
             window,
             surface,
@@ -233,6 +235,7 @@ impl App {
             ctx,
             renderer,
             field,
+            basins,
         })
     }
 
@@ -303,7 +306,13 @@ impl App {
                 .compute(&g.ctx, &self.state.scene, spec, Kernel::Binned)?,
         );
         self.basins = if self.state.show_basins && !self.state.is_dragging() {
-            Some(basins_cpu(&self.state.scene, basin_spec(spec)?))
+            // The GPU kernel refuses a few extreme scenes; the CPU planner takes any.
+            let spec = basin_spec(spec)?;
+            let scene = &self.state.scene;
+            Some(match g.basins.compute(&g.ctx, scene, spec) {
+                Err(GpuError::Unsupported(_)) => basins_cpu(scene, spec),
+                other => other?,
+            })
         } else {
             None
         };

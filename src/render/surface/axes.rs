@@ -61,10 +61,14 @@ impl AxesBox {
             y_ticks: in_box(linear_ticks(min.y, max.y, TICKS), &|y| {
                 sbox.point(DVec2::new(min.x, y), 0.0).y
             }),
+            // A label at the floor would sit on the floor axis' first label.
             z_ticks: in_box(
                 scale_ticks(&sbox.scale, sbox.low, sbox.high, TICKS + 1),
                 &|s| sbox.fraction_of_scaled(s) * top,
-            ),
+            )
+            .into_iter()
+            .filter(|(z, _)| *z > 0.04 * top)
+            .collect(),
         }
     }
 

@@ -328,7 +328,22 @@ pub fn surface_layers(
             list.marker(MarkerShape::Disc, at, marker_size * 1.15, color, [1.0; 4]);
         }
     }
-    draw_legend(&mut list, &legend_entries(fig), &target, &m, &occupied);
+    // The legend goes in a corner of the figure rather than of the box, which the surface
+    // fills: into whichever corner the least of the surface and the box reaches.
+    let stride = (vertices.len() / 2000).max(1);
+    occupied.extend(
+        vertices
+            .iter()
+            .step_by(stride)
+            .map(|v| projection.to_px(Vec3::from_array(v.position))),
+    );
+    let below_title = Rect {
+        x: m.pad,
+        y: title_room,
+        w: width as f32 - 2.0 * m.pad,
+        h: height as f32 - title_room - m.pad,
+    };
+    draw_legend(&mut list, &legend_entries(fig), &below_title, &m, &occupied);
     if !fig.title.is_empty() {
         let mut t = TextItem::new(
             &fig.title,

@@ -1,0 +1,164 @@
+// The basin map (src/gpu/basins.rs): a robot started at every cell centre, stepped exactly as
+// src/planner.rs plan_from() steps it, until it reaches the goal, is trapped, collides or runs
+// out of iterations. The model is model.wgsl, prepended by Rust.
+//
+// One dispatch runs one tile, a band of `rows` full rows from `row0`; results are indexed over
+// the whole grid, row-major, row = y index.
+
+struct Run {
+    // Lower-left corner of the grid and the size of one cell, relative to the local origin.
+    grid_min: vec2<f32>,
+    cell: vec2<f32>,
+    width: u32,
+    rows: u32,
+    row0: u32,
+    max_iterations: u32,
+    stall_window: u32,
+    step: f32,
+    goal_tolerance: f32,
+    _pad: u32,
+}
+
+struct CellResult {
+    // Where the robot stopped, relative to the local origin.
+    end: vec2<f32>,
+    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit.
+    outcome: u32,
+    iterations: u32,
+}
+
+@group(0) @binding(4) var<uniform> run: Run;
+@group(0) @binding(5) var<storage, read_write> results: array<CellResult>;
+
+const REACHED: u32 = 0u;
+const TRAPPED: u32 = 1u;
+const COLLIDED: u32 = 2u;
+const ITERATION_LIMIT: u32 = 3u;
+const UNDECIDED: u32 = 4u;
+
+// planner.rs: |F_t| this small relative to |F_a| counts as a vanished force; a stall is a net
+// displacement over the window below this many steps.
+const VANISHED_FORCE: f32 = 1e-9;
+const STALL_DISPLACEMENT_IN_STEPS: f32 = 2.0;
+
+// The last stall_window + 1 positions, in a ring: src/gpu/basins.rs refuses larger windows.
+const RING: u32 = 64u;
+// One bit per obstacle for the latched vortex signs of `auto`: src/gpu/basins.rs refuses scenes
+// with more obstacles than LATCH_WORDS · 32 when it has to latch.
+const LATCH_WORDS: u32 = 32u;
+
+// `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
+// direction (or no vortex at all) has nothing to latch.
+fn latching() -> bool {
+    return MODE != MODE_CONVENTIONAL && DIRECTION == DIRECTION_AUTO;
+}
+
+struct Latches {
+    // Bit i: obstacle i's sign is fixed.
+    latched: array<u32, LATCH_WORDS>,
+    // Bit i: that sign is counter-clockwise.
+    ccw: array<u32, LATCH_WORDS>,
+}
+
+// Scene::body_margin(): a point's body is the disc of radius ρ_min.
+fn body_margin(o: Obstacle) -> f32 {
+    if o.shape == SHAPE_POINT {
+        return model.rho_min;
+    }
+    return 0.0;
+}
+
+// Scene::obstacle_containing(), as a yes or no.
+fn inside_a_body(q: vec2<f32>) -> bool {
+    let v = visit(q);
+    for (var k = v.first; k < v.end; k++) {
+        let o = obstacles[visited_obstacle(v, k)];
+        if distance_and_normal(o, q).distance < body_margin(o) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// The planner's latch_signs() then sample() at q, in one pass over q's obstacles: an obstacle
+// not listed in q's bin is farther than its ρ0, so it neither latches nor contributes.
+fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
+    var s = start_sample(q);
+    let v = visit(q);
+    for (var k = v.first; k < v.end; k++) {
+        let i = visited_obstacle(v, k);
+        let o = obstacles[i];
+        let dn = distance_and_normal(o, q);
+        let word = i / 32u;
+        let bit = 1u << (i % 32u);
+        if latching() && dn.distance <= o.rho0 && ((*latches).latched[word] & bit) == 0u {
+            (*latches).latched[word] |= bit;
+            if direction_sign(o, q) == CCW {
+                (*latches).ccw[word] |= bit;
+            }
+        }
+        let r = repulsive_from(o, dn);
+        if contributes(r) {
+            var sign = direction_sign(o, q);
+            if latching() && ((*latches).latched[word] & bit) != 0u {
+                sign = select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
+            }
+            add_share(&s, r, sign);
+        }
+    }
+    return s;
+}
+
+@compute @workgroup_size(8, 8)
+fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= run.width || id.y >= run.rows {
+        return;
+    }
+    let row = id.y + run.row0;
+    let index = row * run.width + id.x;
+    var q = run.grid_min + (vec2<f32>(f32(id.x), f32(row)) + 0.5) * run.cell;
+    // A start inside a body is a collision before the first step.
+    if inside_a_body(q) {
+        results[index] = CellResult(q, COLLIDED, 0u);
+        return;
+    }
+    var latches: Latches;
+    var ring: array<vec2<f32>, RING>;
+    let window = run.stall_window;
+    ring[0] = q;
+    var steps = 0u;
+    var outcome = UNDECIDED;
+    while steps < run.max_iterations {
+        if distance(q, model.goal) <= run.goal_tolerance {
+            outcome = REACHED;
+            break;
+        }
+        let s = sample_latching(q, &latches);
+        let f_t = total_force(s);
+        if length(f_t) <= VANISHED_FORCE * length(s.f_a) {
+            outcome = TRAPPED;
+            break;
+        }
+        // glam's normalize(): times the reciprocal of the length.
+        q += run.step * (f_t * (1.0 / length(f_t)));
+        steps += 1u;
+        ring[steps % (window + 1u)] = q;
+        if inside_a_body(q) {
+            outcome = COLLIDED;
+            break;
+        }
+        // Tracer::stalled(): the path holds steps + 1 positions; compare with the one `window`
+        // steps back.
+        if steps >= window {
+            let back = ring[(steps - window) % (window + 1u)];
+            if distance(q, back) < STALL_DISPLACEMENT_IN_STEPS * run.step {
+                outcome = TRAPPED;
+                break;
+            }
+        }
+    }
+    if outcome == UNDECIDED {
+        outcome = select(ITERATION_LIMIT, REACHED, distance(q, model.goal) <= run.goal_tolerance);
+    }
+    results[index] = CellResult(q, outcome, steps);
+}

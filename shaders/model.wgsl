@@ -1,0 +1,281 @@
+// The potential-field model of src/field.rs and src/geometry.rs in f32, shared by every kernel
+// that evaluates it (field.wgsl, basins.wgsl): Rust prepends this file to each entry file.
+//
+// Same names and the same order of terms as the Rust model: attractive, then per obstacle
+// repulsive (distance_and_normal → rho clamp → U_r, F_r) and vortex, then the mode's totals.
+// Every position is relative to a local origin chosen on the CPU (the bounds' centre), so the f32
+// coordinates stay small wherever the scene sits in the plane.
+//
+// The scene's bindings live here (0–3); entry files add their own from binding 4 on.
+//
+// Mode, attractive law, direction and "are there polygons" are pipeline-overridable constants,
+// not uniforms: a software rasteriser (lavapipe, llvmpipe) runs every lane through both sides
+// of a branch it cannot prove uniform, so a uniform switch costs all of its cases; a constant
+// lets the driver's compiler drop the unused ones.
+
+// 0 conventional, 1 vortex, 2 hybrid.
+override MODE: u32;
+// 0 quadratic, 1 conic, 2 hybrid.
+override LAW: u32;
+// 0 cw, 1 ccw, 2 auto.
+override DIRECTION: u32;
+// Whether any obstacle is a polygon (otherwise the polygon code is compiled out).
+override POLYGONS: bool;
+
+struct Model {
+    goal: vec2<f32>,
+    // Lower-left corner of the obstacle bin grid and 1 / (size of one bin).
+    bin_min: vec2<f32>,
+    bin_inv_size: vec2<f32>,
+    bin_count: vec2<u32>,
+    obstacle_count: u32,
+    k_a: f32,
+    k_r: f32,
+    d_star: f32,
+    rho_min: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+struct Obstacle {
+    // The obstacle's centroid (the centre of a point or disc), relative to the local origin.
+    center: vec2<f32>,
+    // Disc radius; 0 for points and polygons.
+    radius: f32,
+    rho0: f32,
+    // 0 point, 1 circle, 2 polygon (vertices[first_vertex .. first_vertex + vertex_count], ccw).
+    shape: u32,
+    first_vertex: u32,
+    vertex_count: u32,
+    _pad: u32,
+}
+
+@group(0) @binding(0) var<uniform> model: Model;
+@group(0) @binding(1) var<storage, read> obstacles: array<Obstacle>;
+@group(0) @binding(2) var<storage, read> vertices: array<vec2<f32>>;
+// Bin b's obstacles are bins[bins[b] .. bins[b + 1]] (offsets first, then the indices).
+@group(0) @binding(3) var<storage, read> bins: array<u32>;
+
+const SHAPE_POINT: u32 = 0u;
+const SHAPE_POLYGON: u32 = 2u;
+
+const LAW_QUADRATIC: u32 = 0u;
+const LAW_CONIC: u32 = 1u;
+
+const MODE_CONVENTIONAL: u32 = 0u;
+const MODE_VORTEX: u32 = 1u;
+
+const DIRECTION_CW: u32 = 0u;
+const DIRECTION_CCW: u32 = 1u;
+const DIRECTION_AUTO: u32 = 2u;
+
+const CCW: f32 = 1.0;
+const CW: f32 = -1.0;
+
+// ---- geometry.rs ----
+
+struct DistanceNormal {
+    distance: f32,
+    normal: vec2<f32>,
+}
+
+fn distance_and_normal(o: Obstacle, q: vec2<f32>) -> DistanceNormal {
+    if POLYGONS && o.shape == SHAPE_POLYGON {
+        return polygon(o.first_vertex, o.vertex_count, q);
+    }
+    // A point is a disc of radius 0: r − 0 is r exactly, as the CPU's radial(q, c, 0.0).
+    return radial(q, o.center, o.radius);
+}
+
+fn radial(q: vec2<f32>, center: vec2<f32>, radius: f32) -> DistanceNormal {
+    let offset = q - center;
+    let r = length(offset);
+    var normal = vec2<f32>(0.0);
+    if r > 0.0 {
+        normal = offset / r;
+    }
+    return DistanceNormal(r - radius, normal);
+}
+
+fn polygon(first: u32, count: u32, q: vec2<f32>) -> DistanceNormal {
+    var inside = true;
+    var best_outside = 3.4e38;
+    var best_outside_offset = vec2<f32>(0.0);
+    var best_inside = 3.4e38;
+    var best_inside_normal = vec2<f32>(0.0);
+    for (var i = 0u; i < count; i++) {
+        let a = vertices[first + i];
+        let b = vertices[first + (i + 1u) % count];
+        let edge = b - a;
+        let outward = normalize(vec2<f32>(edge.y, -edge.x));
+        let height = dot(q - a, outward);
+        if height > 0.0 {
+            inside = false;
+        }
+        let t = clamp(dot(q - a, edge) / dot(edge, edge), 0.0, 1.0);
+        let offset = q - (a + edge * t);
+        let d = length(offset);
+        if d < best_outside {
+            best_outside = d;
+            best_outside_offset = offset;
+        }
+        if -height < best_inside {
+            best_inside = -height;
+            best_inside_normal = outward;
+        }
+    }
+    // On the boundary itself (a vertex, by round-off "outside") the offset is zero and has no
+    // direction: the nearest edge's normal does.
+    if inside || best_outside == 0.0 {
+        return DistanceNormal(-best_inside, best_inside_normal);
+    }
+    return DistanceNormal(best_outside, best_outside_offset / best_outside);
+}
+
+// ---- field.rs ----
+
+struct Term {
+    u: f32,
+    f: vec2<f32>,
+}
+
+fn attractive(q: vec2<f32>) -> Term {
+    let offset = q - model.goal;
+    let d = length(offset);
+    if LAW == LAW_QUADRATIC {
+        return quadratic(offset, d);
+    }
+    if LAW == LAW_CONIC {
+        return conic(offset, d, 1.0);
+    }
+    if d <= model.d_star {
+        return quadratic(offset, d);
+    }
+    let c = conic(offset, d, model.d_star);
+    return Term(c.u - 0.5 * model.k_a * model.d_star * model.d_star, c.f);
+}
+
+fn quadratic(offset: vec2<f32>, d: f32) -> Term {
+    return Term(0.5 * model.k_a * d * d, -model.k_a * offset);
+}
+
+// Beyond the switch distance the pull has constant size k_a·d_star (continuous with the
+// quadratic law at d = d_star); the conic law is the same with d_star = 1.
+fn conic(offset: vec2<f32>, d: f32, d_star: f32) -> Term {
+    var direction = vec2<f32>(0.0);
+    if d > 0.0 {
+        direction = offset / d;
+    }
+    return Term(model.k_a * d_star * d, -model.k_a * d_star * direction);
+}
+
+fn repulsive(o: Obstacle, q: vec2<f32>) -> Term {
+    return repulsive_from(o, distance_and_normal(o, q));
+}
+
+// repulsive() once the distance is known (the basin kernel also needs it to latch signs).
+fn repulsive_from(o: Obstacle, dn: DistanceNormal) -> Term {
+    let rho = max(dn.distance, model.rho_min);
+    if rho > o.rho0 {
+        return Term(0.0, vec2<f32>(0.0));
+    }
+    let excess = 1.0 / rho - 1.0 / o.rho0;
+    let u = 0.5 * model.k_r * excess * excess;
+    let f = model.k_r * excess / (rho * rho) * dn.normal;
+    return Term(u, f);
+}
+
+// glam's perp(): the vector turned by +90°.
+fn vortex(f_r: vec2<f32>, sign: f32) -> vec2<f32> {
+    return sign * vec2<f32>(-f_r.y, f_r.x);
+}
+
+fn side_sign(o: Obstacle, q: vec2<f32>) -> f32 {
+    let to_robot = q - o.center;
+    let to_goal = model.goal - o.center;
+    let side = to_robot.x * to_goal.y - to_robot.y * to_goal.x;
+    let tie = 1e-9 * length(to_robot) * length(to_goal);
+    if side > tie {
+        return CCW;
+    }
+    return CW;
+}
+
+fn direction_sign(o: Obstacle, q: vec2<f32>) -> f32 {
+    if DIRECTION == DIRECTION_CW {
+        return CW;
+    }
+    if DIRECTION == DIRECTION_CCW {
+        return CCW;
+    }
+    return side_sign(o, q);
+}
+
+struct Sample {
+    u_a: f32,
+    u_r: f32,
+    f_a: vec2<f32>,
+    f_r: vec2<f32>,
+    f_v: vec2<f32>,
+}
+
+fn start_sample(q: vec2<f32>) -> Sample {
+    let a = attractive(q);
+    return Sample(a.u, 0.0, a.f, vec2<f32>(0.0), vec2<f32>(0.0));
+}
+
+// The loop body of evaluate_with_signs(), split where the CPU calls its sign closure: only an
+// obstacle that contributes asks for its vortex sign.
+fn contributes(r: Term) -> bool {
+    return !(r.u == 0.0 && all(r.f == vec2<f32>(0.0)));
+}
+
+fn add_share(s: ptr<function, Sample>, r: Term, sign: f32) {
+    (*s).u_r += r.u;
+    (*s).f_r += r.f;
+    if MODE != MODE_CONVENTIONAL {
+        (*s).f_v += vortex(r.f, sign);
+    }
+}
+
+fn total_potential(s: Sample) -> f32 {
+    return s.u_a + s.u_r;
+}
+
+fn total_force(s: Sample) -> vec2<f32> {
+    if MODE == MODE_CONVENTIONAL {
+        return s.f_a + s.f_r;
+    }
+    if MODE == MODE_VORTEX {
+        return s.f_a + s.f_v;
+    }
+    return s.f_a + (s.f_r + s.f_v);
+}
+
+// ---- the bins (src/gpu/bins.rs) ----
+
+// The obstacles to visit from q: positions [x, y) of the bin table when q lies in the bin grid,
+// or, outside it (a robot that left the bounds), every obstacle: then `all` is set and the
+// range counts obstacles.
+struct Visit {
+    first: u32,
+    end: u32,
+    all: bool,
+}
+
+fn visit(q: vec2<f32>) -> Visit {
+    let b = floor((q - model.bin_min) * model.bin_inv_size);
+    if any(b < vec2<f32>(0.0)) || any(b >= vec2<f32>(model.bin_count)) {
+        return Visit(0u, model.obstacle_count, true);
+    }
+    let bin = u32(b.y) * model.bin_count.x + u32(b.x);
+    return Visit(bins[bin], bins[bin + 1u], false);
+}
+
+fn visited_obstacle(v: Visit, k: u32) -> u32 {
+    if v.all {
+        return k;
+    }
+    return bins[k];
+}

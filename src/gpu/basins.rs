@@ -1,0 +1,311 @@
+//! The basin map on the GPU: `shaders/basins.wgsl` (after `shaders/model.wgsl`) starts a robot
+//! at every cell centre and steps it as [`crate::planner::plan_from`] does, in f32.
+//!
+//! The map is dispatched in bands of rows of at most [`CELLS_PER_SUBMISSION`] cells, each its own
+//! submission, so no single submission runs long enough to trip a desktop driver's watchdog
+//! (a robot may take `max_iterations` steps). The results stay on the GPU until the last band.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DVec2, Vec2};
+
+use super::model::{self, PipelineCache, SceneData, Variant};
+use super::{GpuContext, GpuError};
+use crate::basins::BasinMap;
+use crate::grid::GridSpec;
+use crate::planner::Outcome;
+use crate::scene::{Direction, Scene};
+
+pub const SHADER: &str = include_str!("../../shaders/basins.wgsl");
+
+/// `@workgroup_size(8, 8)` in basins.wgsl.
+const WORKGROUP: u32 = 8;
+/// Largest stall window the shader's ring of positions holds (`RING` − 1 in basins.wgsl).
+pub const MAX_STALL_WINDOW: usize = 63;
+/// Most obstacles whose `auto` vortex signs the shader can latch (`LATCH_WORDS` · 32).
+pub const MAX_LATCHED_OBSTACLES: usize = 1024;
+/// Cells per submission: a band of rows holding at most this many.
+const CELLS_PER_SUBMISSION: u32 = 1 << 16;
+
+/// Mirrors `Run` in basins.wgsl (checked by a test against naga's layout).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuRun {
+    pub grid_min: [f32; 2],
+    pub cell: [f32; 2],
+    pub width: u32,
+    pub rows: u32,
+    pub row0: u32,
+    pub max_iterations: u32,
+    pub stall_window: u32,
+    pub step: f32,
+    pub goal_tolerance: f32,
+    pub _pad: u32,
+}
+
+/// Mirrors `CellResult` in basins.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuCellResult {
+    pub end: [f32; 2],
+    pub outcome: u32,
+    pub iterations: u32,
+}
+
+/// The basin kernel, compiled per scene variant on first use.
+pub struct BasinPipeline {
+    layout: wgpu::BindGroupLayout,
+    pipelines: PipelineCache,
+}
+
+/// The basin map of `scene` over `spec` on the GPU (builds the pipeline; keep a
+/// [`BasinPipeline`] to compute several maps).
+pub fn basins_gpu(ctx: &GpuContext, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
+    BasinPipeline::new(ctx).compute(ctx, scene, spec)
+}
+
+impl BasinPipeline {
+    pub fn new(ctx: &GpuContext) -> BasinPipeline {
+        let device = &ctx.device;
+        let [e0, e1, e2, e3] = model::scene_layout_entries();
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("basins"),
+            entries: &[
+                e0,
+                e1,
+                e2,
+                e3,
+                // One Run per band, all written before the first dispatch.
+                model::uniform_entry(4, true, size_of::<GpuRun>()),
+                model::storage_entry(5, false),
+            ],
+        });
+        let pipelines = PipelineCache::new(device, "basins.wgsl", SHADER, &layout);
+        BasinPipeline { layout, pipelines }
+    }
+
+    /// Outcome, iterations and end point of a robot started at every cell centre of `spec`.
+    pub fn compute(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        spec: GridSpec,
+    ) -> Result<BasinMap, GpuError> {
+        check_supported(scene)?;
+        let device = &ctx.device;
+        let limits = device.limits();
+        let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
+        let largest = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        if bytes > largest {
+            return Err(GpuError::TooLarge(format!(
+                "a basin map of {}x{} cells needs {bytes} bytes of results, more than one \
+                 binding holds ({largest}); use a smaller --size",
+                spec.width, spec.height
+            )));
+        }
+        if spec.width.div_ceil(WORKGROUP) > limits.max_compute_workgroups_per_dimension {
+            return Err(GpuError::TooLarge(format!(
+                "{} columns need more workgroups than one dispatch allows",
+                spec.width
+            )));
+        }
+        let data = SceneData::new(scene, &spec.bounds)?;
+        let pipeline = self.pipelines.get(device, "basins", Variant::of(scene));
+        let planner = &scene.planner;
+        let band = (CELLS_PER_SUBMISSION / spec.width).max(1);
+        let runs: Vec<GpuRun> = (0..spec.height.div_ceil(band))
+            .map(|b| {
+                let row0 = b * band;
+                GpuRun {
+                    grid_min: data.relative(spec.bounds.min),
+                    cell: spec.cell_size().as_vec2().to_array(),
+                    width: spec.width,
+                    rows: band.min(spec.height - row0),
+                    row0,
+                    max_iterations: planner.max_iterations as u32,
+                    stall_window: planner.stall_window as u32,
+                    step: planner.step as f32,
+                    goal_tolerance: planner.goal_tolerance as f32,
+                    _pad: 0,
+                }
+            })
+            .collect();
+        let (run_bytes, stride) = model::dynamic_uniforms(&limits, &runs);
+        let run_uniforms = wgpu::util::DeviceExt::create_buffer_init(
+            device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("basin runs"),
+                contents: &run_bytes,
+                usage: wgpu::BufferUsages::UNIFORM,
+            },
+        );
+        let scene_buffers = data.upload(device);
+        let results = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("basin results"),
+            size: bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let staging = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("basin staging"),
+            size: bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let [s0, s1, s2, s3] = model::scene_bind_entries(&scene_buffers);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("basins"),
+            layout: &self.layout,
+            entries: &[
+                s0,
+                s1,
+                s2,
+                s3,
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &run_uniforms,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(size_of::<GpuRun>() as u64),
+                    }),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: results.as_entire_binding(),
+                },
+            ],
+        });
+        for (b, run) in runs.iter().enumerate() {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("basin band"),
+            });
+            {
+                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("basin band"),
+                    timestamp_writes: None,
+                });
+                pass.set_pipeline(&pipeline);
+                pass.set_bind_group(0, &bind_group, &[(b as u64 * stride) as u32]);
+                pass.dispatch_workgroups(
+                    spec.width.div_ceil(WORKGROUP),
+                    run.rows.div_ceil(WORKGROUP),
+                    1,
+                );
+            }
+            if b + 1 == runs.len() {
+                encoder.copy_buffer_to_buffer(&results, 0, &staging, 0, bytes);
+            }
+            ctx.queue.submit([encoder.finish()]);
+        }
+        let cells = model::read_mapped(device, &staging, |bytes| {
+            bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
+        })?;
+        Ok(to_basin_map(spec, data.origin, &cells))
+    }
+}
+
+/// What the shader cannot do, said before any work: a window longer than its ring, or more
+/// obstacles than its latch bits when `auto` has to latch signs.
+fn check_supported(scene: &Scene) -> Result<(), GpuError> {
+    let planner = &scene.planner;
+    if planner.stall_window > MAX_STALL_WINDOW {
+        return Err(GpuError::Unsupported(format!(
+            "the GPU basin map handles planner.stall_window up to {MAX_STALL_WINDOW}, got {}",
+            planner.stall_window
+        )));
+    }
+    if planner.max_iterations > u32::MAX as usize {
+        return Err(GpuError::Unsupported(format!(
+            "the GPU basin map counts iterations in 32 bits; planner.max_iterations = {} is more",
+            planner.max_iterations
+        )));
+    }
+    let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
+    if latches && scene.obstacles.len() > MAX_LATCHED_OBSTACLES {
+        return Err(GpuError::Unsupported(format!(
+            "with field.direction = \"auto\" the GPU basin map latches at most \
+             {MAX_LATCHED_OBSTACLES} obstacles' vortex signs; this scene has {} \
+             (a fixed direction, cw or ccw, has no such limit)",
+            scene.obstacles.len()
+        )));
+    }
+    Ok(())
+}
+
+fn to_basin_map(spec: GridSpec, origin: DVec2, cells: &[GpuCellResult]) -> BasinMap {
+    let cells = &cells[..spec.cells()];
+    BasinMap {
+        spec,
+        // The shader writes indices of Outcome::ALL; anything else would be a shader bug, and
+        // the last entry (iteration_limit) is the honest word for "did not finish".
+        outcomes: cells
+            .iter()
+            .map(|c| {
+                Outcome::ALL
+                    .get(c.outcome as usize)
+                    .copied()
+                    .unwrap_or(Outcome::IterationLimit)
+            })
+            .collect(),
+        iterations: cells.iter().map(|c| c.iterations).collect(),
+        ends: cells
+            .iter()
+            .map(|c| origin + Vec2::from(c.end).as_dvec2())
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::model::tests::{rust_layout, shader_layout, validated_module};
+
+    #[test]
+    fn shader_parses_validates_and_matches_the_rust_layout() {
+        let module = validated_module(SHADER);
+        assert!(module.entry_points.iter().any(|e| e.name == "basins"));
+        assert_eq!(
+            shader_layout(&module, "Run"),
+            rust_layout!(
+                GpuRun,
+                grid_min,
+                cell,
+                width,
+                rows,
+                row0,
+                max_iterations,
+                stall_window,
+                step,
+                goal_tolerance,
+                _pad
+            )
+        );
+        assert_eq!(
+            shader_layout(&module, "CellResult"),
+            rust_layout!(GpuCellResult, end, outcome, iterations)
+        );
+        let constant = |name: &str| {
+            module
+                .constants
+                .iter()
+                .find(|(_, c)| c.name.as_deref() == Some(name))
+                .map(|(_, c)| match module.global_expressions[c.init] {
+                    wgpu::naga::Expression::Literal(wgpu::naga::Literal::U32(v)) => v as usize,
+                    ref other => panic!("{name} is not a u32 literal: {other:?}"),
+                })
+                .unwrap_or_else(|| panic!("no constant {name} in basins.wgsl"))
+        };
+        assert_eq!(constant("RING"), MAX_STALL_WINDOW + 1);
+        assert_eq!(constant("LATCH_WORDS") * 32, MAX_LATCHED_OBSTACLES);
+    }
+
+    #[test]
+    fn unsupported_scenes_are_refused_with_a_reason() {
+        let mut scene = Scene::default_scene();
+        assert!(check_supported(&scene).is_ok());
+        scene.planner.stall_window = MAX_STALL_WINDOW + 1;
+        let e = check_supported(&scene).unwrap_err().to_string();
+        assert!(e.contains("stall_window"), "{e}");
+    }
+}

@@ -1,0 +1,492 @@
+//! What every kernel that evaluates the model shares: `shaders/model.wgsl` (prepended to each
+//! entry file), the scene as the shader reads it ([`SceneData`], bindings 0–3) and the
+//! pipeline-overridable constants that specialise a pipeline to a scene's mode, law, direction
+//! and shapes ([`Variant`]).
+
+use std::collections::HashMap;
+use std::num::NonZeroU64;
+use std::sync::Mutex;
+
+use bytemuck::{Pod, Zeroable};
+use glam::DVec2;
+use wgpu::util::DeviceExt;
+
+use super::bins::BinGrid;
+use super::GpuError;
+use crate::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Scene, Shape};
+
+pub const MODEL_SHADER: &str = include_str!("../../shaders/model.wgsl");
+
+/// An entry file with the model in front of it: the WGSL that is compiled.
+pub fn compose(entry: &str) -> String {
+    format!("{MODEL_SHADER}\n{entry}")
+}
+
+/// Mirrors `Model` in model.wgsl (checked by a test against naga's layout).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuModel {
+    pub goal: [f32; 2],
+    pub bin_min: [f32; 2],
+    pub bin_inv_size: [f32; 2],
+    pub bin_count: [u32; 2],
+    pub obstacle_count: u32,
+    pub k_a: f32,
+    pub k_r: f32,
+    pub d_star: f32,
+    pub rho_min: f32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
+}
+
+/// Mirrors `Obstacle` in model.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacle {
+    pub center: [f32; 2],
+    pub radius: f32,
+    pub rho0: f32,
+    pub shape: u32,
+    pub first_vertex: u32,
+    pub vertex_count: u32,
+    pub _pad: u32,
+}
+
+/// The values of model.wgsl's pipeline-overridable constants for one scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Variant {
+    mode: u32,
+    law: u32,
+    direction: u32,
+    polygons: bool,
+}
+
+impl Variant {
+    pub fn of(scene: &Scene) -> Variant {
+        Variant {
+            mode: match scene.field.mode {
+                FieldMode::Conventional => 0,
+                FieldMode::Vortex => 1,
+                FieldMode::Hybrid => 2,
+            },
+            law: match scene.gains.attractive {
+                AttractiveLaw::Quadratic => 0,
+                AttractiveLaw::Conic => 1,
+                AttractiveLaw::Hybrid => 2,
+            },
+            // A mode without vortex never asks for a sign: one pipeline serves every direction.
+            direction: match (scene.field.mode.has_vortex(), scene.field.direction) {
+                (false, _) | (true, Direction::Cw) => 0,
+                (true, Direction::Ccw) => 1,
+                (true, Direction::Auto) => 2,
+            },
+            polygons: scene
+                .obstacles
+                .iter()
+                .any(|o| matches!(o.shape, Shape::Polygon { .. })),
+        }
+    }
+
+    pub fn constants(&self) -> [(&'static str, f64); 4] {
+        [
+            ("MODE", self.mode as f64),
+            ("LAW", self.law as f64),
+            ("DIRECTION", self.direction as f64),
+            ("POLYGONS", if self.polygons { 1.0 } else { 0.0 }),
+        ]
+    }
+}
+
+/// Compute pipelines of one shader module, one per (entry point, variant), compiled the first
+/// time they are asked for: a scene uses one variant, and compiling all 54 up front would cost
+/// seconds on a software driver.
+pub struct PipelineCache {
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    pipelines: Mutex<HashMap<(&'static str, Variant), wgpu::ComputePipeline>>,
+}
+
+impl PipelineCache {
+    pub fn new(
+        device: &wgpu::Device,
+        label: &str,
+        entry_source: &str,
+        layout: &wgpu::BindGroupLayout,
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Wgsl(compose(entry_source).into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        });
+        PipelineCache {
+            module,
+            layout,
+            pipelines: Mutex::new(HashMap::new()),
+        }
+    }
+
+    pub fn get(
+        &self,
+        device: &wgpu::Device,
+        entry_point: &'static str,
+        variant: Variant,
+    ) -> wgpu::ComputePipeline {
+        // A poisoned lock only means another thread panicked while inserting; the map is intact.
+        let mut pipelines = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
+        pipelines
+            .entry((entry_point, variant))
+            .or_insert_with(|| {
+                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry_point),
+                    layout: Some(&self.layout),
+                    module: &self.module,
+                    entry_point: Some(entry_point),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &variant.constants(),
+                        zero_initialize_workgroup_memory: false,
+                    },
+                    cache: None,
+                })
+            })
+            .clone()
+    }
+}
+
+/// The scene as the shader reads it, every position relative to `origin`.
+pub struct SceneData {
+    pub origin: DVec2,
+    pub model: GpuModel,
+    pub obstacles: Vec<GpuObstacle>,
+    pub vertices: Vec<[f32; 2]>,
+    pub bins: Vec<u32>,
+}
+
+impl SceneData {
+    /// The scene, binned over `bounds` (the grid's), relative to the bounds' centre.
+    pub fn new(scene: &Scene, bounds: &Bounds) -> Result<SceneData, GpuError> {
+        check_f32_range(scene)?;
+        // The bounds' centre: halves the largest coordinate and removes any offset of the scene
+        // in the plane, which is where f32 loses its digits.
+        let origin = (bounds.min + bounds.max) * 0.5;
+        let rel = |p: DVec2| (p - origin).as_vec2().to_array();
+        let mut vertices = Vec::new();
+        let obstacles = scene
+            .obstacles
+            .iter()
+            .map(|o| {
+                let (shape, radius, first_vertex, vertex_count) = match &o.shape {
+                    Shape::Point { .. } => (0, 0.0, 0, 0),
+                    Shape::Circle { radius, .. } => (1, *radius as f32, 0, 0),
+                    Shape::Polygon { vertices: vs } => {
+                        let first = vertices.len() as u32;
+                        vertices.extend(vs.iter().map(|&v| rel(v)));
+                        (2, 0.0, first, vs.len() as u32)
+                    }
+                };
+                GpuObstacle {
+                    center: rel(o.centroid()),
+                    radius,
+                    rho0: o.rho0 as f32,
+                    shape,
+                    first_vertex,
+                    vertex_count,
+                    _pad: 0,
+                }
+            })
+            .collect::<Vec<_>>();
+        // A cell's f32 position can be off by a few ulps of the world's size: pad the supports
+        // by more than that so the bin it rounds into still lists every obstacle it feels; and
+        // by ρ_min, so a bin also lists every point body (radius ρ_min) it overlaps, however
+        // small ρ0 is.
+        let margin = 1e-5 * bounds.size().max_element() + scene.gains.rho_min;
+        let bins = BinGrid::build(bounds, &scene.obstacles, margin);
+        let g = &scene.gains;
+        let model = GpuModel {
+            goal: rel(scene.goal),
+            bin_min: rel(bins.min),
+            bin_inv_size: bins.bin_size.recip().as_vec2().to_array(),
+            bin_count: bins.count,
+            obstacle_count: obstacles.len() as u32,
+            k_a: g.k_a as f32,
+            k_r: g.k_r as f32,
+            d_star: g.d_star as f32,
+            rho_min: g.rho_min as f32,
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
+        };
+        Ok(SceneData {
+            origin,
+            model,
+            obstacles,
+            vertices,
+            bins: bins.table,
+        })
+    }
+
+    /// A position relative to the local origin, as the shader sees it.
+    pub fn relative(&self, p: DVec2) -> [f32; 2] {
+        (p - self.origin).as_vec2().to_array()
+    }
+
+    /// The four scene buffers, in binding order 0–3.
+    pub fn upload(&self, device: &wgpu::Device) -> [wgpu::Buffer; 4] {
+        let init = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        [
+            init(
+                "model",
+                bytemuck::bytes_of(&self.model),
+                wgpu::BufferUsages::UNIFORM,
+            ),
+            // Storage bindings cannot be empty: an unused zero element stands in for none.
+            init(
+                "obstacles",
+                non_empty(&self.obstacles),
+                wgpu::BufferUsages::STORAGE,
+            ),
+            init(
+                "vertices",
+                non_empty(&self.vertices),
+                wgpu::BufferUsages::STORAGE,
+            ),
+            init(
+                "bins",
+                bytemuck::cast_slice(&self.bins),
+                wgpu::BufferUsages::STORAGE,
+            ),
+        ]
+    }
+}
+
+/// Layout entries of the scene's bindings (0–3), for a kernel's bind group layout.
+pub fn scene_layout_entries() -> [wgpu::BindGroupLayoutEntry; 4] {
+    [
+        uniform_entry(0, false, size_of::<GpuModel>()),
+        storage_entry(1, true),
+        storage_entry(2, true),
+        storage_entry(3, true),
+    ]
+}
+
+/// Bind group entries for the scene's buffers, as [`SceneData::upload`] returns them.
+pub fn scene_bind_entries(buffers: &[wgpu::Buffer; 4]) -> [wgpu::BindGroupEntry<'_>; 4] {
+    [0, 1, 2, 3].map(|i| wgpu::BindGroupEntry {
+        binding: i as u32,
+        resource: buffers[i].as_entire_binding(),
+    })
+}
+
+pub fn uniform_entry(binding: u32, dynamic: bool, size: usize) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: dynamic,
+            min_binding_size: NonZeroU64::new(size as u64),
+        },
+        count: None,
+    }
+}
+
+pub fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// One `T` per part at the uniform offset alignment, for a binding selected by dynamic offset.
+/// Returns the bytes and the stride between parts.
+pub fn dynamic_uniforms<T: Pod>(limits: &wgpu::Limits, parts: &[T]) -> (Vec<u8>, u64) {
+    let stride =
+        (size_of::<T>() as u64).next_multiple_of(limits.min_uniform_buffer_offset_alignment as u64);
+    let mut bytes = vec![0u8; (stride * parts.len().max(1) as u64) as usize];
+    for (i, part) in parts.iter().enumerate() {
+        let at = i * stride as usize;
+        bytes[at..at + size_of::<T>()].copy_from_slice(bytemuck::bytes_of(part));
+    }
+    (bytes, stride)
+}
+
+fn non_empty<T: Pod + Zeroable>(items: &[T]) -> &[u8] {
+    const ZERO: [u8; 32] = [0; 32];
+    if items.is_empty() {
+        &ZERO[..size_of::<T>().max(4)]
+    } else {
+        bytemuck::cast_slice(items)
+    }
+}
+
+/// The largest force and potential the gains allow must be finite in f32 (the f64 model has
+/// room for far more): |F_r| ≤ k_r / ρ_min³ and U_r ≤ k_r / (2 ρ_min²) per obstacle.
+fn check_f32_range(scene: &Scene) -> Result<(), GpuError> {
+    const LIMIT: f64 = 1e36;
+    let g = &scene.gains;
+    let n = scene.obstacles.len().max(1) as f64;
+    let inv = 1.0 / g.rho_min;
+    let force = g.k_r * n * inv.powi(3);
+    let diagonal = scene.bounds.size().length();
+    let pull = g.k_a * diagonal * diagonal.max(g.d_star);
+    if inv.powi(3) > LIMIT || force > LIMIT || pull > LIMIT {
+        return Err(GpuError::OutOfF32Range(format!(
+            "with k_r = {}, rho_min = {} and k_a = {} the field reaches {:.1e}, beyond f32",
+            g.k_r,
+            g.rho_min,
+            g.k_a,
+            force.max(pull)
+        )));
+    }
+    Ok(())
+}
+
+/// Blocks until the GPU has finished everything submitted.
+pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map(|_| ())
+        .map_err(|e| GpuError::Readback(e.to_string()))
+}
+
+/// Maps `buffer` for reading, waits for it, and hands its bytes to `read`; unmaps after.
+pub fn read_mapped<R>(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    read: impl FnOnce(&[u8]) -> R,
+) -> Result<R, GpuError> {
+    let (sender, receiver) = std::sync::mpsc::channel();
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver outlives the wait below; a failed send cannot happen.
+            let _ = sender.send(result);
+        });
+    wait(device)?;
+    receiver
+        .recv()
+        .map_err(|e| GpuError::Readback(e.to_string()))?
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    let result = {
+        let view = buffer
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        read(&view)
+    };
+    buffer.unmap();
+    Ok(result)
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use wgpu::naga;
+
+    /// Parses and validates a composed shader, panicking with naga's report on failure.
+    pub fn validated_module(entry: &str) -> naga::Module {
+        let source = compose(entry);
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+        module
+    }
+
+    /// Every member's offset and the struct's size, from naga's layout of the shader.
+    pub fn shader_layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no struct {name} in the shader"));
+        match &ty.inner {
+            naga::TypeInner::Struct { members, span } => (
+                members
+                    .iter()
+                    .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                    .collect(),
+                *span,
+            ),
+            other => panic!("{name} is not a struct: {other:?}"),
+        }
+    }
+
+    macro_rules! rust_layout {
+        ($ty:ty, $($field:ident),*) => {
+            (vec![$((stringify!($field).to_string(), std::mem::offset_of!($ty, $field) as u32)),*], size_of::<$ty>() as u32)
+        };
+    }
+    pub(crate) use rust_layout;
+
+    #[test]
+    fn model_structs_match_the_shader_layout() {
+        let module = validated_module("");
+        assert_eq!(
+            shader_layout(&module, "Model"),
+            rust_layout!(
+                GpuModel,
+                goal,
+                bin_min,
+                bin_inv_size,
+                bin_count,
+                obstacle_count,
+                k_a,
+                k_r,
+                d_star,
+                rho_min,
+                _pad0,
+                _pad1,
+                _pad2
+            )
+        );
+        assert_eq!(
+            shader_layout(&module, "Obstacle"),
+            rust_layout!(
+                GpuObstacle,
+                center,
+                radius,
+                rho0,
+                shape,
+                first_vertex,
+                vertex_count,
+                _pad
+            )
+        );
+    }
+
+    #[test]
+    fn every_constant_the_shader_overrides_is_given() {
+        let module = validated_module("");
+        let given: Vec<&str> = Variant::of(&Scene::default_scene())
+            .constants()
+            .iter()
+            .map(|c| c.0)
+            .collect();
+        let declared: Vec<String> = module
+            .overrides
+            .iter()
+            .filter_map(|(_, o)| o.name.clone())
+            .collect();
+        assert_eq!(declared, given);
+    }
+}

@@ -1,0 +1,64 @@
+//! Shared by the snapshot tests: a GPU context that fails loudly without an adapter, and the
+//! perceptual (FLIP) comparison against tests/snapshots/NAME.png. A missing reference fails;
+//! `UPDATE_SNAPSHOTS=1` writes it. A failure leaves NAME.actual.png and NAME.diff.png beside the
+//! reference.
+
+use std::path::PathBuf;
+
+use image::RgbaImage;
+use vortex_apf::gpu::GpuContext;
+use vortex_apf::render::{compare_images, write_png_atomic};
+
+/// Mean FLIP error allowed: lavapipe and llvmpipe differ by about 1e-4 on these figures.
+const MAX_MEAN: f32 = 0.003;
+/// Share of plainly different pixels allowed.
+const MAX_VISIBLE: f32 = 0.001;
+
+pub fn gpu() -> GpuContext {
+    GpuContext::headless()
+        .unwrap_or_else(|e| panic!("the snapshot tests need a GPU adapter and found none: {e}"))
+}
+
+pub fn check_snapshot(name: &str, actual: &RgbaImage) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let reference_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
+        write_png_atomic(actual, &reference_path).unwrap();
+        return;
+    }
+    let reference = match image::open(&reference_path) {
+        Ok(i) => i.to_rgba8(),
+        Err(e) => panic!(
+            "no reference image {} ({e}); run with UPDATE_SNAPSHOTS=1 to create it, then look at it",
+            reference_path.display()
+        ),
+    };
+    let write_evidence = |diff: Option<&RgbaImage>| {
+        let actual_path = dir.join(format!("{name}.actual.png"));
+        write_png_atomic(actual, &actual_path).unwrap();
+        if let Some(diff) = diff {
+            write_png_atomic(diff, &dir.join(format!("{name}.diff.png"))).unwrap();
+        }
+        actual_path
+    };
+    if reference.dimensions() != actual.dimensions() {
+        let path = write_evidence(None);
+        panic!(
+            "{name}: the reference is {:?}, the render {:?} (written to {})",
+            reference.dimensions(),
+            actual.dimensions(),
+            path.display()
+        );
+    }
+    let c = compare_images(&reference, actual).unwrap();
+    if c.mean > MAX_MEAN || c.visible_fraction > MAX_VISIBLE {
+        let path = write_evidence(Some(&c.diff));
+        panic!(
+            "{name}: FLIP mean {:.5} (max {MAX_MEAN}), {:.4}% visibly different (max {}%); see {} and its .diff.png",
+            c.mean,
+            100.0 * c.visible_fraction,
+            100.0 * MAX_VISIBLE,
+            path.display()
+        );
+    }
+}

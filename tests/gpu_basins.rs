@@ -1,0 +1,174 @@
+//! The GPU basin map (shaders/basins.wgsl) against the f64 planner (src/planner.rs) on a sampled
+//! subset of cells: the paper's scene and seeded random scenes, in every mode.
+//!
+//! f32 and f64 trajectories part ways where the flow splits (a saddle, a stall, the rim of a
+//! body), so outcomes may disagree there; the test counts those cells and bounds their share.
+//! These tests need an adapter; run them with `WGPU_BACKEND=vulkan` (lavapipe) and
+//! `WGPU_BACKEND=gl` (llvmpipe).
+
+use std::sync::OnceLock;
+
+use vortex_apf::basins::BasinMap;
+use vortex_apf::gpu::{BasinPipeline, GpuContext};
+use vortex_apf::grid::GridSpec;
+use vortex_apf::planner::{plan_from, Outcome};
+use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
+use vortex_apf::rng::Rng;
+use vortex_apf::scene::{Direction, FieldMode, Scene};
+
+/// Largest share of sampled cells whose outcome may differ between f32 and f64.
+const MAX_DISAGREEMENT: f64 = 0.02;
+/// Share of agreeing cells whose iteration counts must be within [`iterations_close`].
+const MIN_CLOSE_ITERATIONS: f64 = 0.9;
+
+struct Gpu {
+    ctx: GpuContext,
+    pipeline: BasinPipeline,
+}
+
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
+    let gpu = GPU.get_or_init(|| {
+        let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
+        eprintln!(
+            "GPU basin tests on {} ({})",
+            ctx.info.name, ctx.info.backend
+        );
+        let pipeline = BasinPipeline::new(&ctx);
+        Ok(Gpu { ctx, pipeline })
+    });
+    match gpu {
+        Ok(gpu) => gpu,
+        Err(e) => panic!("the GPU basin tests need an adapter and found none: {e}"),
+    }
+}
+
+fn iterations_close(gpu: u32, cpu: u32) -> bool {
+    gpu.abs_diff(cpu) as f64 <= 2.0 + 0.02 * cpu as f64
+}
+
+#[derive(Debug, Default)]
+struct Agreement {
+    sampled: usize,
+    disagreeing: usize,
+    agreeing_close: usize,
+}
+
+/// Plans with the f64 planner from every `stride`-th cell of the GPU map and compares.
+fn compare(scene: &Scene, map: &BasinMap, stride: usize) -> Agreement {
+    let spec = map.spec;
+    let mut a = Agreement::default();
+    for index in (0..spec.cells()).step_by(stride) {
+        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+        let cpu = plan_from(scene, spec.position(i, j));
+        a.sampled += 1;
+        if cpu.outcome != map.outcomes[index] {
+            a.disagreeing += 1;
+        } else if iterations_close(map.iterations[index], cpu.iterations as u32) {
+            a.agreeing_close += 1;
+        }
+        if cpu.outcome == Outcome::Collided && cpu.iterations == 0 {
+            assert_eq!(
+                map.outcomes[index],
+                Outcome::Collided,
+                "{}: a start inside a body is a collision at once",
+                scene.name
+            );
+            assert_eq!(map.iterations[index], 0);
+        }
+    }
+    a
+}
+
+fn check(scene: &Scene, size: u32, stride: usize) {
+    let gpu = gpu();
+    let spec = GridSpec::new(scene.bounds, size, size).unwrap();
+    let map = gpu
+        .pipeline
+        .compute(&gpu.ctx, scene, spec)
+        .unwrap_or_else(|e| panic!("GPU basin map failed: {e}"));
+    assert_eq!(map.outcomes.len(), spec.cells());
+    assert!(map.ends.iter().all(|e| e.is_finite()));
+    let a = compare(scene, &map, stride);
+    let what = format!(
+        "{} ({}, {})",
+        scene.name, scene.field.mode, scene.field.direction
+    );
+    let disagreement = a.disagreeing as f64 / a.sampled as f64;
+    let agreeing = a.sampled - a.disagreeing;
+    eprintln!(
+        "{what}: {} of {} sampled cells disagree ({:.2}%), {} of {agreeing} agreeing have close \
+         iteration counts; shares {:?}",
+        a.disagreeing,
+        a.sampled,
+        100.0 * disagreement,
+        a.agreeing_close,
+        map.shares()
+    );
+    assert!(
+        disagreement <= MAX_DISAGREEMENT,
+        "{what}: {:.2}% of outcomes disagree (limit {:.0}%)",
+        100.0 * disagreement,
+        100.0 * MAX_DISAGREEMENT
+    );
+    assert!(
+        a.agreeing_close as f64 >= MIN_CLOSE_ITERATIONS * agreeing as f64,
+        "{what}: only {} of {agreeing} agreeing cells have close iteration counts",
+        a.agreeing_close
+    );
+}
+
+fn in_every_mode(base: &Scene, directions: &[Direction]) -> Vec<Scene> {
+    let mut out = Vec::new();
+    for mode in FieldMode::ALL {
+        let directions = if mode.has_vortex() {
+            directions
+        } else {
+            &[Direction::Auto]
+        };
+        for &direction in directions {
+            let mut s = base.clone();
+            s.field.mode = mode;
+            s.field.direction = direction;
+            out.push(s);
+        }
+    }
+    out
+}
+
+#[test]
+fn paper_scene_agrees_with_the_planner_in_every_mode() {
+    let base = Scene::default_scene();
+    for scene in in_every_mode(&base, &[Direction::Cw, Direction::Ccw, Direction::Auto]) {
+        check(&scene, 64, 3);
+    }
+}
+
+#[test]
+fn random_scenes_agree_with_the_planner_in_every_mode() {
+    for (seed, obstacles) in [(3, 8), (7, 15)] {
+        let spec = RandomSceneSpec::new(obstacles, ShapeKind::ALL.to_vec(), seed == 3);
+        let mut base = spec.generate(&mut Rng::new(seed));
+        base.name = format!("random-{obstacles}-seed-{seed}");
+        for scene in in_every_mode(&base, &[Direction::Auto, Direction::Ccw]) {
+            check(&scene, 48, 3);
+        }
+    }
+}
+
+#[test]
+fn refuses_what_the_shader_cannot_hold() {
+    let gpu = gpu();
+    let mut scene = Scene::default_scene();
+    scene.planner.stall_window = 500;
+    let spec = GridSpec::new(scene.bounds, 8, 8).unwrap();
+    let e = gpu
+        .pipeline
+        .compute(&gpu.ctx, &scene, spec)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("stall_window") && e.contains("--backend cpu"),
+        "{e}"
+    );
+}
