@@ -231,7 +231,7 @@ pub(super) fn sarog_caption(s: &Study) -> String {
     let stop = match r.trap {
         Some(t) => format!(
             "Left: descending the total potential from the start, conventional APF (red) stops \
-             at {} (red cross), in front of the obstacle's spike, where attraction and repulsion \
+             at {}, marked by the red cross, in front of the obstacle's spike, where attraction and repulsion \
              cancel. Right: the same place from above, with the conventional force's \
              streamlines and the start–goal line (white). Along the line the stopping point is \
              the lowest one; across it the potential falls away on both sides, so it is a \

@@ -198,7 +198,7 @@ impl BasinPipeline {
             }
             ctx.queue.submit([encoder.finish()]);
         }
-        let cells = model::read_mapped(device, &staging, |bytes| {
+        let cells = ctx.read_mapped(&staging, |bytes| {
             bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
         })?;
         Ok(to_basin_map(spec, data.origin, &cells))

@@ -5,14 +5,23 @@
 //! own helper panics when the name matches nothing.
 
 use std::fmt;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use super::GpuError;
+
+/// Longest wait for the GPU to finish a submission: past it a lost or stuck device is reported
+/// instead of hanging the program.
+pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 
 /// An open device and its queue, with what the adapter reported about itself.
 pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub info: AdapterSummary,
+    /// The first error wgpu reported outside any error scope (validation, out of memory) or the
+    /// device's loss. wgpu would panic on these; we record them and fail the operation instead.
+    fault: Arc<Mutex<Option<String>>>,
 }
 
 /// What `vortex-apf info` prints: the adapter, and the limits that size our tiles and dispatches.
@@ -82,11 +91,87 @@ impl GpuContext {
             message: e.to_string(),
         })?;
         let info = AdapterSummary::new(&info, &device.limits());
+        let fault = Arc::new(Mutex::new(None));
+        let record = |fault: &Arc<Mutex<Option<String>>>| {
+            let fault = fault.clone();
+            move |message: String| {
+                if let Ok(mut slot) = fault.lock() {
+                    slot.get_or_insert(message);
+                }
+            }
+        };
+        let on_error = record(&fault);
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| on_error(e.to_string())));
+        let on_lost = record(&fault);
+        device.set_device_lost_callback(move |reason, message| {
+            on_lost(format!("the device was lost ({reason:?}): {message}"))
+        });
         Ok(GpuContext {
             device,
             queue,
             info,
+            fault,
         })
+    }
+
+    /// Waits (at most [`GPU_TIMEOUT`]) until the GPU has finished everything submitted, and
+    /// turns any error wgpu reported meanwhile into a [`GpuError`].
+    pub fn wait(&self) -> Result<(), GpuError> {
+        let polled = self.device.poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: Some(GPU_TIMEOUT),
+        });
+        self.check()?;
+        polled.map(|_| ()).map_err(|e| GpuError::Device {
+            adapter: self.info.name.clone(),
+            message: format!("waiting for the GPU: {e}"),
+        })
+    }
+
+    /// The recorded fault, if any, as an error.
+    pub fn check(&self) -> Result<(), GpuError> {
+        let fault = self.fault.lock().ok().and_then(|slot| slot.clone());
+        match fault {
+            Some(message) => Err(GpuError::Device {
+                adapter: self.info.name.clone(),
+                message: message
+                    .lines()
+                    .next()
+                    .unwrap_or_default()
+                    .trim()
+                    .to_string(),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Maps `buffer` for reading, waits for it, and hands its bytes to `read`; unmaps after.
+    pub fn read_mapped<R>(
+        &self,
+        buffer: &wgpu::Buffer,
+        read: impl FnOnce(&[u8]) -> R,
+    ) -> Result<R, GpuError> {
+        let (sender, receiver) = std::sync::mpsc::channel();
+        buffer
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                // The receiver outlives the wait below; a failed send cannot happen.
+                let _ = sender.send(result);
+            });
+        self.wait()?;
+        let readback = |e: &dyn fmt::Display| GpuError::Readback(e.to_string());
+        // Another thread polling the same device may be the one running the callback, so it
+        // can arrive just after our wait; it is still bounded.
+        receiver
+            .recv_timeout(GPU_TIMEOUT)
+            .map_err(|e| readback(&e))?
+            .map_err(|e| readback(&e))?;
+        let result = {
+            let view = buffer.get_mapped_range(..).map_err(|e| readback(&e))?;
+            read(&view)
+        };
+        buffer.unmap();
+        Ok(result)
     }
 }
 

@@ -208,7 +208,7 @@ impl FieldPipeline {
         }
         match (out, pending) {
             (Some(grid), Some((last, slot))) => read_tile(ctx, slot, tiling, last, grid),
-            _ => model::wait(device),
+            _ => ctx.wait(),
         }
     }
 
@@ -305,13 +305,13 @@ fn read_tile(
     grid: &mut FieldGrid,
 ) -> Result<(), GpuError> {
     let Some(staging) = &slot.staging else {
-        return model::wait(&ctx.device);
+        return ctx.wait();
     };
     let width = grid.spec.width as usize;
     let row0 = (t * tiling.rows) as usize;
     let rows = (tiling.rows as usize).min(grid.spec.height as usize - row0);
     let cells = row0 * width..(row0 + rows) * width;
-    model::read_mapped(&ctx.device, staging, |bytes| {
+    ctx.read_mapped(staging, |bytes| {
         let values: &[[f32; 4]] = bytemuck::cast_slice(&bytes[..cells.len() * CELL_BYTES as usize]);
         let planes = grid.potential[cells.clone()]
             .iter_mut()

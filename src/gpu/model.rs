@@ -357,42 +357,6 @@ fn check_f32_range(scene: &Scene) -> Result<(), GpuError> {
     Ok(())
 }
 
-/// Blocks until the GPU has finished everything submitted.
-pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map(|_| ())
-        .map_err(|e| GpuError::Readback(e.to_string()))
-}
-
-/// Maps `buffer` for reading, waits for it, and hands its bytes to `read`; unmaps after.
-pub fn read_mapped<R>(
-    device: &wgpu::Device,
-    buffer: &wgpu::Buffer,
-    read: impl FnOnce(&[u8]) -> R,
-) -> Result<R, GpuError> {
-    let (sender, receiver) = std::sync::mpsc::channel();
-    buffer
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, move |result| {
-            // The receiver outlives the wait below; a failed send cannot happen.
-            let _ = sender.send(result);
-        });
-    wait(device)?;
-    receiver
-        .recv()
-        .map_err(|e| GpuError::Readback(e.to_string()))?
-        .map_err(|e| GpuError::Readback(e.to_string()))?;
-    let result = {
-        let view = buffer
-            .get_mapped_range(..)
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        read(&view)
-    };
-    buffer.unmap();
-    Ok(result)
-}
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;

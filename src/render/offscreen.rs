@@ -1,7 +1,5 @@
 //! Drawing a frame into offscreen textures, a tile at a time, and reading the pixels back.
 
-use std::sync::mpsc;
-
 use image::RgbaImage;
 
 use super::renderer::{FigureRenderer, PreparedFrame};
@@ -113,34 +111,16 @@ fn read_tile(
     size: [u32; 2],
     image: &mut RgbaImage,
 ) -> Result<(), RenderError> {
-    let (sender, receiver) = mpsc::channel();
-    staging
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, move |result| {
-            // The receiver waits below, so it is still there to receive.
-            let _ = sender.send(result);
-        });
-    ctx.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    receiver
-        .recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    {
-        let data = staging
-            .get_mapped_range(..)
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let w = size[0].min(image.width() - origin[0]) as usize;
-        let h = size[1].min(image.height() - origin[1]);
-        let image_width = image.width() as usize;
-        let pixels: &mut [u8] = image;
+    let w = size[0].min(image.width() - origin[0]) as usize;
+    let h = size[1].min(image.height() - origin[1]);
+    let image_width = image.width() as usize;
+    let pixels: &mut [u8] = image;
+    ctx.read_mapped(staging, |data| {
         for row in 0..h {
             let src = &data[(row * padded_row) as usize..][..w * 4];
             let start = (((origin[1] + row) as usize) * image_width + origin[0] as usize) * 4;
             pixels[start..start + w * 4].copy_from_slice(src);
         }
-    }
-    staging.unmap();
+    })?;
     Ok(())
 }

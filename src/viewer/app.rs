@@ -431,9 +431,11 @@ impl App {
         g.ctx.queue.present(texture);
         if self.options.bench_frames.is_some() {
             // Count the GPU's work in the frame time, not just its recording.
-            let _ = g.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+            g.ctx.wait()?;
             self.frame_times.push(begun.elapsed().as_secs_f64() * 1e3);
         }
+        // A validation error or a lost device ends the session with its message.
+        g.ctx.check()?;
         if let Some(plot) = list.plot {
             self.plot = plot;
         }
