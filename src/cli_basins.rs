@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
+use image::RgbaImage;
 
 use crate::basins::{basins_cpu, BasinMap};
 use crate::gpu::{BasinPipeline, GpuContext, GpuError};
@@ -83,18 +84,19 @@ pub fn basin_maps(
     })
 }
 
-pub fn run_basins(scene: &Scene, backend: Backend, args: &BasinsArgs) -> anyhow::Result<()> {
+/// The maps side by side, one square panel of `panel` pixels each.
+pub fn basins_image(
+    ctx: &GpuContext,
+    maps: &[(Scene, BasinMap)],
+    panel: u32,
+) -> Result<RgbaImage, RenderError> {
     let bad = |m: String| RenderError::BadInput(m);
-    let (w, h) = GridSpec::parse_size(&args.size).map_err(|e| bad(format!("--size: {e}")))?;
-    let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| bad(format!("--size: {e}")))?;
-    let modes = parse_mode_list(&args.modes).map_err(bad)?;
-    check_output_path(&args.out)?;
-    crate::render::check_size(args.panel * modes.len() as u32, args.panel)?;
-
-    let maps = basin_maps(scene, spec, &modes, backend)?;
-    let ctx = GpuContext::headless()?;
+    let Some((first, _)) = maps.first() else {
+        return Err(bad("no basin maps to draw".into()));
+    };
+    // The panels' axes span the scene; the grid's values are never drawn.
     let extent =
-        FieldGrid::zeroed(GridSpec::new(scene.bounds, 2, 2).map_err(|e| bad(e.to_string()))?);
+        FieldGrid::zeroed(GridSpec::new(first.bounds, 2, 2).map_err(|e| bad(e.to_string()))?);
     let style = Style {
         layers: Layers::NONE
             .with(Layer::Heatmap)
@@ -108,17 +110,30 @@ pub fn run_basins(scene: &Scene, backend: Backend, args: &BasinsArgs) -> anyhow:
     };
     let panels = maps
         .iter()
-        .map(|(s, map)| {
-            render_field(
-                &ctx,
-                &basin_figure(&extent, s, map),
-                &style,
-                args.panel,
-                args.panel,
-            )
-        })
+        .map(|(s, map)| render_field(ctx, &basin_figure(&extent, s, map), &style, panel, panel))
         .collect::<Result<Vec<_>, _>>()?;
-    write_png_atomic(&side_by_side(&panels), &args.out)?;
+    Ok(side_by_side(&panels))
+}
+
+/// Basin map cells over `bounds`, `longer` along its longer side.
+pub fn basin_spec(bounds: crate::scene::Bounds, longer: u32) -> Result<GridSpec, RenderError> {
+    let size = bounds.size();
+    let side = |v: f64| ((longer as f64 * v / size.max_element()).round() as u32).max(2);
+    GridSpec::new(bounds, side(size.x), side(size.y))
+        .map_err(|e| RenderError::BadInput(e.to_string()))
+}
+
+pub fn run_basins(scene: &Scene, backend: Backend, args: &BasinsArgs) -> anyhow::Result<()> {
+    let bad = |m: String| RenderError::BadInput(m);
+    let (w, h) = GridSpec::parse_size(&args.size).map_err(|e| bad(format!("--size: {e}")))?;
+    let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| bad(format!("--size: {e}")))?;
+    let modes = parse_mode_list(&args.modes).map_err(bad)?;
+    check_output_path(&args.out)?;
+    crate::render::check_size(args.panel * modes.len() as u32, args.panel)?;
+
+    let maps = basin_maps(scene, spec, &modes, backend)?;
+    let image = basins_image(&GpuContext::headless()?, &maps, args.panel)?;
+    write_png_atomic(&image, &args.out)?;
 
     if args.json {
         let shares: BTreeMap<&str, BTreeMap<&str, f64>> = maps

@@ -81,6 +81,11 @@ fn comparison() {
     snapshot("comparison");
 }
 
+#[test]
+fn basins() {
+    snapshot("basins");
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir =
         std::env::temp_dir().join(format!("vortex-apf-figures-{}-{name}", std::process::id()));
@@ -125,7 +130,10 @@ fn the_command_writes_every_figure_and_a_self_contained_report() {
     // Written atomically: no temporary files are left beside them.
     assert_eq!(names, expected);
     let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    assert_eq!(page.matches("<img src=\"data:image/png;base64,").count(), 9);
+    assert_eq!(
+        page.matches("<img src=\"data:image/png;base64,").count(),
+        catalog().len()
+    );
     assert!(page.contains("<td>conventional</td><td>—</td><td>trapped</td>"));
     assert!(page.contains("Figure 8. Paths of APF with the vortex field"));
     std::fs::remove_dir_all(root).unwrap();

@@ -6,6 +6,7 @@
 //! from the study's numbers. [`catalog`] lists them in order; a figure added there (the basin
 //! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
 
+mod basins;
 mod cli;
 mod painter;
 mod paper;
@@ -142,6 +143,12 @@ pub fn catalog() -> Vec<FigureSpec> {
             "Comparison of every planner",
             comparison,
             comparison_caption,
+        ),
+        FigureSpec::new(
+            "basins.png",
+            "Basin maps: from where each mode reaches the goal",
+            basins::basins,
+            basins::basins_caption,
         ),
     ]
 }

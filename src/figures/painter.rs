@@ -42,6 +42,11 @@ impl Painter {
         }
     }
 
+    /// Who fills field grids (and traces basin maps) from here on.
+    pub fn backend(&self) -> Backend {
+        self.backend.get()
+    }
+
     /// The scene's field over its bounds, `cells` along the longer side.
     pub fn grid(&self, scene: &Scene, cells: u32) -> Result<FieldGrid, RenderError> {
         let size = scene.bounds.size();
