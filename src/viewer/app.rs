@@ -223,7 +223,15 @@ impl App {
             .ok_or_else(|| {
                 ViewerError::Surface(format!("`{}` cannot present to this window", ctx.info.name))
             })?;
-        config.present_mode = wgpu::PresentMode::AutoVsync;
+        // Frames are drawn only on change, so not waiting for vertical sync costs nothing at rest
+        // and, on software drivers under X, saves about 10 ms a frame while dragging.
+        config.present_mode = wgpu::PresentMode::AutoNoVsync;
+        // The renderer writes sRGB-encoded colours itself; a plain UNORM target spares software
+        // drivers a per-pixel encode and decode when blending, and looks the same.
+        let formats = surface.get_capabilities(&adapter).formats;
+        if let Some(plain) = formats.iter().find(|f| !f.is_srgb()) {
+            config.format = *plain;
+        }
         surface.configure(&ctx.device, &config);
         let renderer = FigureRenderer::new(&ctx.device, config.format);
         let field = FieldPipeline::new(&ctx);
