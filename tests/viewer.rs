@@ -2,8 +2,8 @@
 //! tests start themselves when none is set. No Xvfb and no display is a failure, not a skip.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command as Process, Stdio};
-use std::sync::OnceLock;
+use std::process::{Child, Command as Process, Stdio};
+use std::sync::{Mutex, OnceLock};
 
 use assert_cmd::Command;
 use vortex_apf::planner::{plan, Outcome};
@@ -14,10 +14,11 @@ use vortex_apf::Scene;
 /// A display for the whole test binary: `$DISPLAY`, or an Xvfb started here. A small shell
 /// watchdog stops that Xvfb once this process is gone, since statics are never dropped.
 fn display() -> &'static str {
-    static DISPLAY: OnceLock<String> = OnceLock::new();
-    DISPLAY.get_or_init(|| {
+    // The watchdog's handle is kept with the display so the shell stays ours to reap.
+    static DISPLAY: OnceLock<(String, Option<Mutex<Child>>)> = OnceLock::new();
+    &DISPLAY.get_or_init(|| {
         if let Ok(d) = std::env::var("DISPLAY") {
-            return d;
+            return (d, None);
         }
         let number = 90 + std::process::id() % 500;
         let watchdog = format!(
@@ -29,7 +30,7 @@ fn display() -> &'static str {
             Process::new("sh").arg("-c").arg("command -v Xvfb").status().is_ok_and(|s| s.success()),
             "the viewer tests need Xvfb (apt-get install xvfb) or a DISPLAY"
         );
-        Process::new("sh")
+        let child = Process::new("sh")
             .arg("-c")
             .arg(watchdog)
             .stdin(Stdio::null())
@@ -45,8 +46,9 @@ fn display() -> &'static str {
             std::thread::sleep(std::time::Duration::from_millis(50));
         }
         assert!(Path::new(&socket).exists(), "Xvfb did not start on :{number}");
-        format!(":{number}")
+        (format!(":{number}"), Some(Mutex::new(child)))
     })
+    .0
 }
 
 fn viewer() -> Command {
