@@ -192,10 +192,10 @@ mod tests {
     #[test]
     fn the_catalog_has_the_papers_figures_in_order() {
         let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
-        assert_eq!(files.len(), 9);
+        assert_eq!(files.len(), 10);
         for (i, file) in files.iter().take(8).enumerate() {
             assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
         }
-        assert_eq!(files[8], "comparison.png");
+        assert_eq!(files[8..], ["comparison.png", "basins.png"]);
     }
 }

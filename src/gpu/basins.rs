@@ -66,19 +66,7 @@ pub fn basins_gpu(ctx: &GpuContext, scene: &Scene, spec: GridSpec) -> Result<Bas
 impl BasinPipeline {
     pub fn new(ctx: &GpuContext) -> BasinPipeline {
         let device = &ctx.device;
-        let [e0, e1, e2, e3] = model::scene_layout_entries();
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("basins"),
-            entries: &[
-                e0,
-                e1,
-                e2,
-                e3,
-                // One Run per band, all written before the first dispatch.
-                model::uniform_entry(4, true, size_of::<GpuRun>()),
-                model::storage_entry(5, false),
-            ],
-        });
+        let layout = model::kernel_layout(device, "basins", size_of::<GpuRun>());
         let pipelines = PipelineCache::new(device, "basins.wgsl", SHADER, &layout);
         BasinPipeline { layout, pipelines }
     }

@@ -79,19 +79,7 @@ struct Tiling {
 impl FieldPipeline {
     pub fn new(ctx: &GpuContext) -> FieldPipeline {
         let device = &ctx.device;
-        let [e0, e1, e2, e3] = model::scene_layout_entries();
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("field"),
-            entries: &[
-                e0,
-                e1,
-                e2,
-                e3,
-                // One Tile per tile, all written before the first dispatch.
-                model::uniform_entry(4, true, size_of::<GpuTile>()),
-                model::storage_entry(5, false),
-            ],
-        });
+        let layout = model::kernel_layout(device, "field", size_of::<GpuTile>());
         let pipelines = PipelineCache::new(device, "field.wgsl", SHADER, &layout);
         FieldPipeline { layout, pipelines }
     }

@@ -270,6 +270,23 @@ impl SceneData {
 }
 
 /// Layout entries of the scene's bindings (0–3), for a kernel's bind group layout.
+/// The bind group layout every kernel uses: the scene's bindings 0–3, the kernel's per-run
+/// uniform (one per band or tile, dynamic offset) at 4 and its output at 5.
+pub fn kernel_layout(device: &wgpu::Device, label: &str, run_size: usize) -> wgpu::BindGroupLayout {
+    let [e0, e1, e2, e3] = scene_layout_entries();
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[
+            e0,
+            e1,
+            e2,
+            e3,
+            uniform_entry(4, true, run_size),
+            storage_entry(5, false),
+        ],
+    })
+}
+
 pub fn scene_layout_entries() -> [wgpu::BindGroupLayoutEntry; 4] {
     [
         uniform_entry(0, false, size_of::<GpuModel>()),

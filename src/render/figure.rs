@@ -370,7 +370,15 @@ pub fn field_draw_list(
         }
     }
     if axes {
-        draw_axes(&mut list, &layout.plot, &m, &to_px, &x_ticks, &y_ticks);
+        draw_axes(
+            &mut list,
+            &layout.plot,
+            &m,
+            &to_px,
+            &x_ticks,
+            &y_ticks,
+            ("x", "y"),
+        );
     }
     if let (true, Some(bar)) = (colorbar, layout.colorbar) {
         draw_colorbar(&mut list, &bar, &m, &range, &bar_ticks, &fig.colorbar_label);
@@ -396,22 +404,7 @@ pub fn field_draw_list(
             );
         }
         if layers.contains(Layer::Endpoints) {
-            if fig.start.is_some() {
-                entries.push(LegendEntry::marker(
-                    "start",
-                    MarkerShape::Disc,
-                    START,
-                    [1.0; 4],
-                ));
-            }
-            if fig.goal.is_some() {
-                entries.push(LegendEntry::marker(
-                    "goal",
-                    MarkerShape::Disc,
-                    GOAL,
-                    [1.0; 4],
-                ));
-            }
+            entries.extend(endpoint_entries(fig.start.is_some(), fig.goal.is_some()));
         }
         entries.extend(
             fig.swatches
@@ -529,6 +522,15 @@ fn influence_outline(o: &Obstacle) -> Vec<DVec2> {
     }
 }
 
+/// The legend's start and goal entries, for those a figure shows.
+pub(super) fn endpoint_entries(start: bool, goal: bool) -> Vec<LegendEntry> {
+    [("start", START, start), ("goal", GOAL, goal)]
+        .into_iter()
+        .filter(|&(_, _, shown)| shown)
+        .map(|(label, color, _)| LegendEntry::marker(label, MarkerShape::Disc, color, [1.0; 4]))
+        .collect()
+}
+
 fn draw_axes(
     list: &mut DrawList,
     plot: &Rect,
@@ -536,6 +538,7 @@ fn draw_axes(
     to_px: &WorldToPixel,
     x_ticks: &[Tick],
     y_ticks: &[Tick],
+    labels: (&str, &str),
 ) {
     list.rect(*plot, [0.0; 4], m.line, INK, 0.0);
     let gap = m.tick_length + 0.6 * m.pad;
@@ -567,7 +570,7 @@ fn draw_axes(
             VAlign::Middle,
         ));
     }
-    axis_labels(list, plot, m, "x", "y", y_ticks);
+    axis_labels(list, plot, m, labels.0, labels.1, y_ticks);
 }
 
 /// The axis titles: below the x tick labels, and left of the y tick labels reading upwards.
@@ -855,7 +858,15 @@ pub fn chart_draw_list(
         occupied.extend(pixels);
         entries.push(LegendEntry::line(name, color));
     }
-    draw_chart_axes(&mut list, &plot, &m, &to_px, &x_ticks, &y_ticks, chart);
+    draw_axes(
+        &mut list,
+        &plot,
+        &m,
+        &to_px,
+        &x_ticks,
+        &y_ticks,
+        (&chart.x_label, &chart.y_label),
+    );
     if let Some(title) = frame.title {
         let mut t = TextItem::new(
             title,
@@ -869,48 +880,6 @@ pub fn chart_draw_list(
     }
     draw_legend(&mut list, &entries, &plot, &m, &occupied);
     Ok(list)
-}
-
-fn draw_chart_axes(
-    list: &mut DrawList,
-    plot: &Rect,
-    m: &Metrics,
-    to_px: &WorldToPixel,
-    x_ticks: &[Tick],
-    y_ticks: &[Tick],
-    chart: &LineChart,
-) {
-    list.rect(*plot, [0.0; 4], m.line, INK, 0.0);
-    let gap = m.tick_length + 0.6 * m.pad;
-    for t in x_ticks {
-        let x = to_px.map(DVec2::new(t.at, to_px.world_min.y))[0];
-        list.segment(
-            [x, plot.bottom()],
-            [x, plot.bottom() + m.tick_length],
-            m.line,
-            INK,
-            false,
-        );
-        list.texts.push(TextItem::new(
-            &t.label,
-            [x, plot.bottom() + gap],
-            m.font,
-            HAlign::Center,
-            VAlign::Top,
-        ));
-    }
-    for t in y_ticks {
-        let y = to_px.map(DVec2::new(to_px.world_min.x, t.at))[1];
-        list.segment([plot.x - m.tick_length, y], [plot.x, y], m.line, INK, false);
-        list.texts.push(TextItem::new(
-            &t.label,
-            [plot.x - gap, y],
-            m.font,
-            HAlign::Right,
-            VAlign::Middle,
-        ));
-    }
-    axis_labels(list, plot, m, &chart.x_label, &chart.y_label, y_ticks);
 }
 
 fn inside(p: &[f32; 2], r: &Rect) -> bool {

@@ -34,7 +34,8 @@ use image::RgbaImage;
 
 use super::draw_list::{DrawList, MarkerShape};
 use super::figure::{
-    color_range, draw_legend, LegendEntry, Marker, PathOverlay, GOAL, HALO, INK, START,
+    color_range, draw_legend, endpoint_entries, LegendEntry, Marker, PathOverlay, GOAL, HALO, INK,
+    START,
 };
 use super::layout::{Metrics, Rect};
 use super::style::{Colormap, Limits, Scale, ScaleFn, Style};
@@ -383,22 +384,7 @@ fn legend_entries(fig: &SurfaceFigure) -> Vec<LegendEntry> {
             entries.push(LegendEntry::marker(&marker.label, shape, color, INK));
         }
     }
-    if fig.start.is_some() {
-        entries.push(LegendEntry::marker(
-            "start",
-            MarkerShape::Disc,
-            START,
-            [1.0; 4],
-        ));
-    }
-    if fig.goal.is_some() {
-        entries.push(LegendEntry::marker(
-            "goal",
-            MarkerShape::Disc,
-            GOAL,
-            [1.0; 4],
-        ));
-    }
+    entries.extend(endpoint_entries(fig.start.is_some(), fig.goal.is_some()));
     entries
 }
 
