@@ -163,6 +163,8 @@ fn field_grid(
     };
     let spec =
         GridSpec::new(scene.bounds, gw, gh).map_err(|e| RenderError::BadInput(e.to_string()))?;
+    spec.check_memory()
+        .map_err(|e| RenderError::BadInput(e.to_string()))?;
     let on_gpu = || FieldPipeline::new(ctx).compute(ctx, scene, spec, Kernel::Binned);
     Ok(match backend {
         Backend::Cpu => FieldGrid::cpu(scene, spec),

@@ -27,6 +27,27 @@ pub enum GridError {
     BadSize(String),
     #[error("grid size {width}x{height}: each side must be between 1 and {MAX_SIDE}")]
     SizeOutOfRange { width: u32, height: u32 },
+    #[error("grid size {width}x{height} needs {needed_mib} MiB for its three f32 arrays, more than the {available_mib} MiB this machine has free; use a smaller --size")]
+    TooMuchMemory {
+        width: u32,
+        height: u32,
+        needed_mib: u64,
+        available_mib: u64,
+    },
+}
+
+/// Bytes a field grid holds per cell: potential, force x, force y.
+const BYTES_PER_CELL: u64 = 12;
+/// Share of the free memory a grid may take: the GPU's staging copies and the caller's own work
+/// need the rest.
+const MEMORY_SHARE: f64 = 0.5;
+
+/// Free memory as the kernel reports it (Linux), if it can be read.
+fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 impl GridSpec {
@@ -39,6 +60,22 @@ impl GridSpec {
             width,
             height,
         })
+    }
+
+    /// Refuses, before any work, a grid whose arrays would not fit in the free memory.
+    pub fn check_memory(&self) -> Result<(), GridError> {
+        let needed = self.cells() as u64 * BYTES_PER_CELL;
+        match available_memory() {
+            Some(free) if needed as f64 > MEMORY_SHARE * free as f64 => {
+                Err(GridError::TooMuchMemory {
+                    width: self.width,
+                    height: self.height,
+                    needed_mib: needed >> 20,
+                    available_mib: free >> 20,
+                })
+            }
+            _ => Ok(()),
+        }
     }
 
     /// Parses `--size WxH` (also `W×H`, or a single number for a square grid).

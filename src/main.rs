@@ -487,6 +487,7 @@ fn field_grid(global: &GlobalArgs, args: &GridArgs) -> Result<(Scene, grid::Fiel
     let scene = load_scene(global)?;
     let (width, height) = args.size;
     let spec = GridSpec::new(scene.bounds, width, height).map_err(|e| UsageError(e.to_string()))?;
+    spec.check_memory().map_err(|e| UsageError(e.to_string()))?;
     let grid = grid::compute_grid(&scene, spec, global.backend, args.all_pairs)?;
     Ok((scene, grid))
 }
@@ -566,6 +567,7 @@ fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
         scene_out: args
             .scene_out
             .unwrap_or_else(|| PathBuf::from(format!("{}-edited.toml", scene.name))),
+        backend: global.backend,
     };
     let bench = options.bench_frames;
     let style = scene.render.style(&scene::RenderSettings::default())?;

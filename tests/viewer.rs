@@ -27,7 +27,11 @@ fn display() -> &'static str {
             std::process::id()
         );
         assert!(
-            Process::new("sh").arg("-c").arg("command -v Xvfb").status().is_ok_and(|s| s.success()),
+            Process::new("sh")
+                .args(["-c", "command -v Xvfb"])
+                .stdout(Stdio::null())
+                .status()
+                .is_ok_and(|s| s.success()),
             "the viewer tests need Xvfb (apt-get install xvfb) or a DISPLAY"
         );
         let child = Process::new("sh")

@@ -18,7 +18,7 @@ use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
 use crate::basins::{basins_cpu, BasinMap};
 use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
-use crate::grid::{FieldGrid, GridSpec};
+use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::output::write_atomic;
 use crate::overlays::{add_basins, plan_label, scene_figure};
 use crate::render::draw_list::DrawList;
@@ -39,6 +39,8 @@ pub struct ViewOptions {
     pub bench_frames: Option<u32>,
     /// Where `w` saves the edited scene.
     pub scene_out: PathBuf,
+    /// Who computes the field grid (`--backend`): the window itself always needs the GPU.
+    pub backend: Backend,
 }
 
 /// Frame times of a `--bench-frames` run, in milliseconds, sorted.
@@ -309,10 +311,13 @@ impl App {
             cells(size.height),
         )
         .map_err(|e| ViewerError::Io(e.to_string()))?;
-        self.grid = Some(
-            g.field
-                .compute(&g.ctx, &self.state.scene, spec, Kernel::Binned)?,
-        );
+        self.grid = Some(match self.options.backend {
+            Backend::Cpu => FieldGrid::cpu(&self.state.scene, spec),
+            Backend::Auto | Backend::Gpu => {
+                g.field
+                    .compute(&g.ctx, &self.state.scene, spec, Kernel::Binned)?
+            }
+        });
         self.basins = if self.state.show_basins && !self.state.is_dragging() {
             // The GPU kernel refuses a few extreme scenes; the CPU planner takes any.
             let spec = basin_spec(spec)?;
