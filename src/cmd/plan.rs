@@ -1,0 +1,122 @@
+//! `plan` and `scenes`.
+
+use std::io::Write;
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::planner::{self, PlanResult};
+use vortex_apf::scene::{self, Direction, FieldMode, Scene};
+
+use super::{load_scene, GlobalArgs};
+
+#[derive(Args)]
+pub struct PlanArgs {
+    /// Field mode (default: the scene's `field.mode`).
+    #[arg(long, value_parser = parse_mode)]
+    mode: Option<FieldMode>,
+    /// Vortex direction (default: the scene's `field.direction`).
+    #[arg(long, value_parser = parse_direction)]
+    direction: Option<Direction>,
+    /// Print one JSON object instead of the readable summary.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+pub struct ScenesArgs {
+    /// Print this built-in scene as TOML (readable back with `--scene FILE`).
+    #[arg(long, value_name = "NAME")]
+    show: Option<String>,
+}
+
+fn parse_mode(s: &str) -> Result<FieldMode, String> {
+    FieldMode::parse(s)
+        .ok_or_else(|| format!("unknown mode `{s}` (expected conventional, vortex or hybrid)"))
+}
+
+fn parse_direction(s: &str) -> Result<Direction, String> {
+    [Direction::Cw, Direction::Ccw, Direction::Auto]
+        .into_iter()
+        .find(|d| d.name() == s)
+        .ok_or_else(|| format!("unknown direction `{s}` (expected cw, ccw or auto)"))
+}
+
+pub fn run_plan(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
+    let mut scene = load_scene(global)?;
+    if let Some(mode) = args.mode {
+        scene.field.mode = mode;
+    }
+    if let Some(direction) = args.direction {
+        scene.field.direction = direction;
+    }
+    let result = planner::plan(&scene);
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let mut value = serde_json::to_value(&result)?;
+        value["scene"] = serde_json::Value::String(scene.name.clone());
+        serde_json::to_writer_pretty(&mut out, &value)?;
+        writeln!(out)?;
+    } else {
+        write_summary(&mut out, &scene, &result)?;
+    }
+    Ok(())
+}
+
+fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "scene {}: mode {}, direction {}",
+        scene.name, r.mode, r.direction
+    )?;
+    write!(
+        out,
+        "outcome: {} after {} iterations",
+        r.outcome.name(),
+        r.iterations
+    )?;
+    if let Some(trap) = &r.trap {
+        let turning = if trap.spirals { ", spiralling" } else { "" };
+        write!(
+            out,
+            " ({}{turning} at ({:.2}, {:.2}))",
+            trap.kind.name(),
+            trap.position.x,
+            trap.position.y
+        )?;
+    }
+    if let Some(i) = r.collided_with {
+        write!(out, " (hit obstacle {i})")?;
+    }
+    writeln!(out)?;
+    writeln!(
+        out,
+        "path length {:.2}, distance to goal {:.2}, turning {:.2} rad",
+        r.path_length, r.distance_to_goal, r.turning
+    )?;
+    let clearances: Vec<String> = r
+        .min_clearance
+        .iter()
+        .enumerate()
+        .map(|(i, c)| format!("#{i} {c:.2}"))
+        .collect();
+    writeln!(out, "minimum clearance: {}", clearances.join(", "))
+}
+
+pub fn run_scenes(args: ScenesArgs) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    match args.show {
+        Some(name) => write!(out, "{}", scene::builtin_text(&name)?)?,
+        None => {
+            for (name, text) in scene::BUILTIN_SCENES {
+                let summary = text
+                    .lines()
+                    .next()
+                    .and_then(|l| l.strip_prefix('#'))
+                    .unwrap_or("")
+                    .trim();
+                writeln!(out, "{name:<12} {summary}")?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,87 @@
+//! `view`: the interactive window.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::grid::GridSpec;
+use vortex_apf::viewer::app::ViewOptions;
+use vortex_apf::{overlays, render, scene};
+
+use super::{load_scene, GlobalArgs, UsageError};
+
+#[derive(Args)]
+pub struct ViewArgs {
+    /// Window size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "1280x800")]
+    size: String,
+    /// Save what the window shows to this PNG after `--frames` frames (and the script), then exit.
+    #[arg(long, value_name = "FILE")]
+    screenshot: Option<PathBuf>,
+    /// Frames to draw before `--screenshot` is taken.
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "screenshot")]
+    frames: u32,
+    /// Replay timed input events from this file (see README), then go on as usual.
+    #[arg(long, value_name = "FILE")]
+    script: Option<PathBuf>,
+    /// Drive N frames of a scripted obstacle drag, print frame-time percentiles, exit.
+    #[arg(long, value_name = "N", conflicts_with = "screenshot")]
+    bench_frames: Option<u32>,
+    /// Where the `w` key saves the edited scene (default: SCENE-edited.toml).
+    #[arg(long, value_name = "FILE")]
+    scene_out: Option<PathBuf>,
+}
+
+pub fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
+    let scene = load_scene(global)?;
+    let (width, height) =
+        GridSpec::parse_size(&args.size).map_err(|e| UsageError(format!("--size: {e}")))?;
+    let script = match &args.script {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                UsageError(format!("{}: cannot read the script: {e}", path.display()))
+            })?;
+            vortex_apf::viewer::script::parse(&text, &path.display().to_string())?
+        }
+        None => Vec::new(),
+    };
+    if let Some(path) = &args.screenshot {
+        render::png::check_output_path(path)?;
+    }
+    let options = ViewOptions {
+        size: (width, height),
+        screenshot: args.screenshot,
+        frames: Some(args.frames),
+        script,
+        bench_frames: args.bench_frames,
+        scene_out: args
+            .scene_out
+            .unwrap_or_else(|| PathBuf::from(format!("{}-edited.toml", scene.name))),
+        backend: global.backend,
+    };
+    let bench = options.bench_frames;
+    let style = scene.render.style(&scene::RenderSettings::default())?;
+    let state = vortex_apf::viewer::state::ViewerState::new(scene, style);
+    let session = vortex_apf::viewer::app::run(state, options)?;
+    let times = &session.frame_times;
+    if let Some(n) = bench {
+        let mean = times.0.iter().sum::<f64>() / times.0.len().max(1) as f64;
+        println!(
+            "{n} frames at {width}x{height}: p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms ({:.1} frames/s mean)",
+            times.percentile(50.0),
+            times.percentile(90.0),
+            times.percentile(99.0),
+            times.percentile(100.0),
+            1e3 / mean
+        );
+    }
+    // The last plan, so scripted sessions can be checked from their output.
+    let r = &session.plan;
+    println!(
+        "{} after {} iterations, path length {:.2}",
+        overlays::plan_label(r),
+        r.iterations,
+        r.path_length
+    );
+    Ok(())
+}
