@@ -119,15 +119,7 @@ impl BasinPipeline {
                 }
             })
             .collect();
-        let (run_bytes, stride) = model::dynamic_uniforms(&limits, &runs);
-        let run_uniforms = wgpu::util::DeviceExt::create_buffer_init(
-            device,
-            &wgpu::util::BufferInitDescriptor {
-                label: Some("basin runs"),
-                contents: &run_bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
-            },
-        );
+        let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
         let scene_buffers = data.upload(device);
         let results = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("basin results"),

@@ -137,15 +137,7 @@ impl FieldPipeline {
                 }
             })
             .collect();
-        let (tile_bytes, stride) = model::dynamic_uniforms(&limits, &tiles);
-        let tile_uniforms = wgpu::util::DeviceExt::create_buffer_init(
-            device,
-            &wgpu::util::BufferInitDescriptor {
-                label: Some("tiles"),
-                contents: &tile_bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
-            },
-        );
+        let (tile_uniforms, stride) = model::dynamic_uniforms(device, "tiles", &tiles);
         let scene_buffers = data.upload(device);
 
         let slot_count = if out.is_some() { 2 } else { 1 };

@@ -330,17 +330,29 @@ pub fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntr
     }
 }
 
-/// One `T` per part at the uniform offset alignment, for a binding selected by dynamic offset.
-/// Returns the bytes and the stride between parts.
-pub fn dynamic_uniforms<T: Pod>(limits: &wgpu::Limits, parts: &[T]) -> (Vec<u8>, u64) {
-    let stride =
-        (size_of::<T>() as u64).next_multiple_of(limits.min_uniform_buffer_offset_alignment as u64);
+/// A uniform buffer holding one `T` per part (a band, a tile) at the uniform offset alignment,
+/// for a binding selected by dynamic offset. Returns the buffer and the stride between parts.
+pub fn dynamic_uniforms<T: Pod>(
+    device: &wgpu::Device,
+    label: &str,
+    parts: &[T],
+) -> (wgpu::Buffer, u64) {
+    let stride = (size_of::<T>() as u64)
+        .next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
     let mut bytes = vec![0u8; (stride * parts.len().max(1) as u64) as usize];
     for (i, part) in parts.iter().enumerate() {
         let at = i * stride as usize;
         bytes[at..at + size_of::<T>()].copy_from_slice(bytemuck::bytes_of(part));
     }
-    (bytes, stride)
+    let buffer = wgpu::util::DeviceExt::create_buffer_init(
+        device,
+        &wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: &bytes,
+            usage: wgpu::BufferUsages::UNIFORM,
+        },
+    );
+    (buffer, stride)
 }
 
 fn non_empty<T: Pod + Zeroable>(items: &[T]) -> &[u8] {
