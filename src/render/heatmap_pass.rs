@@ -5,7 +5,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::draw_list::{HeatQuad, HeatmapLayer};
-use super::renderer::{instance_buffer, quad_pipeline, texture_with_data};
+use super::renderer::{instance_buffer, quad_pipeline, texture_with_data, uniform_entry};
 use super::RenderError;
 
 const SHADER: &str = include_str!("../../shaders/heatmap.wgsl");
@@ -65,16 +65,7 @@ impl HeatmapPass {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("heatmap"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
                 texture(1),
                 texture(2),
             ],

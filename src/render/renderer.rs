@@ -51,16 +51,7 @@ impl FigureRenderer {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> FigureRenderer {
         let viewport_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("figure viewport"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
         });
         let viewport_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("figure viewport"),
@@ -205,6 +196,23 @@ impl FigureRenderer {
         if let Some(t) = &frame.text {
             self.text.draw(&mut pass, t);
         }
+    }
+}
+
+/// A plain (not dynamically offset) uniform buffer at `binding`, as every figure pass binds one.
+pub(super) fn uniform_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
     }
 }
 
