@@ -12,6 +12,9 @@ struct Heatmap {
     // bit 0: fill with colours; bit 1: draw contours; bit 2: the values are packed colours.
     flags: u32,
     contour_color: vec4<f32>,
+    // The grid cell held in texel (0, 0): `values` may hold only the cells one tile shows.
+    window_origin: vec2<i32>,
+    _pad: vec2<u32>,
 }
 
 struct Quad {
@@ -42,15 +45,20 @@ fn vs_main(@builtin(vertex_index) vertex: u32, quad: Quad) -> Varyings {
     return out;
 }
 
+// The texel holding grid cell `cell` (clamped to the grid, then to the window it holds).
+fn texel(cell: vec2<i32>) -> vec2<i32> {
+    let held = vec2<i32>(textureDimensions(values)) - vec2<i32>(1);
+    let inside = clamp(cell, vec2<i32>(0), vec2<i32>(heat.grid_size) - vec2<i32>(1));
+    return clamp(inside - heat.window_origin, vec2<i32>(0), held);
+}
+
 // Bilinear between cell centres; row 0 of the grid is the bottom of the quad (world ymin).
 fn sample_field(uv: vec2<f32>) -> f32 {
-    let size = vec2<i32>(heat.grid_size);
     let g = vec2<f32>(uv.x, 1.0 - uv.y) * heat.grid_size - vec2<f32>(0.5);
     let base = vec2<i32>(floor(g));
     let f = g - floor(g);
-    let hi = size - vec2<i32>(1);
-    let i0 = clamp(base, vec2<i32>(0), hi);
-    let i1 = clamp(base + vec2<i32>(1), vec2<i32>(0), hi);
+    let i0 = texel(base);
+    let i1 = texel(base + vec2<i32>(1));
     let a = textureLoad(values, vec2<i32>(i0.x, i0.y), 0).r;
     let b = textureLoad(values, vec2<i32>(i1.x, i0.y), 0).r;
     let c = textureLoad(values, vec2<i32>(i0.x, i1.y), 0).r;
@@ -70,9 +78,8 @@ fn lookup(t: f32) -> vec3<f32> {
 
 // The colour packed as r·65536 + g·256 + b in the cell under `uv`, with no interpolation.
 fn raster_color(uv: vec2<f32>) -> vec4<f32> {
-    let size = vec2<i32>(heat.grid_size);
-    let cell = clamp(vec2<i32>(floor(vec2<f32>(uv.x, 1.0 - uv.y) * heat.grid_size)), vec2<i32>(0), size - vec2<i32>(1));
-    let packed = u32(textureLoad(values, cell, 0).r);
+    let cell = vec2<i32>(floor(vec2<f32>(uv.x, 1.0 - uv.y) * heat.grid_size));
+    let packed = u32(textureLoad(values, texel(cell), 0).r);
     let rgb = vec3<f32>(f32((packed >> 16u) & 255u), f32((packed >> 8u) & 255u), f32(packed & 255u)) / 255.0;
     return vec4<f32>(rgb, 1.0);
 }

@@ -9,22 +9,27 @@ use clap::Args;
 use crate::gpu::{FieldPipeline, GpuContext, Kernel};
 use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::overlays::{plan_modes, scene_figure};
+use crate::render::draw_list::CellWindow;
+use crate::render::figure::color_range;
 use crate::render::png::{check_output_path, read_image};
+use crate::render::streamed::{write_png_streamed, TileCells};
 use crate::render::{
-    check_size, compare_images, field_draw_list, offscreen, write_png_atomic, FigureRenderer,
+    check_sides, compare_images, field_draw_list, offscreen, write_png_atomic, FigureRenderer,
     Layer, RenderError, Style,
 };
 use crate::scene::{parse_mode_list, FieldMode, RenderSettings, Scene};
 
 /// Grid cells along the plot's longer side by default: about one per pixel, capped.
 const MAX_DEFAULT_GRID: u32 = 1024;
+/// Largest grid held whole, a side; finer grids are made a tile at a time.
+pub const OVERVIEW_SIDE: u32 = 1024;
 
 #[derive(Debug, Clone, Args)]
 pub struct RenderArgs {
     /// The PNG to write (replaced atomically; its folder must exist).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// Figure size in pixels.
+    /// Figure size in pixels (at most 32768 a side; written a band at a time).
     #[arg(long, value_name = "WxH", default_value = "1600x1200")]
     pub size: String,
     /// Layers to draw: a list (`heatmap,contours,paths`) or changes to the default set
@@ -44,7 +49,8 @@ pub struct RenderArgs {
     /// Overlay the planner's path for each of these modes (default: the scene's mode).
     #[arg(long, value_name = "LIST")]
     pub modes: Option<String>,
-    /// Field grid size (default: about one cell per plot pixel, at most 1024 a side).
+    /// Field grid size (default: about one cell per plot pixel, at most 1024 a side). Finer
+    /// grids are computed a tile at a time, never whole.
     #[arg(long, value_name = "WxH")]
     pub grid: Option<String>,
     /// Title (default: names the scene and the field).
@@ -65,7 +71,7 @@ struct RenderRequest {
 
 fn parse_request(scene: &Scene, args: &RenderArgs) -> Result<RenderRequest, RenderError> {
     let (width, height) = parse_size(&args.size, "figure size")?;
-    check_size(width, height)?;
+    check_sides(width, height)?;
     check_output_path(&args.out)?;
     if args.tile == 0 {
         return Err(RenderError::BadInput(
@@ -105,11 +111,21 @@ fn parse_size(text: &str, what: &str) -> Result<(u32, u32), RenderError> {
 
 /// Renders the scene's field with the requested layers and paths, and writes the PNG. The field
 /// grid comes from `backend` (the command line's global `--backend`).
+///
+/// The figure is written a band at a time ([`crate::render::streamed`]), so its size is bounded
+/// by the disk, not by memory. A grid larger than [`OVERVIEW_SIDE`] a side is never held whole:
+/// its overview sets the colour limits and places the arrows, streamlines and markers, and each
+/// tile's heatmap is computed from just the cells it shows.
 pub fn run_render(scene: &Scene, backend: Backend, args: &RenderArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let request = parse_request(scene, args)?;
     let ctx = GpuContext::headless().map_err(RenderError::from)?;
-    let grid = field_grid(&ctx, scene, backend, args, &request)?;
+    let spec = grid_spec(scene, args, &request)?;
+    let overview_spec = spec.at_most(OVERVIEW_SIDE);
+    overview_spec
+        .check_memory()
+        .map_err(|e| RenderError::BadInput(e.to_string()))?;
+    let (evaluator, overview) = Evaluator::choose(&ctx, backend, scene, overview_spec)?;
 
     let shows_paths = [Layer::Paths, Layer::Markers]
         .iter()
@@ -119,20 +135,31 @@ pub fn run_render(scene: &Scene, backend: Backend, args: &RenderArgs) -> anyhow:
     } else {
         Vec::new()
     };
-    let mut figure = scene_figure(&grid, scene, &plans, &request.style);
+    let mut figure = scene_figure(&overview, scene, &plans, &request.style);
     if let Some(title) = &args.title {
         figure.title = title.clone();
     }
     let list = field_draw_list(&figure, &request.style, request.width, request.height)?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
-    let frame = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
-    let image = offscreen::render_tiled(&ctx, &renderer, &frame, args.tile)?;
-    write_png_atomic(&image, &args.out)?;
+    let range = color_range(&overview.potential, &request.style);
+    let tile_cells = (spec != overview_spec).then(|| TileCells {
+        grid: [spec.width, spec.height],
+        cells: Box::new(|window: CellWindow| {
+            let cells = spec.sub_grid(window.origin, window.size);
+            Ok(range.scaled(&evaluator.grid(&ctx, scene, cells)?.potential))
+        }),
+    });
+    write_png_streamed(&ctx, &renderer, &list, args.tile, &args.out, tile_cells)?;
+    let peak = crate::memory::peak_resident()
+        .map(|b| format!(", peak memory {} MiB", b >> 20))
+        .unwrap_or_default();
     eprintln!(
-        "wrote {} ({}x{}) in {:.2} s on {} ({})",
+        "wrote {} ({}x{}, field {}x{}) in {:.2} s on {} ({}){peak}",
         args.out.display(),
         request.width,
         request.height,
+        spec.width,
+        spec.height,
         started.elapsed().as_secs_f64(),
         ctx.info.name,
         ctx.info.backend
@@ -140,17 +167,16 @@ pub fn run_render(scene: &Scene, backend: Backend, args: &RenderArgs) -> anyhow:
     Ok(())
 }
 
-fn field_grid(
-    ctx: &GpuContext,
+/// The field grid the heatmap shows: `--grid`, or about one cell per pixel of the plot.
+fn grid_spec(
     scene: &Scene,
-    backend: Backend,
     args: &RenderArgs,
     request: &RenderRequest,
-) -> Result<FieldGrid, RenderError> {
+) -> Result<GridSpec, RenderError> {
     let (gw, gh) = match &args.grid {
         Some(text) => parse_size(text, "grid size")?,
         None => {
-            // About one cell per pixel of the plot, which is a little smaller than the figure.
+            // The plot is a little smaller than the figure.
             let size = scene.bounds.size();
             let long =
                 (request.width.max(request.height) as f64 * 0.8).min(MAX_DEFAULT_GRID as f64);
@@ -161,19 +187,49 @@ fn field_grid(
             )
         }
     };
-    let spec =
-        GridSpec::new(scene.bounds, gw, gh).map_err(|e| RenderError::BadInput(e.to_string()))?;
-    spec.check_memory()
-        .map_err(|e| RenderError::BadInput(e.to_string()))?;
-    let on_gpu = || FieldPipeline::new(ctx).compute(ctx, scene, spec, Kernel::Binned);
-    Ok(match backend {
-        Backend::Cpu => FieldGrid::cpu(scene, spec),
-        Backend::Gpu => on_gpu()?,
-        Backend::Auto => on_gpu().unwrap_or_else(|e| {
-            eprintln!("warning: {e}; computing the field on the CPU instead");
-            FieldGrid::cpu(scene, spec)
-        }),
-    })
+    GridSpec::new(scene.bounds, gw, gh).map_err(|e| RenderError::BadInput(e.to_string()))
+}
+
+/// Where `render` computes the field, settled once by the overview so every tile agrees.
+enum Evaluator {
+    Gpu(FieldPipeline),
+    Cpu,
+}
+
+impl Evaluator {
+    /// Computes the overview with `backend`; under `auto`, a GPU failure falls back to the CPU
+    /// (one warning line) for the overview and for every tile after it.
+    fn choose(
+        ctx: &GpuContext,
+        backend: Backend,
+        scene: &Scene,
+        overview: GridSpec,
+    ) -> Result<(Evaluator, FieldGrid), RenderError> {
+        if backend == Backend::Cpu {
+            return Ok((Evaluator::Cpu, FieldGrid::cpu(scene, overview)));
+        }
+        let gpu = Evaluator::Gpu(FieldPipeline::new(ctx));
+        match gpu.grid(ctx, scene, overview) {
+            Ok(grid) => Ok((gpu, grid)),
+            Err(e) if backend == Backend::Auto => {
+                eprintln!("warning: {e}; computing the field on the CPU instead");
+                Ok((Evaluator::Cpu, FieldGrid::cpu(scene, overview)))
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    fn grid(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        spec: GridSpec,
+    ) -> Result<FieldGrid, RenderError> {
+        match self {
+            Evaluator::Gpu(pipeline) => Ok(pipeline.compute(ctx, scene, spec, Kernel::Binned)?),
+            Evaluator::Cpu => Ok(FieldGrid::cpu(scene, spec)),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Args)]

@@ -42,14 +42,6 @@ const BYTES_PER_CELL: u64 = 12;
 /// need the rest.
 const MEMORY_SHARE: f64 = 0.5;
 
-/// Free memory as the kernel reports it (Linux), if it can be read.
-fn available_memory() -> Option<u64> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
-}
-
 impl GridSpec {
     pub fn new(bounds: Bounds, width: u32, height: u32) -> Result<GridSpec, GridError> {
         if !(1..=MAX_SIDE).contains(&width) || !(1..=MAX_SIDE).contains(&height) {
@@ -65,7 +57,7 @@ impl GridSpec {
     /// Refuses, before any work, a grid whose arrays would not fit in the free memory.
     pub fn check_memory(&self) -> Result<(), GridError> {
         let needed = self.cells() as u64 * BYTES_PER_CELL;
-        match available_memory() {
+        match crate::memory::available() {
             Some(free) if needed as f64 > MEMORY_SHARE * free as f64 => {
                 Err(GridError::TooMuchMemory {
                     width: self.width,
@@ -96,6 +88,36 @@ impl GridSpec {
             });
         }
         Ok((w, h))
+    }
+
+    /// The `size` cells from column `origin[0]`, row `origin[1]` on, as a grid of their own: its
+    /// cell centres are this grid's.
+    pub fn sub_grid(&self, origin: [u32; 2], size: [u32; 2]) -> GridSpec {
+        let cell = self.cell_size();
+        let min = self.bounds.min + cell * DVec2::new(origin[0] as f64, origin[1] as f64);
+        GridSpec {
+            bounds: Bounds {
+                min,
+                max: min + cell * DVec2::new(size[0] as f64, size[1] as f64),
+            },
+            width: size[0],
+            height: size[1],
+        }
+    }
+
+    /// The same bounds with at most `side` cells along either side, keeping the cells' shape:
+    /// this grid itself when it is no larger.
+    pub fn at_most(&self, side: u32) -> GridSpec {
+        let long = self.width.max(self.height);
+        if long <= side {
+            return *self;
+        }
+        let shrink = |n: u32| ((n as u64 * side as u64).div_ceil(long as u64) as u32).max(1);
+        GridSpec {
+            bounds: self.bounds,
+            width: shrink(self.width),
+            height: shrink(self.height),
+        }
     }
 
     pub fn cells(&self) -> usize {
@@ -224,6 +246,24 @@ mod tests {
         assert_eq!(spec.y(0), -2.0);
         assert_eq!(spec.y(1), 2.0);
         assert_eq!(spec.index(3, 1), 7);
+    }
+
+    #[test]
+    fn sub_grids_share_the_cell_centres_and_overviews_keep_the_shape() {
+        let bounds = Bounds {
+            min: DVec2::new(-3.0, 1.0),
+            max: DVec2::new(5.0, 7.0),
+        };
+        let spec = GridSpec::new(bounds, 80, 30).unwrap();
+        let sub = spec.sub_grid([10, 4], [7, 9]);
+        for (i, j) in [(0, 0), (6, 8), (3, 5)] {
+            let d = sub.position(i, j) - spec.position(i + 10, j + 4);
+            assert!(d.length() < 1e-12, "{d:?}");
+        }
+        assert_eq!(spec.at_most(100), spec);
+        let small = spec.at_most(40);
+        assert_eq!((small.width, small.height), (40, 15));
+        assert_eq!(small.bounds, bounds);
     }
 
     #[test]

@@ -15,6 +15,7 @@ pub mod figures;
 pub mod geometry;
 pub mod gpu;
 pub mod grid;
+pub mod memory;
 pub mod output;
 pub mod overlays;
 pub mod planner;

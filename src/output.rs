@@ -24,12 +24,24 @@ pub fn write_atomic_with(
     path: &Path,
     write: impl FnOnce(&mut io::BufWriter<fs::File>) -> io::Result<()>,
 ) -> io::Result<()> {
+    write_atomic_try(path, write, |e| e)
+}
+
+/// Like [`write_atomic_with`] for a producer with errors of its own (a render that may fail
+/// half way): the file's own I/O errors become `E` through `io_error`.
+pub fn write_atomic_try<E>(
+    path: &Path,
+    write: impl FnOnce(&mut io::BufWriter<fs::File>) -> Result<(), E>,
+    io_error: impl Fn(io::Error) -> E,
+) -> Result<(), E> {
     let temporary = temporary_sibling(path);
     let result = (|| {
-        let mut file = io::BufWriter::new(fs::File::create(&temporary)?);
+        let file = fs::File::create(&temporary).map_err(&io_error)?;
+        let mut file = io::BufWriter::new(file);
         write(&mut file)?;
-        file.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        fs::rename(&temporary, path)
+        let file = file.into_inner().map_err(|e| io_error(e.into_error()))?;
+        file.sync_all().map_err(&io_error)?;
+        fs::rename(&temporary, path).map_err(&io_error)
     })();
     if result.is_err() {
         let _ = fs::remove_file(&temporary);

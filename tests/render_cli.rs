@@ -74,7 +74,7 @@ fn bad_input_is_one_line_exit_2_and_leaves_no_file() {
         (&["--colormap", "jet"], "unknown colormap `jet`"),
         (&["--scale", "sqrt"], "unknown scale `sqrt`"),
         (&["--size", "0x100"], "at least 1 pixel"),
-        (&["--size", "100000x100000"], "37.3 GiB"),
+        (&["--size", "100000x100000"], "at most 32768 pixels"),
         (&["--size", "big"], "expected WIDTHxHEIGHT"),
         (&["--modes", "vortex,teleport"], "unknown mode `teleport`"),
         (&["--limits", "p5"], "limits `p5`"),
@@ -152,5 +152,33 @@ fn compare_exit_codes() {
     let (code, _, stderr) = run(&[&a, &dir.join("missing.png")], &[]);
     assert_eq!(code, 2);
     assert!(stderr.contains("no such file"), "{stderr}");
+    fs::remove_dir_all(dir).unwrap();
+}
+
+/// The large case: a 16384×16384 figure of a 16384×16384 field, whose three f32 arrays
+/// alone would take 3 GiB, is drawn tile by tile in a fraction of that. The binary reports its
+/// own peak resident memory (VmHWM), which the test reads.
+#[test]
+fn a_16384_square_field_renders_in_bounded_memory() {
+    let dir = scratch("huge");
+    let out = dir.join("huge.png");
+    let (code, stderr) = render(&out, &["--size", "16384x16384", "--grid", "16384x16384"]);
+    assert_eq!(code, 0, "{stderr}");
+    let dims = image::ImageReader::open(&out)
+        .unwrap()
+        .into_dimensions()
+        .unwrap();
+    assert_eq!(dims, (16384, 16384));
+    let peak_mib: u64 = stderr
+        .split("peak memory ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no peak memory in: {stderr}"));
+    let grid_mib = (16384u64 * 16384 * 12) >> 20;
+    assert!(
+        peak_mib * 6 < grid_mib,
+        "peak {peak_mib} MiB is not far below the grid's {grid_mib} MiB"
+    );
     fs::remove_dir_all(dir).unwrap();
 }

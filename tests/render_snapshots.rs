@@ -135,3 +135,60 @@ fn tiles_join_without_seams() {
         c.visible_fraction
     );
 }
+
+/// A figure written band by band, each tile drawn from just the window of cells it shows, equals
+/// the same figure drawn at once from the whole grid.
+#[test]
+fn tiles_drawn_from_windows_of_cells_match_the_whole_grid() {
+    use vortex_apf::render::draw_list::CellWindow;
+    use vortex_apf::render::figure::color_range;
+    use vortex_apf::render::streamed::{write_png_streamed, TileCells};
+    use vortex_apf::render::{offscreen, render_draw_list, FigureRenderer};
+
+    let scene = Scene::default_scene();
+    // Cells that are not square and more cells than pixels: the windows' margins matter.
+    let (gw, gh) = (700, 520);
+    let grid = grid_of(&scene, gw, gh);
+    let style = Style::default();
+    let fig = figure_of(&scene, &grid, &[FieldMode::Vortex]);
+    let list = vortex_apf::render::field_draw_list(&fig, &style, 520, 400).unwrap();
+    let ctx = gpu();
+    let whole = render_draw_list(&ctx, &list).unwrap();
+
+    let scaled = color_range(&grid.potential, &style).scaled(&grid.potential);
+    let windows = std::cell::RefCell::new(Vec::new());
+    let cells = TileCells {
+        grid: [gw, gh],
+        cells: Box::new(|w: CellWindow| {
+            windows.borrow_mut().push(w);
+            let [x0, y0] = w.origin.map(|v| v as usize);
+            let mut out = Vec::with_capacity(w.cells());
+            for row in y0..y0 + w.size[1] as usize {
+                let start = row * gw as usize + x0;
+                out.extend_from_slice(&scaled[start..start + w.size[0] as usize]);
+            }
+            Ok(out)
+        }),
+    };
+    let dir = std::env::temp_dir().join(format!("vortex-apf-streamed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("streamed.png");
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    write_png_streamed(&ctx, &renderer, &list, 96, &path, Some(cells)).unwrap();
+    let streamed = image::open(&path).unwrap().to_rgba8();
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let windows = windows.into_inner();
+    assert!(windows.len() >= 20, "{} tiles", windows.len());
+    assert!(
+        windows.iter().all(|w| w.cells() < grid.potential.len() / 4),
+        "every tile reads a small window: {windows:?}"
+    );
+    let c = compare_images(&whole, &streamed).unwrap();
+    assert!(
+        c.mean < 1e-4 && c.visible_fraction < 1e-4,
+        "windows differ from the whole grid: mean {} visible {}",
+        c.mean,
+        c.visible_fraction
+    );
+}

@@ -53,11 +53,14 @@ impl ShapeInstance {
     }
 }
 
-/// A scalar field to colour, already on the figure's scale: `values` are W×H, row 0 at world ymin.
+/// A scalar field to colour, already on the figure's scale, over a W×H grid of cells (row 0 at
+/// world ymin). `values` hold the cells of `window` only: all of them for a figure drawn at once,
+/// or just those a tile shows when the grid is too large to hold (see `render::streamed`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeatmapLayer {
     pub width: u32,
     pub height: u32,
+    pub window: CellWindow,
     pub values: Vec<f32>,
     pub colormap: Colormap,
     /// Scaled values at the colormap's two ends.
@@ -69,6 +72,27 @@ pub struct HeatmapLayer {
     /// without interpolation: categorical maps such as basins.
     pub raster: bool,
     pub contours: Option<ContourStyle>,
+}
+
+/// A rectangle of grid cells: columns `origin[0]..origin[0] + size[0]`, rows likewise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CellWindow {
+    pub origin: [u32; 2],
+    pub size: [u32; 2],
+}
+
+impl CellWindow {
+    /// Every cell of a `width`×`height` grid.
+    pub fn whole(width: u32, height: u32) -> CellWindow {
+        CellWindow {
+            origin: [0, 0],
+            size: [width, height],
+        }
+    }
+
+    pub fn cells(&self) -> usize {
+        self.size[0] as usize * self.size[1] as usize
+    }
 }
 
 /// Iso-lines at `first + k·spacing` (scaled values).

@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 
-use super::draw_list::{ContourStyle, DrawList, HeatQuad, HeatmapLayer, MarkerShape};
+use super::draw_list::{CellWindow, ContourStyle, DrawList, HeatQuad, HeatmapLayer, MarkerShape};
 use super::flow;
 use super::layout::{
     linear_ticks, nice_step, scale_ticks, Frame, Metrics, PlotLayout, Rect, Tick, WorldToPixel,
@@ -151,6 +151,24 @@ pub fn color_range(values: &[f32], style: &Style) -> ColorRange {
     ColorRange { scale, low, high }
 }
 
+impl ColorRange {
+    /// Potentials on this range's scale, as the heatmap shader takes them.
+    pub fn scaled(&self, potential: &[f32]) -> Vec<f32> {
+        potential
+            .iter()
+            .map(|&v| {
+                let s = self.scale.forward(v as f64);
+                // NaN or ±∞ (a singular cell) shows as the top colour, like a clipped spike.
+                if s.is_finite() {
+                    s as f32
+                } else {
+                    self.high as f32
+                }
+            })
+            .collect()
+    }
+}
+
 /// The `p`-th percentile (0..=100) by nearest rank; 0 for no values.
 fn percentile(values: &mut [f64], p: f64) -> f64 {
     if values.is_empty() {
@@ -225,6 +243,7 @@ pub fn field_draw_list(
         list.heatmap = Some(HeatmapLayer {
             width: raster.width,
             height: raster.height,
+            window: CellWindow::whole(raster.width, raster.height),
             values: raster.colors.iter().map(pack).collect(),
             colormap: style.colormap,
             low: 0.0,
@@ -235,19 +254,7 @@ pub fn field_draw_list(
         });
         list.heat_quads.push(HeatQuad::field(layout.plot));
     } else if shows_colors || layers.contains(Layer::Contours) {
-        let values = grid
-            .potential
-            .iter()
-            .map(|&v| {
-                let s = range.scale.forward(v as f64);
-                // NaN or ±∞ (a singular cell) shows as the top colour, like a clipped spike.
-                if s.is_finite() {
-                    s as f32
-                } else {
-                    range.high as f32
-                }
-            })
-            .collect();
+        let values = range.scaled(&grid.potential);
         let contours = layers.contains(Layer::Contours).then(|| ContourStyle {
             first: 0.0,
             spacing: nice_step(range.high - range.low, style.contour_levels as usize) as f32,
@@ -257,6 +264,7 @@ pub fn field_draw_list(
         list.heatmap = Some(HeatmapLayer {
             width: spec.width,
             height: spec.height,
+            window: CellWindow::whole(spec.width, spec.height),
             values,
             colormap: style.colormap,
             low: range.low as f32,

@@ -24,6 +24,8 @@ pub struct HeatmapUniform {
     pub contour_width: f32,
     pub flags: u32,
     pub contour_color: [f32; 4],
+    pub window_origin: [i32; 2],
+    pub _pad: [u32; 2],
 }
 
 const FILL: u32 = 1;
@@ -93,10 +95,13 @@ impl HeatmapPass {
         layer: &HeatmapLayer,
         quads: &[HeatQuad],
     ) -> Result<HeatmapFrame, RenderError> {
-        let expected = layer.width as usize * layer.height as usize;
-        if layer.width == 0 || layer.height == 0 || layer.values.len() != expected {
+        let window = layer.window;
+        let [wx, wy] = window.size;
+        let fits = window.origin[0] + wx <= layer.width && window.origin[1] + wy <= layer.height;
+        if wx == 0 || wy == 0 || !fits || layer.values.len() != window.cells() {
             return Err(RenderError::BadInput(format!(
-                "heatmap of {}x{} cells has {} values",
+                "heatmap window of {wx}x{wy} cells at {:?} in a {}x{} grid has {} values",
+                window.origin,
                 layer.width,
                 layer.height,
                 layer.values.len()
@@ -107,7 +112,7 @@ impl HeatmapPass {
             queue,
             "heatmap values",
             wgpu::TextureFormat::R32Float,
-            [layer.width, layer.height],
+            window.size,
             4,
             bytemuck::cast_slice(&layer.values),
         )?;
@@ -133,6 +138,8 @@ impl HeatmapPass {
                 | if layer.raster { RASTER } else { 0 }
                 | if contours.is_some() { CONTOURS } else { 0 },
             contour_color: contours.map_or([0.0; 4], |c| c.color),
+            window_origin: window.origin.map(|v| v as i32),
+            _pad: [0; 2],
         };
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("heatmap"),

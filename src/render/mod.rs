@@ -38,6 +38,7 @@ pub mod panels;
 pub mod png;
 pub mod renderer;
 mod shape_pass;
+pub mod streamed;
 pub mod style;
 pub mod surface;
 pub mod text;
@@ -87,17 +88,29 @@ impl RenderError {
 
 /// Refuses a zero or absurd figure size, saying how much memory it would take.
 pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+    check_sides(width, height)?;
     let bytes = width as u64 * height as u64 * 4;
+    if bytes > MAX_IMAGE_BYTES {
+        return Err(RenderError::BadInput(format!(
+            "figure size {width}x{height} would need {} of image memory; the limit is {} (e.g. 8192x8192)",
+            human_bytes(bytes),
+            human_bytes(MAX_IMAGE_BYTES)
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a figure side of zero or beyond [`MAX_SIDE`]: the limit for figures written a band at
+/// a time ([`streamed`]), which never hold the whole image.
+pub fn check_sides(width: u32, height: u32) -> Result<(), RenderError> {
     if width == 0 || height == 0 {
         return Err(RenderError::BadInput(format!(
             "figure size {width}x{height}: both sides must be at least 1 pixel"
         )));
     }
-    if width > MAX_SIDE || height > MAX_SIDE || bytes > MAX_IMAGE_BYTES {
+    if width > MAX_SIDE || height > MAX_SIDE {
         return Err(RenderError::BadInput(format!(
-            "figure size {width}x{height} would need {} of image memory; the limit is {} (e.g. 8192x8192)",
-            human_bytes(bytes),
-            human_bytes(MAX_IMAGE_BYTES)
+            "figure size {width}x{height}: each side must be at most {MAX_SIDE} pixels"
         )));
     }
     Ok(())
@@ -162,7 +175,11 @@ mod tests {
         assert!(check_size(1600, 1200).is_ok());
         let zero = check_size(0, 10).unwrap_err();
         assert!(zero.is_bad_input());
-        let huge = check_size(100_000, 100_000).unwrap_err().to_string();
-        assert!(huge.contains("37.3 GiB"), "{huge}");
+        let huge = check_size(20_000, 20_000).unwrap_err().to_string();
+        assert!(huge.contains("1.5 GiB"), "{huge}");
+        // Written a band at a time, only the sides are limited.
+        assert!(check_sides(20_000, 20_000).is_ok());
+        let wide = check_sides(100_000, 10).unwrap_err().to_string();
+        assert!(wide.contains("at most 32768"), "{wide}");
     }
 }

@@ -36,6 +36,42 @@ pub fn render_tiles(
     tile: u32,
     mut draw: impl FnMut(&mut wgpu::CommandEncoder, &wgpu::TextureView, [u32; 2], [u32; 2]),
 ) -> Result<RgbaImage, RenderError> {
+    let mut image = RgbaImage::new(size[0], size[1]);
+    let row_bytes = size[0] as usize * 4;
+    render_bands(
+        ctx,
+        size,
+        tile,
+        |encoder, view, tile_size, origin| {
+            draw(encoder, view, tile_size, origin);
+            Ok(())
+        },
+        |y0, rows| {
+            let start = y0 as usize * row_bytes;
+            let pixels: &mut [u8] = &mut image;
+            pixels[start..start + rows.len()].copy_from_slice(rows);
+            Ok(())
+        },
+    )?;
+    Ok(image)
+}
+
+/// Draws a `size` figure a tile at a time, as [`render_tiles`] does, but holds only one band of
+/// tiles: each finished band (the image's full width, one tile high, the last one shorter) goes
+/// to `band(first_row, rows)` as tightly packed RGBA8 rows, top band first. A figure of any size
+/// can so be written out while it is drawn. `draw` may fail, which stops the drawing.
+pub fn render_bands(
+    ctx: &GpuContext,
+    size: [u32; 2],
+    tile: u32,
+    mut draw: impl FnMut(
+        &mut wgpu::CommandEncoder,
+        &wgpu::TextureView,
+        [u32; 2],
+        [u32; 2],
+    ) -> Result<(), RenderError>,
+    mut band: impl FnMut(u32, &[u8]) -> Result<(), RenderError>,
+) -> Result<(), RenderError> {
     let [width, height] = size;
     let tile = tile.clamp(
         1,
@@ -65,15 +101,16 @@ pub fn render_tiles(
         mapped_at_creation: false,
     });
 
-    let mut image = RgbaImage::new(width, height);
+    let mut rows = vec![0u8; width as usize * th as usize * 4];
     for y0 in (0..height).step_by(th as usize) {
+        let band_height = th.min(height - y0);
         for x0 in (0..width).step_by(tw as usize) {
             let mut encoder = ctx
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("figure tile"),
                 });
-            draw(&mut encoder, &view, [tw, th], [x0, y0]);
+            draw(&mut encoder, &view, [tw, th], [x0, y0])?;
             encoder.copy_texture_to_buffer(
                 wgpu::TexelCopyTextureInfo {
                     texture: &target,
@@ -96,30 +133,39 @@ pub fn render_tiles(
                 },
             );
             ctx.queue.submit([encoder.finish()]);
-            read_tile(ctx, &staging, padded_row, [x0, y0], [tw, th], &mut image)?;
+            let tile_width = tw.min(width - x0);
+            read_tile(
+                ctx,
+                &staging,
+                padded_row,
+                x0,
+                [tile_width, band_height],
+                width,
+                &mut rows,
+            )?;
         }
+        band(y0, &rows[..width as usize * band_height as usize * 4])?;
     }
-    Ok(image)
+    Ok(())
 }
 
-/// Maps the staging buffer and copies the part of the tile that lies inside the image.
+/// Maps the staging buffer and copies the `size` part of the tile that lies inside the image
+/// into the band of rows at column `x0`.
 fn read_tile(
     ctx: &GpuContext,
     staging: &wgpu::Buffer,
     padded_row: u32,
-    origin: [u32; 2],
+    x0: u32,
     size: [u32; 2],
-    image: &mut RgbaImage,
+    image_width: u32,
+    band: &mut [u8],
 ) -> Result<(), RenderError> {
-    let w = size[0].min(image.width() - origin[0]) as usize;
-    let h = size[1].min(image.height() - origin[1]);
-    let image_width = image.width() as usize;
-    let pixels: &mut [u8] = image;
+    let w = size[0] as usize * 4;
     ctx.read_mapped(staging, |data| {
-        for row in 0..h {
-            let src = &data[(row * padded_row) as usize..][..w * 4];
-            let start = (((origin[1] + row) as usize) * image_width + origin[0] as usize) * 4;
-            pixels[start..start + w * 4].copy_from_slice(src);
+        for row in 0..size[1] as usize {
+            let src = &data[row * padded_row as usize..][..w];
+            let start = (row * image_width as usize + x0 as usize) * 4;
+            band[start..start + w].copy_from_slice(src);
         }
     })?;
     Ok(())

@@ -1,14 +1,14 @@
 //! PNG files, written atomically: encoded into a temporary file in the destination's folder,
 //! then renamed over it, so a failure never leaves a truncated image behind.
 
-use std::io;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageEncoder, RgbaImage};
 
 use super::RenderError;
-use crate::output::write_atomic_with;
+use crate::output::{write_atomic_try, write_atomic_with};
 
 /// Fails (as bad input) unless `path`'s folder exists, so a long render is not wasted on a typo.
 pub fn check_output_path(path: &Path) -> Result<(), RenderError> {
@@ -74,6 +74,39 @@ fn write_png(
         path: path.display().to_string(),
         message: e.to_string(),
     })
+}
+
+/// Writes a `width`×`height` RGBA8 PNG whose pixels `produce` hands over a band of rows at a time,
+/// top to bottom, through the callback it is given: the image is never held whole. Atomic like
+/// [`write_png_atomic`]; if `produce` fails, its error is returned and no file is left.
+pub fn write_png_streamed_atomic(
+    path: &Path,
+    width: u32,
+    height: u32,
+    produce: impl FnOnce(&mut dyn FnMut(&[u8]) -> Result<(), RenderError>) -> Result<(), RenderError>,
+) -> Result<(), RenderError> {
+    check_output_path(path)?;
+    let io_error = |e: io::Error| RenderError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let png_error = |e: png::EncodingError| io_error(io::Error::other(e));
+    write_atomic_try(
+        path,
+        |out| {
+            let mut encoder = png::Encoder::new(out, width, height);
+            encoder.set_color(png::ColorType::Rgba);
+            encoder.set_depth(png::BitDepth::Eight);
+            // What `write_png_atomic` uses (the image crate's default): fast, adaptive filters.
+            encoder.set_compression(png::Compression::Fast);
+            encoder.set_filter(png::Filter::Adaptive);
+            let mut writer = encoder.write_header().map_err(png_error)?;
+            let mut stream = writer.stream_writer().map_err(png_error)?;
+            produce(&mut |rows| stream.write_all(rows).map_err(io_error))?;
+            stream.finish().map_err(png_error)
+        },
+        io_error,
+    )
 }
 
 /// Reads a PNG (or any format the `image` crate is built with) as RGBA8.

@@ -6,7 +6,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use super::draw_list::DrawList;
+use super::draw_list::{DrawList, HeatQuad, HeatmapLayer};
 use super::heatmap_pass::{HeatmapFrame, HeatmapPass};
 use super::shape_pass::{ShapeFrame, ShapePass};
 use super::text_pass::{TextFrame, TextPass};
@@ -119,6 +119,20 @@ impl FigureRenderer {
             shapes: self.shapes.prepare(device, &list.shapes),
             text: self.text.prepare(device, queue, &list.texts)?,
         })
+    }
+
+    /// Swaps the frame's heatmap values for `layer`'s (same figure, another window of cells), so
+    /// a tile can be drawn from just the cells it shows.
+    pub fn replace_heatmap(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &mut PreparedFrame,
+        layer: &HeatmapLayer,
+        quads: &[HeatQuad],
+    ) -> Result<(), RenderError> {
+        frame.heatmap = Some(self.heatmap.prepare(device, queue, layer, quads)?);
+        Ok(())
     }
 
     /// Records the frame's passes into `encoder`, drawing the part of the figure at `origin`
