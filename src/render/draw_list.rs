@@ -274,6 +274,31 @@ impl DrawList {
         self.shapes.push(s);
     }
 
+    /// The outline of `r`, `width` wide inside its edges, in an opaque `color`: four bands, so
+    /// that only the outline's pixels are shaded, not the whole rectangle (a plot's frame would
+    /// otherwise cost a software rasteriser a full pass over the plot). The bands overlap at the
+    /// corners, which an opaque colour hides.
+    pub fn frame(&mut self, r: Rect, width: f32, color: Rgba) {
+        let w = width.min(0.5 * r.w).min(0.5 * r.h);
+        let bands = [
+            Rect { h: w, ..r },
+            Rect {
+                y: r.bottom() - w,
+                h: w,
+                ..r
+            },
+            Rect { w, ..r },
+            Rect {
+                x: r.right() - w,
+                w,
+                ..r
+            },
+        ];
+        for band in bands {
+            self.rect(band, color, 0.0, CLEAR, 0.0);
+        }
+    }
+
     /// An arrow from `tail` to `head` with a triangular head `head_length` long.
     pub fn arrow(
         &mut self,

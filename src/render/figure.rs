@@ -548,7 +548,7 @@ fn draw_axes(
     y_ticks: &[Tick],
     labels: (&str, &str),
 ) {
-    list.rect(*plot, [0.0; 4], m.line, INK, 0.0);
+    list.frame(*plot, m.line, INK);
     let gap = m.tick_length + 0.6 * m.pad;
     for t in x_ticks {
         let x = to_px.map(DVec2::new(t.at, to_px.world_min.y))[0];
@@ -629,7 +629,7 @@ fn draw_colorbar(
     ticks: &[Tick],
     label: &str,
 ) {
-    list.rect(*bar, [0.0; 4], m.line, INK, 0.0);
+    list.frame(*bar, m.line, INK);
     let span = range.high - range.low;
     let fonts = Fonts::get();
     let mut widest = 0.0f32;

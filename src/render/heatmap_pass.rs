@@ -5,7 +5,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::draw_list::{HeatQuad, HeatmapLayer};
-use super::renderer::{instance_buffer, quad_pipeline, texture_with_data, uniform_entry};
+use super::renderer::{instance_buffer, quad_pipelines, texture_with_data, uniform_entry};
 use super::RenderError;
 
 const SHADER: &str = include_str!("../../shaders/heatmap.wgsl");
@@ -22,23 +22,44 @@ pub struct HeatmapUniform {
     pub contour_first: f32,
     pub contour_spacing: f32,
     pub contour_width: f32,
-    pub flags: u32,
+    pub _pad0: u32,
     pub contour_color: [f32; 4],
     pub window_origin: [i32; 2],
     pub _pad: [u32; 2],
 }
 
-const FILL: u32 = 1;
-const CONTOURS: u32 = 2;
-/// Values are packed colours, shown cell by cell (see `HeatmapLayer::raster`).
-const RASTER: u32 = 4;
+/// The shader's fragment entry points, one per combination of layers, indexed by [`Variant`].
+const ENTRY_POINTS: [&str; 4] = ["fs_fill", "fs_fill_contours", "fs_contours", "fs_raster"];
+
+/// Which entry point draws a layer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Variant {
+    Fill = 0,
+    FillContours = 1,
+    Contours = 2,
+    Raster = 3,
+}
+
+impl Variant {
+    fn of(layer: &HeatmapLayer) -> Variant {
+        match (layer.raster, layer.fill, layer.contours.is_some()) {
+            (true, _, _) => Variant::Raster,
+            (false, true, false) => Variant::Fill,
+            (false, true, true) => Variant::FillContours,
+            // Neither colours nor contours draws nothing: contours with no ink.
+            (false, false, _) => Variant::Contours,
+        }
+    }
+}
 
 pub struct HeatmapPass {
-    pipeline: wgpu::RenderPipeline,
+    pipelines: Vec<wgpu::RenderPipeline>,
     layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
 }
 
 pub struct HeatmapFrame {
+    variant: Variant,
     group: wgpu::BindGroup,
     quads: wgpu::Buffer,
     count: u32,
@@ -56,9 +77,8 @@ impl HeatmapPass {
         let texture = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::FRAGMENT,
-            // Read with textureLoad and interpolated by hand: R32Float is not filterable everywhere.
             ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
                 view_dimension: wgpu::TextureViewDimension::D2,
                 multisampled: false,
             },
@@ -70,22 +90,41 @@ impl HeatmapPass {
                 uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
                 texture(1),
                 texture(2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
+        });
+        // The sampler's bilinear filter does the interpolation: on software drivers one filtered
+        // sample costs much less than four loads and two mixes in the shader.
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("heatmap"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
         });
         let instance = wgpu::VertexBufferLayout {
             array_stride: size_of::<HeatQuad>() as u64,
             step_mode: wgpu::VertexStepMode::Instance,
             attributes: &ATTRIBUTES,
         };
-        let pipeline = quad_pipeline(
+        let pipelines = quad_pipelines(
             device,
             "heatmap",
             SHADER,
             &[Some(viewport), Some(&layout)],
             instance,
             format,
+            &ENTRY_POINTS,
         );
-        HeatmapPass { pipeline, layout }
+        HeatmapPass {
+            pipelines,
+            layout,
+            sampler,
+        }
     }
 
     pub fn prepare(
@@ -107,15 +146,29 @@ impl HeatmapPass {
                 layer.values.len()
             )));
         }
-        let values = texture_with_data(
-            device,
-            queue,
-            "heatmap values",
-            wgpu::TextureFormat::R32Float,
-            window.size,
-            4,
-            bytemuck::cast_slice(&layer.values),
-        )?;
+        let values = if layer.raster {
+            let texels: Vec<[u8; 4]> = layer.values.iter().map(|&v| unpack_color(v)).collect();
+            texture_with_data(
+                device,
+                queue,
+                "heatmap colours",
+                wgpu::TextureFormat::Rgba8Unorm,
+                window.size,
+                4,
+                bytemuck::cast_slice(&texels),
+            )?
+        } else {
+            let texels = normalized_half_floats(&layer.values, layer.low, layer.high);
+            texture_with_data(
+                device,
+                queue,
+                "heatmap values",
+                wgpu::TextureFormat::R16Float,
+                window.size,
+                2,
+                bytemuck::cast_slice(&texels),
+            )?
+        };
         let table = layer.colormap.table(COLORMAP_ENTRIES);
         let colormap = texture_with_data(
             device,
@@ -134,9 +187,7 @@ impl HeatmapPass {
             contour_first: contours.map_or(0.0, |c| c.first),
             contour_spacing: contours.map_or(1.0, |c| c.spacing),
             contour_width: contours.map_or(0.0, |c| c.width),
-            flags: if layer.fill { FILL } else { 0 }
-                | if layer.raster { RASTER } else { 0 }
-                | if contours.is_some() { CONTOURS } else { 0 },
+            _pad0: 0,
             contour_color: contours.map_or([0.0; 4], |c| c.color),
             window_origin: window.origin.map(|v| v as i32),
             _pad: [0; 2],
@@ -164,11 +215,16 @@ impl HeatmapPass {
                     binding: 2,
                     resource: wgpu::BindingResource::TextureView(&colormap_view),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
             ],
         });
         let (quads, count) = instance_buffer(device, "heat quads", quads)
             .ok_or_else(|| RenderError::BadInput("a heatmap with no rectangle to fill".into()))?;
         Ok(HeatmapFrame {
+            variant: Variant::of(layer),
             group,
             quads,
             count,
@@ -176,16 +232,56 @@ impl HeatmapPass {
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &HeatmapFrame) {
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(&self.pipelines[frame.variant as usize]);
         pass.set_bind_group(1, &frame.group, &[]);
         pass.set_vertex_buffer(0, frame.quads.slice(..));
         pass.draw(0..6, 0..frame.count);
     }
 }
 
+/// A raster cell's colour, packed as r·65536 + g·256 + b, as an opaque RGBA8 texel.
+fn unpack_color(packed: f32) -> [u8; 4] {
+    let v = packed as u32;
+    [(v >> 16) as u8, (v >> 8) as u8, v as u8, 255]
+}
+
+/// Scaled values as half floats, 0 at `low` and 1 at `high`. Half precision is ample there (steps
+/// of 1/2048 of the colorbar at most); far beyond it, where colours saturate and no contour is
+/// drawn, values are only kept finite.
+fn normalized_half_floats(values: &[f32], low: f32, high: f32) -> Vec<u16> {
+    let span = high - low;
+    values
+        .iter()
+        .map(|&v| {
+            let t = ((v - low) / span).clamp(-HALF_LIMIT, HALF_LIMIT);
+            half::f16::from_f32(t).to_bits()
+        })
+        .collect()
+}
+
+/// Largest normalised value kept, within half float's range (65504).
+const HALF_LIMIT: f32 = 60000.0;
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn values_are_normalised_to_the_colorbar_and_kept_finite() {
+        let halves = normalized_half_floats(&[10.0, 20.0, 15.0, 1e30, -1e30], 10.0, 20.0);
+        let back: Vec<f32> = halves
+            .iter()
+            .map(|&h| half::f16::from_bits(h).to_f32())
+            .collect();
+        assert_eq!(&back[..3], &[0.0, 1.0, 0.5]);
+        assert!(back[3..]
+            .iter()
+            .all(|v| v.is_finite() && v.abs() >= 50000.0));
+        assert_eq!(
+            unpack_color((0x12 * 65536 + 0x34 * 256 + 0x56) as f32),
+            [0x12, 0x34, 0x56, 255]
+        );
+    }
 
     #[test]
     fn shader_validates_and_structs_match() {

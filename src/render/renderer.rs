@@ -239,6 +239,28 @@ pub(super) fn quad_pipeline(
     instance: wgpu::VertexBufferLayout,
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
+    let mut pipelines = quad_pipelines(
+        device,
+        label,
+        shader_body,
+        layouts,
+        instance,
+        format,
+        &["fs_main"],
+    );
+    pipelines.remove(0)
+}
+
+/// [`quad_pipeline`] once per fragment entry point of one shader, in the order given.
+pub(super) fn quad_pipelines(
+    device: &wgpu::Device,
+    label: &str,
+    shader_body: &str,
+    layouts: &[Option<&wgpu::BindGroupLayout>],
+    instance: wgpu::VertexBufferLayout,
+    format: wgpu::TextureFormat,
+    fragment_entries: &[&str],
+) -> Vec<wgpu::RenderPipeline> {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
         source: wgpu::ShaderSource::Wgsl(compose(shader_body).into()),
@@ -248,31 +270,37 @@ pub(super) fn quad_pipeline(
         bind_group_layouts: layouts,
         immediate_size: 0,
     });
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[Some(instance)],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    let buffers = [Some(instance)];
+    fragment_entries
+        .iter()
+        .map(|&entry| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &buffers,
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+        .collect()
 }
 
 /// A figure shader as compiled: the common part, then the pass' own.
