@@ -8,7 +8,7 @@ use crate::scene::{Bounds, Obstacle};
 
 /// Bins per obstacle support radius along each axis: smaller bins hug the support discs more
 /// tightly (fewer wasted visits per cell) at the price of registering each obstacle in more bins.
-const BINS_PER_SUPPORT: f64 = 4.0;
+const BINS_PER_SUPPORT: f64 = 16.0;
 /// Caps that keep the table small whatever the scene: the bins are coarsened until both hold.
 const MAX_BINS: usize = 1 << 20;
 const MAX_ENTRIES: usize = 1 << 24;
