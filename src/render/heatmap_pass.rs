@@ -146,29 +146,24 @@ impl HeatmapPass {
                 layer.values.len()
             )));
         }
-        let values = if layer.raster {
-            let texels: Vec<[u8; 4]> = layer.values.iter().map(|&v| unpack_color(v)).collect();
-            texture_with_data(
-                device,
-                queue,
-                "heatmap colours",
-                wgpu::TextureFormat::Rgba8Unorm,
-                window.size,
-                4,
-                bytemuck::cast_slice(&texels),
-            )?
+        let (label, format, texel_bytes, texels) = if layer.raster {
+            let colors: Vec<[u8; 4]> = layer.values.iter().map(|&v| unpack_color(v)).collect();
+            let bytes = bytemuck::cast_slice(&colors).to_vec();
+            ("heatmap colours", wgpu::TextureFormat::Rgba8Unorm, 4, bytes)
         } else {
-            let texels = normalized_half_floats(&layer.values, layer.low, layer.high);
-            texture_with_data(
-                device,
-                queue,
-                "heatmap values",
-                wgpu::TextureFormat::R16Float,
-                window.size,
-                2,
-                bytemuck::cast_slice(&texels),
-            )?
+            let halves = normalized_half_floats(&layer.values, layer.low, layer.high);
+            let bytes = bytemuck::cast_slice(&halves).to_vec();
+            ("heatmap values", wgpu::TextureFormat::R16Float, 2, bytes)
         };
+        let values = texture_with_data(
+            device,
+            queue,
+            label,
+            format,
+            window.size,
+            texel_bytes,
+            &texels,
+        )?;
         let table = layer.colormap.table(COLORMAP_ENTRIES);
         let colormap = texture_with_data(
             device,

@@ -104,35 +104,23 @@ fn tile_limit(plot: Rect, grid: [u32; 2]) -> u32 {
 /// never empty (a tile beside the plot gets one cell it does not show).
 pub fn tile_window(plot: Rect, grid: [u32; 2], origin: [u32; 2], size: [u32; 2]) -> CellWindow {
     let m = margin(cells_per_pixel(plot, grid)) as f32;
-    // Grid coordinate (cell centres at integers) of a pixel edge, along one axis.
-    let span = |lo_px: f32, hi_px: f32, start: f32, extent: f32, cells: u32, flip: bool| {
-        let to_grid = |px: f32| {
-            let t = (px - start) / extent;
+    // Along one axis: the grid coordinates (cell centres at integers) of the tile's two pixel
+    // edges, then the cells between them and the margin, inside the grid.
+    let span = |axis: usize, start: f32, extent: f32, flip: bool| {
+        let cells = grid[axis];
+        let to_grid = |px: u32| {
+            let t = (px as f32 - start) / extent;
             let t = if flip { 1.0 - t } else { t };
             t * cells as f32 - 0.5
         };
-        let (a, b) = (to_grid(lo_px), to_grid(hi_px));
+        let (a, b) = (to_grid(origin[axis]), to_grid(origin[axis] + size[axis]));
         let first = (a.min(b).floor() - m).clamp(0.0, cells as f32 - 1.0) as u32;
         let end = (a.max(b).floor() + 1.0 + m).clamp(first as f32 + 1.0, cells as f32) as u32;
         (first, end - first)
     };
-    let (x, w) = span(
-        origin[0] as f32,
-        (origin[0] + size[0]) as f32,
-        plot.x,
-        plot.w,
-        grid[0],
-        false,
-    );
+    let (x, w) = span(0, plot.x, plot.w, false);
     // Pixel rows run down, grid rows up.
-    let (y, h) = span(
-        origin[1] as f32,
-        (origin[1] + size[1]) as f32,
-        plot.y,
-        plot.h,
-        grid[1],
-        true,
-    );
+    let (y, h) = span(1, plot.y, plot.h, true);
     CellWindow {
         origin: [x, y],
         size: [w, h],
