@@ -100,52 +100,66 @@ fn over(top: vec4<f32>, bottom: vec4<f32>) -> vec4<f32> {
     return vec4<f32>((top.rgb * top.a + bottom.rgb * bottom.a * (1.0 - top.a)) / a, a);
 }
 
+// One entry point per kind, each drawing a run of consecutive instances of that kind (see
+// src/render/shape_pass.rs): a software rasteriser pays for every branch a shader holds, taken
+// or not.
+
 @fragment
-fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
+fn fs_segment(in: Varyings) -> @location(0) vec4<f32> {
     let p = in.px;
-    let kind = in.kind_flags.x;
-    let flags = in.kind_flags.y;
-    var color = vec4<f32>(0.0);
-    if kind == SEGMENT {
-        let d = in.p1 - in.p0;
-        let len = length(d);
-        let u = select(vec2<f32>(1.0, 0.0), d / len, len > 1e-6);
-        let t = dot(p - in.p0, u);
-        let across = abs(dot(p - in.p0, vec2<f32>(-u.y, u.x)));
-        var dist: f32;
-        if (flags & ROUND_CAPS) != 0u {
-            let closest = in.p0 + u * clamp(t, 0.0, len);
-            dist = distance(p, closest) - in.size.x;
-        } else {
-            dist = max(across - in.size.x, max(-t, t - len));
-        }
-        color = vec4<f32>(in.fill.rgb, in.fill.a * coverage(dist));
-    } else if kind == CIRCLE {
-        let r = distance(p, in.p0);
-        let body = vec4<f32>(in.fill.rgb, in.fill.a * coverage(r - in.size.x));
-        let ring = vec4<f32>(in.stroke.rgb, in.stroke.a * coverage(abs(r - in.size.x) - 0.5 * in.size.y));
-        color = select(body, over(ring, body), in.size.y > 0.0);
-    } else if kind == TRIANGLE {
-        // Orient the edges so that positive distance is outside, whichever way the corners run.
-        let winding = sign((in.p1.x - in.p0.x) * (in.p2.y - in.p0.y) - (in.p1.y - in.p0.y) * (in.p2.x - in.p0.x));
-        let d0 = winding * edge_distance(p, in.p0, in.p1);
-        let d1 = winding * edge_distance(p, in.p1, in.p2);
-        let d2 = winding * edge_distance(p, in.p2, in.p0);
-        // An inner edge of a fan cuts hard at the pixel centre, so neighbours tile exactly.
-        let c0 = select(f32(d0 <= 0.0), coverage(d0), (flags & 1u) != 0u);
-        let c1 = select(f32(d1 <= 0.0), coverage(d1), (flags & 2u) != 0u);
-        let c2 = select(f32(d2 <= 0.0), coverage(d2), (flags & 4u) != 0u);
-        color = vec4<f32>(in.fill.rgb, in.fill.a * min(c0, min(c1, c2)));
+    let d = in.p1 - in.p0;
+    let len = length(d);
+    let u = select(vec2<f32>(1.0, 0.0), d / len, len > 1e-6);
+    let t = dot(p - in.p0, u);
+    let across = abs(dot(p - in.p0, vec2<f32>(-u.y, u.x)));
+    var dist: f32;
+    if (in.kind_flags.y & ROUND_CAPS) != 0u {
+        let closest = in.p0 + u * clamp(t, 0.0, len);
+        dist = distance(p, closest) - in.size.x;
     } else {
-        let center = 0.5 * (in.p0 + in.p1);
-        let half = 0.5 * (in.p1 - in.p0);
-        let radius = min(in.size.y, min(half.x, half.y));
-        let q = abs(p - center) - half + vec2<f32>(radius);
-        let dist = length(max(q, vec2<f32>(0.0))) + min(max(q.x, q.y), 0.0) - radius;
-        let body = vec4<f32>(in.fill.rgb, in.fill.a * coverage(dist));
-        let ring = vec4<f32>(in.stroke.rgb, in.stroke.a * coverage(abs(dist + 0.5 * in.size.x) - 0.5 * in.size.x));
-        color = select(body, over(ring, body), in.size.x > 0.0);
+        dist = max(across - in.size.x, max(-t, t - len));
     }
+    return finish(vec4<f32>(in.fill.rgb, in.fill.a * coverage(dist)));
+}
+
+@fragment
+fn fs_circle(in: Varyings) -> @location(0) vec4<f32> {
+    let r = distance(in.px, in.p0);
+    let body = vec4<f32>(in.fill.rgb, in.fill.a * coverage(r - in.size.x));
+    let ring = vec4<f32>(in.stroke.rgb, in.stroke.a * coverage(abs(r - in.size.x) - 0.5 * in.size.y));
+    return finish(select(body, over(ring, body), in.size.y > 0.0));
+}
+
+@fragment
+fn fs_triangle(in: Varyings) -> @location(0) vec4<f32> {
+    let p = in.px;
+    let flags = in.kind_flags.y;
+    // Orient the edges so that positive distance is outside, whichever way the corners run.
+    let winding = sign((in.p1.x - in.p0.x) * (in.p2.y - in.p0.y) - (in.p1.y - in.p0.y) * (in.p2.x - in.p0.x));
+    let d0 = winding * edge_distance(p, in.p0, in.p1);
+    let d1 = winding * edge_distance(p, in.p1, in.p2);
+    let d2 = winding * edge_distance(p, in.p2, in.p0);
+    // An inner edge of a fan cuts hard at the pixel centre, so neighbours tile exactly.
+    let c0 = select(f32(d0 <= 0.0), coverage(d0), (flags & 1u) != 0u);
+    let c1 = select(f32(d1 <= 0.0), coverage(d1), (flags & 2u) != 0u);
+    let c2 = select(f32(d2 <= 0.0), coverage(d2), (flags & 4u) != 0u);
+    return finish(vec4<f32>(in.fill.rgb, in.fill.a * min(c0, min(c1, c2))));
+}
+
+@fragment
+fn fs_rect(in: Varyings) -> @location(0) vec4<f32> {
+    let center = 0.5 * (in.p0 + in.p1);
+    let half = 0.5 * (in.p1 - in.p0);
+    let radius = min(in.size.y, min(half.x, half.y));
+    let q = abs(in.px - center) - half + vec2<f32>(radius);
+    let dist = length(max(q, vec2<f32>(0.0))) + min(max(q.x, q.y), 0.0) - radius;
+    let body = vec4<f32>(in.fill.rgb, in.fill.a * coverage(dist));
+    let ring = vec4<f32>(in.stroke.rgb, in.stroke.a * coverage(abs(dist + 0.5 * in.size.x) - 0.5 * in.size.x));
+    return finish(select(body, over(ring, body), in.size.x > 0.0));
+}
+
+// Fully transparent fragments write nothing.
+fn finish(color: vec4<f32>) -> vec4<f32> {
     if color.a <= 0.0 {
         discard;
     }

@@ -308,20 +308,38 @@ impl DrawList {
         head_length: f32,
         color: Rgba,
     ) {
-        let (dx, dy) = (head[0] - tail[0], head[1] - tail[1]);
-        let length = (dx * dx + dy * dy).sqrt();
-        if length <= f32::EPSILON {
-            return;
+        self.arrows(&[(tail, head)], width, head_length, color);
+    }
+
+    /// Arrows from each `tail` to its `head`, as [`DrawList::arrow`] draws one: every shaft, then
+    /// every head, so the renderer draws each kind in one run (arrows do not overlap each other).
+    pub fn arrows(
+        &mut self,
+        arrows: &[([f32; 2], [f32; 2])],
+        width: f32,
+        head_length: f32,
+        color: Rgba,
+    ) {
+        let mut heads = Vec::with_capacity(arrows.len());
+        for &(tail, head) in arrows {
+            let (dx, dy) = (head[0] - tail[0], head[1] - tail[1]);
+            let length = (dx * dx + dy * dy).sqrt();
+            if length <= f32::EPSILON {
+                continue;
+            }
+            let (ux, uy) = (dx / length, dy / length);
+            let head_length = head_length.min(length);
+            // The shaft runs half a pixel under the head so no gap opens between them.
+            let base = [
+                head[0] - ux * (head_length - 0.5),
+                head[1] - uy * (head_length - 0.5),
+            ];
+            self.segment(tail, base, width, color, false);
+            heads.push((head, [ux, uy], head_length));
         }
-        let (ux, uy) = (dx / length, dy / length);
-        let head_length = head_length.min(length);
-        // The shaft runs half a pixel under the head so no gap opens between them.
-        let base = [
-            head[0] - ux * (head_length - 0.5),
-            head[1] - uy * (head_length - 0.5),
-        ];
-        self.segment(tail, base, width, color, false);
-        self.arrowhead(head, [ux, uy], head_length, color);
+        for (tip, direction, length) in heads {
+            self.arrowhead(tip, direction, length, color);
+        }
     }
 
     /// A triangular head with its tip at `tip`, pointing along the unit vector `direction`.

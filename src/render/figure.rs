@@ -312,18 +312,16 @@ pub fn field_draw_list(
         let spacing = long_side / style.arrow_count.max(2) as f64;
         let length = 0.7 * spacing as f32 * to_px.scale_x();
         let color = [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.7];
-        for (p, d) in flow::arrow_lattice(grid, spacing, outside_bodies) {
-            let c = to_px.map(p);
-            // World y-up to pixel y-down.
-            let (dx, dy) = (d.x as f32 * 0.5 * length, -d.y as f32 * 0.5 * length);
-            list.arrow(
-                [c[0] - dx, c[1] - dy],
-                [c[0] + dx, c[1] + dy],
-                m.line,
-                0.35 * length,
-                color,
-            );
-        }
+        let arrows: Vec<([f32; 2], [f32; 2])> = flow::arrow_lattice(grid, spacing, outside_bodies)
+            .into_iter()
+            .map(|(p, d)| {
+                let c = to_px.map(p);
+                // World y-up to pixel y-down.
+                let (dx, dy) = (d.x as f32 * 0.5 * length, -d.y as f32 * 0.5 * length);
+                ([c[0] - dx, c[1] - dy], [c[0] + dx, c[1] + dy])
+            })
+            .collect();
+        list.arrows(&arrows, m.line, 0.35 * length, color);
     }
     if layers.contains(Layer::Obstacles) {
         draw_obstacles(&mut list, fig.obstacles, &to_px, &m, ink_on_plot);

@@ -1,18 +1,31 @@
-//! The shape pipeline: every segment, disc, ring, triangle and box of a frame in one instanced
-//! draw, in list order (later shapes over earlier ones).
+//! The shape pipelines: every segment, disc, ring, triangle and box of a frame from one instance
+//! buffer, in list order (later shapes over earlier ones). Each run of consecutive instances of
+//! one kind is one draw with that kind's pipeline, so a fragment runs only its kind's code.
 
-use super::draw_list::ShapeInstance;
-use super::renderer::{instance_buffer, quad_pipeline};
+use std::ops::Range;
+
+use super::draw_list::{ShapeInstance, CIRCLE, RECT, SEGMENT, TRIANGLE};
+use super::renderer::{instance_buffer, quad_pipelines};
 
 const SHADER: &str = include_str!("../../shaders/shapes.wgsl");
 
+/// Fragment entry points, indexed by shape kind.
+const ENTRY_POINTS: [(u32, &str); 4] = [
+    (SEGMENT, "fs_segment"),
+    (CIRCLE, "fs_circle"),
+    (TRIANGLE, "fs_triangle"),
+    (RECT, "fs_rect"),
+];
+
 pub struct ShapePass {
-    pipeline: wgpu::RenderPipeline,
+    /// One pipeline per shape kind, indexed by kind.
+    pipelines: Vec<wgpu::RenderPipeline>,
 }
 
 pub struct ShapeFrame {
     instances: wgpu::Buffer,
-    count: u32,
+    /// Consecutive instances of one kind: (kind, instance range).
+    runs: Vec<(u32, Range<u32>)>,
 }
 
 const ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array![
@@ -31,33 +44,73 @@ impl ShapePass {
             step_mode: wgpu::VertexStepMode::Instance,
             attributes: &ATTRIBUTES,
         };
+        let entries = ENTRY_POINTS.map(|(_, entry)| entry);
         ShapePass {
-            pipeline: quad_pipeline(
+            pipelines: quad_pipelines(
                 device,
                 "shapes",
                 SHADER,
                 &[Some(viewport)],
                 instance,
                 format,
+                &entries,
             ),
         }
     }
 
     pub fn prepare(&self, device: &wgpu::Device, shapes: &[ShapeInstance]) -> Option<ShapeFrame> {
-        instance_buffer(device, "shapes", shapes)
-            .map(|(instances, count)| ShapeFrame { instances, count })
+        instance_buffer(device, "shapes", shapes).map(|(instances, _)| ShapeFrame {
+            instances,
+            runs: runs_of_kind(shapes),
+        })
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &ShapeFrame) {
-        pass.set_pipeline(&self.pipeline);
         pass.set_vertex_buffer(0, frame.instances.slice(..));
-        pass.draw(0..6, 0..frame.count);
+        for (kind, range) in &frame.runs {
+            pass.set_pipeline(&self.pipelines[*kind as usize]);
+            pass.draw(0..6, range.clone());
+        }
     }
+}
+
+/// Splits the list into runs of consecutive shapes of one kind, in order.
+fn runs_of_kind(shapes: &[ShapeInstance]) -> Vec<(u32, Range<u32>)> {
+    let mut runs: Vec<(u32, Range<u32>)> = Vec::new();
+    for (i, shape) in shapes.iter().enumerate() {
+        let i = i as u32;
+        match runs.last_mut() {
+            Some((kind, range)) if *kind == shape.kind => range.end = i + 1,
+            _ => runs.push((shape.kind, i..i + 1)),
+        }
+    }
+    runs
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn entry_points_are_indexed_by_kind() {
+        for (i, (kind, _)) in ENTRY_POINTS.iter().enumerate() {
+            assert_eq!(i as u32, *kind);
+        }
+    }
+
+    #[test]
+    fn consecutive_shapes_of_a_kind_share_a_draw() {
+        let mut list = super::super::draw_list::DrawList::new(10, 10);
+        let ink = [0.0, 0.0, 0.0, 1.0];
+        list.segment([0.0, 0.0], [1.0, 1.0], 1.0, ink, true);
+        list.segment([1.0, 1.0], [2.0, 1.0], 1.0, ink, true);
+        list.circle([5.0, 5.0], 2.0, ink, 0.0, ink);
+        list.segment([0.0, 0.0], [1.0, 1.0], 1.0, ink, true);
+        assert_eq!(
+            runs_of_kind(&list.shapes),
+            vec![(SEGMENT, 0..2), (CIRCLE, 2..3), (SEGMENT, 3..4)]
+        );
+    }
 
     #[test]
     fn shader_validates_and_attributes_cover_the_instance() {
