@@ -36,31 +36,31 @@ pub fn write_png_streamed(
     tile_cells: Option<TileCells>,
 ) -> Result<(), RenderError> {
     let mut frame = renderer.prepare(&ctx.device, &ctx.queue, list)?;
-    // Only a figure with a heatmap in a plot has cells to make.
-    let per_tile = match (tile_cells, &list.heatmap, list.plot) {
-        (Some(cells), Some(layer), Some(plot)) => Some((cells, layer, plot)),
+    // Only a figure with a heatmap in a plot has cells to make. Each tile's layer is the list's,
+    // over the full grid, with the tile's window of cells.
+    let mut per_tile = match (tile_cells, &list.heatmap, list.plot) {
+        (Some(cells), Some(layer), Some(plot)) => {
+            let blank = HeatmapLayer {
+                width: cells.grid[0],
+                height: cells.grid[1],
+                values: Vec::new(),
+                ..layer.clone()
+            };
+            Some((cells, blank, plot))
+        }
         _ => None,
     };
     let tile = match &per_tile {
         Some((cells, _, plot)) => tile.min(tile_limit(*plot, cells.grid)),
         None => tile,
     };
-    let mut template = per_tile.map(|(cells, layer, plot)| {
-        let blank = HeatmapLayer {
-            width: cells.grid[0],
-            height: cells.grid[1],
-            values: Vec::new(),
-            ..layer.clone()
-        };
-        (cells, blank, plot)
-    });
     write_png_streamed_atomic(path, list.width, list.height, |write_rows| {
         offscreen::render_bands(
             ctx,
             [list.width, list.height],
             tile,
             |encoder, view, size, origin| {
-                if let Some((cells, blank, plot)) = template.as_mut() {
+                if let Some((cells, blank, plot)) = per_tile.as_mut() {
                     let window = tile_window(*plot, cells.grid, origin, size);
                     let layer = HeatmapLayer {
                         window,
