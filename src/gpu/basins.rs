@@ -120,7 +120,7 @@ impl BasinPipeline {
             })
             .collect();
         let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
-        let scene_buffers = data.upload(device);
+        let scene_buffers = data.upload(device)?;
         let results = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("basin results"),
             size: bytes,

@@ -138,7 +138,7 @@ impl FieldPipeline {
             })
             .collect();
         let (tile_uniforms, stride) = model::dynamic_uniforms(device, "tiles", &tiles);
-        let scene_buffers = data.upload(device);
+        let scene_buffers = data.upload(device)?;
 
         let slot_count = if out.is_some() { 2 } else { 1 };
         let slots: Vec<Slot> = (0..slot_count)

@@ -234,8 +234,44 @@ impl SceneData {
         (p - self.origin).as_vec2().to_array()
     }
 
-    /// The four scene buffers, in binding order 0–3.
-    pub fn upload(&self, device: &wgpu::Device) -> [wgpu::Buffer; 4] {
+    /// Refuses, before any upload, a scene whose obstacle, vertex or bin table is larger than
+    /// one storage binding of the adapter may be.
+    pub fn check_fits(&self, limits: &wgpu::Limits) -> Result<(), GpuError> {
+        let largest = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        let tables = [
+            (
+                "obstacles",
+                self.obstacles.len(),
+                size_of_val(self.obstacles.as_slice()),
+            ),
+            (
+                "polygon vertices",
+                self.vertices.len(),
+                size_of_val(self.vertices.as_slice()),
+            ),
+            (
+                "obstacle bin entries",
+                self.bins.len(),
+                size_of_val(self.bins.as_slice()),
+            ),
+        ];
+        for (what, count, bytes) in tables {
+            if bytes as u64 > largest {
+                return Err(GpuError::Unsupported(format!(
+                    "the scene's {count} {what} need {:.1} MiB of GPU storage, more than the adapter's largest binding ({:.1} MiB)",
+                    mib(bytes as u64),
+                    mib(largest)
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The four scene buffers, in binding order 0–3, once [`SceneData::check_fits`] passes.
+    pub fn upload(&self, device: &wgpu::Device) -> Result<[wgpu::Buffer; 4], GpuError> {
+        self.check_fits(&device.limits())?;
         let init = |label, contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -243,7 +279,7 @@ impl SceneData {
                 usage,
             })
         };
-        [
+        Ok([
             init(
                 "model",
                 bytemuck::bytes_of(&self.model),
@@ -265,8 +301,12 @@ impl SceneData {
                 bytemuck::cast_slice(&self.bins),
                 wgpu::BufferUsages::STORAGE,
             ),
-        ]
+        ])
     }
+}
+
+fn mib(bytes: u64) -> f64 {
+    bytes as f64 / (1u64 << 20) as f64
 }
 
 /// Layout entries of the scene's bindings (0–3), for a kernel's bind group layout.
@@ -430,6 +470,22 @@ pub(crate) mod tests {
         };
     }
     pub(crate) use rust_layout;
+
+    #[test]
+    fn scenes_beyond_a_storage_binding_are_refused_before_upload() {
+        let scene = Scene::default_scene();
+        let data = SceneData::new(&scene, &scene.bounds).unwrap();
+        assert!(data.check_fits(&wgpu::Limits::default()).is_ok());
+        let tiny = wgpu::Limits {
+            max_storage_buffer_binding_size: 1024,
+            ..wgpu::Limits::default()
+        };
+        let message = data.check_fits(&tiny).unwrap_err().to_string();
+        assert!(
+            message.contains("obstacle bin entries") && message.contains("--backend cpu"),
+            "{message}"
+        );
+    }
 
     #[test]
     fn model_structs_match_the_shader_layout() {
