@@ -53,25 +53,45 @@ impl ShapeInstance {
     }
 }
 
-/// A scalar field to colour, already on the figure's scale, over a W×H grid of cells (row 0 at
-/// world ymin). `values` hold the cells of `window` only: all of them for a figure drawn at once,
-/// or just those a tile shows when the grid is too large to hold (see `render::streamed`).
+/// A field to colour over a W×H grid of cells (row 0 at world ymin). `cells` hold the cells of
+/// `window` only: all of them for a figure drawn at once, or just those a tile shows when the
+/// grid is too large to hold (see `render::streamed`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeatmapLayer {
     pub width: u32,
     pub height: u32,
     pub window: CellWindow,
-    pub values: Vec<f32>,
+    pub cells: HeatCells,
     pub colormap: Colormap,
     /// Scaled values at the colormap's two ends.
     pub low: f32,
     pub high: f32,
     /// Whether the colours are drawn (off: contours alone over the background).
     pub fill: bool,
-    /// The values are opaque colours, r·65536 + g·256 + b (exact in f32), drawn cell by cell
-    /// without interpolation: categorical maps such as basins.
-    pub raster: bool,
     pub contours: Option<ContourStyle>,
+}
+
+/// What a heatmap's cells hold, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HeatCells {
+    /// Values on the figure's scale, interpolated between cell centres and coloured through the
+    /// colormap.
+    Values(Vec<f32>),
+    /// Opaque colours drawn cell by cell without interpolation: categorical maps such as basins.
+    Colors(Vec<[u8; 3]>),
+}
+
+impl HeatCells {
+    pub fn len(&self) -> usize {
+        match self {
+            HeatCells::Values(v) => v.len(),
+            HeatCells::Colors(c) => c.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// A rectangle of grid cells: columns `origin[0]..origin[0] + size[0]`, rows likewise.

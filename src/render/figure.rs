@@ -3,7 +3,9 @@
 
 use glam::DVec2;
 
-use super::draw_list::{CellWindow, ContourStyle, DrawList, HeatQuad, HeatmapLayer, MarkerShape};
+use super::draw_list::{
+    CellWindow, ContourStyle, DrawList, HeatCells, HeatQuad, HeatmapLayer, MarkerShape,
+};
 use super::flow;
 use super::layout::{
     linear_ticks, nice_step, scale_ticks, Frame, Metrics, PlotLayout, Rect, Tick, WorldToPixel,
@@ -239,22 +241,19 @@ pub fn field_draw_list(
 
     // The heatmap and contours, and the colorbar's gradient; or the raster in their place.
     if let (Some(raster), true) = (&fig.raster, shows_colors) {
-        let pack = |c: &[u8; 3]| (c[0] as u32 * 65536 + c[1] as u32 * 256 + c[2] as u32) as f32;
         list.heatmap = Some(HeatmapLayer {
             width: raster.width,
             height: raster.height,
             window: CellWindow::whole(raster.width, raster.height),
-            values: raster.colors.iter().map(pack).collect(),
+            cells: HeatCells::Colors(raster.colors.clone()),
             colormap: style.colormap,
             low: 0.0,
             high: 1.0,
             fill: true,
-            raster: true,
             contours: None,
         });
         list.heat_quads.push(HeatQuad::field(layout.plot));
     } else if shows_colors || layers.contains(Layer::Contours) {
-        let values = range.scaled(&grid.potential);
         let contours = layers.contains(Layer::Contours).then(|| ContourStyle {
             first: 0.0,
             spacing: nice_step(range.high - range.low, style.contour_levels as usize) as f32,
@@ -265,12 +264,11 @@ pub fn field_draw_list(
             width: spec.width,
             height: spec.height,
             window: CellWindow::whole(spec.width, spec.height),
-            values,
+            cells: HeatCells::Values(range.scaled(&grid.potential)),
             colormap: style.colormap,
             low: range.low as f32,
             high: range.high as f32,
             fill: shows_colors,
-            raster: false,
             contours,
         });
         list.heat_quads.push(HeatQuad::field(layout.plot));

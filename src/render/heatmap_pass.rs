@@ -4,7 +4,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use super::draw_list::{HeatQuad, HeatmapLayer};
+use super::draw_list::{HeatCells, HeatQuad, HeatmapLayer};
 use super::renderer::{instance_buffer, quad_pipelines, texture_with_data, uniform_entry};
 use super::RenderError;
 
@@ -42,7 +42,8 @@ enum Variant {
 
 impl Variant {
     fn of(layer: &HeatmapLayer) -> Variant {
-        match (layer.raster, layer.fill, layer.contours.is_some()) {
+        let raster = matches!(layer.cells, HeatCells::Colors(_));
+        match (raster, layer.fill, layer.contours.is_some()) {
             (true, _, _) => Variant::Raster,
             (false, true, false) => Variant::Fill,
             (false, true, true) => Variant::FillContours,
@@ -137,23 +138,25 @@ impl HeatmapPass {
         let window = layer.window;
         let [wx, wy] = window.size;
         let fits = window.origin[0] + wx <= layer.width && window.origin[1] + wy <= layer.height;
-        if wx == 0 || wy == 0 || !fits || layer.values.len() != window.cells() {
+        if wx == 0 || wy == 0 || !fits || layer.cells.len() != window.cells() {
             return Err(RenderError::BadInput(format!(
                 "heatmap window of {wx}x{wy} cells at {:?} in a {}x{} grid has {} values",
                 window.origin,
                 layer.width,
                 layer.height,
-                layer.values.len()
+                layer.cells.len()
             )));
         }
-        let (label, format, texel_bytes, texels) = if layer.raster {
-            let colors: Vec<[u8; 4]> = layer.values.iter().map(|&v| unpack_color(v)).collect();
-            let bytes = bytemuck::cast_slice(&colors).to_vec();
-            ("heatmap colours", wgpu::TextureFormat::Rgba8Unorm, 4, bytes)
-        } else {
-            let halves = normalized_half_floats(&layer.values, layer.low, layer.high);
-            let bytes = bytemuck::cast_slice(&halves).to_vec();
-            ("heatmap values", wgpu::TextureFormat::R16Float, 2, bytes)
+        let (label, format, texel_bytes, texels) = match &layer.cells {
+            HeatCells::Colors(colors) => {
+                let bytes = bytemuck::cast_slice(&opaque_texels(colors)).to_vec();
+                ("heatmap colours", wgpu::TextureFormat::Rgba8Unorm, 4, bytes)
+            }
+            HeatCells::Values(values) => {
+                let halves = normalized_half_floats(values, layer.low, layer.high);
+                let bytes = bytemuck::cast_slice(&halves).to_vec();
+                ("heatmap values", wgpu::TextureFormat::R16Float, 2, bytes)
+            }
         };
         let values = texture_with_data(
             device,
@@ -234,10 +237,9 @@ impl HeatmapPass {
     }
 }
 
-/// A raster cell's colour, packed as r·65536 + g·256 + b, as an opaque RGBA8 texel.
-fn unpack_color(packed: f32) -> [u8; 4] {
-    let v = packed as u32;
-    [(v >> 16) as u8, (v >> 8) as u8, v as u8, 255]
+/// Raster colours as opaque RGBA8 texels.
+fn opaque_texels(colors: &[[u8; 3]]) -> Vec<[u8; 4]> {
+    colors.iter().map(|&[r, g, b]| [r, g, b, 255]).collect()
 }
 
 /// Scaled values as half floats, 0 at `low` and 1 at `high`. Half precision is ample there (steps
@@ -273,8 +275,8 @@ mod tests {
             .iter()
             .all(|v| v.is_finite() && v.abs() >= 50000.0));
         assert_eq!(
-            unpack_color((0x12 * 65536 + 0x34 * 256 + 0x56) as f32),
-            [0x12, 0x34, 0x56, 255]
+            opaque_texels(&[[0x12, 0x34, 0x56]]),
+            [[0x12, 0x34, 0x56, 255]]
         );
     }
 

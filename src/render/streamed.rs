@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use super::draw_list::{CellWindow, DrawList, HeatmapLayer};
+use super::draw_list::{CellWindow, DrawList, HeatCells, HeatmapLayer};
 use super::layout::Rect;
 use super::png::write_png_streamed_atomic;
 use super::renderer::FigureRenderer;
@@ -43,7 +43,7 @@ pub fn write_png_streamed(
             let blank = HeatmapLayer {
                 width: cells.grid[0],
                 height: cells.grid[1],
-                values: Vec::new(),
+                cells: HeatCells::Values(Vec::new()),
                 ..layer.clone()
             };
             Some((cells, blank, plot))
@@ -64,7 +64,7 @@ pub fn write_png_streamed(
                     let window = tile_window(*plot, cells.grid, origin, size);
                     let layer = HeatmapLayer {
                         window,
-                        values: (cells.cells)(window)?,
+                        cells: HeatCells::Values((cells.cells)(window)?),
                         ..blank.clone()
                     };
                     renderer.replace_heatmap(
