@@ -4,11 +4,10 @@
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-use image::{ImageEncoder, RgbaImage};
+use image::RgbaImage;
 
 use super::RenderError;
-use crate::output::{write_atomic_try, write_atomic_with};
+use crate::output::write_atomic_try;
 
 /// Fails (as bad input) unless `path`'s folder exists, so a long render is not wasted on a typo.
 pub fn check_output_path(path: &Path) -> Result<(), RenderError> {
@@ -37,42 +36,18 @@ fn folder_of(path: &Path) -> PathBuf {
 }
 
 /// Writes `image` to `path` as PNG; an existing file is replaced only once the new one is
-/// complete (through [`crate::output::write_atomic_with`]).
+/// complete (through [`crate::output::write_atomic_try`]).
 pub fn write_png_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    write_png(
-        image,
-        path,
-        CompressionType::default(),
-        FilterType::default(),
-    )
+    encode_png(path, image.dimensions(), png::Compression::Fast, |write| {
+        write(image.as_raw())
+    })
 }
 
 /// [`write_png_atomic`] with the smallest file the encoder can make (several times slower):
 /// for figures that are kept and shared, whose smooth colour gradients compress poorly.
 pub fn write_png_compact_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    write_png(image, path, CompressionType::Best, FilterType::Adaptive)
-}
-
-fn write_png(
-    image: &RgbaImage,
-    path: &Path,
-    compression: CompressionType,
-    filter: FilterType,
-) -> Result<(), RenderError> {
-    check_output_path(path)?;
-    write_atomic_with(path, |out| {
-        PngEncoder::new_with_quality(out, compression, filter)
-            .write_image(
-                image.as_raw(),
-                image.width(),
-                image.height(),
-                image::ExtendedColorType::Rgba8,
-            )
-            .map_err(io::Error::other)
-    })
-    .map_err(|e| RenderError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
+    encode_png(path, image.dimensions(), png::Compression::High, |write| {
+        write(image.as_raw())
     })
 }
 
@@ -83,6 +58,17 @@ pub fn write_png_streamed_atomic(
     path: &Path,
     width: u32,
     height: u32,
+    produce: impl FnOnce(&mut dyn FnMut(&[u8]) -> Result<(), RenderError>) -> Result<(), RenderError>,
+) -> Result<(), RenderError> {
+    encode_png(path, (width, height), png::Compression::Fast, produce)
+}
+
+/// The one PNG encoder every writer above goes through: RGBA8 rows from `produce`, adaptive
+/// filters, the given deflate effort, written atomically.
+fn encode_png(
+    path: &Path,
+    (width, height): (u32, u32),
+    compression: png::Compression,
     produce: impl FnOnce(&mut dyn FnMut(&[u8]) -> Result<(), RenderError>) -> Result<(), RenderError>,
 ) -> Result<(), RenderError> {
     check_output_path(path)?;
@@ -97,8 +83,8 @@ pub fn write_png_streamed_atomic(
             let mut encoder = png::Encoder::new(out, width, height);
             encoder.set_color(png::ColorType::Rgba);
             encoder.set_depth(png::BitDepth::Eight);
-            // What `write_png_atomic` uses (the image crate's default): fast, adaptive filters.
-            encoder.set_compression(png::Compression::Fast);
+            encoder.set_compression(compression);
+            // Adaptive filters whatever the effort: they pay off on smooth gradients.
             encoder.set_filter(png::Filter::Adaptive);
             let mut writer = encoder.write_header().map_err(png_error)?;
             let mut stream = writer.stream_writer().map_err(png_error)?;
