@@ -10,12 +10,12 @@ use crate::gpu::{FieldPipeline, GpuContext, Kernel};
 use crate::grid::{Backend, FieldGrid, GridSpec};
 use crate::overlays::{plan_modes, scene_figure};
 use crate::render::draw_list::CellWindow;
-use crate::render::figure::color_range;
+use crate::render::figure::{color_range, field_draw_list_in_range};
 use crate::render::png::{check_output_path, read_image};
 use crate::render::streamed::{write_png_streamed, TileCells};
 use crate::render::{
-    check_sides, compare_images, field_draw_list, offscreen, write_png_atomic, FigureRenderer,
-    Layer, RenderError, Style,
+    check_sides, compare_images, offscreen, write_png_atomic, FigureRenderer, Layer, RenderError,
+    Style,
 };
 use crate::scene::{parse_mode_list, FieldMode, RenderSettings, Scene};
 
@@ -139,9 +139,15 @@ pub fn run_render(scene: &Scene, backend: Backend, args: &RenderArgs) -> anyhow:
     if let Some(title) = &args.title {
         figure.title = title.clone();
     }
-    let list = field_draw_list(&figure, &request.style, request.width, request.height)?;
-    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
     let range = color_range(&overview.potential, &request.style);
+    let list = field_draw_list_in_range(
+        &figure,
+        &request.style,
+        &range,
+        request.width,
+        request.height,
+    )?;
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
     let tile_cells = (spec != overview_spec).then(|| TileCells {
         grid: [spec.width, spec.height],
         cells: Box::new(|window: CellWindow| {

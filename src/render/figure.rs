@@ -189,6 +189,19 @@ pub fn field_draw_list(
     width: u32,
     height: u32,
 ) -> Result<DrawList, RenderError> {
+    let range = color_range(&fig.grid.potential, style);
+    field_draw_list_in_range(fig, style, &range, width, height)
+}
+
+/// [`field_draw_list`] with colour limits already resolved, for a caller that needs them too
+/// (`render` scales each tile's finer cells by the same range).
+pub fn field_draw_list_in_range(
+    fig: &FieldFigure,
+    style: &Style,
+    range: &ColorRange,
+    width: u32,
+    height: u32,
+) -> Result<DrawList, RenderError> {
     let grid = fig.grid;
     let spec = grid.spec;
     let n = spec.width as usize * spec.height as usize;
@@ -201,7 +214,6 @@ pub fn field_draw_list(
     let layers = style.layers;
     let m = Metrics::for_size(width, height);
     let (wmin, wmax) = (spec.bounds.min, spec.bounds.max);
-    let range = color_range(&grid.potential, style);
     let shows_colors = layers.contains(Layer::Heatmap);
 
     let x_ticks = linear_ticks(wmin.x, wmax.x, tick_target(width, &m));
@@ -385,7 +397,7 @@ pub fn field_draw_list(
         );
     }
     if let (true, Some(bar)) = (colorbar, layout.colorbar) {
-        draw_colorbar(&mut list, &bar, &m, &range, &bar_ticks, &fig.colorbar_label);
+        draw_colorbar(&mut list, &bar, &m, range, &bar_ticks, &fig.colorbar_label);
     }
     if let Some(title) = title {
         let mut t = TextItem::new(
