@@ -5,7 +5,10 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::draw_list::{HeatCells, HeatQuad, HeatmapLayer};
-use super::renderer::{instance_buffer, quad_pipelines, texture_with_data, uniform_entry};
+use super::renderer::{
+    instance_buffer, linear_sampler, quad_pipelines, sampler_entry, texture_entry,
+    texture_with_data, uniform_entry,
+};
 use super::RenderError;
 
 const SHADER: &str = include_str!("../../shaders/heatmap.wgsl");
@@ -75,38 +78,18 @@ impl HeatmapPass {
         viewport: &wgpu::BindGroupLayout,
         format: wgpu::TextureFormat,
     ) -> HeatmapPass {
-        let texture = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("heatmap"),
             entries: &[
                 uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
-                texture(1),
-                texture(2),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                texture_entry(1),
+                texture_entry(2),
+                sampler_entry(3),
             ],
         });
         // The sampler's bilinear filter does the interpolation: on software drivers one filtered
         // sample costs much less than four loads and two mixes in the shader.
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("heatmap"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let sampler = linear_sampler(device, "heatmap");
         let instance = wgpu::VertexBufferLayout {
             array_stride: size_of::<HeatQuad>() as u64,
             step_mode: wgpu::VertexStepMode::Instance,

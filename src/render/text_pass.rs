@@ -1,6 +1,8 @@
 //! The text pipeline: glyph quads sampling the frame's coverage atlas.
 
-use super::renderer::{instance_buffer, quad_pipeline, texture_with_data};
+use super::renderer::{
+    instance_buffer, linear_sampler, quad_pipeline, sampler_entry, texture_entry, texture_with_data,
+};
 use super::text::{GlyphAtlas, GlyphInstance, TextItem};
 use super::RenderError;
 
@@ -30,33 +32,11 @@ impl TextPass {
     ) -> TextPass {
         let atlas_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glyph atlas"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+            entries: &[texture_entry(0), sampler_entry(1)],
         });
         // Glyphs sit on whole pixels, so linear filtering reads texels exactly; it only blends
         // for text turned by anything but a multiple of 90°.
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("glyph atlas"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let sampler = linear_sampler(device, "glyph atlas");
         let instance = wgpu::VertexBufferLayout {
             array_stride: size_of::<GlyphInstance>() as u64,
             step_mode: wgpu::VertexStepMode::Instance,
