@@ -55,29 +55,3 @@ pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
         ends: runs.iter().map(|r| r.2).collect(),
     }
 }
-
-/// Each outcome's colour in basin maps: colour-blind-safe hues, collisions nearly black.
-pub fn outcome_color(o: Outcome) -> [u8; 3] {
-    match o {
-        Outcome::Reached => [0x1b, 0x9e, 0x77],
-        Outcome::Trapped => [0xd9, 0x5f, 0x02],
-        Outcome::Collided => [0x26, 0x26, 0x26],
-        Outcome::IterationLimit => [0x75, 0x70, 0xb3],
-    }
-}
-
-impl BasinMap {
-    /// One colour per cell: the outcome's, lighter the fewer iterations the run took, so the
-    /// map also shows how far each start is from its end.
-    pub fn colors(&self, max_iterations: usize) -> Vec<[u8; 3]> {
-        self.outcomes
-            .iter()
-            .zip(&self.iterations)
-            .map(|(&o, &n)| {
-                let quick = 1.0 - (n as f64 / max_iterations.max(1) as f64).min(1.0);
-                outcome_color(o)
-                    .map(|c| (c as f64 + 0.45 * quick * (255.0 - c as f64)).round() as u8)
-            })
-            .collect()
-    }
-}

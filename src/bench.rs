@@ -13,8 +13,9 @@ use std::time::Instant;
 use glam::DVec2;
 
 use crate::basins::basins_cpu;
-use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
-use crate::grid::{Backend, FieldGrid, GridSpec};
+use crate::evaluator::{Evaluator, GpuKernels};
+use crate::gpu::{GpuError, Kernel};
+use crate::grid::{FieldGrid, GridSpec};
 use crate::rng::Rng;
 use crate::scene::{Bounds, Obstacle, Scene, Shape};
 
@@ -111,22 +112,20 @@ fn random_points(base: &Scene, count: usize, side: f64, seed: u64) -> Scene {
     }
 }
 
-/// Times every evaluator the backend allows on the cases named in `only` (every case when it
-/// is empty; names are [`CASE_NAMES`]). `Cpu` times the CPU evaluators only; `Auto` does too,
-/// after one warning, when no adapter can be had.
-pub fn run(backend: Backend, repetitions: usize, only: &[String]) -> Result<Vec<Record>, GpuError> {
-    let gpu = match backend {
-        Backend::Cpu => None,
-        Backend::Gpu => Some(open_gpu()?),
-        Backend::Auto => open_gpu()
-            .map_err(|e| eprintln!("warning: {e}; timing the CPU evaluators only"))
-            .ok(),
-    };
+/// Times the evaluators `evaluator` offers on the cases named in `only` (every case when it is
+/// empty; names are [`CASE_NAMES`]): the CPU ones always, the GPU kernels one by one while the
+/// evaluator is on the GPU.
+pub fn run(
+    evaluator: &Evaluator,
+    repetitions: usize,
+    only: &[String],
+) -> Result<Vec<Record>, GpuError> {
+    let gpu = evaluator.gpu();
     let repetitions = repetitions.max(1);
     let wanted = |name: &str| only.is_empty() || only.iter().any(|o| o == name);
     let mut records = Vec::new();
     for case in cases().into_iter().filter(|c| wanted(c.name)) {
-        if let Some(gpu) = &gpu {
+        if let Some(gpu) = gpu {
             for (kernel, evaluator) in [
                 (Kernel::Binned, "gpu-binned"),
                 (Kernel::AllPairs, "gpu-all-pairs"),
@@ -160,7 +159,7 @@ pub fn run(backend: Backend, repetitions: usize, only: &[String]) -> Result<Vec<
         records.push(record(&case, "cpu", band, seconds, None, &cpu_name()));
     }
     if wanted("basins-512") {
-        records.extend(basin_records(gpu.as_ref(), repetitions)?);
+        records.extend(basin_records(gpu, repetitions)?);
     }
     Ok(records)
 }
@@ -171,7 +170,7 @@ fn cpu_name() -> String {
 
 /// The basin map of the paper's scene at 512²: the whole map on the GPU, a band of it with the
 /// CPU planner (`basins_cpu`), both as robot steps per second.
-fn basin_records(gpu: Option<&Gpu>, repetitions: usize) -> Result<Vec<Record>, GpuError> {
+fn basin_records(gpu: Option<&GpuKernels>, repetitions: usize) -> Result<Vec<Record>, GpuError> {
     let scene = Scene::default_scene();
     let spec = GridSpec::new(scene.bounds, BASIN_SIDE, BASIN_SIDE).expect("bench sizes are valid");
     let case = Case {
@@ -231,20 +230,6 @@ fn basin_record(
         cell_iterations_per_second: Some(steps / seconds),
         ..record(case, evaluator, band, seconds, None, device)
     }
-}
-
-/// What the GPU evaluators need: one device and each pipeline, built once for every case.
-struct Gpu {
-    ctx: GpuContext,
-    field: FieldPipeline,
-    basins: BasinPipeline,
-}
-
-fn open_gpu() -> Result<Gpu, GpuError> {
-    let ctx = GpuContext::headless()?;
-    let field = FieldPipeline::new(&ctx);
-    let basins = BasinPipeline::new(&ctx);
-    Ok(Gpu { ctx, field, basins })
 }
 
 /// The whole grid, or for an evaluator that visits every obstacle from every cell, a centred

@@ -9,13 +9,25 @@ use std::path::Path;
 use crate::grid::FieldGrid;
 use crate::output::write_atomic_with;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ExportFormat {
     /// NumPy .npz: `numpy.load(path)["potential"]` is an H×W float32 array, row = y index.
     #[default]
     Npz,
     /// One line per cell: x,y,potential,force_x,force_y (for small grids).
     Csv,
+}
+
+impl ExportFormat {
+    pub const ALL: [ExportFormat; 2] = [ExportFormat::Npz, ExportFormat::Csv];
+
+    /// The name `--format` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            ExportFormat::Npz => "npz",
+            ExportFormat::Csv => "csv",
+        }
+    }
 }
 
 #[derive(Debug, thiserror::Error)]

@@ -1,12 +1,26 @@
 //! Distances from a position to obstacle bodies, with their gradients.
 //!
 //! The repulsive law needs ρ (distance to the body's boundary) and ∇ρ (the unit direction away
-//! from the body). Both are computed here once per shape; `shaders/field.wgsl` mirrors these
+//! from the body). Both are computed here once per shape; `shaders/model.wgsl` mirrors these
 //! functions line for line.
 
 use glam::DVec2;
 
-use crate::scene::Shape;
+/// The shape of an obstacle's body.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    Point {
+        center: DVec2,
+    },
+    Circle {
+        center: DVec2,
+        radius: f64,
+    },
+    /// Convex, vertices in counter-clockwise order (validation reorders clockwise input).
+    Polygon {
+        vertices: Vec<DVec2>,
+    },
+}
 
 /// Signed distance from `q` to the body's boundary (negative inside) and the unit vector along
 /// which that distance grows fastest. At a point obstacle's exact centre the direction is zero:

@@ -1,5 +1,5 @@
-//! Dense grids of the field: where the cells are ([`GridSpec`]), what each holds ([`FieldGrid`]),
-//! and which evaluator fills them ([`Backend`], [`compute_grid`]).
+//! Dense grids of the field: where the cells are ([`GridSpec`]) and what each holds
+//! ([`FieldGrid`]). Who fills them is the evaluator's business (`src/evaluator.rs`).
 //!
 //! A grid of W×H samples the bounds at cell centres, x_i = xmin + (i + 0.5)·(xmax − xmin)/W;
 //! arrays are row-major with row index = y index (row 0 = ymin).
@@ -8,7 +8,6 @@ use glam::DVec2;
 use rayon::prelude::*;
 
 use crate::field;
-use crate::gpu::{FieldPipeline, GpuContext, GpuError, Kernel};
 use crate::scene::{Bounds, Scene};
 
 /// Largest grid side accepted: 3 arrays of 32768² f32 are already 12 GiB of host memory.
@@ -23,8 +22,6 @@ pub struct GridSpec {
 
 #[derive(Debug, thiserror::Error)]
 pub enum GridError {
-    #[error("grid size `{0}`: expected WxH, e.g. 512x512")]
-    BadSize(String),
     #[error("grid size {width}x{height}: each side must be between 1 and {MAX_SIDE}")]
     SizeOutOfRange { width: u32, height: u32 },
     #[error("grid size {width}x{height} needs {needed_mib} MiB for its three f32 arrays, more than the {available_mib} MiB this machine has free; use a smaller --size")]
@@ -68,26 +65,6 @@ impl GridSpec {
             }
             _ => Ok(()),
         }
-    }
-
-    /// Parses `--size WxH` (also `W×H`, or a single number for a square grid).
-    pub fn parse_size(text: &str) -> Result<(u32, u32), GridError> {
-        let bad = || GridError::BadSize(text.to_string());
-        let parse = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
-        let (w, h) = match text.split_once(['x', 'X', '×']) {
-            Some((w, h)) => (parse(w)?, parse(h)?),
-            None => {
-                let n = parse(text)?;
-                (n, n)
-            }
-        };
-        if !(1..=MAX_SIDE).contains(&w) || !(1..=MAX_SIDE).contains(&h) {
-            return Err(GridError::SizeOutOfRange {
-                width: w,
-                height: h,
-            });
-        }
-        Ok((w, h))
     }
 
     /// The `size` cells from column `origin[0]`, row `origin[1]` on, as a grid of their own: its
@@ -191,45 +168,6 @@ impl FieldGrid {
     }
 }
 
-/// Which evaluator fills a grid (`--backend`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Backend {
-    /// The GPU when an adapter can be had, else the CPU (with one warning line).
-    #[default]
-    Auto,
-    /// The GPU, or an error.
-    Gpu,
-    /// The f64 reference model on the CPU.
-    Cpu,
-}
-
-/// The field over `spec` by the chosen backend. With `Auto`, any GPU failure (no adapter, a
-/// scene beyond f32's range, a device error) falls back to the CPU after one line on stderr.
-pub fn compute_grid(
-    scene: &Scene,
-    spec: GridSpec,
-    backend: Backend,
-    all_pairs: bool,
-) -> Result<FieldGrid, GpuError> {
-    let kernel = if all_pairs {
-        Kernel::AllPairs
-    } else {
-        Kernel::Binned
-    };
-    let on_gpu = || {
-        let ctx = GpuContext::headless()?;
-        FieldPipeline::new(&ctx).compute(&ctx, scene, spec, kernel)
-    };
-    match backend {
-        Backend::Cpu => Ok(FieldGrid::cpu(scene, spec)),
-        Backend::Gpu => on_gpu(),
-        Backend::Auto => on_gpu().or_else(|e| {
-            eprintln!("warning: {e}; computing the field on the CPU instead");
-            Ok(FieldGrid::cpu(scene, spec))
-        }),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,15 +202,6 @@ mod tests {
         let small = spec.at_most(40);
         assert_eq!((small.width, small.height), (40, 15));
         assert_eq!(small.bounds, bounds);
-    }
-
-    #[test]
-    fn sizes_parse_and_are_checked() {
-        assert_eq!(GridSpec::parse_size("640x480").unwrap(), (640, 480));
-        assert_eq!(GridSpec::parse_size("256").unwrap(), (256, 256));
-        assert!(GridSpec::parse_size("0x4").is_err());
-        assert!(GridSpec::parse_size("4x").is_err());
-        assert!(GridSpec::parse_size("99999x4").is_err());
     }
 
     #[test]

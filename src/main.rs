@@ -8,13 +8,15 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 
-use cmd::{field, plan, sweep, view, GlobalArgs, UsageError};
+use cmd::{
+    basins, bench, compare, critical, export, figures, info, plan, render, scenes, sweep, view,
+    GlobalArgs, UsageError,
+};
 use vortex_apf::output::OutputError;
 use vortex_apf::render::RenderError;
 use vortex_apf::scene::SceneError;
 use vortex_apf::viewer::app::ViewerError;
 use vortex_apf::viewer::script::ScriptError;
-use vortex_apf::{cli_basins, cli_render};
 
 #[derive(Parser)]
 #[command(
@@ -35,29 +37,29 @@ enum Command {
     /// Trace a path from start to goal and report how it ended.
     Plan(plan::PlanArgs),
     /// List the built-in scenes, or print one as TOML.
-    Scenes(plan::ScenesArgs),
+    Scenes(scenes::ScenesArgs),
     /// Plan seeded random scenes with every mode and direction and compare them with A*.
     Sweep(sweep::SweepArgs),
     /// Print the GPU adapter, backend, driver and the limits that matter.
-    Info(field::InfoArgs),
+    Info(info::InfoArgs),
     /// List the stationary points of the field (minima, saddles, maxima).
-    Critical(field::CriticalArgs),
+    Critical(critical::CriticalArgs),
     /// Write the field grid to .npz (NumPy) or CSV.
-    Export(field::ExportArgs),
+    Export(export::ExportArgs),
     /// Time the field evaluators (GPU binned, GPU all-pairs, CPU) on three fixed cases.
-    Bench(field::BenchArgs),
+    Bench(bench::BenchArgs),
     /// Draw the field, the obstacles and the planner's paths as a PNG figure (on the GPU).
-    Render(cli_render::RenderArgs),
+    Render(render::RenderArgs),
     /// Draw the paper's figures 1–8 and a comparison of every planner as PNGs (and, with
     /// `--report`, a self-contained report.html).
-    Figures(vortex_apf::figures::FiguresArgs),
+    Figures(figures::FiguresArgs),
     /// Compare two images perceptually (NVIDIA FLIP): exit 0 within the threshold, 1 if not.
-    Compare(cli_render::CompareArgs),
+    Compare(compare::CompareArgs),
     /// Open an interactive window on the field; drag start, goal and obstacles to replan live.
     View(view::ViewArgs),
     /// Start a robot in every cell and map where each mode reaches the goal, gets trapped,
     /// orbits or collides.
-    Basins(cli_basins::BasinsArgs),
+    Basins(basins::BasinsArgs),
 }
 
 fn main() -> ExitCode {
@@ -128,31 +130,19 @@ fn exit_code(err: &anyhow::Error) -> u8 {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let global = &cli.global;
     match cli.command {
-        Command::Plan(args) => plan::run_plan(&cli.global, args),
-        Command::Scenes(args) => plan::run_scenes(args),
-        Command::Sweep(args) => sweep::run_sweep(args),
-        Command::View(args) => view::run_view(&cli.global, args),
-        Command::Basins(args) => {
-            cli_basins::run_basins(&cmd::load_scene(&cli.global)?, cli.global.backend, &args)
-        }
-        Command::Info(args) => field::run_info(args),
-        Command::Critical(args) => field::run_critical(&cli.global, args),
-        Command::Export(args) => field::run_export(&cli.global, args),
-        Command::Bench(args) => field::run_bench(&cli.global, args),
-        Command::Render(args) => {
-            cli_render::run_render(&cmd::load_scene(&cli.global)?, cli.global.backend, &args)
-        }
-        Command::Figures(args) => vortex_apf::figures::run_figures(
-            &cmd::load_scene(&cli.global)?,
-            cli.global.backend,
-            &args,
-        ),
-        Command::Compare(args) => match cli_render::run_compare(&args)? {
-            true => Ok(()),
-            false => Err(anyhow::anyhow!(
-                "the images differ by more than the threshold"
-            )),
-        },
+        Command::Plan(args) => plan::run(global, args),
+        Command::Scenes(args) => scenes::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::View(args) => view::run(global, args),
+        Command::Basins(args) => basins::run(global, args),
+        Command::Info(args) => info::run(args),
+        Command::Critical(args) => critical::run(global, args),
+        Command::Export(args) => export::run(global, args),
+        Command::Bench(args) => bench::run(global, args),
+        Command::Render(args) => render::run(global, args),
+        Command::Figures(args) => figures::run(global, args),
+        Command::Compare(args) => compare::run(args),
     }
 }

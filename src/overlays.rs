@@ -4,7 +4,7 @@
 
 use glam::DVec2;
 
-use crate::basins::{outcome_color, BasinMap};
+use crate::basins::BasinMap;
 use crate::critical;
 use crate::field::StationaryKind;
 use crate::grid::FieldGrid;
@@ -140,7 +140,7 @@ pub fn add_basins(figure: &mut FieldFigure, map: &BasinMap, max_iterations: usiz
     figure.raster = Some(Raster {
         width: map.spec.width,
         height: map.spec.height,
-        colors: map.colors(max_iterations),
+        colors: basin_colors(map, max_iterations),
     });
     figure.swatches = Outcome::ALL
         .iter()
@@ -154,4 +154,27 @@ pub fn add_basins(figure: &mut FieldFigure, map: &BasinMap, max_iterations: usiz
             )
         })
         .collect();
+}
+
+/// Each outcome's colour in basin maps: colour-blind-safe hues, collisions nearly black.
+pub fn outcome_color(o: Outcome) -> [u8; 3] {
+    match o {
+        Outcome::Reached => [0x1b, 0x9e, 0x77],
+        Outcome::Trapped => [0xd9, 0x5f, 0x02],
+        Outcome::Collided => [0x26, 0x26, 0x26],
+        Outcome::IterationLimit => [0x75, 0x70, 0xb3],
+    }
+}
+
+/// One colour per cell of `map`: the outcome's, lighter the fewer iterations the run took, so
+/// the map also shows how far each start is from its end.
+pub fn basin_colors(map: &BasinMap, max_iterations: usize) -> Vec<[u8; 3]> {
+    map.outcomes
+        .iter()
+        .zip(&map.iterations)
+        .map(|(&o, &n)| {
+            let quick = 1.0 - (n as f64 / max_iterations.max(1) as f64).min(1.0);
+            outcome_color(o).map(|c| (c as f64 + 0.45 * quick * (255.0 - c as f64)).round() as u8)
+        })
+        .collect()
 }

@@ -11,8 +11,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry;
-use crate::render::style::{Colormap, Layers, Limits, Scale, Style};
-use crate::render::RenderError;
+pub use crate::geometry::Shape;
 
 /// The built-in scenes, embedded in the binary. The first one is the default.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
@@ -145,22 +144,6 @@ impl fmt::Display for Direction {
     }
 }
 
-/// The shape of an obstacle's body.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Shape {
-    Point {
-        center: DVec2,
-    },
-    Circle {
-        center: DVec2,
-        radius: f64,
-    },
-    /// Convex, vertices in counter-clockwise order (validation reorders clockwise input).
-    Polygon {
-        vertices: Vec<DVec2>,
-    },
-}
-
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
     pub shape: Shape,
@@ -252,8 +235,9 @@ pub struct Scene {
     pub render: RenderSettings,
 }
 
-/// The scene file's `[render]` section: text in the command line's own syntax, checked when the
-/// scene is read, so `render`, `figures` and `view` start from the same look.
+/// The scene file's `[render]` section: text in the command line's own syntax. The model keeps it
+/// as written; the app layer (`render_settings.rs`) checks it when the scene is loaded, so `render`, `figures`
+/// and `view` start from the same look.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RenderSettings {
@@ -265,29 +249,6 @@ pub struct RenderSettings {
     pub scale: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limits: Option<String>,
-}
-
-impl RenderSettings {
-    /// The style these settings describe, with `overrides` (the command line's) taking
-    /// precedence key by key.
-    pub fn style(&self, overrides: &RenderSettings) -> Result<Style, RenderError> {
-        let pick =
-            |cli: &Option<String>, file: &Option<String>| cli.clone().or_else(|| file.clone());
-        let mut style = Style::default();
-        if let Some(layers) = pick(&overrides.layers, &self.layers) {
-            style.layers = Layers::parse(&layers)?;
-        }
-        if let Some(colormap) = pick(&overrides.colormap, &self.colormap) {
-            style.colormap = colormap.parse::<Colormap>()?;
-        }
-        if let Some(scale) = pick(&overrides.scale, &self.scale) {
-            style.scale = scale.parse::<Scale>()?;
-        }
-        if let Some(limits) = pick(&overrides.limits, &self.limits) {
-            style.limits = limits.parse::<Limits>()?;
-        }
-        Ok(style)
-    }
 }
 
 /// What went wrong while reading a scene. `Display` gives the one-line message users see.
@@ -451,17 +412,16 @@ impl Scene {
     /// A built-in scene by name.
     pub fn builtin(name: &str) -> Result<Scene, SceneError> {
         let text = builtin_text(name)?;
-        Scene::from_toml_str(text, &format!("<built-in {name}>"), &[])
+        Scene::from_toml_str(text, &builtin_source_name(name), &[])
     }
 
     /// Reads `--scene` as the user gave it: a path when such a file exists (or the argument looks
     /// like one), otherwise the name of a built-in scene.
     pub fn load(arg: Option<&str>, overrides: &[String]) -> Result<Scene, SceneError> {
         let arg = arg.unwrap_or(DEFAULT_SCENE);
-        let looks_like_path = arg.contains('/') || arg.contains('\\') || arg.ends_with(".toml");
-        if !looks_like_path && !Path::new(arg).exists() {
+        if names_builtin(arg) {
             let text = builtin_text(arg)?;
-            return Scene::from_toml_str(text, &format!("<built-in {arg}>"), overrides);
+            return Scene::from_toml_str(text, &builtin_source_name(arg), overrides);
         }
         let text = std::fs::read_to_string(arg).map_err(|e| SceneError::Io {
             source_name: arg.to_string(),
@@ -558,177 +518,21 @@ impl Scene {
         }
     }
 
+    /// Checks every section of the file as read and builds the scene, or names the first key
+    /// that breaks a rule of the model.
     fn validate(raw: raw::Scene, source_name: &str) -> Result<Scene, SceneError> {
-        let invalid = |key: &str, message: String| SceneError::Invalid {
-            source_name: source_name.to_string(),
-            key: key.to_string(),
-            message,
+        let check = Check {
+            source: source_name,
         };
-        let finite = |key: &str, values: &[f64]| {
-            if values.iter().all(|v| v.is_finite()) {
-                Ok(())
-            } else {
-                Err(invalid(
-                    key,
-                    "must be a finite number (not nan or inf)".into(),
-                ))
-            }
-        };
-        let positive = |key: &str, v: f64| {
-            finite(key, &[v])?;
-            if v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(key, format!("must be greater than 0, got {v}")))
-            }
-        };
-
-        finite("bounds", &raw.bounds)?;
-        let [x0, y0, x1, y1] = raw.bounds;
-        if x1 <= x0 || y1 <= y0 {
-            return Err(invalid(
-                "bounds",
-                format!(
-                    "must be [xmin, ymin, xmax, ymax] with xmax > xmin and ymax > ymin, got {:?}",
-                    raw.bounds
-                ),
-            ));
-        }
-        let bounds = Bounds {
-            min: DVec2::new(x0, y0),
-            max: DVec2::new(x1, y1),
-        };
-        finite("start", &raw.start)?;
-        finite("goal", &raw.goal)?;
-        let start = DVec2::from_array(raw.start);
-        let goal = DVec2::from_array(raw.goal);
-        for (key, p) in [("start", start), ("goal", goal)] {
-            if !bounds.contains(p) {
-                return Err(invalid(
-                    key,
-                    format!(
-                        "{:?} lies outside the bounds {:?}",
-                        p.to_array(),
-                        raw.bounds
-                    ),
-                ));
-            }
-        }
-        if start == goal {
-            return Err(invalid("goal", "must differ from start".into()));
-        }
-
-        let g = &raw.gains;
-        positive("gains.k_a", g.k_a)?;
-        finite("gains.k_r", &[g.k_r])?;
-        if g.k_r < 0.0 {
-            return Err(invalid(
-                "gains.k_r",
-                format!("must not be negative, got {}", g.k_r),
-            ));
-        }
-        positive("gains.rho0", g.rho0)?;
-        let d_star = g.d_star.unwrap_or(D_STAR_PER_RHO0 * g.rho0);
-        positive("gains.d_star", d_star)?;
-        let rho_min = g.rho_min.unwrap_or(DEFAULT_RHO_MIN);
-        positive("gains.rho_min", rho_min)?;
-        if rho_min >= g.rho0 {
-            return Err(invalid(
-                "gains.rho_min",
-                format!("must be smaller than rho0 ({}), got {rho_min}", g.rho0),
-            ));
-        }
-        let gains = Gains {
-            k_a: g.k_a,
-            k_r: g.k_r,
-            rho0: g.rho0,
-            attractive: g.attractive,
-            d_star,
-            rho_min,
-        };
-
-        let p = &raw.planner;
-        positive("planner.step", p.step)?;
-        positive("planner.goal_tolerance", p.goal_tolerance)?;
-        if p.max_iterations < 1 {
-            return Err(invalid(
-                "planner.max_iterations",
-                format!("must be at least 1, got {}", p.max_iterations),
-            ));
-        }
-        if p.stall_window < 2 {
-            return Err(invalid(
-                "planner.stall_window",
-                format!("must be at least 2, got {}", p.stall_window),
-            ));
-        }
-        let planner = PlannerConfig {
-            step: p.step,
-            max_iterations: p.max_iterations as usize,
-            goal_tolerance: p.goal_tolerance,
-            stall_window: p.stall_window as usize,
-        };
-
-        let mut obstacles = Vec::with_capacity(raw.obstacles.len());
-        for (i, o) in raw.obstacles.iter().enumerate() {
-            let key = |k: &str| format!("obstacles[{i}].{k}");
-            let shape = match (&o.center, o.radius, &o.vertices) {
-                (Some(c), None, None) => {
-                    finite(&key("center"), c)?;
-                    Shape::Point { center: DVec2::from_array(*c) }
-                }
-                (Some(c), Some(r), None) => {
-                    finite(&key("center"), c)?;
-                    positive(&key("radius"), r)?;
-                    Shape::Circle { center: DVec2::from_array(*c), radius: r }
-                }
-                (None, None, Some(vs)) => {
-                    for v in vs {
-                        finite(&key("vertices"), v)?;
-                    }
-                    let pts: Vec<DVec2> = vs.iter().map(|v| DVec2::from_array(*v)).collect();
-                    let ccw = geometry::convex_ccw(&pts).map_err(|m| invalid(&key("vertices"), m))?;
-                    Shape::Polygon { vertices: ccw }
-                }
-                (None, Some(_), _) => return Err(invalid(&key("radius"), "needs a `center`".into())),
-                (Some(_), _, Some(_)) => {
-                    return Err(invalid(&key("vertices"), "give either `center` (point or disc) or `vertices` (polygon), not both".into()))
-                }
-                (None, None, None) => {
-                    return Err(invalid(&format!("obstacles[{i}]"), "needs `center` (a point; add `radius` for a disc) or `vertices` (a convex polygon)".into()))
-                }
-            };
-            let rho0 = match o.rho0 {
-                Some(r) => {
-                    positive(&key("rho0"), r)?;
-                    r
-                }
-                None => gains.rho0,
-            };
-            obstacles.push(Obstacle {
-                shape,
-                rho0,
-                rho0_overridden: o.rho0.is_some(),
-            });
-        }
-
-        let r = &raw.render;
-        let check = |key: &str, result: Result<(), RenderError>| {
-            result.map_err(|e| invalid(key, e.to_string()))
-        };
-        if let Some(v) = &r.layers {
-            check("render.layers", Layers::parse(v).map(drop))?;
-        }
-        if let Some(v) = &r.colormap {
-            check("render.colormap", v.parse::<Colormap>().map(drop))?;
-        }
-        if let Some(v) = &r.scale {
-            check("render.scale", v.parse::<Scale>().map(drop))?;
-        }
-        if let Some(v) = &r.limits {
-            check("render.limits", v.parse::<Limits>().map(drop))?;
-        }
-
+        let (bounds, start, goal) = check.bounds_and_endpoints(&raw)?;
+        let gains = check.gains(&raw.gains)?;
+        let planner = check.planner(&raw.planner)?;
+        let obstacles = raw
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| check.obstacle(i, o, gains.rho0))
+            .collect::<Result<Vec<_>, _>>()?;
         let scene = Scene {
             name: raw.name,
             bounds,
@@ -745,7 +549,7 @@ impl Scene {
         };
         for (key, p) in [("start", start), ("goal", goal)] {
             if let Some(i) = scene.obstacle_containing(p) {
-                return Err(invalid(
+                return Err(check.invalid(
                     key,
                     format!("{:?} lies inside the body of obstacles[{i}]", p.to_array()),
                 ));
@@ -820,6 +624,210 @@ impl Scene {
 }
 
 /// The TOML text of a built-in scene.
+/// The rules a scene file must meet, section by section; each error names the file and the key.
+struct Check<'a> {
+    source: &'a str,
+}
+
+impl Check<'_> {
+    fn invalid(&self, key: &str, message: String) -> SceneError {
+        SceneError::Invalid {
+            source_name: self.source.to_string(),
+            key: key.to_string(),
+            message,
+        }
+    }
+
+    fn finite(&self, key: &str, values: &[f64]) -> Result<(), SceneError> {
+        if values.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(self.invalid(key, "must be a finite number (not nan or inf)".into()))
+        }
+    }
+
+    fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
+        self.finite(key, &[v])?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must be greater than 0, got {v}")))
+        }
+    }
+
+    /// `bounds`, `start` and `goal`: a non-empty box holding two distinct points.
+    fn bounds_and_endpoints(&self, raw: &raw::Scene) -> Result<(Bounds, DVec2, DVec2), SceneError> {
+        self.finite("bounds", &raw.bounds)?;
+        let [x0, y0, x1, y1] = raw.bounds;
+        if x1 <= x0 || y1 <= y0 {
+            return Err(self.invalid(
+                "bounds",
+                format!(
+                    "must be [xmin, ymin, xmax, ymax] with xmax > xmin and ymax > ymin, got {:?}",
+                    raw.bounds
+                ),
+            ));
+        }
+        let bounds = Bounds {
+            min: DVec2::new(x0, y0),
+            max: DVec2::new(x1, y1),
+        };
+        self.finite("start", &raw.start)?;
+        self.finite("goal", &raw.goal)?;
+        let start = DVec2::from_array(raw.start);
+        let goal = DVec2::from_array(raw.goal);
+        for (key, p) in [("start", start), ("goal", goal)] {
+            if !bounds.contains(p) {
+                return Err(self.invalid(
+                    key,
+                    format!(
+                        "{:?} lies outside the bounds {:?}",
+                        p.to_array(),
+                        raw.bounds
+                    ),
+                ));
+            }
+        }
+        if start == goal {
+            return Err(self.invalid("goal", "must differ from start".into()));
+        }
+        Ok((bounds, start, goal))
+    }
+
+    /// `[gains]`, with the defaults of the optional keys filled in.
+    fn gains(&self, g: &raw::Gains) -> Result<Gains, SceneError> {
+        self.positive("gains.k_a", g.k_a)?;
+        self.finite("gains.k_r", &[g.k_r])?;
+        if g.k_r < 0.0 {
+            return Err(self.invalid("gains.k_r", format!("must not be negative, got {}", g.k_r)));
+        }
+        self.positive("gains.rho0", g.rho0)?;
+        let d_star = g.d_star.unwrap_or(D_STAR_PER_RHO0 * g.rho0);
+        self.positive("gains.d_star", d_star)?;
+        let rho_min = g.rho_min.unwrap_or(DEFAULT_RHO_MIN);
+        self.positive("gains.rho_min", rho_min)?;
+        if rho_min >= g.rho0 {
+            return Err(self.invalid(
+                "gains.rho_min",
+                format!("must be smaller than rho0 ({}), got {rho_min}", g.rho0),
+            ));
+        }
+        Ok(Gains {
+            k_a: g.k_a,
+            k_r: g.k_r,
+            rho0: g.rho0,
+            attractive: g.attractive,
+            d_star,
+            rho_min,
+        })
+    }
+
+    /// `[planner]`: positive step and tolerance, at least one iteration, a window of two.
+    fn planner(&self, p: &raw::Planner) -> Result<PlannerConfig, SceneError> {
+        self.positive("planner.step", p.step)?;
+        self.positive("planner.goal_tolerance", p.goal_tolerance)?;
+        if p.max_iterations < 1 {
+            return Err(self.invalid(
+                "planner.max_iterations",
+                format!("must be at least 1, got {}", p.max_iterations),
+            ));
+        }
+        if p.stall_window < 2 {
+            return Err(self.invalid(
+                "planner.stall_window",
+                format!("must be at least 2, got {}", p.stall_window),
+            ));
+        }
+        Ok(PlannerConfig {
+            step: p.step,
+            max_iterations: p.max_iterations as usize,
+            goal_tolerance: p.goal_tolerance,
+            stall_window: p.stall_window as usize,
+        })
+    }
+
+    /// `[[obstacles]]` entry `i`: a point, a disc or a convex polygon, and its influence distance
+    /// (the scene's `rho0` unless it sets its own).
+    fn obstacle(&self, i: usize, o: &raw::Obstacle, rho0: f64) -> Result<Obstacle, SceneError> {
+        let key = |k: &str| format!("obstacles[{i}].{k}");
+        let shape = self.shape(i, o)?;
+        if let Some(r) = o.rho0 {
+            self.positive(&key("rho0"), r)?;
+        }
+        Ok(Obstacle {
+            shape,
+            rho0: o.rho0.unwrap_or(rho0),
+            rho0_overridden: o.rho0.is_some(),
+        })
+    }
+
+    fn shape(&self, i: usize, o: &raw::Obstacle) -> Result<Shape, SceneError> {
+        let key = |k: &str| format!("obstacles[{i}].{k}");
+        Ok(match (&o.center, o.radius, &o.vertices) {
+            (Some(c), None, None) => {
+                self.finite(&key("center"), c)?;
+                Shape::Point {
+                    center: DVec2::from_array(*c),
+                }
+            }
+            (Some(c), Some(r), None) => {
+                self.finite(&key("center"), c)?;
+                self.positive(&key("radius"), r)?;
+                Shape::Circle {
+                    center: DVec2::from_array(*c),
+                    radius: r,
+                }
+            }
+            (None, None, Some(vs)) => {
+                for v in vs {
+                    self.finite(&key("vertices"), v)?;
+                }
+                let pts: Vec<DVec2> = vs.iter().map(|v| DVec2::from_array(*v)).collect();
+                let ccw =
+                    geometry::convex_ccw(&pts).map_err(|m| self.invalid(&key("vertices"), m))?;
+                Shape::Polygon { vertices: ccw }
+            }
+            (None, Some(_), _) => {
+                return Err(self.invalid(&key("radius"), "needs a `center`".into()))
+            }
+            (Some(_), _, Some(_)) => {
+                return Err(self.invalid(
+                    &key("vertices"),
+                    "give either `center` (point or disc) or `vertices` (polygon), not both".into(),
+                ))
+            }
+            (None, None, None) => {
+                return Err(self.invalid(
+                    &format!("obstacles[{i}]"),
+                    "needs `center` (a point; add `radius` for a disc) or `vertices` (a convex \
+                     polygon)"
+                        .into(),
+                ))
+            }
+        })
+    }
+}
+
+/// Whether `--scene ARG` names a built-in scene rather than a file: no file of that name, and
+/// nothing about it that looks like a path.
+fn names_builtin(arg: &str) -> bool {
+    let looks_like_path = arg.contains('/') || arg.contains('\\') || arg.ends_with(".toml");
+    !looks_like_path && !Path::new(arg).exists()
+}
+
+fn builtin_source_name(name: &str) -> String {
+    format!("<built-in {name}>")
+}
+
+/// What error messages call the scene `--scene ARG` loads: the file, or `<built-in NAME>`.
+pub fn source_name(arg: &str) -> String {
+    if names_builtin(arg) {
+        builtin_source_name(arg)
+    } else {
+        arg.to_string()
+    }
+}
+
 pub fn builtin_text(name: &str) -> Result<&'static str, SceneError> {
     BUILTIN_SCENES
         .iter()

@@ -10,9 +10,9 @@ use std::process::Command;
 
 use assert_cmd::prelude::*;
 use common::{check_snapshot, gpu};
+use vortex_apf::evaluator::Backend;
 use vortex_apf::figures::study::Study;
 use vortex_apf::figures::{catalog, FigureOptions, Painter};
-use vortex_apf::grid::Backend;
 use vortex_apf::Scene;
 
 /// Small panels and coarse grids: every figure in a fraction of a second.

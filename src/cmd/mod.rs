@@ -1,14 +1,27 @@
-//! The commands' arguments and how each is run; `main.rs` only dispatches and maps errors to
-//! exit statuses. Every command reads the global options in [`GlobalArgs`].
+//! The commands, one file each: its arguments (clap) and a short run calling the library.
+//! `main.rs` only dispatches and maps errors to exit statuses. Every command reads the global
+//! options in [`GlobalArgs`].
 
-pub mod field;
+pub mod basins;
+pub mod bench;
+pub mod compare;
+pub mod critical;
+pub mod export;
+pub mod figures;
+pub mod grid;
+pub mod info;
 pub mod plan;
+pub mod render;
+pub mod scenes;
+pub mod size;
 pub mod sweep;
 pub mod view;
 
 use anyhow::Result;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
-use vortex_apf::grid::Backend;
+use vortex_apf::evaluator::{Backend, Evaluator};
+use vortex_apf::render_settings;
 use vortex_apf::scene::{self, Scene};
 
 #[derive(Args)]
@@ -21,9 +34,15 @@ pub struct GlobalArgs {
     #[arg(long = "set", global = true, value_name = "SECTION.KEY=VALUE")]
     pub overrides: Vec<String>,
     /// Field grid evaluator: `auto` uses the GPU and falls back to the CPU (with a warning) when
-    /// no adapter can be had; `gpu` fails instead; `cpu` uses the f64 reference.
-    #[arg(long, global = true, value_enum, default_value_t = Backend::Auto)]
+    /// no adapter can be had or it cannot take the scene; `gpu` fails instead; `cpu` uses the
+    /// f64 reference.
+    #[arg(long, global = true, default_value = "auto", value_parser = backend_parser())]
     pub backend: Backend,
+}
+
+fn backend_parser() -> impl TypedValueParser<Value = Backend> {
+    PossibleValuesParser::new(Backend::ALL.map(Backend::name))
+        .map(|name| name.parse().expect("clap checked the name"))
 }
 
 /// A command-line value that parses but makes no sense (clap handles the rest).
@@ -31,6 +50,15 @@ pub struct GlobalArgs {
 #[error("{0}")]
 pub struct UsageError(pub String);
 
+/// The scene `--scene` and `--set` describe, its `[render]` section checked.
 pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
-    Ok(Scene::load(Some(&global.scene), &global.overrides)?)
+    Ok(render_settings::load(
+        Some(&global.scene),
+        &global.overrides,
+    )?)
+}
+
+/// The evaluator `--backend` asks for, on a device of its own.
+pub fn open_evaluator(global: &GlobalArgs) -> Result<Evaluator> {
+    Ok(Evaluator::open(global.backend)?)
 }

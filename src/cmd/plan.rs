@@ -1,11 +1,11 @@
-//! `plan` and `scenes`.
+//! `plan`: trace one path and report how it ended.
 
 use std::io::Write;
 
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::planner::{self, PlanResult};
-use vortex_apf::scene::{self, Direction, FieldMode, Scene};
+use vortex_apf::scene::{Direction, FieldMode, Scene};
 
 use super::{load_scene, GlobalArgs};
 
@@ -22,13 +22,6 @@ pub struct PlanArgs {
     json: bool,
 }
 
-#[derive(Args)]
-pub struct ScenesArgs {
-    /// Print this built-in scene as TOML (readable back with `--scene FILE`).
-    #[arg(long, value_name = "NAME")]
-    show: Option<String>,
-}
-
 fn parse_mode(s: &str) -> Result<FieldMode, String> {
     FieldMode::parse(s)
         .ok_or_else(|| format!("unknown mode `{s}` (expected conventional, vortex or hybrid)"))
@@ -41,7 +34,7 @@ fn parse_direction(s: &str) -> Result<Direction, String> {
         .ok_or_else(|| format!("unknown direction `{s}` (expected cw, ccw or auto)"))
 }
 
-pub fn run_plan(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
+pub fn run(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
     let mut scene = load_scene(global)?;
     if let Some(mode) = args.mode {
         scene.field.mode = mode;
@@ -100,23 +93,4 @@ fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io
         .map(|(i, c)| format!("#{i} {c:.2}"))
         .collect();
     writeln!(out, "minimum clearance: {}", clearances.join(", "))
-}
-
-pub fn run_scenes(args: ScenesArgs) -> Result<()> {
-    let mut out = std::io::stdout().lock();
-    match args.show {
-        Some(name) => write!(out, "{}", scene::builtin_text(&name)?)?,
-        None => {
-            for (name, text) in scene::BUILTIN_SCENES {
-                let summary = text
-                    .lines()
-                    .next()
-                    .and_then(|l| l.strip_prefix('#'))
-                    .unwrap_or("")
-                    .trim();
-                writeln!(out, "{name:<12} {summary}")?;
-            }
-        }
-    }
-    Ok(())
 }

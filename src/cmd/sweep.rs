@@ -38,7 +38,7 @@ fn parse_shape(s: &str) -> Result<ShapeKind, String> {
         .ok_or_else(|| format!("unknown shape `{s}` (expected points, discs or polygons)"))
 }
 
-pub fn run_sweep(args: SweepArgs) -> Result<()> {
+pub fn run(args: SweepArgs) -> Result<()> {
     if args.scenes == 0 {
         return Err(UsageError("--scenes must be at least 1".into()).into());
     }

@@ -4,16 +4,21 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::grid::GridSpec;
 use vortex_apf::viewer::app::ViewOptions;
-use vortex_apf::{overlays, render, scene};
+use vortex_apf::{overlays, render, render_settings};
 
+use super::size::{parse_size, Unit};
 use super::{load_scene, GlobalArgs, UsageError};
 
 #[derive(Args)]
 pub struct ViewArgs {
     /// Window size in pixels.
-    #[arg(long, value_name = "WxH", default_value = "1280x800")]
+    #[arg(
+        long,
+        value_name = "WxH",
+        default_value = "1280x800",
+        allow_hyphen_values = true
+    )]
     size: String,
     /// Save what the window shows to this PNG after `--frames` frames (and the script), then exit.
     #[arg(long, value_name = "FILE")]
@@ -32,10 +37,9 @@ pub struct ViewArgs {
     scene_out: Option<PathBuf>,
 }
 
-pub fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
+pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
     let scene = load_scene(global)?;
-    let (width, height) =
-        GridSpec::parse_size(&args.size).map_err(|e| UsageError(format!("--size: {e}")))?;
+    let (width, height) = parse_size("--size", &args.size, Unit::Pixels)?;
     let script = match &args.script {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| {
@@ -60,7 +64,7 @@ pub fn run_view(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
         backend: global.backend,
     };
     let bench = options.bench_frames;
-    let style = scene.render.style(&scene::RenderSettings::default())?;
+    let style = render_settings::scene_style(&scene)?;
     let state = vortex_apf::viewer::state::ViewerState::new(scene, style);
     let session = vortex_apf::viewer::app::run(state, options)?;
     let times = &session.frame_times;

@@ -1,20 +1,85 @@
-//! The report's extra figure: basin maps of the scene, one panel per mode.
+//! Basin maps as pictures: one panel per mode, side by side. `basins` draws them alone; the
+//! figure set and the report include them.
 
 use image::RgbaImage;
 
 use super::painter::Painter;
 use super::study::Study;
 use super::FigureOptions;
-use crate::cli_basins::{basin_maps, basin_spec, basins_image};
-use crate::render::RenderError;
-use crate::scene::FieldMode;
+use crate::basins::BasinMap;
+use crate::evaluator::Evaluator;
+use crate::gpu::GpuContext;
+use crate::grid::{FieldGrid, GridSpec};
+use crate::overlays::basin_figure;
+use crate::render::panels::side_by_side;
+use crate::render::{render_field, Layer, Layers, RenderError, Scale, Style};
+use crate::scene::{Bounds, FieldMode, Scene};
 
 /// Starts along the scene's longer side: enough to show the thin failure lines, quick on a CPU.
 const BASIN_CELLS: u32 = 160;
 
+/// The basin map of `scene` in each of `modes` (in the scene's direction), with the scene each
+/// was traced in.
+pub fn basin_maps(
+    evaluator: &Evaluator,
+    scene: &Scene,
+    spec: GridSpec,
+    modes: &[FieldMode],
+) -> Result<Vec<(Scene, BasinMap)>, RenderError> {
+    modes
+        .iter()
+        .map(|&mode| {
+            let mut s = scene.clone();
+            s.field.mode = mode;
+            let map = evaluator.basins(&s, spec)?;
+            Ok((s, map))
+        })
+        .collect()
+}
+
+/// The maps side by side, one square panel of `panel` pixels each.
+pub fn basins_image(
+    ctx: &GpuContext,
+    maps: &[(Scene, BasinMap)],
+    panel: u32,
+) -> Result<RgbaImage, RenderError> {
+    let bad = |m: String| RenderError::BadInput(m);
+    let Some((first, _)) = maps.first() else {
+        return Err(bad("no basin maps to draw".into()));
+    };
+    // The panels' axes span the scene; the grid's values are never drawn.
+    let extent =
+        FieldGrid::zeroed(GridSpec::new(first.bounds, 2, 2).map_err(|e| bad(e.to_string()))?);
+    let style = Style {
+        layers: Layers::NONE
+            .with(Layer::Heatmap)
+            .with(Layer::Obstacles)
+            .with(Layer::Endpoints)
+            .with(Layer::Axes)
+            .with(Layer::Title)
+            .with(Layer::Legend),
+        scale: Scale::Linear,
+        ..Style::default()
+    };
+    let panels = maps
+        .iter()
+        .map(|(s, map)| render_field(ctx, &basin_figure(&extent, s, map), &style, panel, panel))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(side_by_side(&panels))
+}
+
+/// Basin map cells over `bounds`, `longer` along its longer side.
+pub fn basin_spec(bounds: Bounds, longer: u32) -> Result<GridSpec, RenderError> {
+    let size = bounds.size();
+    let side = |v: f64| ((longer as f64 * v / size.max_element()).round() as u32).max(2);
+    GridSpec::new(bounds, side(size.x), side(size.y))
+        .map_err(|e| RenderError::BadInput(e.to_string()))
+}
+
+/// The report's basin figure: every mode of the scene.
 pub(super) fn basins(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let spec = basin_spec(s.scene.bounds, BASIN_CELLS)?;
-    let maps = basin_maps(&s.scene, spec, &FieldMode::ALL, p.backend())?;
+    let maps = basin_maps(&p.evaluator, &s.scene, spec, &FieldMode::ALL)?;
     basins_image(&p.ctx, &maps, o.size.1 * 2 / 3)
 }
 

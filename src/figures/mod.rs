@@ -1,13 +1,12 @@
 //! The paper's figure set: figures 1–8 and a comparison of every planner, drawn on the GPU from
 //! the same scene, planner and overlays as `render`, and optionally a self-contained report page
-//! ([`crate::report`]).
+//! (`report.rs`, which builds on this module).
 //!
 //! A figure is a [`FigureSpec`]: a file name, a title, a drawing function and a caption written
 //! from the study's numbers. [`catalog`] lists them in order; a figure added there (the basin
 //! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
 
-mod basins;
-mod cli;
+pub mod basins;
 mod painter;
 mod paper;
 pub mod study;
@@ -16,7 +15,6 @@ use std::path::Path;
 
 use image::RgbaImage;
 
-pub use cli::{run_figures, FiguresArgs};
 pub use painter::Painter;
 use study::Study;
 
@@ -183,6 +181,37 @@ pub fn write_figure(
         title: spec.title,
         caption: (spec.caption)(study),
     })
+}
+
+/// The catalog, or the part of it `only` names (`--only`: figure names such as `fig4` or
+/// `comparison`, comma-separated).
+pub fn select(only: Option<&str>) -> Result<Vec<FigureSpec>, RenderError> {
+    let all = catalog();
+    let Some(list) = only else {
+        return Ok(all);
+    };
+    let wanted: Vec<&str> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    let matches = |spec: &FigureSpec, name: &str| {
+        spec.stem() == name || spec.stem().split('_').next() == Some(name)
+    };
+    if let Some(unknown) = wanted
+        .iter()
+        .find(|name| !all.iter().any(|s| matches(s, name)))
+    {
+        let names: Vec<&str> = all.iter().map(FigureSpec::stem).collect();
+        return Err(RenderError::BadInput(format!(
+            "--only: no figure `{unknown}` (expected some of: {})",
+            names.join(", ")
+        )));
+    }
+    Ok(all
+        .into_iter()
+        .filter(|s| wanted.iter().any(|name| matches(s, name)))
+        .collect())
 }
 
 #[cfg(test)]

@@ -1,12 +1,11 @@
 //! One GPU device, the field evaluator and the renderers, made once and shared by every figure
 //! of a set (building pipelines is the slow part on a software adapter).
 
-use std::cell::Cell;
-
 use image::RgbaImage;
 
-use crate::gpu::{FieldPipeline, GpuContext, Kernel};
-use crate::grid::{Backend, FieldGrid, GridSpec};
+use crate::evaluator::{Backend, Evaluator};
+use crate::gpu::GpuContext;
+use crate::grid::{FieldGrid, GridSpec};
 use crate::render::surface::{SurfaceFigure, SurfaceRenderer};
 use crate::render::{
     field_draw_list, offscreen, DrawList, FieldFigure, FigureRenderer, RenderError, Style,
@@ -16,9 +15,8 @@ use crate::scene::Scene;
 
 pub struct Painter {
     pub ctx: GpuContext,
-    /// Who fills field grids; `Auto` turns into `Cpu` after the first GPU failure (warned once).
-    backend: Cell<Backend>,
-    field: Option<FieldPipeline>,
+    /// Who fills field grids and traces basin maps, on this painter's device.
+    pub evaluator: Evaluator,
     figures: FigureRenderer,
     surfaces: SurfaceRenderer,
 }
@@ -32,19 +30,12 @@ impl Painter {
 
     /// A painter on a device already open.
     pub fn on(ctx: GpuContext, backend: Backend) -> Painter {
-        let field = (backend != Backend::Cpu).then(|| FieldPipeline::new(&ctx));
         Painter {
             figures: FigureRenderer::new(&ctx.device, offscreen::FORMAT),
             surfaces: SurfaceRenderer::new(&ctx.device),
-            field,
-            backend: Cell::new(backend),
+            evaluator: Evaluator::on(&ctx, backend),
             ctx,
         }
-    }
-
-    /// Who fills field grids (and traces basin maps) from here on.
-    pub fn backend(&self) -> Backend {
-        self.backend.get()
     }
 
     /// The scene's field over its bounds, `cells` along the longer side.
@@ -57,19 +48,7 @@ impl Painter {
             ((size.y * scale).round() as u32).max(2),
         )
         .map_err(|e| RenderError::BadInput(e.to_string()))?;
-        let on_gpu = || match &self.field {
-            Some(pipeline) => pipeline.compute(&self.ctx, scene, spec, Kernel::Binned),
-            None => Ok(FieldGrid::cpu(scene, spec)),
-        };
-        Ok(match self.backend.get() {
-            Backend::Cpu => FieldGrid::cpu(scene, spec),
-            Backend::Gpu => on_gpu()?,
-            Backend::Auto => on_gpu().unwrap_or_else(|e| {
-                eprintln!("warning: {e}; computing the fields on the CPU instead");
-                self.backend.set(Backend::Cpu);
-                FieldGrid::cpu(scene, spec)
-            }),
-        })
+        Ok(self.evaluator.field(scene, spec)?)
     }
 
     pub fn field(

@@ -15,6 +15,7 @@ use super::GpuError;
 pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 
 /// An open device and its queue, with what the adapter reported about itself.
+#[derive(Clone)]
 pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,

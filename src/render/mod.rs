@@ -57,8 +57,8 @@ pub use style::{Colormap, Layer, Layers, Limits, Rgba, Scale, Style, SERIES_COLO
 
 use crate::gpu::{GpuContext, GpuError};
 
-/// Largest figure side accepted.
-pub const MAX_SIDE: u32 = 32768;
+/// Largest figure side accepted: the same as a grid's.
+pub const MAX_SIDE: u32 = crate::grid::MAX_SIDE;
 /// Largest figure accepted, in bytes of RGBA8 pixels (8192 × 8192).
 pub const MAX_IMAGE_BYTES: u64 = 256 << 20;
 /// Tile side used by [`render_draw_list`]; larger figures are drawn in several tiles.

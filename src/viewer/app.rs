@@ -16,9 +16,10 @@ use winit::window::{Window, WindowId};
 use super::input::{Input, KEYMAP};
 use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
-use crate::basins::{basins_cpu, BasinMap};
-use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
-use crate::grid::{Backend, FieldGrid, GridSpec};
+use crate::basins::BasinMap;
+use crate::evaluator::{Backend, Evaluator};
+use crate::gpu::{GpuContext, GpuError};
+use crate::grid::{FieldGrid, GridSpec};
 use crate::output::write_atomic;
 use crate::overlays::{add_basins, plan_label, scene_figure};
 use crate::render::draw_list::DrawList;
@@ -122,8 +123,8 @@ struct Graphics {
     config: wgpu::SurfaceConfiguration,
     ctx: GpuContext,
     renderer: FigureRenderer,
-    field: FieldPipeline,
-    basins: BasinPipeline,
+    /// Who fills the field and the basin map, on the window's device.
+    evaluator: Evaluator,
 }
 
 struct App {
@@ -236,16 +237,14 @@ impl App {
         }
         surface.configure(&ctx.device, &config);
         let renderer = FigureRenderer::new(&ctx.device, config.format);
-        let field = FieldPipeline::new(&ctx);
-        let basins = BasinPipeline::new(&ctx);
+        let evaluator = Evaluator::on(&ctx, self.options.backend);
         Ok(Graphics {
             window,
             surface,
             config,
             ctx,
             renderer,
-            field,
-            basins,
+            evaluator,
         })
     }
 
@@ -311,21 +310,10 @@ impl App {
             cells(size.height),
         )
         .map_err(|e| ViewerError::Io(e.to_string()))?;
-        self.grid = Some(match self.options.backend {
-            Backend::Cpu => FieldGrid::cpu(&self.state.scene, spec),
-            Backend::Auto | Backend::Gpu => {
-                g.field
-                    .compute(&g.ctx, &self.state.scene, spec, Kernel::Binned)?
-            }
-        });
+        let scene = &self.state.scene;
+        self.grid = Some(g.evaluator.field(scene, spec)?);
         self.basins = if self.state.show_basins && !self.state.is_dragging() {
-            // The GPU kernel refuses a few extreme scenes; the CPU planner takes any.
-            let spec = basin_spec(spec)?;
-            let scene = &self.state.scene;
-            Some(match g.basins.compute(&g.ctx, scene, spec) {
-                Err(GpuError::Unsupported(_)) => basins_cpu(scene, spec),
-                other => other?,
-            })
+            Some(g.evaluator.basins(scene, basin_spec(spec)?)?)
         } else {
             None
         };

@@ -1,0 +1,81 @@
+//! `basins`: a basin map per mode, drawn side by side, with each outcome's share.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::evaluator::Evaluator;
+use vortex_apf::figures::basins::{basin_maps, basins_image};
+use vortex_apf::gpu::GpuContext;
+use vortex_apf::grid::GridSpec;
+use vortex_apf::planner::Outcome;
+use vortex_apf::render::png::check_output_path;
+use vortex_apf::render::{check_size, write_png_atomic, RenderError};
+use vortex_apf::scene::parse_mode_list;
+
+use super::size::{parse_size, Unit};
+use super::{load_scene, GlobalArgs, UsageError};
+
+#[derive(Debug, Clone, Args)]
+pub struct BasinsArgs {
+    /// Cells of the map (one robot starts at each cell centre).
+    #[arg(
+        long,
+        value_name = "WxH",
+        default_value = "256x256",
+        allow_hyphen_values = true
+    )]
+    pub size: String,
+    /// Modes to map, one panel each, in the scene's direction.
+    #[arg(
+        long,
+        value_name = "LIST",
+        default_value = "conventional,vortex,hybrid"
+    )]
+    pub modes: String,
+    /// The PNG to write (replaced atomically; its folder must exist).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Print the shares as JSON: {mode: {outcome: share}}.
+    #[arg(long)]
+    pub json: bool,
+    /// Side of each panel in pixels.
+    #[arg(long, value_name = "PX", default_value_t = 640)]
+    pub panel: u32,
+}
+
+pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
+    let (w, h) = parse_size("--size", &args.size, Unit::Cells)?;
+    let scene = load_scene(global)?;
+    let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| UsageError(e.to_string()))?;
+    let modes = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
+    check_output_path(&args.out)?;
+    check_size(args.panel * modes.len() as u32, args.panel)?;
+
+    // The panels are drawn on the GPU whatever `--backend` says; it picks who traces the robots.
+    let ctx = GpuContext::headless()?;
+    let maps = basin_maps(&Evaluator::on(&ctx, global.backend), &scene, spec, &modes)?;
+    let image = basins_image(&ctx, &maps, args.panel)?;
+    write_png_atomic(&image, &args.out)?;
+
+    let shares = |map: &vortex_apf::basins::BasinMap| Outcome::ALL.iter().zip(map.shares());
+    if args.json {
+        let by_mode: BTreeMap<&str, BTreeMap<&str, f64>> = maps
+            .iter()
+            .map(|(s, map)| {
+                let by_outcome = shares(map).map(|(o, share)| (o.name(), share)).collect();
+                (s.field.mode.name(), by_outcome)
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&by_mode)?);
+    } else {
+        for (s, map) in &maps {
+            let parts: Vec<String> = shares(map)
+                .map(|(o, share)| format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share))
+                .collect();
+            println!("{:<12} {}", s.field.mode.name(), parts.join(", "));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,146 @@
+//! `figures`: the paper's figure set (and the report), its arguments checked before any work
+//! starts, drawn under a progress bar.
+
+use std::ops::RangeInclusive;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::figures::study::Study;
+use vortex_apf::figures::{select, write_figure, FigureOptions, Painter};
+use vortex_apf::output::prepare_output_dir;
+use vortex_apf::render::surface::{Clip, View};
+use vortex_apf::render::{check_size, Scale};
+use vortex_apf::report;
+
+use super::size::{parse_size, Unit};
+use super::{load_scene, GlobalArgs, UsageError};
+
+#[derive(Debug, Clone, Args)]
+pub struct FiguresArgs {
+    /// Folder for the PNGs (and report.html); created if missing.
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    pub out_dir: PathBuf,
+    /// Also write report.html: the scene, every figure with its caption, and the planners'
+    /// outcomes, in one self-contained file.
+    #[arg(long)]
+    pub report: bool,
+    /// Size of one panel in pixels (two-panel figures are twice as wide).
+    #[arg(
+        long,
+        value_name = "WxH",
+        default_value = "1200x900",
+        allow_hyphen_values = true
+    )]
+    pub size: String,
+    /// 3-D view: the camera's direction in degrees, counter-clockwise from +x seen from above.
+    #[arg(long, value_name = "DEG", default_value_t = -60.0, allow_negative_numbers = true)]
+    pub azimuth: f64,
+    /// 3-D view: the camera's height above the ground plane, in degrees (1 to 89).
+    #[arg(long, value_name = "DEG", default_value_t = 30.0)]
+    pub elevation: f64,
+    /// Where the 3-D surfaces stop rising: `auto` (each figure's own: none for the attractive
+    /// bowl, the 99th percentile where obstacles spike), `none`, a percentile `p95`, or a value.
+    #[arg(long, value_name = "CLIP", default_value = "auto")]
+    pub clip: String,
+    /// How surface heights follow the potential: linear or log.
+    #[arg(long, value_name = "SCALE", default_value = "linear")]
+    pub heights: String,
+    /// Field grid cells along the longer side for the 2-D figures.
+    #[arg(long, value_name = "CELLS", default_value_t = 512)]
+    pub grid: u32,
+    /// Mesh cells along the longer side for the 3-D surfaces.
+    #[arg(long, value_name = "CELLS", default_value_t = 256)]
+    pub mesh: u32,
+    /// Draw only these figures: names such as `fig4` or `comparison`, comma-separated.
+    #[arg(long, value_name = "LIST")]
+    pub only: Option<String>,
+}
+
+const GRID_RANGE: RangeInclusive<u32> = 16..=4096;
+const MESH_RANGE: RangeInclusive<u32> = 8..=1024;
+
+fn cells_in(value: u32, range: RangeInclusive<u32>, flag: &str) -> Result<u32, UsageError> {
+    if range.contains(&value) {
+        Ok(value)
+    } else {
+        Err(UsageError(format!(
+            "{flag} {value}: expected {} to {} cells",
+            range.start(),
+            range.end()
+        )))
+    }
+}
+
+fn options(args: &FiguresArgs) -> Result<FigureOptions> {
+    let (w, h) = parse_size("--size", &args.size, Unit::Pixels)?;
+    check_size(w, h)?;
+    let heights: Scale = args.heights.parse()?;
+    if heights == Scale::Asinh {
+        return Err(UsageError("--heights asinh: expected linear or log".into()).into());
+    }
+    Ok(FigureOptions {
+        size: (w, h),
+        grid: cells_in(args.grid, GRID_RANGE, "--grid")?,
+        mesh: cells_in(args.mesh, MESH_RANGE, "--mesh")?,
+        view: View::checked(args.azimuth, args.elevation)?,
+        clip: match args.clip.trim() {
+            "auto" => None,
+            text => Some(text.parse::<Clip>()?),
+        },
+        heights,
+    })
+}
+
+/// Draws the figure set of the scene into `--out-dir`, and the report with `--report`. The field
+/// grids come from `--backend`; the drawing always needs a GPU adapter (a software one will do).
+pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
+    let started = Instant::now();
+    let options = options(&args)?;
+    let specs = select(args.only.as_deref())?;
+    let scene = load_scene(global)?;
+    prepare_output_dir(&args.out_dir)?;
+    let painter = Painter::new(global.backend)?;
+    let study = Study::new(&scene);
+
+    let steps = specs.len() as u64 + u64::from(args.report);
+    let bar = indicatif::ProgressBar::new(steps).with_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+            .expect("the progress template is valid")
+            .progress_chars("=> "),
+    );
+    let mut written = Vec::new();
+    for spec in &specs {
+        bar.set_message(spec.file);
+        written.push(write_figure(
+            &painter,
+            &study,
+            &options,
+            spec,
+            &args.out_dir,
+        )?);
+        bar.inc(1);
+    }
+    if args.report {
+        bar.set_message(report::FILE_NAME);
+        let about = report::About {
+            adapter: format!("{} ({})", painter.ctx.info.name, painter.ctx.info.backend),
+            options,
+        };
+        report::write(&args.out_dir, &study, &written, &about)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    eprintln!(
+        "wrote {} figure{}{} to {} in {:.1} s on {} ({})",
+        written.len(),
+        if written.len() == 1 { "" } else { "s" },
+        if args.report { " and report.html" } else { "" },
+        args.out_dir.display(),
+        started.elapsed().as_secs_f64(),
+        painter.ctx.info.name,
+        painter.ctx.info.backend
+    );
+    Ok(())
+}

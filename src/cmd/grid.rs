@@ -1,0 +1,42 @@
+//! `--size` and `--all-pairs` for the commands that compute one field grid (`critical`,
+//! `export`), and that grid.
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::gpu::Kernel;
+use vortex_apf::grid::{FieldGrid, GridSpec};
+use vortex_apf::scene::Scene;
+
+use super::size::{parse_size, Unit};
+use super::{load_scene, open_evaluator, GlobalArgs, UsageError};
+
+#[derive(Args)]
+pub struct GridArgs {
+    /// Grid size in cells, WxH (a single number for a square grid).
+    #[arg(
+        long,
+        value_name = "WxH",
+        default_value = "512x512",
+        allow_hyphen_values = true
+    )]
+    size: String,
+    /// Visit every obstacle from every cell instead of only the cell's bin (GPU only; for
+    /// comparison).
+    #[arg(long)]
+    all_pairs: bool,
+}
+
+/// The scene's field over its bounds at `--size`, by `--backend`.
+pub fn field_grid(global: &GlobalArgs, args: &GridArgs) -> Result<(Scene, FieldGrid)> {
+    let (width, height) = parse_size("--size", &args.size, Unit::Cells)?;
+    let scene = load_scene(global)?;
+    let spec = GridSpec::new(scene.bounds, width, height).map_err(|e| UsageError(e.to_string()))?;
+    spec.check_memory().map_err(|e| UsageError(e.to_string()))?;
+    let kernel = if args.all_pairs {
+        Kernel::AllPairs
+    } else {
+        Kernel::Binned
+    };
+    let grid = open_evaluator(global)?.field_by(&scene, spec, kernel)?;
+    Ok((scene, grid))
+}

@@ -1,0 +1,131 @@
+//! One field figure written to a PNG at any size: what `render` does, as a library call.
+//!
+//! The figure is written a band at a time ([`crate::render::streamed`]), so its size is bounded
+//! by the disk, not by memory. A grid larger than [`OVERVIEW_SIDE`] a side is never held whole:
+//! its overview sets the colour limits and places the arrows, streamlines and markers, and each
+//! tile's heatmap is computed from just the cells it shows.
+
+use std::path::PathBuf;
+
+use crate::evaluator::{Backend, Evaluator};
+use crate::gpu::GpuContext;
+use crate::grid::GridSpec;
+use crate::overlays::{plan_modes, scene_figure};
+use crate::render::draw_list::CellWindow;
+use crate::render::figure::{color_range, field_draw_list_in_range};
+use crate::render::png::check_output_path;
+use crate::render::streamed::{write_png_streamed, TileCells};
+use crate::render::{check_sides, offscreen, FigureRenderer, Layer, RenderError, Style};
+use crate::scene::{FieldMode, Scene};
+
+/// Grid cells along the plot's longer side by default: about one per pixel, capped.
+const MAX_DEFAULT_GRID: u32 = 1024;
+/// Largest grid held whole, a side; finer grids are made a tile at a time.
+pub const OVERVIEW_SIDE: u32 = 1024;
+
+/// Everything a field figure needs besides its scene.
+#[derive(Debug, Clone)]
+pub struct FigureRequest {
+    pub out: PathBuf,
+    pub width: u32,
+    pub height: u32,
+    pub style: Style,
+    /// The modes whose paths are drawn.
+    pub modes: Vec<FieldMode>,
+    /// The field grid's cells; `None` for about one per plot pixel.
+    pub grid: Option<(u32, u32)>,
+    pub title: Option<String>,
+    /// Largest tile drawn at once, in pixels.
+    pub tile: u32,
+    /// Who computes the field grid.
+    pub backend: Backend,
+}
+
+/// What was written, for the command's closing line.
+#[derive(Debug, Clone)]
+pub struct Written {
+    pub grid: GridSpec,
+    pub adapter: String,
+    pub backend: String,
+}
+
+/// Draws the scene's field with the requested layers and paths into `request.out`.
+pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Written, RenderError> {
+    check_sides(request.width, request.height)?;
+    check_output_path(&request.out)?;
+    if request.tile == 0 {
+        return Err(RenderError::BadInput(
+            "--tile must be at least 1 pixel".into(),
+        ));
+    }
+    let ctx = GpuContext::headless()?;
+    let spec = grid_spec(scene, request)?;
+    let overview_spec = spec.at_most(OVERVIEW_SIDE);
+    overview_spec
+        .check_memory()
+        .map_err(|e| RenderError::BadInput(e.to_string()))?;
+    // The overview settles where the field is computed: every tile after it agrees.
+    let evaluator = Evaluator::on(&ctx, request.backend);
+    let overview = evaluator.field(scene, overview_spec)?;
+
+    let shows_paths = [Layer::Paths, Layer::Markers]
+        .iter()
+        .any(|&l| request.style.layers.contains(l));
+    let plans = if shows_paths {
+        plan_modes(scene, &request.modes)
+    } else {
+        Vec::new()
+    };
+    let mut figure = scene_figure(&overview, scene, &plans, &request.style);
+    if let Some(title) = &request.title {
+        figure.title = title.clone();
+    }
+    let range = color_range(&overview.potential, &request.style);
+    let list = field_draw_list_in_range(
+        &figure,
+        &request.style,
+        &range,
+        request.width,
+        request.height,
+    )?;
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    let tile_cells = (spec != overview_spec).then(|| TileCells {
+        grid: [spec.width, spec.height],
+        cells: Box::new(|window: CellWindow| {
+            let cells = spec.sub_grid(window.origin, window.size);
+            Ok(range.scaled(&evaluator.field(scene, cells)?.potential))
+        }),
+    });
+    write_png_streamed(
+        &ctx,
+        &renderer,
+        &list,
+        request.tile,
+        &request.out,
+        tile_cells,
+    )?;
+    Ok(Written {
+        grid: spec,
+        adapter: ctx.info.name.clone(),
+        backend: ctx.info.backend.clone(),
+    })
+}
+
+/// The field grid the heatmap shows: the request's, or about one cell per pixel of the plot.
+fn grid_spec(scene: &Scene, request: &FigureRequest) -> Result<GridSpec, RenderError> {
+    let (gw, gh) = match request.grid {
+        Some(size) => size,
+        None => {
+            // The plot is a little smaller than the figure.
+            let size = scene.bounds.size();
+            let long =
+                (request.width.max(request.height) as f64 * 0.8).min(MAX_DEFAULT_GRID as f64);
+            let scale = long / size.max_element();
+            (
+                ((size.x * scale).round() as u32).max(2),
+                ((size.y * scale).round() as u32).max(2),
+            )
+        }
+    };
+    GridSpec::new(scene.bounds, gw, gh).map_err(|e| RenderError::BadInput(e.to_string()))
+}
