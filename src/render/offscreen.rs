@@ -73,34 +73,8 @@ pub fn render_bands(
     mut band: impl FnMut(u32, &[u8]) -> Result<(), RenderError>,
 ) -> Result<(), RenderError> {
     let [width, height] = size;
-    let tile = tile.clamp(
-        1,
-        ctx.device.limits().max_texture_dimension_2d.min(MAX_TILE),
-    );
-    let (tw, th) = (tile.min(width), tile.min(height));
-    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("figure tile"),
-        size: wgpu::Extent3d {
-            width: tw,
-            height: th,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = target.create_view(&wgpu::TextureViewDescriptor::default());
-    let padded_row = (tw * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("figure readback"),
-        size: padded_row as u64 * th as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-
+    let target = TileTarget::new(ctx, size, tile);
+    let [tw, th] = target.size;
     let mut rows = vec![0u8; width as usize * th as usize * 4];
     for y0 in (0..height).step_by(th as usize) {
         let band_height = th.min(height - y0);
@@ -110,34 +84,14 @@ pub fn render_bands(
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("figure tile"),
                 });
-            draw(&mut encoder, &view, [tw, th], [x0, y0])?;
-            encoder.copy_texture_to_buffer(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &target,
-                    mip_level: 0,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &staging,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(padded_row),
-                        rows_per_image: None,
-                    },
-                },
-                wgpu::Extent3d {
-                    width: tw,
-                    height: th,
-                    depth_or_array_layers: 1,
-                },
-            );
+            draw(&mut encoder, &target.view, [tw, th], [x0, y0])?;
+            target.copy_to_staging(&mut encoder);
             ctx.queue.submit([encoder.finish()]);
             let tile_width = tw.min(width - x0);
             read_tile(
                 ctx,
-                &staging,
-                padded_row,
+                &target.staging,
+                target.padded_row,
                 x0,
                 [tile_width, band_height],
                 width,
@@ -147,6 +101,88 @@ pub fn render_bands(
         band(y0, &rows[..width as usize * band_height as usize * 4])?;
     }
     Ok(())
+}
+
+/// The one tile-sized render target every tile of a figure is drawn into, and the staging
+/// buffer it is copied to for reading back. Made once per figure, so drawing many tiles
+/// allocates nothing more.
+struct TileTarget {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    staging: wgpu::Buffer,
+    /// The tile's side lengths: `tile` clamped to the adapter's limit and to the figure.
+    size: [u32; 2],
+    /// A staging row's bytes, padded to wgpu's copy alignment.
+    padded_row: u32,
+}
+
+impl TileTarget {
+    /// A target for tiles of at most `tile` pixels a side (clamped to the adapter's texture
+    /// limit and [`MAX_TILE`]) of a `size` figure.
+    fn new(ctx: &GpuContext, size: [u32; 2], tile: u32) -> TileTarget {
+        let [width, height] = size;
+        let tile = tile.clamp(
+            1,
+            ctx.device.limits().max_texture_dimension_2d.min(MAX_TILE),
+        );
+        let (tw, th) = (tile.min(width), tile.min(height));
+        let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("figure tile"),
+            size: wgpu::Extent3d {
+                width: tw,
+                height: th,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let padded_row = (tw * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("figure readback"),
+            size: padded_row as u64 * th as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        TileTarget {
+            texture,
+            view,
+            staging,
+            size: [tw, th],
+            padded_row,
+        }
+    }
+
+    /// Records the copy of the whole drawn tile into the staging buffer, to be read back once
+    /// the encoder is submitted.
+    fn copy_to_staging(&self, encoder: &mut wgpu::CommandEncoder) {
+        let [tw, th] = self.size;
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: None,
+                },
+            },
+            wgpu::Extent3d {
+                width: tw,
+                height: th,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
 }
 
 /// Maps the staging buffer and copies the `size` part of the tile that lies inside the image
