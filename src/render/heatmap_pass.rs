@@ -44,6 +44,7 @@ enum Variant {
 }
 
 impl Variant {
+    /// The entry point for the layer's cells (raster or values) and the layers it shows.
     fn of(layer: &HeatmapLayer) -> Variant {
         let raster = matches!(layer.cells, HeatCells::Colors(_));
         match (raster, layer.fill, layer.contours.is_some()) {
@@ -73,6 +74,8 @@ const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Uint32];
 
 impl HeatmapPass {
+    /// The pipelines (one per [`Variant`]), the bind group layout and the sampler, made once
+    /// per renderer and shared by every frame.
     pub fn new(
         device: &wgpu::Device,
         viewport: &wgpu::BindGroupLayout,
@@ -111,6 +114,8 @@ impl HeatmapPass {
         }
     }
 
+    /// Uploads a heatmap layer (its cells, the colormap's table and the uniform) and the quads
+    /// that show it, ready to draw in any number of tiles.
     pub fn prepare(
         &self,
         device: &wgpu::Device,
@@ -118,38 +123,8 @@ impl HeatmapPass {
         layer: &HeatmapLayer,
         quads: &[HeatQuad],
     ) -> Result<HeatmapFrame, RenderError> {
-        let window = layer.window;
-        let [wx, wy] = window.size;
-        let fits = window.origin[0] + wx <= layer.width && window.origin[1] + wy <= layer.height;
-        if wx == 0 || wy == 0 || !fits || layer.cells.len() != window.cells() {
-            return Err(RenderError::BadInput(format!(
-                "heatmap window of {wx}x{wy} cells at {:?} in a {}x{} grid has {} values",
-                window.origin,
-                layer.width,
-                layer.height,
-                layer.cells.len()
-            )));
-        }
-        let (label, format, texel_bytes, texels) = match &layer.cells {
-            HeatCells::Colors(colors) => {
-                let bytes = bytemuck::cast_slice(&opaque_texels(colors)).to_vec();
-                ("heatmap colours", wgpu::TextureFormat::Rgba8Unorm, 4, bytes)
-            }
-            HeatCells::Values(values) => {
-                let halves = normalized_half_floats(values, layer.low, layer.high);
-                let bytes = bytemuck::cast_slice(&halves).to_vec();
-                ("heatmap values", wgpu::TextureFormat::R16Float, 2, bytes)
-            }
-        };
-        let values = texture_with_data(
-            device,
-            queue,
-            label,
-            format,
-            window.size,
-            texel_bytes,
-            &texels,
-        )?;
+        check_window(layer)?;
+        let values = cell_texture(device, queue, layer)?;
         let table = layer.colormap.table(COLORMAP_ENTRIES);
         let colormap = texture_with_data(
             device,
@@ -160,48 +135,14 @@ impl HeatmapPass {
             4,
             bytemuck::cast_slice(&table),
         )?;
-        let contours = layer.contours;
-        let uniform = HeatmapUniform {
-            grid_size: [layer.width as f32, layer.height as f32],
-            low: layer.low,
-            high: layer.high,
-            contour_first: contours.map_or(0.0, |c| c.first),
-            contour_spacing: contours.map_or(1.0, |c| c.spacing),
-            contour_width: contours.map_or(0.0, |c| c.width),
-            _pad0: 0,
-            contour_color: contours.map_or([0.0; 4], |c| c.color),
-            window_origin: window.origin.map(|v| v as i32),
-            _pad: [0; 2],
-        };
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("heatmap"),
-            contents: bytemuck::bytes_of(&uniform),
+            contents: bytemuck::bytes_of(&HeatmapUniform::of(layer)),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let values_view = values.create_view(&wgpu::TextureViewDescriptor::default());
         let colormap_view = colormap.create_view(&wgpu::TextureViewDescriptor::default());
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("heatmap"),
-            layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&values_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(&colormap_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
-                },
-            ],
-        });
+        let group = self.bind_group(device, &uniform, &values_view, &colormap_view);
         let (quads, count) = instance_buffer(device, "heat quads", quads)
             .ok_or_else(|| RenderError::BadInput("a heatmap with no rectangle to fill".into()))?;
         Ok(HeatmapFrame {
@@ -212,11 +153,112 @@ impl HeatmapPass {
         })
     }
 
+    /// The layer's bind group: its uniform, cell and colormap textures, and the shared sampler,
+    /// in the order of the layout [`HeatmapPass::new`] made.
+    fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        uniform: &wgpu::Buffer,
+        values: &wgpu::TextureView,
+        colormap: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("heatmap"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(values),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(colormap),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        })
+    }
+
+    /// Records the prepared layer's quads into `pass`, with the variant's pipeline.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &HeatmapFrame) {
         pass.set_pipeline(&self.pipelines[frame.variant as usize]);
         pass.set_bind_group(1, &frame.group, &[]);
         pass.set_vertex_buffer(0, frame.quads.slice(..));
         pass.draw(0..6, 0..frame.count);
+    }
+}
+
+/// Refuses a layer whose window of cells is empty, reaches outside its grid, or does not hold
+/// one value per cell: the texture upload would fail, or show the wrong cells.
+fn check_window(layer: &HeatmapLayer) -> Result<(), RenderError> {
+    let window = layer.window;
+    let [wx, wy] = window.size;
+    let fits = window.origin[0] + wx <= layer.width && window.origin[1] + wy <= layer.height;
+    if wx == 0 || wy == 0 || !fits || layer.cells.len() != window.cells() {
+        return Err(RenderError::BadInput(format!(
+            "heatmap window of {wx}x{wy} cells at {:?} in a {}x{} grid has {} values",
+            window.origin,
+            layer.width,
+            layer.height,
+            layer.cells.len()
+        )));
+    }
+    Ok(())
+}
+
+/// The layer's window of cells as a texture: raster colours as RGBA8, scaled values as
+/// normalised half floats (which the sampler can filter on every adapter).
+fn cell_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    layer: &HeatmapLayer,
+) -> Result<wgpu::Texture, RenderError> {
+    let (label, format, texel_bytes, texels) = match &layer.cells {
+        HeatCells::Colors(colors) => {
+            let bytes = bytemuck::cast_slice(&opaque_texels(colors)).to_vec();
+            ("heatmap colours", wgpu::TextureFormat::Rgba8Unorm, 4, bytes)
+        }
+        HeatCells::Values(values) => {
+            let halves = normalized_half_floats(values, layer.low, layer.high);
+            let bytes = bytemuck::cast_slice(&halves).to_vec();
+            ("heatmap values", wgpu::TextureFormat::R16Float, 2, bytes)
+        }
+    };
+    texture_with_data(
+        device,
+        queue,
+        label,
+        format,
+        layer.window.size,
+        texel_bytes,
+        &texels,
+    )
+}
+
+impl HeatmapUniform {
+    /// The shader's constants for a layer: its grid, colour limits, contours (none drawn when
+    /// it has none) and where its window of cells starts.
+    fn of(layer: &HeatmapLayer) -> HeatmapUniform {
+        let contours = layer.contours;
+        HeatmapUniform {
+            grid_size: [layer.width as f32, layer.height as f32],
+            low: layer.low,
+            high: layer.high,
+            contour_first: contours.map_or(0.0, |c| c.first),
+            contour_spacing: contours.map_or(1.0, |c| c.spacing),
+            contour_width: contours.map_or(0.0, |c| c.width),
+            _pad0: 0,
+            contour_color: contours.map_or([0.0; 4], |c| c.color),
+            window_origin: layer.window.origin.map(|v| v as i32),
+            _pad: [0; 2],
+        }
     }
 }
 
