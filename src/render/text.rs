@@ -26,6 +26,7 @@ impl Fonts {
         })
     }
 
+    /// The regular or the bold face.
     fn font(&self, bold: bool) -> &FontRef<'static> {
         if bold {
             &self.bold
@@ -90,6 +91,7 @@ pub struct TextItem {
 }
 
 impl TextItem {
+    /// Regular, horizontal, near-black text of `size` pixels, anchored as the alignments say.
     pub fn new(
         text: impl Into<String>,
         anchor: [f32; 2],
@@ -151,101 +153,73 @@ impl GlyphAtlas {
     /// Rasterises every glyph the items use, once per (font, glyph, size), and lays out the quads.
     pub fn build(items: &[TextItem]) -> GlyphAtlas {
         let fonts = Fonts::get();
-        let mut packer = ShelfPacker::default();
-        let mut slots: HashMap<(bool, GlyphId, u32), Option<AtlasSlot>> = HashMap::new();
-        let mut bitmaps: Vec<(AtlasSlot, Vec<u8>)> = Vec::new();
-        // Texture coordinates in texels until the atlas' height is known.
-        let mut glyphs: Vec<GlyphInstance> = Vec::new();
-
+        let mut builder = AtlasBuilder::default();
         for item in items {
-            let font = fonts.font(item.bold);
-            let scaled = font.as_scaled(PxScale::from(item.size));
-            let width = fonts.width(&item.text, item.size, item.bold);
-            let dx = match item.h_align {
-                HAlign::Left => 0.0,
-                HAlign::Center => -0.5 * width,
-                HAlign::Right => -width,
-            };
-            let cap = fonts.cap_height(item.size);
-            let dy = match item.v_align {
-                VAlign::Top => cap,
-                VAlign::Middle => 0.5 * cap,
-                VAlign::Baseline => 0.0,
-            };
-            // Along the baseline and "down" from it, in figure pixels.
-            let (along, down) = if item.vertical {
-                ([0.0, -1.0], [1.0, 0.0])
-            } else {
-                ([1.0, 0.0], [0.0, 1.0])
-            };
-            let at = |u: f32, v: f32| {
-                [
-                    item.anchor[0] + u * along[0] + v * down[0],
-                    item.anchor[1] + u * along[1] + v * down[1],
-                ]
-            };
-            // Snapping the pen to whole pixels keeps glyphs as crisp as they were rasterised.
-            let baseline = at(dx, dy);
-            let baseline = [baseline[0].round(), baseline[1].round()];
-            let mut pen = 0.0f32;
-            let mut previous: Option<GlyphId> = None;
-            for c in item.text.chars() {
-                let id = font.glyph_id(c);
-                if let Some(p) = previous {
-                    pen += scaled.kern(p, id);
-                }
-                previous = Some(id);
-                let key = (item.bold, id, item.size.to_bits());
-                let slot = *slots.entry(key).or_insert_with(|| {
-                    let glyph = id.with_scale_and_position(item.size, ab_glyph::point(0.0, 0.0));
-                    let outline = font.outline_glyph(glyph)?;
-                    let bounds = outline.px_bounds();
-                    let (w, h) = (bounds.width() as u32, bounds.height() as u32);
-                    let (x, y) = packer.place(w + 2 * PAD, h + 2 * PAD);
-                    let slot = AtlasSlot {
-                        x: x + PAD,
-                        y: y + PAD,
-                        w,
-                        h,
-                        left: bounds.min.x,
-                        top: bounds.min.y,
-                    };
-                    let mut bitmap = vec![0u8; (w * h) as usize];
-                    outline.draw(|gx, gy, c| {
-                        if gx < w && gy < h {
-                            bitmap[(gy * w + gx) as usize] =
-                                (c.clamp(0.0, 1.0) * 255.0).round() as u8;
-                        }
-                    });
-                    bitmaps.push((slot, bitmap));
-                    Some(slot)
-                });
-                if let Some(slot) = slot {
-                    let pen_x = pen.round();
-                    let u = pen_x + slot.left;
-                    let v = slot.top;
-                    let origin = [
-                        baseline[0] + u * along[0] + v * down[0],
-                        baseline[1] + u * along[1] + v * down[1],
-                    ];
-                    let axis_x = [along[0] * slot.w as f32, along[1] * slot.w as f32];
-                    let axis_y = [down[0] * slot.h as f32, down[1] * slot.h as f32];
-                    glyphs.push(GlyphInstance {
-                        origin,
-                        axis_x,
-                        axis_y,
-                        uv_min: [slot.x as f32, slot.y as f32],
-                        uv_max: [(slot.x + slot.w) as f32, (slot.y + slot.h) as f32],
-                        color: item.color,
-                    });
-                }
-                pen += scaled.h_advance(id);
-            }
+            builder.lay_out(fonts, item);
         }
+        builder.finish()
+    }
+}
 
-        let (width, height) = (ATLAS_WIDTH, packer.height().max(1));
+/// A glyph atlas while it is being filled: the packer, each glyph's slot (`None` for a glyph
+/// with no outline, such as a space), the coverage bitmaps still to copy in, and the quads laid
+/// out so far, whose texture coordinates are in texels until the atlas' height is known.
+#[derive(Default)]
+struct AtlasBuilder {
+    packer: ShelfPacker,
+    slots: HashMap<(bool, GlyphId, u32), Option<AtlasSlot>>,
+    bitmaps: Vec<(AtlasSlot, Vec<u8>)>,
+    glyphs: Vec<GlyphInstance>,
+}
+
+impl AtlasBuilder {
+    /// Adds one item's quads, one per glyph with an outline, along its baseline with kerning,
+    /// rasterising the glyphs not yet in the atlas.
+    fn lay_out(&mut self, fonts: &Fonts, item: &TextItem) {
+        let font = fonts.font(item.bold);
+        let scaled = font.as_scaled(PxScale::from(item.size));
+        let pen_frame = PenFrame::of(fonts, item);
+        let mut pen = 0.0f32;
+        let mut previous: Option<GlyphId> = None;
+        for c in item.text.chars() {
+            let id = font.glyph_id(c);
+            if let Some(p) = previous {
+                pen += scaled.kern(p, id);
+            }
+            previous = Some(id);
+            if let Some(slot) = self.slot(font, item.bold, id, item.size) {
+                self.glyphs.push(pen_frame.quad(&slot, pen, item.color));
+            }
+            pen += scaled.h_advance(id);
+        }
+    }
+
+    /// The glyph's slot at `size`, rasterising and packing it the first time it is asked for;
+    /// `None` for a glyph with no outline.
+    fn slot(
+        &mut self,
+        font: &FontRef<'static>,
+        bold: bool,
+        id: GlyphId,
+        size: f32,
+    ) -> Option<AtlasSlot> {
+        let (packer, bitmaps) = (&mut self.packer, &mut self.bitmaps);
+        *self
+            .slots
+            .entry((bold, id, size.to_bits()))
+            .or_insert_with(|| {
+                let (slot, bitmap) = rasterise(font, id, size, packer)?;
+                bitmaps.push((slot, bitmap));
+                Some(slot)
+            })
+    }
+
+    /// Copies the bitmaps into one coverage image as tall as the packed rows, and turns the
+    /// quads' texture coordinates from texels into the 0..1 the shader samples with.
+    fn finish(self) -> GlyphAtlas {
+        let (width, height) = (ATLAS_WIDTH, self.packer.height().max(1));
         let mut coverage = vec![0u8; (width * height) as usize];
-        for (slot, bitmap) in &bitmaps {
+        for (slot, bitmap) in &self.bitmaps {
             for row in 0..slot.h {
                 let src = &bitmap[(row * slot.w) as usize..((row + 1) * slot.w) as usize];
                 let start = ((slot.y + row) * width + slot.x) as usize;
@@ -253,6 +227,7 @@ impl GlyphAtlas {
             }
         }
         let texel = [1.0 / width as f32, 1.0 / height as f32];
+        let mut glyphs = self.glyphs;
         for g in &mut glyphs {
             g.uv_min = [g.uv_min[0] * texel[0], g.uv_min[1] * texel[1]];
             g.uv_max = [g.uv_max[0] * texel[0], g.uv_max[1] * texel[1]];
@@ -266,6 +241,107 @@ impl GlyphAtlas {
     }
 }
 
+/// The glyph's coverage at `size` pixels and the slot packed for it (with [`PAD`] empty texels
+/// around it), or `None` for a glyph with no outline, which takes no room.
+fn rasterise(
+    font: &FontRef<'static>,
+    id: GlyphId,
+    size: f32,
+    packer: &mut ShelfPacker,
+) -> Option<(AtlasSlot, Vec<u8>)> {
+    let glyph = id.with_scale_and_position(size, ab_glyph::point(0.0, 0.0));
+    let outline = font.outline_glyph(glyph)?;
+    let bounds = outline.px_bounds();
+    let (w, h) = (bounds.width() as u32, bounds.height() as u32);
+    let (x, y) = packer.place(w + 2 * PAD, h + 2 * PAD);
+    let slot = AtlasSlot {
+        x: x + PAD,
+        y: y + PAD,
+        w,
+        h,
+        left: bounds.min.x,
+        top: bounds.min.y,
+    };
+    let mut bitmap = vec![0u8; (w * h) as usize];
+    outline.draw(|gx, gy, c| {
+        if gx < w && gy < h {
+            bitmap[(gy * w + gx) as usize] = (c.clamp(0.0, 1.0) * 255.0).round() as u8;
+        }
+    });
+    Some((slot, bitmap))
+}
+
+/// Where an item's text starts and which way it runs, in figure pixels: the pen's origin on the
+/// baseline after alignment, and unit vectors along the baseline and "down" from it (turned for
+/// vertical text).
+struct PenFrame {
+    baseline: [f32; 2],
+    along: [f32; 2],
+    down: [f32; 2],
+}
+
+impl PenFrame {
+    /// The frame that puts the item's anchor where its alignment says, the baseline snapped to
+    /// whole pixels.
+    fn of(fonts: &Fonts, item: &TextItem) -> PenFrame {
+        let width = fonts.width(&item.text, item.size, item.bold);
+        let dx = match item.h_align {
+            HAlign::Left => 0.0,
+            HAlign::Center => -0.5 * width,
+            HAlign::Right => -width,
+        };
+        let cap = fonts.cap_height(item.size);
+        let dy = match item.v_align {
+            VAlign::Top => cap,
+            VAlign::Middle => 0.5 * cap,
+            VAlign::Baseline => 0.0,
+        };
+        // Along the baseline and "down" from it, in figure pixels.
+        let (along, down) = if item.vertical {
+            ([0.0, -1.0], [1.0, 0.0])
+        } else {
+            ([1.0, 0.0], [0.0, 1.0])
+        };
+        let at = |u: f32, v: f32| {
+            [
+                item.anchor[0] + u * along[0] + v * down[0],
+                item.anchor[1] + u * along[1] + v * down[1],
+            ]
+        };
+        // Snapping the pen to whole pixels keeps glyphs as crisp as they were rasterised.
+        let baseline = at(dx, dy);
+        let baseline = [baseline[0].round(), baseline[1].round()];
+        PenFrame {
+            baseline,
+            along,
+            down,
+        }
+    }
+
+    /// The quad showing `slot` with the pen `pen` pixels along the baseline (rounded, like the
+    /// baseline, to keep the glyph crisp); texture coordinates in texels.
+    fn quad(&self, slot: &AtlasSlot, pen: f32, color: Rgba) -> GlyphInstance {
+        let (baseline, along, down) = (self.baseline, self.along, self.down);
+        let pen_x = pen.round();
+        let u = pen_x + slot.left;
+        let v = slot.top;
+        let origin = [
+            baseline[0] + u * along[0] + v * down[0],
+            baseline[1] + u * along[1] + v * down[1],
+        ];
+        let axis_x = [along[0] * slot.w as f32, along[1] * slot.w as f32];
+        let axis_y = [down[0] * slot.h as f32, down[1] * slot.h as f32];
+        GlyphInstance {
+            origin,
+            axis_x,
+            axis_y,
+            uv_min: [slot.x as f32, slot.y as f32],
+            uv_max: [(slot.x + slot.w) as f32, (slot.y + slot.h) as f32],
+            color,
+        }
+    }
+}
+
 /// Packs rectangles into rows of a fixed-width atlas, left to right, top to bottom.
 #[derive(Default)]
 struct ShelfPacker {
@@ -275,6 +351,8 @@ struct ShelfPacker {
 }
 
 impl ShelfPacker {
+    /// The top-left corner for a `w`×`h` rectangle: next in the current row, or at the start
+    /// of a new row below it when the row is full.
     fn place(&mut self, w: u32, h: u32) -> (u32, u32) {
         if self.x + w > ATLAS_WIDTH {
             self.y += self.row_height;
@@ -287,6 +365,7 @@ impl ShelfPacker {
         at
     }
 
+    /// The height the rows packed so far take.
     fn height(&self) -> u32 {
         self.y + self.row_height
     }
