@@ -42,10 +42,10 @@ use super::style::{Colormap, Limits, Scale, ScaleFn, Style};
 use super::text::{HAlign, TextItem, VAlign};
 use super::{check_size, offscreen, FigureRenderer, RenderError, DEFAULT_TILE};
 use crate::gpu::GpuContext;
-use crate::grid::FieldGrid;
+use crate::grid::{FieldGrid, GridSpec};
 use camera::Projection;
 pub use camera::View;
-use pass::{SurfaceGeometry, SurfacePass, SurfaceTargets};
+use pass::{LineInstance, MeshVertex, SurfaceGeometry, SurfacePass, SurfaceTargets};
 
 /// Where heights stop growing, so the potential's spikes at obstacles do not flatten the rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,6 +97,7 @@ pub struct Heights {
 }
 
 impl Default for Heights {
+    /// Linear and unclipped: the potential as it is.
     fn default() -> Heights {
         Heights {
             scale: Scale::Linear,
@@ -190,6 +191,9 @@ impl SurfaceBox {
     }
 }
 
+/// The box for a figure's heights: its scaled floor and top from the clip (log heights start
+/// at the 1st percentile), and its sides in proportion to the grid's bounds. Refuses a surface
+/// with no finite value and a clip at or below its lowest value.
 fn surface_box(fig: &SurfaceFigure) -> Result<SurfaceBox, RenderError> {
     let values = &fig.grid.potential;
     let finite = || values.iter().map(|&v| v as f64).filter(|v| v.is_finite());
@@ -250,30 +254,12 @@ pub fn surface_layers(
     height: u32,
 ) -> Result<(SurfaceGeometry, DrawList), RenderError> {
     check_size(width, height)?;
+    check_surface_grid(fig)?;
     let spec = fig.grid.spec;
-    if spec.width < 2 || spec.height < 2 || fig.grid.potential.len() != spec.cells() {
-        return Err(RenderError::BadInput(format!(
-            "a surface needs a grid of at least 2x2 cells with one value each (got {}x{}, {} values)",
-            spec.width,
-            spec.height,
-            fig.grid.potential.len()
-        )));
-    }
     let sbox = surface_box(fig)?;
     let m = Metrics::for_size(width, height);
-    let title_room = if fig.title.is_empty() {
-        m.pad
-    } else {
-        m.title_font * 1.2 + 2.0 * m.pad
-    };
-    // Room around the box for tick labels and axis names.
-    let margin = 4.2 * m.font;
-    let target = Rect {
-        x: margin + m.font,
-        y: title_room + 0.6 * margin,
-        w: width as f32 - 2.0 * margin - m.font,
-        h: height as f32 - title_room - 1.6 * margin,
-    };
+    let title_room = title_room(&fig.title, &m);
+    let target = box_target(&m, title_room, width, height);
     let projection = Projection::fit(&fig.view, sbox.half, target, [width, height]);
     let fractions: Vec<f32> = fig
         .grid
@@ -289,12 +275,101 @@ pub fn surface_layers(
     list.plot = Some(target);
     frame.label(&mut list, &projection, &m, &fig.z_label);
 
-    // Paths on the surface: drawn in 3-D so the surface hides what lies behind it.
-    let lift = 0.012 * sbox.half.z;
+    let surface = Surface {
+        spec: &spec,
+        fractions: &fractions,
+        sbox: &sbox,
+        projection: &projection,
+    };
+    let mut occupied = drape_paths(fig, &surface, &m, &mut lines);
+    mark_points(&mut list, fig, &surface, &m, &mut occupied);
+    occupied.extend(mesh_samples(&vertices, &projection));
+    let below_title = Rect {
+        x: m.pad,
+        y: title_room,
+        w: width as f32 - 2.0 * m.pad,
+        h: height as f32 - title_room - m.pad,
+    };
+    draw_legend(&mut list, &legend_entries(fig), &below_title, &m, &occupied);
+    draw_title(&mut list, &fig.title, width, &m);
+
+    let geometry = surface_geometry(&list, &projection, vertices, indices, lines);
+    Ok((geometry, list))
+}
+
+/// Refuses a grid the mesh cannot be made of: fewer than 2×2 cells (no quad), or not one
+/// potential per cell.
+fn check_surface_grid(fig: &SurfaceFigure) -> Result<(), RenderError> {
+    let spec = fig.grid.spec;
+    if spec.width < 2 || spec.height < 2 || fig.grid.potential.len() != spec.cells() {
+        return Err(RenderError::BadInput(format!(
+            "a surface needs a grid of at least 2x2 cells with one value each (got {}x{}, {} values)",
+            spec.width,
+            spec.height,
+            fig.grid.potential.len()
+        )));
+    }
+    Ok(())
+}
+
+/// Pixels above the box kept for the title: just the padding for an untitled figure.
+fn title_room(title: &str, m: &Metrics) -> f32 {
+    if title.is_empty() {
+        m.pad
+    } else {
+        m.title_font * 1.2 + 2.0 * m.pad
+    }
+}
+
+/// The rectangle the projected box is fitted into: the figure below the title, less room
+/// around the box for tick labels and axis names.
+fn box_target(m: &Metrics, title_room: f32, width: u32, height: u32) -> Rect {
+    let margin = 4.2 * m.font;
+    Rect {
+        x: margin + m.font,
+        y: title_room + 0.6 * margin,
+        w: width as f32 - 2.0 * margin - m.font,
+        h: height as f32 - title_room - 1.6 * margin,
+    }
+}
+
+/// The surface as laid out in the figure: the grid, its heights (as fractions of the box) and
+/// the projection, which paths and markers need to sit on it.
+struct Surface<'a> {
+    spec: &'a GridSpec,
+    fractions: &'a [f32],
+    sbox: &'a SurfaceBox,
+    projection: &'a Projection,
+}
+
+impl Surface<'_> {
+    /// The figure pixel of the surface point above world point `p`.
+    fn to_px(&self, p: DVec2) -> [f32; 2] {
+        let t = mesh::sample(self.spec, self.fractions, p);
+        self.projection.to_px(self.sbox.point(p, t))
+    }
+}
+
+/// Adds each path to `lines`, draped over the surface with a dark halo under it, and returns
+/// the pixels the paths cover (for placing the legend). Paths are drawn in 3-D so the surface
+/// hides what lies behind it.
+fn drape_paths(
+    fig: &SurfaceFigure,
+    surface: &Surface,
+    m: &Metrics,
+    lines: &mut Vec<LineInstance>,
+) -> Vec<[f32; 2]> {
+    let lift = 0.012 * surface.sbox.half.z;
     let mut occupied: Vec<[f32; 2]> = Vec::new();
     for path in &fig.paths {
-        let points = mesh::drape(&spec, &fractions, &sbox, &path.points, lift);
-        occupied.extend(points.iter().map(|&p| projection.to_px(p)));
+        let points = mesh::drape(
+            surface.spec,
+            surface.fractions,
+            surface.sbox,
+            &path.points,
+            lift,
+        );
+        occupied.extend(points.iter().map(|&p| surface.projection.to_px(p)));
         let width = 2.6 * m.line;
         for pair in points.windows(2) {
             lines.push(mesh::line(
@@ -309,45 +384,53 @@ pub fn surface_layers(
             lines.push(mesh::line(pair[0], pair[1], path.color, width, 6e-4));
         }
     }
+    occupied
+}
 
-    // Markers sit on the surface and are drawn over everything, like the 2-D figures' markers.
-    let on_surface = |p: DVec2| {
-        let t = mesh::sample(&spec, &fractions, p);
-        projection.to_px(sbox.point(p, t))
-    };
+/// Lists the markers, then the start and goal, where they sit on the surface, adding their
+/// pixels to `occupied`. They are drawn over everything, like the 2-D figures' markers.
+fn mark_points(
+    list: &mut DrawList,
+    fig: &SurfaceFigure,
+    surface: &Surface,
+    m: &Metrics,
+    occupied: &mut Vec<[f32; 2]>,
+) {
     let marker_size = m.font * 0.9;
     for marker in &fig.markers {
         let (shape, color) = marker.kind.look();
-        let at = on_surface(marker.position);
+        let at = surface.to_px(marker.position);
         occupied.push(at);
         list.marker(shape, at, marker_size, color, INK);
     }
     for (at, color) in [(fig.start, START), (fig.goal, GOAL)] {
         if let Some(p) = at {
-            let at = on_surface(p);
+            let at = surface.to_px(p);
             occupied.push(at);
             list.marker(MarkerShape::Disc, at, marker_size * 1.15, color, [1.0; 4]);
         }
     }
-    // The legend goes in a corner of the figure rather than of the box, which the surface
-    // fills: into whichever corner the least of the surface and the box reaches.
+}
+
+/// About 2000 of the mesh's vertices (the box's panes included) in figure pixels. The legend
+/// goes in a corner of the figure rather than of the box, which the surface fills: into
+/// whichever corner the least of the surface and the box reaches.
+fn mesh_samples<'a>(
+    vertices: &'a [MeshVertex],
+    projection: &'a Projection,
+) -> impl Iterator<Item = [f32; 2]> + 'a {
     let stride = (vertices.len() / 2000).max(1);
-    occupied.extend(
-        vertices
-            .iter()
-            .step_by(stride)
-            .map(|v| projection.to_px(Vec3::from_array(v.position))),
-    );
-    let below_title = Rect {
-        x: m.pad,
-        y: title_room,
-        w: width as f32 - 2.0 * m.pad,
-        h: height as f32 - title_room - m.pad,
-    };
-    draw_legend(&mut list, &legend_entries(fig), &below_title, &m, &occupied);
-    if !fig.title.is_empty() {
+    vertices
+        .iter()
+        .step_by(stride)
+        .map(|v| projection.to_px(Vec3::from_array(v.position)))
+}
+
+/// The figure's title, bold and centred at the top; nothing for an untitled figure.
+fn draw_title(list: &mut DrawList, title: &str, width: u32, m: &Metrics) {
+    if !title.is_empty() {
         let mut t = TextItem::new(
-            &fig.title,
+            title,
             [0.5 * width as f32, m.pad],
             m.title_font,
             HAlign::Center,
@@ -356,20 +439,30 @@ pub fn surface_layers(
         t.bold = true;
         list.texts.push(t);
     }
+}
 
-    let light = projection_light(&projection);
-    let geometry = SurfaceGeometry {
-        size: [width, height],
+/// What the 3-D pass draws: the mesh and lines, seen through `projection` and lit from a
+/// light fixed to the camera, over the draw list's background.
+fn surface_geometry(
+    list: &DrawList,
+    projection: &Projection,
+    vertices: Vec<MeshVertex>,
+    indices: Vec<u32>,
+    lines: Vec<LineInstance>,
+) -> SurfaceGeometry {
+    let light = projection_light(projection);
+    SurfaceGeometry {
+        size: [list.width, list.height],
         background: list.background,
         to_clip: projection.to_clip,
         light: [light.x, light.y, light.z, AMBIENT],
         vertices,
         indices,
         lines,
-    };
-    Ok((geometry, list))
+    }
 }
 
+/// The legend's entries: each path, each marker label once, then the start and goal.
 fn legend_entries(fig: &SurfaceFigure) -> Vec<LegendEntry> {
     let mut entries: Vec<LegendEntry> = fig
         .paths
@@ -402,6 +495,7 @@ pub struct SurfaceRenderer {
 }
 
 impl SurfaceRenderer {
+    /// The 3-D pass' pipelines, made once and shared by every surface figure drawn.
     pub fn new(device: &wgpu::Device) -> SurfaceRenderer {
         SurfaceRenderer {
             pass: SurfacePass::new(device),
