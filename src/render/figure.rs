@@ -10,7 +10,7 @@ use super::flow;
 use super::layout::{
     linear_ticks, nice_step, scale_ticks, Frame, Metrics, PlotLayout, Rect, Tick, WorldToPixel,
 };
-use super::style::{rgb8, Layer, Limits, Rgba, Scale, ScaleFn, Style};
+use super::style::{rgb8, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style};
 use super::text::{Fonts, HAlign, TextItem, VAlign};
 use super::RenderError;
 use crate::geometry::signed_distance;
@@ -195,6 +195,9 @@ pub fn field_draw_list(
 
 /// [`field_draw_list`] with colour limits already resolved, for a caller that needs them too
 /// (`render` scales each tile's finer cells by the same range).
+///
+/// Each layer has its own builder, called back to front; later layers draw over earlier ones
+/// and the legend, last, avoids what they cover.
 pub fn field_draw_list_in_range(
     fig: &FieldFigure,
     style: &Style,
@@ -202,7 +205,57 @@ pub fn field_draw_list_in_range(
     width: u32,
     height: u32,
 ) -> Result<DrawList, RenderError> {
-    let grid = fig.grid;
+    check_field_grid(fig.grid)?;
+    let layers = style.layers;
+    let frame = FieldFrame::new(fig, style, range, width, height);
+    let (m, plot) = (&frame.m, frame.layout.plot);
+    let mut list = DrawList::new(width, height);
+    list.plot = Some(plot);
+    draw_field_colors(&mut list, fig, style, range, &frame);
+    draw_flow(&mut list, fig, style, &frame);
+    if layers.contains(Layer::Obstacles) {
+        draw_obstacles(&mut list, fig.obstacles, &frame.to_px, m, frame.ink_on_plot);
+    }
+    if layers.contains(Layer::Paths) {
+        draw_paths(&mut list, fig, &frame);
+    }
+    draw_points(&mut list, fig, layers, &frame);
+    if frame.axes {
+        let (x_ticks, y_ticks) = (&frame.x_ticks, &frame.y_ticks);
+        draw_axes(
+            &mut list,
+            &plot,
+            m,
+            &frame.to_px,
+            x_ticks,
+            y_ticks,
+            ("x", "y"),
+        );
+    }
+    if let (true, Some(bar)) = (frame.colorbar, frame.layout.colorbar) {
+        draw_colorbar(
+            &mut list,
+            &bar,
+            m,
+            range,
+            &frame.bar_ticks,
+            &fig.colorbar_label,
+        );
+    }
+    if let Some(title) = frame.title {
+        draw_title(&mut list, title, frame.layout.title_at, m);
+    }
+    if layers.contains(Layer::Legend) {
+        let entries = field_legend_entries(fig, layers);
+        let occupied = field_occupied(fig, &frame.to_px);
+        draw_legend(&mut list, &entries, &plot, m, &occupied);
+    }
+    Ok(list)
+}
+
+/// Refuses a grid whose potential or force arrays do not hold one value per cell, which the
+/// heatmap and the flow layers would read past or misplace.
+fn check_field_grid(grid: &FieldGrid) -> Result<(), RenderError> {
     let spec = grid.spec;
     let n = spec.width as usize * spec.height as usize;
     if grid.potential.len() != n || grid.force_x.len() != n || grid.force_y.len() != n {
@@ -211,161 +264,256 @@ pub fn field_draw_list_in_range(
             spec.width, spec.height
         )));
     }
-    let layers = style.layers;
-    let m = Metrics::for_size(width, height);
-    let (wmin, wmax) = (spec.bounds.min, spec.bounds.max);
-    let shows_colors = layers.contains(Layer::Heatmap);
+    Ok(())
+}
 
-    let x_ticks = linear_ticks(wmin.x, wmax.x, tick_target(width, &m));
-    let y_ticks = linear_ticks(wmin.y, wmax.y, tick_target(height, &m));
-    let bar_ticks = scale_ticks(
-        &range.scale,
-        range.low,
-        range.high,
-        tick_target(height, &m) + 2,
-    );
-    let colorbar = shows_colors && fig.raster.is_none() && layers.contains(Layer::Colorbar);
-    let axes = layers.contains(Layer::Axes);
-    let title =
-        (layers.contains(Layer::Title) && !fig.title.is_empty()).then_some(fig.title.as_str());
-    let frame = Frame {
-        title,
-        x_label: axes.then_some("x"),
-        y_label: axes.then_some("y"),
-        x_ticks: if axes { &x_ticks } else { &[] },
-        y_ticks: if axes { &y_ticks } else { &[] },
-        colorbar: colorbar.then_some((bar_ticks.as_slice(), fig.colorbar_label.as_str())),
-        aspect: Some((wmax.x - wmin.x) / (wmax.y - wmin.y)),
-    };
-    let layout = PlotLayout::compute(width, height, &m, &frame);
-    let to_px = WorldToPixel {
-        world_min: wmin,
-        world_max: wmax,
-        rect: layout.plot,
-    };
-    let mut list = DrawList::new(width, height);
-    list.plot = Some(layout.plot);
-    let ink_on_plot = if shows_colors {
-        style.colormap.overlay_ink()
-    } else {
-        INK
-    };
+/// What every layer of a field figure is drawn against, settled once before any layer is
+/// drawn: the sizes, the ticks, the plot's place and world-to-pixel map, which parts of the
+/// frame show, and the ink that reads on the plot.
+struct FieldFrame<'f> {
+    m: Metrics,
+    x_ticks: Vec<Tick>,
+    y_ticks: Vec<Tick>,
+    /// The colorbar's ticks, on the colour range's scale.
+    bar_ticks: Vec<Tick>,
+    /// The potential's colours (or the raster) fill the plot.
+    shows_colors: bool,
+    axes: bool,
+    colorbar: bool,
+    title: Option<&'f str>,
+    layout: PlotLayout,
+    to_px: WorldToPixel,
+    /// For lines over the plot: the colormap's overlay ink over colours, else the usual ink.
+    ink_on_plot: Rgba,
+}
 
-    // The heatmap and contours, and the colorbar's gradient; or the raster in their place.
-    if let (Some(raster), true) = (&fig.raster, shows_colors) {
-        list.heatmap = Some(HeatmapLayer {
-            width: raster.width,
-            height: raster.height,
-            window: CellWindow::whole(raster.width, raster.height),
-            cells: HeatCells::Colors(raster.colors.clone()),
-            colormap: style.colormap,
-            low: 0.0,
-            high: 1.0,
-            fill: true,
-            contours: None,
-        });
-        list.heat_quads.push(HeatQuad::field(layout.plot));
-    } else if shows_colors || layers.contains(Layer::Contours) {
-        let contours = layers.contains(Layer::Contours).then(|| ContourStyle {
-            first: 0.0,
-            spacing: nice_step(range.high - range.low, style.contour_levels as usize) as f32,
-            width: m.line,
-            color: [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.45],
-        });
+impl<'f> FieldFrame<'f> {
+    /// Ticks for the grid's bounds and the colour range, and the plot laid out around them
+    /// with the world's aspect ratio kept.
+    fn new(
+        fig: &'f FieldFigure,
+        style: &Style,
+        range: &ColorRange,
+        width: u32,
+        height: u32,
+    ) -> FieldFrame<'f> {
+        let layers = style.layers;
+        let m = Metrics::for_size(width, height);
+        let (wmin, wmax) = (fig.grid.spec.bounds.min, fig.grid.spec.bounds.max);
+        let shows_colors = layers.contains(Layer::Heatmap);
+        let x_ticks = linear_ticks(wmin.x, wmax.x, tick_target(width, &m));
+        let y_ticks = linear_ticks(wmin.y, wmax.y, tick_target(height, &m));
+        let bar_target = tick_target(height, &m) + 2;
+        let bar_ticks = scale_ticks(&range.scale, range.low, range.high, bar_target);
+        let colorbar = shows_colors && fig.raster.is_none() && layers.contains(Layer::Colorbar);
+        let axes = layers.contains(Layer::Axes);
+        let title =
+            (layers.contains(Layer::Title) && !fig.title.is_empty()).then_some(fig.title.as_str());
+        let parts = Frame {
+            title,
+            x_label: axes.then_some("x"),
+            y_label: axes.then_some("y"),
+            x_ticks: if axes { &x_ticks } else { &[] },
+            y_ticks: if axes { &y_ticks } else { &[] },
+            colorbar: colorbar.then_some((bar_ticks.as_slice(), fig.colorbar_label.as_str())),
+            aspect: Some((wmax.x - wmin.x) / (wmax.y - wmin.y)),
+        };
+        let layout = PlotLayout::compute(width, height, &m, &parts);
+        let to_px = WorldToPixel {
+            world_min: wmin,
+            world_max: wmax,
+            rect: layout.plot,
+        };
+        let ink_on_plot = if shows_colors {
+            style.colormap.overlay_ink()
+        } else {
+            INK
+        };
+        FieldFrame {
+            m,
+            x_ticks,
+            y_ticks,
+            bar_ticks,
+            shows_colors,
+            axes,
+            colorbar,
+            title,
+            layout,
+            to_px,
+            ink_on_plot,
+        }
+    }
+}
+
+/// The heatmap layer and the quads that show it: the potential through the colormap, with the
+/// contours (which the same shader draws) and the colorbar's gradient; or the raster in their
+/// place. Nothing when neither colours nor contours show.
+fn draw_field_colors(
+    list: &mut DrawList,
+    fig: &FieldFigure,
+    style: &Style,
+    range: &ColorRange,
+    frame: &FieldFrame,
+) {
+    let plot = frame.layout.plot;
+    if let (Some(raster), true) = (&fig.raster, frame.shows_colors) {
+        list.heatmap = Some(raster_layer(raster, style));
+        list.heat_quads.push(HeatQuad::field(plot));
+    } else if frame.shows_colors || style.layers.contains(Layer::Contours) {
+        let spec = fig.grid.spec;
         list.heatmap = Some(HeatmapLayer {
             width: spec.width,
             height: spec.height,
             window: CellWindow::whole(spec.width, spec.height),
-            cells: HeatCells::Values(range.scaled(&grid.potential)),
+            cells: HeatCells::Values(range.scaled(&fig.grid.potential)),
             colormap: style.colormap,
             low: range.low as f32,
             high: range.high as f32,
-            fill: shows_colors,
-            contours,
+            fill: frame.shows_colors,
+            contours: contour_style(style, range, frame),
         });
-        list.heat_quads.push(HeatQuad::field(layout.plot));
-        if let Some(bar) = layout.colorbar {
+        list.heat_quads.push(HeatQuad::field(plot));
+        if let Some(bar) = frame.layout.colorbar {
             list.heat_quads.push(HeatQuad::colorbar(bar));
         }
     }
+}
 
+/// A raster's colours as a heatmap layer: drawn as they are, so the colormap and limits are
+/// unused, and never with contours.
+fn raster_layer(raster: &Raster, style: &Style) -> HeatmapLayer {
+    HeatmapLayer {
+        width: raster.width,
+        height: raster.height,
+        window: CellWindow::whole(raster.width, raster.height),
+        cells: HeatCells::Colors(raster.colors.clone()),
+        colormap: style.colormap,
+        low: 0.0,
+        high: 1.0,
+        fill: true,
+        contours: None,
+    }
+}
+
+/// The contours' look where they show: about `contour_levels` levels a nice step apart across
+/// the colour range, in the plot's ink made translucent so the colours stay readable.
+fn contour_style(style: &Style, range: &ColorRange, frame: &FieldFrame) -> Option<ContourStyle> {
+    let ink = frame.ink_on_plot;
+    style
+        .layers
+        .contains(Layer::Contours)
+        .then(|| ContourStyle {
+            first: 0.0,
+            spacing: nice_step(range.high - range.low, style.contour_levels as usize) as f32,
+            width: frame.m.line,
+            color: [ink[0], ink[1], ink[2], 0.45],
+        })
+}
+
+/// The force's direction, as streamlines and as arrows where those layers show, both spaced
+/// by `arrow_count` along the longer side and kept outside the obstacles' bodies.
+fn draw_flow(list: &mut DrawList, fig: &FieldFigure, style: &Style, frame: &FieldFrame) {
     let outside_bodies = |p: DVec2| {
         fig.obstacles
             .iter()
             .all(|o| signed_distance(&o.shape, p) > 0.0)
     };
-    let long_side = (wmax - wmin).max_element();
-    if layers.contains(Layer::Streamlines) {
+    let bounds = fig.grid.spec.bounds;
+    let long_side = (bounds.max - bounds.min).max_element();
+    if style.layers.contains(Layer::Streamlines) {
         // Sparser than the arrows: a streamline carries more ink than an arrow.
         let separation = long_side / (0.6 * style.arrow_count.max(2) as f64);
-        let color = [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.6];
-        let head = 3.0 * m.line + 4.0;
-        for line in flow::streamlines(grid, separation, outside_bodies) {
-            let points: Vec<[f32; 2]> = line.iter().map(|&p| to_px.map(p)).collect();
-            list.thin_polyline(&points, m.line, color);
-            // An arrowhead halfway along says which way the force points.
-            let mid = points.len() / 2;
-            if mid >= 1 && mid + 1 < points.len() {
-                let (a, b) = (points[mid - 1], points[mid + 1]);
-                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                let len = (dx * dx + dy * dy).sqrt().max(1e-6);
-                let u = [dx / len, dy / len];
-                let tip = [
-                    points[mid][0] + u[0] * 0.5 * head,
-                    points[mid][1] + u[1] * 0.5 * head,
-                ];
-                list.arrowhead(tip, u, head, color);
-            }
-        }
+        let lines = flow::streamlines(fig.grid, separation, outside_bodies);
+        draw_streamlines(list, &lines, frame);
     }
-    if layers.contains(Layer::Arrows) {
+    if style.layers.contains(Layer::Arrows) {
         let spacing = long_side / style.arrow_count.max(2) as f64;
-        let length = 0.7 * spacing as f32 * to_px.scale_x();
-        let color = [ink_on_plot[0], ink_on_plot[1], ink_on_plot[2], 0.7];
-        let arrows: Vec<([f32; 2], [f32; 2])> = flow::arrow_lattice(grid, spacing, outside_bodies)
-            .into_iter()
-            .map(|(p, d)| {
-                let c = to_px.map(p);
-                // World y-up to pixel y-down.
-                let (dx, dy) = (d.x as f32 * 0.5 * length, -d.y as f32 * 0.5 * length);
-                ([c[0] - dx, c[1] - dy], [c[0] + dx, c[1] + dy])
-            })
-            .collect();
-        list.arrows(&arrows, m.line, 0.35 * length, color);
+        let lattice = flow::arrow_lattice(fig.grid, spacing, outside_bodies);
+        draw_arrows(list, &lattice, spacing, frame);
     }
-    if layers.contains(Layer::Obstacles) {
-        draw_obstacles(&mut list, fig.obstacles, &to_px, &m, ink_on_plot);
-    }
-    if layers.contains(Layer::Paths) {
-        let count = fig.paths.len();
-        let drawn: Vec<(Vec<[f32; 2]>, f32, Rgba)> = fig
-            .paths
-            .iter()
-            .enumerate()
-            .map(|(i, path)| {
-                let points = path.points.iter().map(|&p| to_px.map(p)).collect();
-                let widen = if fig.stacked_paths {
-                    1.0 + 0.75 * (count - 1 - i) as f32
-                } else {
-                    1.0
-                };
-                (points, 2.6 * m.line * widen, path.color)
-            })
-            .collect();
-        // Stacked paths share one dark outline underneath, so no halo covers the bands.
-        if fig.stacked_paths {
-            for (points, width, _) in &drawn {
-                list.polyline(points, width + 2.0 * m.line, HALO);
-            }
-        }
-        for (points, width, color) in &drawn {
-            if !fig.stacked_paths {
-                list.polyline(points, width + 2.0 * m.line, HALO);
-            }
-            list.polyline(points, *width, *color);
+}
+
+/// Streamlines (world points) as thin lines in the plot's ink, each with an arrowhead halfway
+/// along.
+fn draw_streamlines(list: &mut DrawList, lines: &[Vec<DVec2>], frame: &FieldFrame) {
+    let (m, to_px, ink) = (&frame.m, &frame.to_px, frame.ink_on_plot);
+    let color = [ink[0], ink[1], ink[2], 0.6];
+    let head = 3.0 * m.line + 4.0;
+    for line in lines {
+        let points: Vec<[f32; 2]> = line.iter().map(|&p| to_px.map(p)).collect();
+        list.thin_polyline(&points, m.line, color);
+        // An arrowhead halfway along says which way the force points.
+        let mid = points.len() / 2;
+        if mid >= 1 && mid + 1 < points.len() {
+            let (a, b) = (points[mid - 1], points[mid + 1]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len = (dx * dx + dy * dy).sqrt().max(1e-6);
+            let u = [dx / len, dy / len];
+            let tip = [
+                points[mid][0] + u[0] * 0.5 * head,
+                points[mid][1] + u[1] * 0.5 * head,
+            ];
+            list.arrowhead(tip, u, head, color);
         }
     }
-    let marker_size = m.font * 0.9;
+}
+
+/// An arrow centred on each lattice point (world position, unit direction), 0.7 of the
+/// lattice's `spacing` long, in the plot's ink.
+fn draw_arrows(list: &mut DrawList, lattice: &[(DVec2, DVec2)], spacing: f64, frame: &FieldFrame) {
+    let (m, to_px, ink) = (&frame.m, &frame.to_px, frame.ink_on_plot);
+    let length = 0.7 * spacing as f32 * to_px.scale_x();
+    let color = [ink[0], ink[1], ink[2], 0.7];
+    let arrows: Vec<([f32; 2], [f32; 2])> = lattice
+        .iter()
+        .map(|&(p, d)| {
+            let c = to_px.map(p);
+            // World y-up to pixel y-down.
+            let (dx, dy) = (d.x as f32 * 0.5 * length, -d.y as f32 * 0.5 * length);
+            ([c[0] - dx, c[1] - dy], [c[0] + dx, c[1] + dy])
+        })
+        .collect();
+    list.arrows(&arrows, m.line, 0.35 * length, color);
+}
+
+/// The paths, each in its colour over a dark halo that keeps it visible on any colormap.
+/// Stacked paths are each wider than the ones after it and share one outline under them all.
+fn draw_paths(list: &mut DrawList, fig: &FieldFigure, frame: &FieldFrame) {
+    let (m, to_px) = (&frame.m, &frame.to_px);
+    let count = fig.paths.len();
+    let drawn: Vec<(Vec<[f32; 2]>, f32, Rgba)> = fig
+        .paths
+        .iter()
+        .enumerate()
+        .map(|(i, path)| {
+            let points = path.points.iter().map(|&p| to_px.map(p)).collect();
+            let widen = if fig.stacked_paths {
+                1.0 + 0.75 * (count - 1 - i) as f32
+            } else {
+                1.0
+            };
+            (points, 2.6 * m.line * widen, path.color)
+        })
+        .collect();
+    // Stacked paths share one dark outline underneath, so no halo covers the bands.
+    if fig.stacked_paths {
+        for (points, width, _) in &drawn {
+            list.polyline(points, width + 2.0 * m.line, HALO);
+        }
+    }
+    for (points, width, color) in &drawn {
+        if !fig.stacked_paths {
+            list.polyline(points, width + 2.0 * m.line, HALO);
+        }
+        list.polyline(points, *width, *color);
+    }
+}
+
+/// The markers, then the start and goal, where their layers show; after the paths, so they
+/// sit on top of them.
+fn draw_points(list: &mut DrawList, fig: &FieldFigure, layers: Layers, frame: &FieldFrame) {
+    let to_px = &frame.to_px;
+    let marker_size = frame.m.font * 0.9;
     if layers.contains(Layer::Markers) {
         for marker in &fig.markers {
             let (shape, color) = marker.kind.look();
@@ -385,72 +533,62 @@ pub fn field_draw_list_in_range(
             }
         }
     }
-    if axes {
-        draw_axes(
-            &mut list,
-            &layout.plot,
-            &m,
-            &to_px,
-            &x_ticks,
-            &y_ticks,
-            ("x", "y"),
-        );
-    }
-    if let (true, Some(bar)) = (colorbar, layout.colorbar) {
-        draw_colorbar(&mut list, &bar, &m, range, &bar_ticks, &fig.colorbar_label);
-    }
-    if let Some(title) = title {
-        let mut t = TextItem::new(
-            title,
-            layout.title_at,
-            m.title_font,
-            HAlign::Center,
-            VAlign::Top,
-        );
-        t.bold = true;
-        list.texts.push(t);
-    }
-    if layers.contains(Layer::Legend) {
-        let mut entries: Vec<LegendEntry> = Vec::new();
-        if layers.contains(Layer::Paths) {
-            entries.extend(
-                fig.paths
-                    .iter()
-                    .map(|p| LegendEntry::line(&p.label, p.color)),
-            );
-        }
-        if layers.contains(Layer::Endpoints) {
-            entries.extend(endpoint_entries(fig.start.is_some(), fig.goal.is_some()));
-        }
+}
+
+/// A figure's title, bold and centred at `at` (the top of its text).
+fn draw_title(list: &mut DrawList, title: &str, at: [f32; 2], m: &Metrics) {
+    let mut t = TextItem::new(title, at, m.title_font, HAlign::Center, VAlign::Top);
+    t.bold = true;
+    list.texts.push(t);
+}
+
+/// The field legend's rows, for the layers that show: paths, start and goal, the raster's
+/// swatches, then one row per distinct marker label.
+fn field_legend_entries(fig: &FieldFigure, layers: Layers) -> Vec<LegendEntry> {
+    let mut entries: Vec<LegendEntry> = Vec::new();
+    if layers.contains(Layer::Paths) {
         entries.extend(
-            fig.swatches
+            fig.paths
                 .iter()
-                .map(|(label, color)| LegendEntry::marker(label, MarkerShape::Square, *color, INK)),
+                .map(|p| LegendEntry::line(&p.label, p.color)),
         );
-        if layers.contains(Layer::Markers) {
-            for marker in &fig.markers {
-                if !entries.iter().any(|e| e.label == marker.label) {
-                    let (shape, color) = marker.kind.look();
-                    entries.push(LegendEntry::marker(&marker.label, shape, color, INK));
-                }
+    }
+    if layers.contains(Layer::Endpoints) {
+        entries.extend(endpoint_entries(fig.start.is_some(), fig.goal.is_some()));
+    }
+    entries.extend(
+        fig.swatches
+            .iter()
+            .map(|(label, color)| LegendEntry::marker(label, MarkerShape::Square, *color, INK)),
+    );
+    if layers.contains(Layer::Markers) {
+        for marker in &fig.markers {
+            if !entries.iter().any(|e| e.label == marker.label) {
+                let (shape, color) = marker.kind.look();
+                entries.push(LegendEntry::marker(&marker.label, shape, color, INK));
             }
         }
-        let mut occupied: Vec<[f32; 2]> = fig
-            .paths
-            .iter()
-            .flat_map(|p| p.points.iter().map(|&q| to_px.map(q)))
-            .collect();
-        occupied.extend(
-            fig.start
-                .iter()
-                .chain(fig.goal.iter())
-                .map(|&p| to_px.map(p)),
-        );
-        occupied.extend(fig.obstacles.iter().map(|o| to_px.map(o.centroid())));
-        occupied.extend(fig.markers.iter().map(|mk| to_px.map(mk.position)));
-        draw_legend(&mut list, &entries, &layout.plot, &m, &occupied);
     }
-    Ok(list)
+    entries
+}
+
+/// The pixels of what the legend should not hide: the paths' points, the start and goal, the
+/// obstacles' centroids and the markers (whether or not their layers show).
+fn field_occupied(fig: &FieldFigure, to_px: &WorldToPixel) -> Vec<[f32; 2]> {
+    let mut occupied: Vec<[f32; 2]> = fig
+        .paths
+        .iter()
+        .flat_map(|p| p.points.iter().map(|&q| to_px.map(q)))
+        .collect();
+    occupied.extend(
+        fig.start
+            .iter()
+            .chain(fig.goal.iter())
+            .map(|&p| to_px.map(p)),
+    );
+    occupied.extend(fig.obstacles.iter().map(|o| to_px.map(o.centroid())));
+    occupied.extend(fig.markers.iter().map(|mk| to_px.map(mk.position)));
+    occupied
 }
 
 /// About one tick per five label heights of `side` pixels.
