@@ -43,6 +43,7 @@ pub enum MarkerKind {
 }
 
 impl MarkerKind {
+    /// The marker's shape and fill, shared by the figures and their legends so they agree.
     pub(super) fn look(self) -> (MarkerShape, Rgba) {
         match self {
             MarkerKind::Trap => (MarkerShape::Cross, rgb8(0xe4, 0x1a, 0x1c)),
@@ -596,6 +597,8 @@ fn tick_target(side: u32, m: &Metrics) -> usize {
     ((side as f32 * 0.75) / (m.font * 5.0)).clamp(3.0, 10.0) as usize
 }
 
+/// Each obstacle's influence boundary (ρ0) as a dashed ring, then every body over the rings:
+/// points as dots, circles and polygons filled.
 fn draw_obstacles(
     list: &mut DrawList,
     obstacles: &[Obstacle],
@@ -685,6 +688,7 @@ pub(super) fn endpoint_entries(start: bool, goal: bool) -> Vec<LegendEntry> {
         .collect()
 }
 
+/// The plot's frame, ticks and tick labels on the bottom and left, and the axis titles.
 fn draw_axes(
     list: &mut DrawList,
     plot: &Rect,
@@ -767,6 +771,8 @@ fn axis_labels(
     list.texts.push(y);
 }
 
+/// The colorbar's frame, ticks and labels on its right, and its title turned to read upwards
+/// beside them (the gradient itself is a heatmap quad).
 fn draw_colorbar(
     list: &mut DrawList,
     bar: &Rect,
@@ -823,12 +829,14 @@ enum LegendSymbol {
 }
 
 impl LegendEntry {
+    /// A row whose symbol is a line sample, as for a path or a series.
     pub(super) fn line(label: &str, color: Rgba) -> LegendEntry {
         LegendEntry {
             label: label.to_string(),
             symbol: LegendSymbol::Line(color),
         }
     }
+    /// A row whose symbol is a marker (or a swatch) of `shape`, `color` and `outline`.
     pub(super) fn marker(
         label: &str,
         shape: MarkerShape,
@@ -853,17 +861,59 @@ pub(super) fn draw_legend(
     if entries.is_empty() {
         return;
     }
+    let look = LegendLook::new(m);
+    let frame = legend_frame(entries, plot, m, occupied, &look);
+    list.rect(
+        frame,
+        [1.0, 1.0, 1.0, 0.88],
+        m.line,
+        [0.5, 0.5, 0.5, 1.0],
+        0.4 * m.pad,
+    );
+    for (i, e) in entries.iter().enumerate() {
+        let cy = frame.y + 0.7 * m.pad + (i as f32 + 0.5) * look.row;
+        draw_legend_row(list, e, [frame.x + m.pad, cy], m, &look);
+    }
+}
+
+/// A legend's sizes, all from the figure's font size: its text, the height of a row and the
+/// length of a row's symbol sample.
+struct LegendLook {
+    size: f32,
+    row: f32,
+    sample: f32,
+}
+
+impl LegendLook {
+    /// The sizes for a figure of metrics `m`: text at 0.9 of its font size, the rest from that.
+    fn new(m: &Metrics) -> LegendLook {
+        let size = 0.9 * m.font;
+        LegendLook {
+            size,
+            row: 1.45 * size,
+            sample: 2.2 * size,
+        }
+    }
+}
+
+/// The legend's box: as wide as a sample and the widest label, as tall as its rows, in the
+/// plot corner (top right, top left, bottom right, bottom left, the first on a tie) holding
+/// the fewest `occupied` points.
+fn legend_frame(
+    entries: &[LegendEntry],
+    plot: &Rect,
+    m: &Metrics,
+    occupied: &[[f32; 2]],
+    look: &LegendLook,
+) -> Rect {
     let fonts = Fonts::get();
-    let size = 0.9 * m.font;
-    let row = 1.45 * size;
-    let sample = 2.2 * size;
     let text_w = entries
         .iter()
-        .map(|e| fonts.width(&e.label, size, false))
+        .map(|e| fonts.width(&e.label, look.size, false))
         .fold(0.0, f32::max);
     let (w, h) = (
-        m.pad * 2.0 + sample + 0.6 * m.pad + text_w,
-        m.pad * 1.4 + row * entries.len() as f32,
+        m.pad * 2.0 + look.sample + 0.6 * m.pad + text_w,
+        m.pad * 1.4 + look.row * entries.len() as f32,
     );
     let inset = m.pad;
     let corners = [
@@ -883,40 +933,45 @@ pub(super) fn draw_legend(
         .copied()
         .min_by_key(covered)
         .unwrap_or(corners[0]);
-    let frame = Rect { x, y, w, h };
-    list.rect(
-        frame,
-        [1.0, 1.0, 1.0, 0.88],
-        m.line,
-        [0.5, 0.5, 0.5, 1.0],
-        0.4 * m.pad,
-    );
-    for (i, e) in entries.iter().enumerate() {
-        let cy = y + 0.7 * m.pad + (i as f32 + 0.5) * row;
-        let x0 = x + m.pad;
-        match e.symbol {
-            LegendSymbol::Line(color) => {
-                list.segment(
-                    [x0, cy],
-                    [x0 + sample, cy],
-                    2.6 * m.line + 2.0 * m.line,
-                    HALO,
-                    true,
-                );
-                list.segment([x0, cy], [x0 + sample, cy], 2.6 * m.line, color, true);
-            }
-            LegendSymbol::Marker(shape, color, outline) => {
-                list.marker(shape, [x0 + 0.5 * sample, cy], 0.8 * size, color, outline)
-            }
+    Rect { x, y, w, h }
+}
+
+/// One legend row with its left edge at `at[0]` and its middle at `at[1]`: the entry's line
+/// sample (haloed like a path) or marker, then its label.
+fn draw_legend_row(
+    list: &mut DrawList,
+    e: &LegendEntry,
+    at: [f32; 2],
+    m: &Metrics,
+    look: &LegendLook,
+) {
+    let ([x0, cy], sample) = (at, look.sample);
+    match e.symbol {
+        LegendSymbol::Line(color) => {
+            list.segment(
+                [x0, cy],
+                [x0 + sample, cy],
+                2.6 * m.line + 2.0 * m.line,
+                HALO,
+                true,
+            );
+            list.segment([x0, cy], [x0 + sample, cy], 2.6 * m.line, color, true);
         }
-        list.texts.push(TextItem::new(
-            &e.label,
-            [x0 + sample + 0.6 * m.pad, cy],
-            size,
-            HAlign::Left,
-            VAlign::Middle,
-        ));
+        LegendSymbol::Marker(shape, color, outline) => list.marker(
+            shape,
+            [x0 + 0.5 * sample, cy],
+            0.8 * look.size,
+            color,
+            outline,
+        ),
     }
+    list.texts.push(TextItem::new(
+        &e.label,
+        [x0 + sample + 0.6 * m.pad, cy],
+        look.size,
+        HAlign::Left,
+        VAlign::Middle,
+    ));
 }
 
 /// A chart of named polylines over x and y.
@@ -937,6 +992,49 @@ pub fn chart_draw_list(
     width: u32,
     height: u32,
 ) -> Result<DrawList, RenderError> {
+    let (min, max) = chart_extent(chart)?;
+    let m = Metrics::for_size(width, height);
+    let x_ticks = linear_ticks(min.x, max.x, tick_target(width, &m));
+    let y_ticks = linear_ticks(min.y, max.y, tick_target(height, &m));
+    let frame = Frame {
+        title: (!chart.title.is_empty()).then_some(chart.title.as_str()),
+        x_label: Some(&chart.x_label),
+        y_label: Some(&chart.y_label),
+        x_ticks: &x_ticks,
+        y_ticks: &y_ticks,
+        colorbar: None,
+        aspect: None,
+    };
+    let layout = PlotLayout::compute(width, height, &m, &frame);
+    let plot = layout.plot;
+    let to_px = WorldToPixel {
+        world_min: min,
+        world_max: max,
+        rect: plot,
+    };
+    let mut list = DrawList::new(width, height);
+    draw_chart_grid(&mut list, &to_px, &x_ticks, &y_ticks, &m);
+    let (entries, occupied) = draw_series(&mut list, chart, &to_px, &m);
+    draw_axes(
+        &mut list,
+        &plot,
+        &m,
+        &to_px,
+        &x_ticks,
+        &y_ticks,
+        (&chart.x_label, &chart.y_label),
+    );
+    if let Some(title) = frame.title {
+        draw_title(&mut list, title, layout.title_at, &m);
+    }
+    draw_legend(&mut list, &entries, &plot, &m, &occupied);
+    Ok(list)
+}
+
+/// The chart's world rectangle: x fitted to the points, y the chart's range or the points'
+/// with 5% to spare above and below. An empty extent spans 0..1 and a single value one unit
+/// about it, so every chart has a scale. Non-finite points and a bad y range are refused.
+fn chart_extent(chart: &LineChart) -> Result<(DVec2, DVec2), RenderError> {
     let points = || chart.series.iter().flat_map(|(_, p)| p.iter().copied());
     if points().any(|(x, y)| !x.is_finite() || !y.is_finite()) {
         return Err(RenderError::BadInput(
@@ -963,36 +1061,38 @@ pub fn chart_draw_list(
             (a - pad, b + pad)
         }
     };
-    let m = Metrics::for_size(width, height);
-    let x_ticks = linear_ticks(x0, x1, tick_target(width, &m));
-    let y_ticks = linear_ticks(y0, y1, tick_target(height, &m));
-    let frame = Frame {
-        title: (!chart.title.is_empty()).then_some(chart.title.as_str()),
-        x_label: Some(&chart.x_label),
-        y_label: Some(&chart.y_label),
-        x_ticks: &x_ticks,
-        y_ticks: &y_ticks,
-        colorbar: None,
-        aspect: None,
-    };
-    let layout = PlotLayout::compute(width, height, &m, &frame);
-    let plot = layout.plot;
-    let to_px = WorldToPixel {
-        world_min: DVec2::new(x0, y0),
-        world_max: DVec2::new(x1, y1),
-        rect: plot,
-    };
-    let mut list = DrawList::new(width, height);
+    Ok((DVec2::new(x0, y0), DVec2::new(x1, y1)))
+}
 
+/// Faint grid lines across the plot at every tick, under the series.
+fn draw_chart_grid(
+    list: &mut DrawList,
+    to_px: &WorldToPixel,
+    x_ticks: &[Tick],
+    y_ticks: &[Tick],
+    m: &Metrics,
+) {
+    let plot = to_px.rect;
     let grid_ink = [0.0, 0.0, 0.0, 0.1];
-    for t in &x_ticks {
-        let x = to_px.map(DVec2::new(t.at, y0))[0];
+    for t in x_ticks {
+        let x = to_px.map(DVec2::new(t.at, to_px.world_min.y))[0];
         list.segment([x, plot.y], [x, plot.bottom()], m.line, grid_ink, false);
     }
-    for t in &y_ticks {
-        let y = to_px.map(DVec2::new(x0, t.at))[1];
+    for t in y_ticks {
+        let y = to_px.map(DVec2::new(to_px.world_min.x, t.at))[1];
         list.segment([plot.x, y], [plot.right(), y], m.line, grid_ink, false);
     }
+}
+
+/// Each series in its colour: its segments clipped to the plot, and a dot at each point inside
+/// it. Returns the legend's entries and every point's pixel, for placing the legend.
+fn draw_series(
+    list: &mut DrawList,
+    chart: &LineChart,
+    to_px: &WorldToPixel,
+    m: &Metrics,
+) -> (Vec<LegendEntry>, Vec<[f32; 2]>) {
+    let plot = to_px.rect;
     let mut occupied = Vec::new();
     let mut entries = Vec::new();
     for (i, (name, data)) in chart.series.iter().enumerate() {
@@ -1012,30 +1112,10 @@ pub fn chart_draw_list(
         occupied.extend(pixels);
         entries.push(LegendEntry::line(name, color));
     }
-    draw_axes(
-        &mut list,
-        &plot,
-        &m,
-        &to_px,
-        &x_ticks,
-        &y_ticks,
-        (&chart.x_label, &chart.y_label),
-    );
-    if let Some(title) = frame.title {
-        let mut t = TextItem::new(
-            title,
-            layout.title_at,
-            m.title_font,
-            HAlign::Center,
-            VAlign::Top,
-        );
-        t.bold = true;
-        list.texts.push(t);
-    }
-    draw_legend(&mut list, &entries, &plot, &m, &occupied);
-    Ok(list)
+    (entries, occupied)
 }
 
+/// Whether pixel `p` lies in `r`, give or take half a pixel (so points on the frame count).
 fn inside(p: &[f32; 2], r: &Rect) -> bool {
     p[0] >= r.x - 0.5 && p[0] <= r.right() + 0.5 && p[1] >= r.y - 0.5 && p[1] <= r.bottom() + 0.5
 }
