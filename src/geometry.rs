@@ -2,7 +2,8 @@
 //!
 //! The repulsive law needs ρ (distance to the body's boundary) and ∇ρ (the unit direction away
 //! from the body). Both are computed here once per shape; `shaders/model.wgsl` mirrors these
-//! functions line for line.
+//! functions line for line. [`influence_outline`], the curve ρ = ρ0 that figures draw, is
+//! CPU-only.
 
 use glam::DVec2;
 
@@ -81,6 +82,49 @@ fn polygon(vertices: &[DVec2], q: DVec2) -> (f64, DVec2) {
     }
 }
 
+/// The closed curve at distance `rho0` (an obstacle's influence distance ρ0) from the body's
+/// boundary: a circle, or for a convex polygon its edges pushed out by ρ0 joined by arcs about
+/// the vertices. Figures draw it as the ring where the repulsion starts; it lives here because it
+/// is the level set ρ = ρ0 of [`signed_distance`], not anything about drawing.
+pub fn influence_outline(shape: &Shape, rho0: f64) -> Vec<DVec2> {
+    const ARC_STEPS: usize = 96;
+    let circle = |c: DVec2, r: f64| -> Vec<DVec2> {
+        (0..=ARC_STEPS * 2)
+            .map(|k| {
+                c + r * DVec2::from_angle(k as f64 * std::f64::consts::TAU / (ARC_STEPS * 2) as f64)
+            })
+            .collect()
+    };
+    match shape {
+        Shape::Point { center } => circle(*center, rho0),
+        Shape::Circle { center, radius } => circle(*center, radius + rho0),
+        Shape::Polygon { vertices } => {
+            let n = vertices.len();
+            // Counter-clockwise vertices: the outward normal of edge a→b is (b − a) turned clockwise.
+            let normal = |i: usize| {
+                let e = vertices[(i + 1) % n] - vertices[i];
+                DVec2::new(e.y, -e.x).normalize_or_zero()
+            };
+            let mut points = Vec::new();
+            for (i, &vertex) in vertices.iter().enumerate() {
+                let (n0, n1) = (normal((i + n - 1) % n), normal(i));
+                let (a0, mut a1) = (n0.to_angle(), n1.to_angle());
+                if a1 < a0 {
+                    a1 += std::f64::consts::TAU;
+                }
+                let steps = ((a1 - a0) / std::f64::consts::TAU * ARC_STEPS as f64)
+                    .ceil()
+                    .max(1.0) as usize;
+                points.extend((0..=steps).map(|k| {
+                    vertex + rho0 * DVec2::from_angle(a0 + (a1 - a0) * k as f64 / steps as f64)
+                }));
+            }
+            points.push(points[0]);
+            points
+        }
+    }
+}
+
 /// Checks that the vertices form a convex polygon with positive area and returns them in
 /// counter-clockwise order. The error is a sentence for the scene validator.
 pub fn convex_ccw(vertices: &[DVec2]) -> Result<Vec<DVec2>, String> {
@@ -147,6 +191,17 @@ mod tests {
         assert!((n - DVec2::new(1.0, 1.0).normalize()).length() < 1e-12);
         let (d, n) = distance_and_normal(&square(), DVec2::new(1.0, 0.5));
         assert!((d + 0.5).abs() < 1e-12 && (n + DVec2::Y).length() < 1e-12);
+    }
+
+    #[test]
+    fn influence_outline_of_a_square_keeps_its_distance() {
+        let square = Shape::Polygon {
+            vertices: vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y],
+        };
+        for p in influence_outline(&square, 0.5) {
+            let d = signed_distance(&square, p);
+            assert!((d - 0.5).abs() < 1e-3, "{p} is {d} from the square");
+        }
     }
 
     #[test]

@@ -13,7 +13,7 @@ use super::layout::{
 use super::style::{rgb8, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style};
 use super::text::{Fonts, HAlign, TextItem, VAlign};
 use super::RenderError;
-use crate::geometry::signed_distance;
+use crate::geometry::{influence_outline, signed_distance};
 use crate::grid::FieldGrid;
 use crate::scene::{Obstacle, Shape};
 
@@ -609,7 +609,7 @@ fn draw_obstacles(
     let ring = [ring_ink[0], ring_ink[1], ring_ink[2], 0.85];
     let (dash, gap) = (3.0 * m.line + 3.0, 2.0 * m.line + 2.0);
     for o in obstacles {
-        let outline = influence_outline(o);
+        let outline = influence_outline(&o.shape, o.rho0);
         let points: Vec<[f32; 2]> = outline.iter().map(|&p| to_px.map(p)).collect();
         list.dashed_polyline(&points, m.line, ring, dash, gap);
     }
@@ -634,47 +634,6 @@ fn draw_obstacles(
                 let points: Vec<[f32; 2]> = vertices.iter().map(|&v| to_px.map(v)).collect();
                 list.convex_polygon(&points, BODY);
             }
-        }
-    }
-}
-
-/// The closed curve at distance ρ0 from the obstacle's body: a circle, or for a convex polygon
-/// its edges pushed out by ρ0 joined by arcs about the vertices.
-fn influence_outline(o: &Obstacle) -> Vec<DVec2> {
-    const ARC_STEPS: usize = 96;
-    let circle = |c: DVec2, r: f64| -> Vec<DVec2> {
-        (0..=ARC_STEPS * 2)
-            .map(|k| {
-                c + r * DVec2::from_angle(k as f64 * std::f64::consts::TAU / (ARC_STEPS * 2) as f64)
-            })
-            .collect()
-    };
-    match &o.shape {
-        Shape::Point { center } => circle(*center, o.rho0),
-        Shape::Circle { center, radius } => circle(*center, radius + o.rho0),
-        Shape::Polygon { vertices } => {
-            let n = vertices.len();
-            // Counter-clockwise vertices: the outward normal of edge a→b is (b − a) turned clockwise.
-            let normal = |i: usize| {
-                let e = vertices[(i + 1) % n] - vertices[i];
-                DVec2::new(e.y, -e.x).normalize_or_zero()
-            };
-            let mut points = Vec::new();
-            for (i, &vertex) in vertices.iter().enumerate() {
-                let (n0, n1) = (normal((i + n - 1) % n), normal(i));
-                let (a0, mut a1) = (n0.to_angle(), n1.to_angle());
-                if a1 < a0 {
-                    a1 += std::f64::consts::TAU;
-                }
-                let steps = ((a1 - a0) / std::f64::consts::TAU * ARC_STEPS as f64)
-                    .ceil()
-                    .max(1.0) as usize;
-                points.extend((0..=steps).map(|k| {
-                    vertex + o.rho0 * DVec2::from_angle(a0 + (a1 - a0) * k as f64 / steps as f64)
-                }));
-            }
-            points.push(points[0]);
-            points
         }
     }
 }
@@ -1207,21 +1166,6 @@ mod tests {
             },
         );
         assert!(r.high > r.low);
-    }
-
-    #[test]
-    fn influence_outline_of_a_square_keeps_its_distance() {
-        let square = Obstacle {
-            shape: Shape::Polygon {
-                vertices: vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y],
-            },
-            rho0: 0.5,
-            rho0_overridden: true,
-        };
-        for p in influence_outline(&square) {
-            let d = signed_distance(&square.shape, p);
-            assert!((d - 0.5).abs() < 1e-3, "{p} is {d} from the square");
-        }
     }
 
     #[test]
