@@ -40,9 +40,11 @@ pub struct ScriptError {
 }
 
 /// Parses a script; events are returned in file order, which must also be time order.
+///
+/// This walks the lines and owns the error's place (source and line number); the helpers below
+/// read one line's parts and answer with just the message, so each reads on its own.
 pub fn parse(text: &str, source_name: &str) -> Result<Vec<TimedAction>, ScriptError> {
-    let mut actions = Vec::new();
-    let mut last_time = 0;
+    let mut actions: Vec<TimedAction> = Vec::new();
     for (index, raw) in text.lines().enumerate() {
         let fail = |message: String| ScriptError {
             source_name: source_name.to_string(),
@@ -54,76 +56,92 @@ pub fn parse(text: &str, source_name: &str) -> Result<Vec<TimedAction>, ScriptEr
             continue;
         }
         let words: Vec<&str> = line.split_whitespace().collect();
-        let at_ms: u64 = words[0]
-            .parse()
-            .map_err(|_| fail(format!("`{}` is not a time in milliseconds", words[0])))?;
-        if at_ms < last_time {
-            return Err(fail(format!(
-                "time {at_ms} ms comes before the previous event's {last_time} ms"
-            )));
-        }
-        last_time = at_ms;
+        let last_time = actions.last().map_or(0, |previous| previous.at_ms);
+        let at_ms = parse_time(words[0], last_time).map_err(fail)?;
         let event = *words
             .get(1)
             .ok_or_else(|| fail("missing the event after the time".into()))?;
-        let args = &words[2..];
-        let numbers = |count: usize| -> Result<Vec<f64>, ScriptError> {
-            if args.len() != count {
-                return Err(fail(format!(
-                    "`{event}` takes {count} numbers, got {}",
-                    args.len()
-                )));
-            }
-            args.iter()
-                .map(|a| {
-                    a.parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| fail(format!("`{a}` is not a number")))
-                })
-                .collect()
-        };
-        let action = match event {
-            "move" => {
-                let v = numbers(2)?;
-                Action::Move(DVec2::new(v[0], v[1]))
-            }
-            "press" => match args {
-                [] => Action::Press { modifier: false },
-                ["mod"] => Action::Press { modifier: true },
-                _ => return Err(fail("`press` takes nothing or `mod`".into())),
-            },
-            "release" => {
-                numbers(0)?;
-                Action::Release
-            }
-            "drag" => {
-                let v = numbers(4)?;
-                Action::Drag {
-                    from: DVec2::new(v[0], v[1]),
-                    to: DVec2::new(v[2], v[3]),
-                }
-            }
-            "wheel" => Action::Wheel(numbers(1)?[0]),
-            "key" => match args {
-                ["delete"] => Action::Delete,
-                ["escape"] => Action::Escape,
-                [k] if k.chars().count() == 1 => Action::Key(k.chars().next().expect("one char")),
-                _ => {
-                    return Err(fail(
-                        "`key` takes one character, `delete` or `escape`".into(),
-                    ))
-                }
-            },
-            other => {
-                return Err(fail(format!(
-                    "unknown event `{other}` (expected move, press, release, drag, key or wheel)"
-                )))
-            }
-        };
+        let action = parse_action(event, &words[2..]).map_err(fail)?;
         actions.push(TimedAction { at_ms, action });
     }
     Ok(actions)
+}
+
+/// A line's leading time in milliseconds, which may not come before the previous event's
+/// `last_time`: a script plays in file order, so an earlier time could not be honoured.
+fn parse_time(word: &str, last_time: u64) -> Result<u64, String> {
+    let at_ms: u64 = word
+        .parse()
+        .map_err(|_| format!("`{word}` is not a time in milliseconds"))?;
+    if at_ms < last_time {
+        return Err(format!(
+            "time {at_ms} ms comes before the previous event's {last_time} ms"
+        ));
+    }
+    Ok(at_ms)
+}
+
+/// One event from its name and the words after it; the error names what the event takes.
+fn parse_action(event: &str, args: &[&str]) -> Result<Action, String> {
+    let action = match event {
+        "move" => {
+            let v = numbers(event, args, 2)?;
+            Action::Move(DVec2::new(v[0], v[1]))
+        }
+        "press" => match args {
+            [] => Action::Press { modifier: false },
+            ["mod"] => Action::Press { modifier: true },
+            _ => return Err("`press` takes nothing or `mod`".into()),
+        },
+        "release" => {
+            numbers(event, args, 0)?;
+            Action::Release
+        }
+        "drag" => {
+            let v = numbers(event, args, 4)?;
+            Action::Drag {
+                from: DVec2::new(v[0], v[1]),
+                to: DVec2::new(v[2], v[3]),
+            }
+        }
+        "wheel" => Action::Wheel(numbers(event, args, 1)?[0]),
+        "key" => parse_key(args)?,
+        other => {
+            return Err(format!(
+                "unknown event `{other}` (expected move, press, release, drag, key or wheel)"
+            ))
+        }
+    };
+    Ok(action)
+}
+
+/// `key`'s argument: one character, or the name of a key that has no character of its own.
+fn parse_key(args: &[&str]) -> Result<Action, String> {
+    match args {
+        ["delete"] => Ok(Action::Delete),
+        ["escape"] => Ok(Action::Escape),
+        [k] if k.chars().count() == 1 => Ok(Action::Key(k.chars().next().expect("one char"))),
+        _ => Err("`key` takes one character, `delete` or `escape`".into()),
+    }
+}
+
+/// Exactly `count` finite numbers for `event`; NaN and infinities are refused, as no position or
+/// wheel step can be one.
+fn numbers(event: &str, args: &[&str], count: usize) -> Result<Vec<f64>, String> {
+    if args.len() != count {
+        return Err(format!(
+            "`{event}` takes {count} numbers, got {}",
+            args.len()
+        ));
+    }
+    args.iter()
+        .map(|a| {
+            a.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("`{a}` is not a number"))
+        })
+        .collect()
 }
 
 #[cfg(test)]
