@@ -99,7 +99,9 @@ const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x2];
 
 impl SurfacePass {
-    /// Pipelines for [`offscreen::FORMAT`] targets.
+    /// Pipelines for [`offscreen::FORMAT`] targets: the shader, the camera's bind group layout,
+    /// and the mesh and line pipelines, which differ only in entry points, vertex buffer and
+    /// whether they write depth (see `depth_tested_pipeline`).
     pub fn new(device: &wgpu::Device) -> SurfacePass {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface"),
@@ -114,44 +116,10 @@ impl SurfacePass {
             bind_group_layouts: &[Some(&camera_layout)],
             immediate_size: 0,
         });
-        let pipeline =
-            |label: &str, entry: &str, buffer: wgpu::VertexBufferLayout, writes_depth| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some(&format!("vs_{entry}")),
-                        compilation_options: Default::default(),
-                        buffers: &[Some(buffer)],
-                    },
-                    primitive: wgpu::PrimitiveState::default(),
-                    depth_stencil: Some(wgpu::DepthStencilState {
-                        format: DEPTH_FORMAT,
-                        depth_write_enabled: Some(writes_depth),
-                        depth_compare: Some(wgpu::CompareFunction::Less),
-                        stencil: wgpu::StencilState::default(),
-                        bias: wgpu::DepthBiasState::default(),
-                    }),
-                    multisample: wgpu::MultisampleState {
-                        count: SAMPLES,
-                        ..Default::default()
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some(&format!("fs_{entry}")),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: offscreen::FORMAT,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            };
-        let mesh = pipeline(
+        let mesh = depth_tested_pipeline(
+            device,
+            &layout,
+            &module,
             "surface mesh",
             "mesh",
             wgpu::VertexBufferLayout {
@@ -161,7 +129,10 @@ impl SurfacePass {
             },
             true,
         );
-        let lines = pipeline(
+        let lines = depth_tested_pipeline(
+            device,
+            &layout,
+            &module,
             "surface lines",
             "line",
             wgpu::VertexBufferLayout {
@@ -305,6 +276,55 @@ impl SurfacePass {
             pass.draw(0..6, 0..*count);
         }
     }
+}
+
+/// One of the two surface pipelines: `vs_{entry}` and `fs_{entry}` of shaders/surface.wgsl drawn
+/// into a [`SAMPLES`]-times multisampled [`offscreen::FORMAT`] target, depth-tested against
+/// [`DEPTH_FORMAT`] and depth-writing only if `writes_depth`. Mesh and lines share everything
+/// else, so it is said once here.
+fn depth_tested_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    label: &str,
+    entry: &str,
+    buffer: wgpu::VertexBufferLayout,
+    writes_depth: bool,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(&format!("vs_{entry}")),
+            compilation_options: Default::default(),
+            buffers: &[Some(buffer)],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(writes_depth),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: SAMPLES,
+            ..Default::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(&format!("fs_{entry}")),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: offscreen::FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 impl SurfaceTargets {
