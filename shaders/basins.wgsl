@@ -30,6 +30,8 @@ struct CellResult {
 @group(0) @binding(4) var<uniform> run: Run;
 @group(0) @binding(5) var<storage, read_write> results: array<CellResult>;
 
+// Outcome codes, named as Outcome::name in capitals: src/gpu/mirror.rs declares the same and
+// its test checks them.
 const REACHED: u32 = 0u;
 const TRAPPED: u32 = 1u;
 const COLLIDED: u32 = 2u;

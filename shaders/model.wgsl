@@ -57,14 +57,19 @@ struct Obstacle {
 // Bin b's obstacles are bins[bins[b] .. bins[b + 1]] (offsets first, then the indices).
 @group(0) @binding(3) var<storage, read> bins: array<u32>;
 
+// Codes shared with the host: src/gpu/mirror.rs declares each under the same name, and its
+// test checks the two agree. Keep them in step.
 const SHAPE_POINT: u32 = 0u;
+const SHAPE_CIRCLE: u32 = 1u;
 const SHAPE_POLYGON: u32 = 2u;
 
 const LAW_QUADRATIC: u32 = 0u;
 const LAW_CONIC: u32 = 1u;
+const LAW_HYBRID: u32 = 2u;
 
 const MODE_CONVENTIONAL: u32 = 0u;
 const MODE_VORTEX: u32 = 1u;
+const MODE_HYBRID: u32 = 2u;
 
 const DIRECTION_CW: u32 = 0u;
 const DIRECTION_CCW: u32 = 1u;

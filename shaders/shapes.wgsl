@@ -13,6 +13,7 @@ struct Shape {
     @location(7) stroke: vec4<f32>,
 }
 
+// Kinds and flags, as src/render/draw_list.rs declares them (checked by shape_pass.rs's test).
 const SEGMENT: u32 = 0u;
 const CIRCLE: u32 = 1u;
 const TRIANGLE: u32 = 2u;

@@ -74,10 +74,10 @@ pub struct PlanResult {
     pub path: Vec<DVec2>,
 }
 
-/// A stall: net displacement over the window below this many steps.
-const STALL_DISPLACEMENT_IN_STEPS: f64 = 2.0;
-/// |F_t| this small relative to |F_a| counts as a vanished force.
-const VANISHED_FORCE: f64 = 1e-9;
+/// A stall: net displacement over the window below this many steps (mirrored in basins.wgsl).
+pub const STALL_DISPLACEMENT_IN_STEPS: f64 = 2.0;
+/// |F_t| this small relative to |F_a| counts as a vanished force (mirrored in basins.wgsl).
+pub const VANISHED_FORCE: f64 = 1e-9;
 
 /// Traces the path for the scene's mode and direction.
 pub fn plan(scene: &Scene) -> PlanResult {

@@ -8,6 +8,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, Vec2};
 
+use super::kernel::{self, encode_band, row_bands, Band, KernelBindings};
+use super::mirror;
 use super::model::{self, PipelineCache, SceneData, Variant};
 use super::{GpuContext, GpuError};
 use crate::basins::BasinMap;
@@ -17,8 +19,6 @@ use crate::scene::{Direction, Scene};
 
 pub const SHADER: &str = include_str!("../../shaders/basins.wgsl");
 
-/// `@workgroup_size(8, 8)` in basins.wgsl.
-const WORKGROUP: u32 = 8;
 /// Largest stall window the shader's ring of positions holds (`RING` − 1 in basins.wgsl).
 pub const MAX_STALL_WINDOW: usize = 63;
 /// Most obstacles whose `auto` vortex signs the shader can latch (`LATCH_WORDS` · 32).
@@ -80,99 +80,32 @@ impl BasinPipeline {
     ) -> Result<BasinMap, GpuError> {
         check_supported(scene)?;
         let device = &ctx.device;
-        let limits = device.limits();
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
-        let largest = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        if bytes > largest {
-            return Err(GpuError::TooLarge(format!(
-                "a basin map of {}x{} cells needs {bytes} bytes of results, more than one \
-                 binding holds ({largest}); use a smaller --size",
-                spec.width, spec.height
-            )));
-        }
-        if spec.width.div_ceil(WORKGROUP) > limits.max_compute_workgroups_per_dimension {
-            return Err(GpuError::TooLarge(format!(
-                "{} columns need more workgroups than one dispatch allows",
-                spec.width
-            )));
-        }
+        check_fits(spec, bytes, &device.limits())?;
         let data = SceneData::new(scene, &spec.bounds)?;
         let pipeline = self.pipelines.get(device, "basins", Variant::of(scene));
-        let planner = &scene.planner;
-        let band = (CELLS_PER_SUBMISSION / spec.width).max(1);
-        let runs: Vec<GpuRun> = (0..spec.height.div_ceil(band))
-            .map(|b| {
-                let row0 = b * band;
-                GpuRun {
-                    grid_min: data.relative(spec.bounds.min),
-                    cell: spec.cell_size().as_vec2().to_array(),
-                    width: spec.width,
-                    rows: band.min(spec.height - row0),
-                    row0,
-                    max_iterations: planner.max_iterations as u32,
-                    stall_window: planner.stall_window as u32,
-                    step: planner.step as f32,
-                    goal_tolerance: planner.goal_tolerance as f32,
-                    _pad: 0,
-                }
-            })
-            .collect();
+        let runs = band_runs(scene, spec, &data);
         let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
         let scene_buffers = data.upload(device)?;
-        let results = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("basin results"),
-            size: bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let staging = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("basin staging"),
-            size: bytes,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let [s0, s1, s2, s3] = model::scene_bind_entries(&scene_buffers);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("basins"),
-            layout: &self.layout,
-            entries: &[
-                s0,
-                s1,
-                s2,
-                s3,
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: &run_uniforms,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(size_of::<GpuRun>() as u64),
-                    }),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: results.as_entire_binding(),
-                },
-            ],
-        });
+        let results = kernel::output_buffer(device, "basin results", bytes);
+        let staging = kernel::staging_buffer(device, "basin staging", bytes);
+        let bindings = KernelBindings {
+            scene: &scene_buffers,
+            bands: &run_uniforms,
+            band_size: size_of::<GpuRun>(),
+            output: &results,
+        };
+        let bind_group = kernel::bind_group(device, &self.layout, "basins", &bindings);
         for (b, run) in runs.iter().enumerate() {
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("basin band"),
-            });
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("basin band"),
-                    timestamp_writes: None,
-                });
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind_group, &[(b as u64 * stride) as u32]);
-                pass.dispatch_workgroups(
-                    spec.width.div_ceil(WORKGROUP),
-                    run.rows.div_ceil(WORKGROUP),
-                    1,
-                );
-            }
+            let band = Band {
+                label: "basin band",
+                pipeline: &pipeline,
+                bind_group: &bind_group,
+                offset: b as u64 * stride,
+                width: spec.width,
+                rows: run.rows,
+            };
+            let mut encoder = encode_band(device, &band);
             if b + 1 == runs.len() {
                 encoder.copy_buffer_to_buffer(&results, 0, &staging, 0, bytes);
             }
@@ -183,6 +116,41 @@ impl BasinPipeline {
         })?;
         Ok(to_basin_map(spec, data.origin, &cells))
     }
+}
+
+/// Refuses a map whose results exceed one binding, or whose rows one dispatch cannot cover.
+fn check_fits(spec: GridSpec, bytes: u64, limits: &wgpu::Limits) -> Result<(), GpuError> {
+    let largest = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    if bytes > largest {
+        return Err(GpuError::TooLarge(format!(
+            "a basin map of {}x{} cells needs {bytes} bytes of results, more than one \
+             binding holds ({largest}); use a smaller --size",
+            spec.width, spec.height
+        )));
+    }
+    kernel::check_columns(spec.width, limits)
+}
+
+/// One uniform per band of rows, each band at most [`CELLS_PER_SUBMISSION`] cells.
+fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData) -> Vec<GpuRun> {
+    let planner = &scene.planner;
+    let band = (CELLS_PER_SUBMISSION / spec.width).max(1);
+    row_bands(spec.height, band)
+        .map(|(row0, rows)| GpuRun {
+            grid_min: data.relative(spec.bounds.min),
+            cell: spec.cell_size().as_vec2().to_array(),
+            width: spec.width,
+            rows,
+            row0,
+            max_iterations: planner.max_iterations as u32,
+            stall_window: planner.stall_window as u32,
+            step: planner.step as f32,
+            goal_tolerance: planner.goal_tolerance as f32,
+            _pad: 0,
+        })
+        .collect()
 }
 
 /// What the shader cannot do, said before any work: a window longer than its ring, or more
@@ -217,16 +185,11 @@ fn to_basin_map(spec: GridSpec, origin: DVec2, cells: &[GpuCellResult]) -> Basin
     let cells = &cells[..spec.cells()];
     BasinMap {
         spec,
-        // The shader writes indices of Outcome::ALL; anything else would be a shader bug, and
-        // the last entry (iteration_limit) is the honest word for "did not finish".
+        // Anything but a finished outcome's code would be a shader bug, and iteration_limit is
+        // the honest word for "did not finish".
         outcomes: cells
             .iter()
-            .map(|c| {
-                Outcome::ALL
-                    .get(c.outcome as usize)
-                    .copied()
-                    .unwrap_or(Outcome::IterationLimit)
-            })
+            .map(|c| mirror::outcome_of(c.outcome).unwrap_or(Outcome::IterationLimit))
             .collect(),
         iterations: cells.iter().map(|c| c.iterations).collect(),
         ends: cells
@@ -239,7 +202,7 @@ fn to_basin_map(spec: GridSpec, origin: DVec2, cells: &[GpuCellResult]) -> Basin
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gpu::model::tests::{rust_layout, shader_layout, validated_module};
+    use crate::gpu::model::tests::{rust_layout, shader_layout, validated_module, wgsl_constant};
 
     #[test]
     fn shader_parses_validates_and_matches_the_rust_layout() {
@@ -265,17 +228,7 @@ mod tests {
             shader_layout(&module, "CellResult"),
             rust_layout!(GpuCellResult, end, outcome, iterations)
         );
-        let constant = |name: &str| {
-            module
-                .constants
-                .iter()
-                .find(|(_, c)| c.name.as_deref() == Some(name))
-                .map(|(_, c)| match module.global_expressions[c.init] {
-                    wgpu::naga::Expression::Literal(wgpu::naga::Literal::U32(v)) => v as usize,
-                    ref other => panic!("{name} is not a u32 literal: {other:?}"),
-                })
-                .unwrap_or_else(|| panic!("no constant {name} in basins.wgsl"))
-        };
+        let constant = |name: &str| wgsl_constant(&module, name) as usize;
         assert_eq!(constant("RING"), MAX_STALL_WINDOW + 1);
         assert_eq!(constant("LATCH_WORDS") * 32, MAX_LATCHED_OBSTACLES);
     }

@@ -9,6 +9,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
+use super::kernel::{self, encode_band, row_bands, Band, KernelBindings, WORKGROUP};
 use super::model::{self, PipelineCache, SceneData, Variant};
 use super::{GpuContext, GpuError};
 use crate::grid::{FieldGrid, GridSpec};
@@ -16,8 +17,6 @@ use crate::scene::Scene;
 
 pub const SHADER: &str = include_str!("../../shaders/field.wgsl");
 
-/// Workgroup size of both entry points (`@workgroup_size(8, 8)`).
-const WORKGROUP: u32 = 8;
 /// Bytes of one cell's output: (U_t, F_t.x, F_t.y, unused).
 const CELL_BYTES: u64 = 16;
 /// Largest output binding, whatever the adapter allows: bounds GPU memory to about
@@ -71,7 +70,6 @@ struct Slot {
 #[derive(Debug, Clone, Copy)]
 struct Tiling {
     rows: u32,
-    count: u32,
     /// Bytes of a full tile's output.
     tile_bytes: u64,
 }
@@ -124,17 +122,14 @@ impl FieldPipeline {
             .pipelines
             .get(device, kernel.entry_point(), Variant::of(scene));
 
-        let tiles: Vec<GpuTile> = (0..tiling.count)
-            .map(|t| {
-                let row0 = t * tiling.rows;
-                GpuTile {
-                    grid_min: data.relative(spec.bounds.min),
-                    cell: spec.cell_size().as_vec2().to_array(),
-                    width: spec.width,
-                    rows: tiling.rows.min(spec.height - row0),
-                    row0,
-                    _pad: 0,
-                }
+        let tiles: Vec<GpuTile> = row_bands(spec.height, tiling.rows)
+            .map(|(row0, rows)| GpuTile {
+                grid_min: data.relative(spec.bounds.min),
+                cell: spec.cell_size().as_vec2().to_array(),
+                width: spec.width,
+                rows,
+                row0,
+                _pad: 0,
             })
             .collect();
         let (tile_uniforms, stride) = model::dynamic_uniforms(device, "tiles", &tiles);
@@ -155,27 +150,21 @@ impl FieldPipeline {
 
         // Tile t runs in slot t % 2; the host reads tile t − 1 back while the GPU runs tile t.
         let mut pending: Option<(u32, &Slot)> = None;
-        for t in 0..tiling.count {
+        for (t, tile) in (0..).zip(&tiles) {
             let slot = &slots[t as usize % slots.len()];
-            let rows = tiles[t as usize].rows;
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("field tile"),
-            });
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("field tile"),
-                    timestamp_writes: None,
-                });
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &slot.bind_group, &[(t as u64 * stride) as u32]);
-                pass.dispatch_workgroups(
-                    spec.width.div_ceil(WORKGROUP),
-                    rows.div_ceil(WORKGROUP),
-                    1,
-                );
-            }
+            let mut encoder = encode_band(
+                device,
+                &Band {
+                    label: "field tile",
+                    pipeline: &pipeline,
+                    bind_group: &slot.bind_group,
+                    offset: t as u64 * stride,
+                    width: spec.width,
+                    rows: tile.rows,
+                },
+            );
             if let Some(staging) = &slot.staging {
-                let bytes = rows as u64 * spec.width as u64 * CELL_BYTES;
+                let bytes = tile.rows as u64 * spec.width as u64 * CELL_BYTES;
                 encoder.copy_buffer_to_buffer(&slot.output, 0, staging, 0, bytes);
             }
             ctx.queue.submit([encoder.finish()]);
@@ -200,43 +189,16 @@ impl FieldPipeline {
         scene_buffers: &[wgpu::Buffer; 4],
         tile_uniforms: &wgpu::Buffer,
     ) -> Slot {
-        let output = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("field cells"),
-            size: tiling.tile_bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let staging = staged.then(|| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("field staging"),
-                size: tiling.tile_bytes,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        });
-        let [s0, s1, s2, s3] = model::scene_bind_entries(scene_buffers);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("field"),
-            layout: &self.layout,
-            entries: &[
-                s0,
-                s1,
-                s2,
-                s3,
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: tile_uniforms,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(size_of::<GpuTile>() as u64),
-                    }),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: output.as_entire_binding(),
-                },
-            ],
-        });
+        let output = kernel::output_buffer(device, "field cells", tiling.tile_bytes);
+        let staging =
+            staged.then(|| kernel::staging_buffer(device, "field staging", tiling.tile_bytes));
+        let bindings = KernelBindings {
+            scene: scene_buffers,
+            bands: tile_uniforms,
+            band_size: size_of::<GpuTile>(),
+            output: &output,
+        };
+        let bind_group = kernel::bind_group(device, &self.layout, "field", &bindings);
         Slot {
             output,
             staging,
@@ -248,13 +210,8 @@ impl FieldPipeline {
 /// Bands of rows: as many as fit one output binding (and [`MAX_TILE_BYTES`]) and one dispatch.
 fn plan_tiles(spec: &GridSpec, limits: &wgpu::Limits) -> Result<Tiling, GpuError> {
     let row_bytes = spec.width as u64 * CELL_BYTES;
+    kernel::check_columns(spec.width, limits)?;
     let max_groups = limits.max_compute_workgroups_per_dimension;
-    if spec.width.div_ceil(WORKGROUP) > max_groups {
-        return Err(GpuError::TooLarge(format!(
-            "{} columns need more than {max_groups} workgroups in one dispatch",
-            spec.width
-        )));
-    }
     let binding = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
@@ -271,7 +228,6 @@ fn plan_tiles(spec: &GridSpec, limits: &wgpu::Limits) -> Result<Tiling, GpuError
         .min(spec.height);
     Ok(Tiling {
         rows,
-        count: spec.height.div_ceil(rows),
         tile_bytes: rows as u64 * row_bytes,
     })
 }
@@ -335,6 +291,7 @@ mod tests {
         let t = plan_tiles(&spec, &limits).unwrap();
         assert!(t.tile_bytes <= limits.max_storage_buffer_binding_size.min(MAX_TILE_BYTES));
         assert!(t.rows.div_ceil(WORKGROUP) <= limits.max_compute_workgroups_per_dimension);
-        assert!(t.rows * t.count >= spec.height && t.rows * (t.count - 1) < spec.height);
+        let covered: u32 = row_bands(spec.height, t.rows).map(|(_, rows)| rows).sum();
+        assert_eq!(covered, spec.height);
     }
 }

@@ -6,6 +6,8 @@ pub mod basins;
 pub mod bins;
 pub mod context;
 pub mod field;
+pub mod kernel;
+pub mod mirror;
 pub mod model;
 
 pub use basins::{basins_gpu, BasinPipeline};

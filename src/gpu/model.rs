@@ -12,8 +12,9 @@ use glam::DVec2;
 use wgpu::util::DeviceExt;
 
 use super::bins::BinGrid;
+use super::mirror;
 use super::GpuError;
-use crate::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Scene, Shape};
+use crate::scene::{Bounds, Scene, Shape};
 
 pub const MODEL_SHADER: &str = include_str!("../../shaders/model.wgsl");
 
@@ -65,21 +66,13 @@ pub struct Variant {
 impl Variant {
     pub fn of(scene: &Scene) -> Variant {
         Variant {
-            mode: match scene.field.mode {
-                FieldMode::Conventional => 0,
-                FieldMode::Vortex => 1,
-                FieldMode::Hybrid => 2,
-            },
-            law: match scene.gains.attractive {
-                AttractiveLaw::Quadratic => 0,
-                AttractiveLaw::Conic => 1,
-                AttractiveLaw::Hybrid => 2,
-            },
+            mode: mirror::mode_code(scene.field.mode),
+            law: mirror::law_code(scene.gains.attractive),
             // A mode without vortex never asks for a sign: one pipeline serves every direction.
-            direction: match (scene.field.mode.has_vortex(), scene.field.direction) {
-                (false, _) | (true, Direction::Cw) => 0,
-                (true, Direction::Ccw) => 1,
-                (true, Direction::Auto) => 2,
+            direction: if scene.field.mode.has_vortex() {
+                mirror::direction_code(scene.field.direction)
+            } else {
+                mirror::DIRECTION_CW
             },
             polygons: scene
                 .obstacles
@@ -179,20 +172,20 @@ impl SceneData {
             .obstacles
             .iter()
             .map(|o| {
-                let (shape, radius, first_vertex, vertex_count) = match &o.shape {
-                    Shape::Point { .. } => (0, 0.0, 0, 0),
-                    Shape::Circle { radius, .. } => (1, *radius as f32, 0, 0),
+                let (radius, first_vertex, vertex_count) = match &o.shape {
+                    Shape::Point { .. } => (0.0, 0, 0),
+                    Shape::Circle { radius, .. } => (*radius as f32, 0, 0),
                     Shape::Polygon { vertices: vs } => {
                         let first = vertices.len() as u32;
                         vertices.extend(vs.iter().map(|&v| rel(v)));
-                        (2, 0.0, first, vs.len() as u32)
+                        (0.0, first, vs.len() as u32)
                     }
                 };
                 GpuObstacle {
                     center: rel(o.centroid()),
                     radius,
                     rho0: o.rho0 as f32,
-                    shape,
+                    shape: mirror::shape_code(&o.shape),
                     first_vertex,
                     vertex_count,
                     _pad: 0,
@@ -461,6 +454,21 @@ pub(crate) mod tests {
                 *span,
             ),
             other => panic!("{name} is not a struct: {other:?}"),
+        }
+    }
+
+    /// The value of the shader's constant `name` (a u32, i32 or f32 literal), as f64.
+    pub fn wgsl_constant(module: &naga::Module, name: &str) -> f64 {
+        let (_, constant) = module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no constant {name} in the shader"));
+        match module.global_expressions[constant.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => v as f64,
+            naga::Expression::Literal(naga::Literal::I32(v)) => v as f64,
+            naga::Expression::Literal(naga::Literal::F32(v)) => v as f64,
+            ref other => panic!("{name} is not a literal: {other:?}"),
         }
     }
 

@@ -113,6 +113,23 @@ mod tests {
     }
 
     #[test]
+    fn the_shader_uses_the_draw_lists_kind_codes() {
+        use super::super::draw_list::ROUND_CAPS;
+        use crate::gpu::model::tests::wgsl_constant;
+        let source = format!("{}\n{SHADER}", super::super::renderer::COMMON_SHADER);
+        let module = wgpu::naga::front::wgsl::parse_str(&source).expect("shapes.wgsl parses");
+        for (name, code) in [
+            ("SEGMENT", SEGMENT),
+            ("CIRCLE", CIRCLE),
+            ("TRIANGLE", TRIANGLE),
+            ("RECT", RECT),
+            ("ROUND_CAPS", ROUND_CAPS),
+        ] {
+            assert_eq!(wgsl_constant(&module, name), code as f64, "{name}");
+        }
+    }
+
+    #[test]
     fn shader_validates_and_attributes_cover_the_instance() {
         super::super::renderer::tests::check_shader(SHADER, &[]);
         let last = ATTRIBUTES[7];
