@@ -4,7 +4,6 @@
 //! The CPU version here runs the f64 planner itself and is the reference for the GPU version.
 
 use glam::DVec2;
-use rayon::prelude::*;
 
 use crate::grid::GridSpec;
 use crate::planner::{plan_from, Outcome};
@@ -39,15 +38,12 @@ pub fn outcome_index(o: Outcome) -> usize {
 
 /// Plans from every cell centre of `spec` with the scene's mode and direction, on all cores.
 pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
-    let runs: Vec<(Outcome, u32, DVec2)> = (0..spec.cells())
-        .into_par_iter()
-        .map(|index| {
-            let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
-            let r = plan_from(scene, spec.position(i, j));
-            let end = *r.path.last().expect("a path holds its start");
-            (r.outcome, r.iterations as u32, end)
-        })
-        .collect();
+    let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices(spec.cells(), |index| {
+        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+        let r = plan_from(scene, spec.position(i, j));
+        let end = *r.path.last().expect("a path holds its start");
+        (r.outcome, r.iterations as u32, end)
+    });
     BasinMap {
         spec,
         outcomes: runs.iter().map(|r| r.0).collect(),

@@ -165,7 +165,7 @@ pub fn run(
 }
 
 fn cpu_name() -> String {
-    format!("cpu ({} threads)", rayon::current_num_threads())
+    format!("cpu ({} threads)", crate::par::threads())
 }
 
 /// The basin map of the paper's scene at 512²: the whole map on the GPU, a band of it with the

@@ -5,7 +5,6 @@
 //! arrays are row-major with row index = y index (row 0 = ymin).
 
 use glam::DVec2;
-use rayon::prelude::*;
 
 use crate::field;
 use crate::scene::{Bounds, Scene};
@@ -150,20 +149,16 @@ impl FieldGrid {
     pub fn cpu(scene: &Scene, spec: GridSpec) -> FieldGrid {
         let mut grid = FieldGrid::zeroed(spec);
         let w = spec.width as usize;
-        grid.potential
-            .par_chunks_mut(w)
-            .zip(grid.force_x.par_chunks_mut(w))
-            .zip(grid.force_y.par_chunks_mut(w))
-            .enumerate()
-            .for_each(|(j, ((u, fx), fy))| {
-                let y = spec.y(j as u32);
-                for i in 0..w {
-                    let s = field::evaluate(scene, DVec2::new(spec.x(i as u32), y));
-                    u[i] = s.u_t as f32;
-                    fx[i] = s.f_t.x as f32;
-                    fy[i] = s.f_t.y as f32;
-                }
-            });
+        let planes = [&mut grid.potential, &mut grid.force_x, &mut grid.force_y];
+        crate::par::for_each_row3(w, planes.map(|p| p.as_mut_slice()), |j, u, fx, fy| {
+            let y = spec.y(j as u32);
+            for i in 0..w {
+                let s = field::evaluate(scene, DVec2::new(spec.x(i as u32), y));
+                u[i] = s.u_t as f32;
+                fx[i] = s.f_t.x as f32;
+                fy[i] = s.f_t.y as f32;
+            }
+        });
         grid
     }
 }

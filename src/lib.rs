@@ -5,6 +5,7 @@
 
 pub mod astar;
 pub mod basins;
+#[cfg(feature = "native")]
 pub mod bench;
 pub mod critical;
 pub mod evaluator;
@@ -18,6 +19,7 @@ pub mod grid;
 pub mod memory;
 pub mod output;
 pub mod overlays;
+pub mod par;
 pub mod planner;
 pub mod random_scene;
 pub mod render;

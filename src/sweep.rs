@@ -3,8 +3,6 @@
 
 use std::fmt::Write as _;
 
-use rayon::prelude::*;
-
 use crate::astar::{reference_length, AstarConfig};
 use crate::planner::{plan, Outcome};
 use crate::random_scene::{RandomSceneSpec, ShapeKind};
@@ -103,42 +101,43 @@ pub fn run_sweep(cfg: &SweepConfig, progress: impl Fn() + Sync) -> Vec<Run> {
         .iter()
         .flat_map(|&count| (0..cfg.scenes).map(move |i| (count, i)))
         .collect();
-    jobs.par_iter()
-        .enumerate()
-        .flat_map_iter(|(scene_index, &(count, _))| {
-            let scene_seed = Rng::for_item(cfg.seed, scene_index as u64).next_u64();
-            let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);
-            let mut scene = spec.generate(&mut Rng::new(scene_seed));
-            let astar_length = reference_length(&scene, AstarConfig::default());
-            let runs: Vec<Run> = Variant::ALL
-                .iter()
-                .map(|&variant| {
-                    scene.field.mode = variant.mode;
-                    scene.field.direction = variant.direction;
-                    let r = plan(&scene);
-                    Run {
-                        scene: scene_index,
-                        scene_seed,
-                        obstacles: count,
-                        variant,
-                        outcome: r.outcome,
-                        iterations: r.iterations,
-                        path_length: r.path_length,
-                        distance_to_goal: r.distance_to_goal,
-                        astar_length,
-                        min_clearance: r
-                            .min_clearance
-                            .iter()
-                            .copied()
-                            .fold(f64::INFINITY, f64::min),
-                        turning: r.turning,
-                    }
-                })
-                .collect();
-            progress();
-            runs
-        })
-        .collect()
+    crate::par::map_indices(jobs.len(), |scene_index| {
+        let (count, _) = jobs[scene_index];
+        let scene_seed = Rng::for_item(cfg.seed, scene_index as u64).next_u64();
+        let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);
+        let mut scene = spec.generate(&mut Rng::new(scene_seed));
+        let astar_length = reference_length(&scene, AstarConfig::default());
+        let runs: Vec<Run> = Variant::ALL
+            .iter()
+            .map(|&variant| {
+                scene.field.mode = variant.mode;
+                scene.field.direction = variant.direction;
+                let r = plan(&scene);
+                Run {
+                    scene: scene_index,
+                    scene_seed,
+                    obstacles: count,
+                    variant,
+                    outcome: r.outcome,
+                    iterations: r.iterations,
+                    path_length: r.path_length,
+                    distance_to_goal: r.distance_to_goal,
+                    astar_length,
+                    min_clearance: r
+                        .min_clearance
+                        .iter()
+                        .copied()
+                        .fold(f64::INFINITY, f64::min),
+                    turning: r.turning,
+                }
+            })
+            .collect();
+        progress();
+        runs
+    })
+    .into_iter()
+    .flatten()
+    .collect()
 }
 
 /// runs.csv: one row per scene and variant.

@@ -27,6 +27,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+#[cfg(feature = "native")]
 pub mod compare;
 pub mod draw_list;
 pub mod figure;
@@ -46,6 +47,7 @@ mod text_pass;
 
 use image::RgbaImage;
 
+#[cfg(feature = "native")]
 pub use compare::{compare_images, Comparison};
 pub use draw_list::DrawList;
 pub use figure::{

@@ -1,0 +1,76 @@
+//! Work spread over the CPU's cores where the platform has threads (the `native` feature, with
+//! rayon), and done in order where it has not (the browser). Callers get the same results
+//! either way: every helper keeps the order of its input.
+
+#[cfg(feature = "native")]
+use rayon::prelude::*;
+
+/// `f(i)` for every `i` in `0..n`, in order.
+pub fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(feature = "native")]
+    return (0..n).into_par_iter().map(f).collect();
+    #[cfg(not(feature = "native"))]
+    return (0..n).map(f).collect();
+}
+
+/// `f(item)` for every item of `items`, in order.
+pub fn map_slice<S: Sync, T: Send>(items: &[S], f: impl Fn(&S) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(feature = "native")]
+    return items.par_iter().map(f).collect();
+    #[cfg(not(feature = "native"))]
+    return items.iter().map(f).collect();
+}
+
+/// `f(j, a_row, b_row, c_row)` for each row `j` of three equal row-major planes of `width`.
+pub fn for_each_row3<T: Send>(
+    width: usize,
+    planes: [&mut [T]; 3],
+    f: impl Fn(usize, &mut [T], &mut [T], &mut [T]) + Sync + Send,
+) {
+    let [a, b, c] = planes;
+    #[cfg(feature = "native")]
+    a.par_chunks_mut(width)
+        .zip(b.par_chunks_mut(width))
+        .zip(c.par_chunks_mut(width))
+        .enumerate()
+        .for_each(|(j, ((a, b), c))| f(j, a, b, c));
+    #[cfg(not(feature = "native"))]
+    a.chunks_mut(width)
+        .zip(b.chunks_mut(width))
+        .zip(c.chunks_mut(width))
+        .enumerate()
+        .for_each(|(j, ((a, b), c))| f(j, a, b, c));
+}
+
+/// How many threads [`map_indices`] and friends spread over.
+pub fn threads() -> usize {
+    #[cfg(feature = "native")]
+    return rayon::current_num_threads();
+    #[cfg(not(feature = "native"))]
+    return 1;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn results_keep_the_input_order() {
+        assert_eq!(map_indices(5, |i| i * i), [0, 1, 4, 9, 16]);
+        assert_eq!(map_slice(&[3, 1, 2], |x| x + 1), [4, 2, 3]);
+        let (mut a, mut b, mut c) = (vec![0; 6], vec![0; 6], vec![0; 6]);
+        for_each_row3(3, [&mut a, &mut b, &mut c], |j, a, b, c| {
+            for i in 0..3 {
+                (a[i], b[i], c[i]) = (j, i, j * 3 + i);
+            }
+        });
+        assert_eq!(
+            (a, b, c),
+            (
+                vec![0, 0, 0, 1, 1, 1],
+                vec![0, 1, 2, 0, 1, 2],
+                (0..6).collect()
+            )
+        );
+    }
+}
