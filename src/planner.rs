@@ -242,3 +242,319 @@ impl<'a> Tracer<'a> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Obstacle, Shape};
+
+    const OBSTACLE_2: usize = 1;
+
+    /// The default scene's gains and planner settings with the given start, goal, obstacles
+    /// and mode (the vortex direction stays the default scene's).
+    fn scene_with(start: DVec2, goal: DVec2, obstacles: Vec<Shape>, mode: FieldMode) -> Scene {
+        let mut scene = Scene::default_scene();
+        scene.start = start;
+        scene.goal = goal;
+        scene.field.mode = mode;
+        scene.obstacles = obstacles
+            .into_iter()
+            .map(|shape| Obstacle {
+                shape,
+                rho0: scene.gains.rho0,
+                rho0_overridden: false,
+            })
+            .collect();
+        scene
+    }
+
+    /// Start, one point obstacle and goal on the line y = 200, conventional: the SAROG saddle
+    /// on an axis, so every y stays exactly 200 and the robot hops across the saddle for ever
+    /// unless the stall window catches it.
+    fn aligned_scene(stall_window: usize) -> Scene {
+        let mut scene = scene_with(
+            DVec2::new(50.0, 200.0),
+            DVec2::new(350.0, 200.0),
+            vec![Shape::Point {
+                center: DVec2::new(200.0, 200.0),
+            }],
+            FieldMode::Conventional,
+        );
+        scene.planner.stall_window = stall_window;
+        scene.planner.max_iterations = 2000;
+        scene
+    }
+
+    /// Index of the first step that goes against the one before: where the hopping begins.
+    fn first_reversal(path: &[DVec2]) -> usize {
+        (2..path.len())
+            .find(|&k| (path[k] - path[k - 1]).dot(path[k - 1] - path[k - 2]) < 0.0)
+            .expect("the path turns back at some point")
+    }
+
+    #[test]
+    fn a_free_straight_run_reaches_the_goal_in_the_expected_number_of_steps() {
+        let scene = scene_with(
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 0.0),
+            vec![],
+            FieldMode::Vortex,
+        );
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::Reached);
+        // Unit steps along x from 0 reach x = 9, exactly one tolerance short of the goal.
+        assert_eq!(r.iterations, 9);
+        assert_eq!(r.path.len(), 10);
+        assert_eq!(*r.path.last().unwrap(), DVec2::new(9.0, 0.0));
+        assert_eq!(r.distance_to_goal, 1.0);
+        assert_eq!(r.path_length, 9.0);
+        assert_eq!(r.turning, 0.0);
+        assert!(r.trap.is_none() && r.collided_with.is_none());
+    }
+
+    #[test]
+    fn arriving_on_the_last_allowed_step_counts_as_reached() {
+        let mut scene = scene_with(
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 0.0),
+            vec![],
+            FieldMode::Vortex,
+        );
+        scene.planner.max_iterations = 9;
+        assert_eq!(plan(&scene).outcome, Outcome::Reached);
+        scene.planner.max_iterations = 8;
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::IterationLimit);
+        assert_eq!(r.iterations, 8);
+        assert_eq!(r.distance_to_goal, 2.0);
+    }
+
+    #[test]
+    fn starting_at_the_goal_is_reached_without_a_step() {
+        let scene = Scene::default_scene();
+        let r = plan_from(&scene, scene.goal);
+        assert_eq!(r.outcome, Outcome::Reached);
+        assert_eq!(r.iterations, 0);
+        assert_eq!(r.path, vec![scene.goal]);
+    }
+
+    #[test]
+    fn vortex_goes_round_the_paper_scene_to_the_goal() {
+        let scene = Scene::default_scene();
+        assert_eq!(scene.field.mode, FieldMode::Vortex);
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::Reached);
+        assert!(r.distance_to_goal <= scene.planner.goal_tolerance);
+        assert!(r.iterations < scene.planner.max_iterations);
+        assert_eq!(r.path.len(), r.iterations + 1);
+        assert!(r.trap.is_none() && r.collided_with.is_none());
+        // It went round obstacle 2 rather than through its influence's centre.
+        assert!(r.min_clearance[OBSTACLE_2] > 0.0);
+        assert!(r.turning > 0.5);
+    }
+
+    #[test]
+    fn conventional_stalls_at_the_sarog_saddle_before_obstacle_2() {
+        let mut scene = Scene::default_scene();
+        scene.field.mode = FieldMode::Conventional;
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::Trapped);
+        let trap = r.trap.expect("a trapped run says where");
+        assert_eq!(trap.kind, StationaryKind::Saddle);
+        assert!(!trap.spirals);
+        // On the start–goal line, between the start and obstacle 2, inside its influence.
+        let o2 = scene.obstacles[OBSTACLE_2].centroid();
+        let axis = (scene.goal - scene.start).normalize();
+        assert!(axis.perp_dot(trap.position - scene.start).abs() < 1e-6);
+        let to_o2 = o2.distance(trap.position);
+        assert!(to_o2 < scene.obstacles[OBSTACLE_2].rho0);
+        assert!((trap.position - o2).dot(scene.start - o2) > 0.0);
+        // The robot stopped where the forces cancel: F_t is small against F_a there.
+        let s = field::evaluate(&scene, trap.position);
+        assert!(s.f_t.length() < 0.05 * s.f_a.length(), "{s:?}");
+        assert!(r.collided_with.is_none());
+        assert!(r.distance_to_goal > 50.0);
+    }
+
+    #[test]
+    fn a_step_into_a_body_is_a_collision_with_that_obstacle() {
+        // Without repulsion nothing turns the robot away from the second disc on its line.
+        let mut scene = scene_with(
+            DVec2::new(0.0, 0.0),
+            DVec2::new(100.0, 0.0),
+            vec![
+                Shape::Circle {
+                    center: DVec2::new(50.0, 40.0),
+                    radius: 5.0,
+                },
+                Shape::Circle {
+                    center: DVec2::new(50.0, 0.0),
+                    radius: 5.0,
+                },
+            ],
+            FieldMode::Conventional,
+        );
+        scene.gains.k_r = 0.0;
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::Collided);
+        assert_eq!(r.collided_with, Some(1));
+        // The first step that ends past x = 45 ends inside the disc.
+        assert_eq!(r.iterations, 46);
+        let body = &scene.obstacles[1].shape;
+        assert!(signed_distance(body, *r.path.last().unwrap()) < 0.0);
+        assert!(signed_distance(body, r.path[r.path.len() - 2]) >= 0.0);
+        assert!(r.min_clearance[1] < 0.0);
+        assert!(r.trap.is_none());
+    }
+
+    #[test]
+    fn a_start_inside_a_body_collides_before_the_first_step() {
+        let scene = Scene::default_scene();
+        let centre = scene.obstacles[OBSTACLE_2].centroid();
+        let r = plan_from(&scene, centre);
+        assert_eq!(r.outcome, Outcome::Collided);
+        assert_eq!(r.collided_with, Some(OBSTACLE_2));
+        assert_eq!(r.iterations, 0);
+        assert_eq!(r.path, vec![centre]);
+    }
+
+    #[test]
+    fn too_few_iterations_end_at_the_limit() {
+        let mut scene = Scene::default_scene();
+        scene.planner.max_iterations = 10;
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::IterationLimit);
+        assert_eq!(r.iterations, 10);
+        assert_eq!(r.path.len(), 11);
+        assert!(r.distance_to_goal > scene.planner.goal_tolerance);
+        assert!(r.trap.is_none() && r.collided_with.is_none());
+    }
+
+    #[test]
+    fn an_orbit_around_the_goal_ends_at_the_iteration_limit() {
+        // The goal sits inside an obstacle's influence: the vortex field does not vanish there,
+        // so the robot circles the goal, always moving, never arriving.
+        let scene = Scene::builtin("near-goal").unwrap();
+        assert_eq!(scene.field.mode, FieldMode::Vortex);
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::IterationLimit);
+        assert_eq!(r.iterations, scene.planner.max_iterations);
+        assert!(r.trap.is_none() && r.collided_with.is_none());
+        // The last few hundred steps stay near the goal but out of its tolerance, and the robot
+        // keeps moving: far more than the stall displacement over every window.
+        let tail = &r.path[r.path.len() - 300..];
+        let reach = |p: &DVec2| p.distance(scene.goal);
+        assert!(tail.iter().all(|p| reach(p) > scene.planner.goal_tolerance));
+        assert!(tail.iter().all(|p| reach(p) < 2.0 * scene.gains.rho0));
+        let window = scene.planner.stall_window;
+        for w in tail.windows(window + 1) {
+            assert!(w[window].distance(w[0]) >= STALL_DISPLACEMENT_IN_STEPS * scene.planner.step);
+        }
+    }
+
+    #[test]
+    fn hopping_across_a_saddle_is_caught_within_the_stall_window() {
+        let window = 12;
+        let scene = aligned_scene(window);
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::Trapped);
+        // Exact symmetry: the robot never leaves the line, so only the stall window stops it.
+        assert!(r.path.iter().all(|p| p.y == 200.0));
+        let hop = first_reversal(&r.path);
+        assert!(
+            r.iterations >= hop && r.iterations <= hop + window,
+            "hopping from step {hop}, trapped at {}",
+            r.iterations
+        );
+        // From the first reversal on, the robot went back and forth between two positions.
+        let after = &r.path[hop - 1..];
+        for k in 2..after.len() {
+            assert_eq!(after[k], after[k - 2]);
+        }
+        let trap = r.trap.expect("a trapped run says where");
+        assert_eq!(trap.kind, StationaryKind::Saddle);
+        assert!(!trap.spirals);
+        // The reported position is the window's centre, between the two hop positions.
+        let (lo, hi) = (after[0].x.min(after[1].x), after[0].x.max(after[1].x));
+        assert!(
+            trap.position.x > lo && trap.position.x < hi,
+            "{}",
+            trap.position
+        );
+        assert_eq!(trap.position.y, 200.0);
+    }
+
+    #[test]
+    fn a_longer_stall_window_reports_the_trap_later() {
+        let runs: Vec<(usize, PlanResult)> = [4, 12, 40]
+            .into_iter()
+            .map(|w| (w, plan(&aligned_scene(w))))
+            .collect();
+        let hop = first_reversal(&runs[0].1.path);
+        for (window, r) in &runs {
+            assert_eq!(r.outcome, Outcome::Trapped, "stall window {window}");
+            assert_eq!(first_reversal(&r.path), hop, "the approach is the same");
+            assert!(
+                r.iterations + 2 >= hop + window && r.iterations <= hop + window,
+                "stall window {window}: hopping from step {hop}, trapped at {}",
+                r.iterations
+            );
+            assert_eq!(r.trap.unwrap().kind, StationaryKind::Saddle);
+        }
+        assert!(runs
+            .windows(2)
+            .all(|w| w[0].1.iterations < w[1].1.iterations));
+    }
+
+    #[test]
+    fn without_the_stall_window_a_hopping_robot_would_run_to_the_limit() {
+        // A window longer than the whole run never fills: the same hopping robot is then only
+        // stopped by the iteration limit, which is what the stall window exists to prevent.
+        let mut scene = aligned_scene(12);
+        scene.planner.stall_window = scene.planner.max_iterations + 1;
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::IterationLimit);
+        assert!(r.trap.is_none());
+    }
+
+    #[test]
+    fn a_start_where_the_force_vanishes_is_trapped_before_the_first_step() {
+        // Bisect along the line for the saddle itself, where F_t cancels to round-off.
+        let scene = aligned_scene(12);
+        let push = |x: f64| field::evaluate(&scene, DVec2::new(x, 200.0)).f_t.x;
+        let (mut lo, mut hi) = (150.0, 199.0);
+        assert!(push(lo) > 0.0 && push(hi) < 0.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if push(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let saddle = DVec2::new(lo, 200.0);
+        let r = plan_from(&scene, saddle);
+        assert_eq!(r.outcome, Outcome::Trapped);
+        assert_eq!(r.iterations, 0);
+        let trap = r.trap.expect("a trapped run says where");
+        assert_eq!(trap.position, saddle);
+        assert_eq!(trap.kind, StationaryKind::Saddle);
+    }
+
+    #[test]
+    fn a_stall_in_front_of_a_narrow_gap_is_a_minimum() {
+        // Two discs repel from both sides of the gap: the conventional robot settles at a
+        // minimum of U_t in front of it, not at a saddle.
+        let mut scene = Scene::builtin("narrow-gap").unwrap();
+        scene.field.mode = FieldMode::Conventional;
+        let r = plan(&scene);
+        assert_eq!(r.outcome, Outcome::Trapped);
+        let trap = r.trap.expect("a trapped run says where");
+        assert_eq!(trap.kind, StationaryKind::Minimum);
+        assert!(
+            trap.position.x < 200.0,
+            "in front of the gap: {}",
+            trap.position
+        );
+    }
+}
