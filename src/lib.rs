@@ -2,6 +2,31 @@
 //!
 //! The model lives in [`field`] (f64, one position at a time); [`planner`] traces paths through
 //! it; scenes come from TOML through [`scene`].
+//!
+//! # Example
+//!
+//! The built-in default scene is the paper's: start, the middle obstacle and goal on one line.
+//! Plain repulsion stalls the robot in front of that obstacle, where attraction and repulsion
+//! cancel; the vortex field turns the repulsion sideways and the robot goes round to the goal.
+//!
+//! ```
+//! use vortex_apf::{plan, FieldMode, Outcome, Scene};
+//!
+//! let mut scene = Scene::default_scene();
+//!
+//! scene.field.mode = FieldMode::Conventional;
+//! let conventional = plan(&scene);
+//! assert_eq!(conventional.outcome, Outcome::Trapped);
+//! let trap = conventional.trap.expect("a trapped run says where it stopped");
+//! let middle = scene.obstacles[1].centroid();
+//! assert!(trap.position.distance(middle) < scene.obstacles[1].rho0);
+//!
+//! scene.field.mode = FieldMode::Vortex;
+//! let vortex = plan(&scene);
+//! assert_eq!(vortex.outcome, Outcome::Reached);
+//! assert!(vortex.distance_to_goal <= scene.planner.goal_tolerance);
+//! assert!(vortex.iterations < scene.planner.max_iterations);
+//! ```
 
 pub mod astar;
 pub mod basins;
