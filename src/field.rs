@@ -1,10 +1,15 @@
 //! The potential-field model in f64: the reference every other evaluator is tested against.
 //!
-//! Terms, in the order `shaders/field.wgsl` computes them:
-//! - attractive: U_a and F_a = −∇U_a (eq. 1–2, or the conic / hybrid laws);
-//! - repulsive, per obstacle: U_r and F_r = −∇U_r (eq. 3–6), zero beyond ρ0;
+//! The model is the one of "Vortex Artificial Potential Field for Mobile Robot Path Planning";
+//! equation numbers here and at each function are that paper's. Terms, in the order their f32
+//! twin `shaders/model.wgsl` computes them:
+//! - attractive: U_a and F_a = −∇U_a (eq. 1–2, or the conic / hybrid laws, which the paper
+//!   does not have);
+//! - repulsive, per obstacle: U_r and F_r = −∇U_r (eq. 3–6), zero beyond ρ0; ρ is the distance
+//!   to the obstacle's body (eq. 4–5 for a point obstacle), clamped below at ρ_min;
 //! - vortex, per obstacle: F_v = ±F_r turned by 90° (eq. 10), "+" being counter-clockwise;
-//! - totals: U_t = U_a + Σ U_r (eq. 7) and F_t = F_a + Σ (the mode's share of F_r, F_v) (eq. 9).
+//! - totals: U_t = U_a + Σ U_r (eq. 7) and F_t = F_a + Σ (the mode's share of F_r, F_v): eq. 9
+//!   in conventional mode, where F_t = −∇U_t (eq. 8), with F_v in place of F_r in vortex mode.
 //!
 //! The vortex field is not the gradient of anything, so U_t is the same landscape in every mode:
 //! it is what the robot circulates around in vortex mode and descends in conventional mode.
@@ -30,7 +35,9 @@ pub struct Sample {
 pub const CCW: f64 = 1.0;
 pub const CW: f64 = -1.0;
 
-/// U_a and F_a at `q`.
+/// U_a and F_a at `q`: for the quadratic law, eq. 1 (U_a = ½ k_a |q − q_g|²) and eq. 2
+/// (F_a = −∇U_a) of "Vortex Artificial Potential Field for Mobile Robot Path Planning". The
+/// conic and hybrid laws are this crate's additions; F_a is −∇U_a for them too.
 pub fn attractive(gains: &Gains, goal: DVec2, q: DVec2) -> (f64, DVec2) {
     let offset = q - goal;
     let d = offset.length();
@@ -52,8 +59,11 @@ pub fn attractive(gains: &Gains, goal: DVec2, q: DVec2) -> (f64, DVec2) {
     }
 }
 
-/// U_r and F_r of one obstacle at `q`. ρ is clamped below at ρ_min, so both stay finite inside
-/// bodies and at a point obstacle's centre (where the direction, and so F_r, is zero).
+/// U_r and F_r of one obstacle at `q`: eq. 3 (U_r = ½ k_r (1/ρ − 1/ρ0)² within ρ0, zero beyond)
+/// and eq. 6 (F_r = −∇U_r) of "Vortex Artificial Potential Field for Mobile Robot Path
+/// Planning", with ρ the distance from `q` to the obstacle's body (eq. 4–5 for a point). ρ is
+/// clamped below at ρ_min, so both stay finite inside bodies and at a point obstacle's centre
+/// (where the direction, and so F_r, is zero).
 pub fn repulsive(gains: &Gains, obstacle: &Obstacle, q: DVec2) -> (f64, DVec2) {
     let (distance, away) = distance_and_normal(&obstacle.shape, q);
     let rho = distance.max(gains.rho_min);
@@ -66,7 +76,9 @@ pub fn repulsive(gains: &Gains, obstacle: &Obstacle, q: DVec2) -> (f64, DVec2) {
     (u, f)
 }
 
-/// F_v from F_r (eq. 10): F_r turned by 90°, counter-clockwise for `sign` = +1.
+/// F_v from F_r: eq. 10 of "Vortex Artificial Potential Field for Mobile Robot Path Planning",
+/// F_v = ±(∂U_r/∂y, −∂U_r/∂x), which is F_r = −∇U_r turned by 90°: counter-clockwise for
+/// `sign` = +1 (the equation's "+"), clockwise for −1. Same size as F_r, new direction.
 pub fn vortex(f_r: DVec2, sign: f64) -> DVec2 {
     sign * f_r.perp()
 }
@@ -96,7 +108,8 @@ pub fn direction_sign(direction: Direction, obstacle: &Obstacle, goal: DVec2, q:
     }
 }
 
-/// The field at `q` with the scene's mode and direction, `auto` by the static side rule.
+/// The field at `q` with the scene's mode and direction, `auto` by the static side rule: the
+/// totals of eq. 7–10, as [`evaluate_with_signs`] computes them.
 pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
     let direction = scene.field.direction;
     evaluate_with_signs(scene, q, |_, o| direction_sign(direction, o, scene.goal, q))
@@ -104,6 +117,11 @@ pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
 
 /// The field at `q` with the vortex sign of obstacle `i` given by `sign(i, obstacle)`; the
 /// planner uses this to keep the signs it latched.
+///
+/// The totals of "Vortex Artificial Potential Field for Mobile Robot Path Planning":
+/// U_t = U_a + Σ U_r (eq. 7) in every mode; F_t = F_a + Σ F_r (eq. 9, equal to −∇U_t as in
+/// eq. 8) in conventional mode, F_a + Σ F_v (eq. 10's field in place of the repulsion) in
+/// vortex mode, and F_a + Σ (F_r + F_v) in hybrid mode.
 pub fn evaluate_with_signs(
     scene: &Scene,
     q: DVec2,
