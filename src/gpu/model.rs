@@ -99,8 +99,9 @@ impl Variant {
 }
 
 /// Compute pipelines of one shader module, one per (entry point, variant), compiled the first
-/// time they are asked for: a scene uses one variant, and compiling all 54 up front would cost
-/// seconds on a software driver.
+/// time they are asked for: a scene uses one variant, and compiling every one up front (42 per
+/// entry point, a mode without vortex needing no direction) would cost seconds on a software
+/// driver.
 pub struct PipelineCache {
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
@@ -309,7 +310,6 @@ fn mib(bytes: u64) -> f64 {
     bytes as f64 / (1u64 << 20) as f64
 }
 
-/// Layout entries of the scene's bindings (0–3), for a kernel's bind group layout.
 /// The bind group layout every kernel uses: the scene's bindings 0–3, the kernel's per-run
 /// uniform (one per band or tile, dynamic offset) at 4 and its output at 5.
 pub fn kernel_layout(device: &wgpu::Device, label: &str, run_size: usize) -> wgpu::BindGroupLayout {
@@ -327,6 +327,7 @@ pub fn kernel_layout(device: &wgpu::Device, label: &str, run_size: usize) -> wgp
     })
 }
 
+/// Layout entries of the scene's bindings (0–3), for a kernel's bind group layout.
 pub fn scene_layout_entries() -> [wgpu::BindGroupLayoutEntry; 4] {
     [
         uniform_entry(0, false, size_of::<GpuModel>()),
@@ -405,7 +406,8 @@ fn non_empty<T: Pod + Zeroable>(items: &[T]) -> &[u8] {
 }
 
 /// The largest force and potential the gains allow must be finite in f32 (the f64 model has
-/// room for far more): |F_r| ≤ k_r / ρ_min³ and U_r ≤ k_r / (2 ρ_min²) per obstacle.
+/// room for far more): 1 / ρ_min³, the repulsion of every obstacle at once (|F_r| ≤ k_r / ρ_min³
+/// each) and the attraction's k_a·D·max(D, d_star), D the bounds' diagonal.
 fn check_f32_range(scene: &Scene) -> Result<(), GpuError> {
     const LIMIT: f64 = 1e36;
     let g = &scene.gains;
