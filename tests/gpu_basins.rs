@@ -3,13 +3,16 @@
 //!
 //! f32 and f64 trajectories part ways where the flow splits (a saddle, a stall, the rim of a
 //! body), so outcomes may disagree there; the test counts those cells and bounds their share.
-//! These tests need an adapter; run them with `WGPU_BACKEND=vulkan` (lavapipe) and
-//! `WGPU_BACKEND=gl` (llvmpipe).
+//! These tests need an adapter; with none they fail. Run them with `WGPU_BACKEND=vulkan`
+//! (lavapipe) and `WGPU_BACKEND=gl` (llvmpipe).
+
+mod common;
 
 use std::sync::OnceLock;
 
+use common::shared_gpu;
 use vortex_apf::basins::BasinMap;
-use vortex_apf::gpu::{BasinPipeline, GpuContext};
+use vortex_apf::gpu::BasinPipeline;
 use vortex_apf::grid::GridSpec;
 use vortex_apf::planner::{plan_from, Outcome};
 use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
@@ -21,26 +24,11 @@ const MAX_DISAGREEMENT: f64 = 0.02;
 /// Share of agreeing cells whose iteration counts must be within [`iterations_close`].
 const MIN_CLOSE_ITERATIONS: f64 = 0.9;
 
-struct Gpu {
-    ctx: GpuContext,
-    pipeline: BasinPipeline,
-}
-
-fn gpu() -> &'static Gpu {
-    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
-    let gpu = GPU.get_or_init(|| {
-        let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
-        eprintln!(
-            "GPU basin tests on {} ({})",
-            ctx.info.name, ctx.info.backend
-        );
-        let pipeline = BasinPipeline::new(&ctx);
-        Ok(Gpu { ctx, pipeline })
-    });
-    match gpu {
-        Ok(gpu) => gpu,
-        Err(e) => panic!("the GPU basin tests need an adapter and found none: {e}"),
-    }
+/// The basin pipeline on the shared device, built once (panics, as the device does, without an
+/// adapter).
+fn pipeline() -> &'static BasinPipeline {
+    static PIPELINE: OnceLock<BasinPipeline> = OnceLock::new();
+    PIPELINE.get_or_init(|| BasinPipeline::new(shared_gpu()))
 }
 
 fn iterations_close(gpu: u32, cpu: u32) -> bool {
@@ -81,11 +69,9 @@ fn compare(scene: &Scene, map: &BasinMap, stride: usize) -> Agreement {
 }
 
 fn check(scene: &Scene, size: u32, stride: usize) {
-    let gpu = gpu();
     let spec = GridSpec::new(scene.bounds, size, size).unwrap();
-    let map = gpu
-        .pipeline
-        .compute(&gpu.ctx, scene, spec)
+    let map = pipeline()
+        .compute(shared_gpu(), scene, spec)
         .unwrap_or_else(|e| panic!("GPU basin map failed: {e}"));
     assert_eq!(map.outcomes.len(), spec.cells());
     assert!(map.ends.iter().all(|e| e.is_finite()));
@@ -158,13 +144,11 @@ fn random_scenes_agree_with_the_planner_in_every_mode() {
 
 #[test]
 fn refuses_what_the_shader_cannot_hold() {
-    let gpu = gpu();
     let mut scene = Scene::default_scene();
     scene.planner.stall_window = 500;
     let spec = GridSpec::new(scene.bounds, 8, 8).unwrap();
-    let e = gpu
-        .pipeline
-        .compute(&gpu.ctx, &scene, spec)
+    let e = pipeline()
+        .compute(shared_gpu(), &scene, spec)
         .unwrap_err()
         .to_string();
     assert!(

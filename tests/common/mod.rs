@@ -1,9 +1,13 @@
-//! Shared by the snapshot tests: a GPU context that fails loudly without an adapter, and the
-//! perceptual (FLIP) comparison against tests/snapshots/NAME.png. A missing reference fails;
-//! `UPDATE_SNAPSHOTS=1` writes it. A failure leaves NAME.actual.png and NAME.diff.png beside the
-//! reference.
+//! Shared by the GPU tests: a GPU context that fails loudly without an adapter (a fresh one, or
+//! one for the whole test binary), and the snapshot tests' perceptual (FLIP) comparison against
+//! tests/snapshots/NAME.png. A missing reference fails; `UPDATE_SNAPSHOTS=1` writes it. A
+//! failure leaves NAME.actual.png and NAME.diff.png beside the reference.
+//!
+//! Each test binary uses only some of these helpers, so unused ones are not warned about.
+#![allow(dead_code)]
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 use image::RgbaImage;
 use vortex_apf::gpu::GpuContext;
@@ -17,6 +21,22 @@ const MAX_VISIBLE: f32 = 0.001;
 pub fn gpu() -> GpuContext {
     GpuContext::headless()
         .unwrap_or_else(|e| panic!("the snapshot tests need a GPU adapter and found none: {e}"))
+}
+
+/// One device for every test of the binary, opened on first use, so pipelines built on it can
+/// be shared too. Without an adapter every caller panics, not only the first, so no GPU test
+/// passes or skips on a machine that cannot run it.
+pub fn shared_gpu() -> &'static GpuContext {
+    static GPU: OnceLock<Result<GpuContext, String>> = OnceLock::new();
+    let gpu = GPU.get_or_init(|| {
+        let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
+        eprintln!("GPU tests on {} ({})", ctx.info.name, ctx.info.backend);
+        Ok(ctx)
+    });
+    match gpu {
+        Ok(ctx) => ctx,
+        Err(e) => panic!("the GPU tests need an adapter and found none: {e}"),
+    }
 }
 
 pub fn check_snapshot(name: &str, actual: &RgbaImage) {
