@@ -1,123 +1,84 @@
-//! The GPU field (shaders/field.wgsl) against the CPU reference (src/field.rs) on seeded random
-//! scenes with every shape, attractive law, mode and direction, with both kernels.
+//! The GPU field (shaders/field.wgsl on the model in shaders/model.wgsl) against the CPU
+//! reference (src/field.rs) on seeded random scenes with every shape, attractive law, mode and
+//! direction, with both kernels.
 //!
 //! These tests need an adapter; with none they fail, saying how to get one. Run them on each
 //! software driver: `WGPU_BACKEND=vulkan` (lavapipe) and `WGPU_BACKEND=gl` (llvmpipe).
 
+mod common;
+
 use std::sync::OnceLock;
 
+use common::shared_gpu;
 use glam::DVec2;
 use vortex_apf::field;
 use vortex_apf::geometry::signed_distance;
-use vortex_apf::gpu::{FieldPipeline, GpuContext, Kernel};
+use vortex_apf::gpu::{FieldPipeline, Kernel};
 use vortex_apf::grid::{FieldGrid, GridSpec};
+use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf::rng::Rng;
-use vortex_apf::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Scene};
+use vortex_apf::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Scene, Shape};
 
 /// Largest relative error allowed, away from the clamped singularities.
 const TOLERANCE: f64 = 1e-4;
 
-struct Gpu {
-    ctx: GpuContext,
-    pipeline: FieldPipeline,
-}
-
-fn gpu() -> &'static Gpu {
-    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
-    let gpu = GPU.get_or_init(|| {
-        let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
-        eprintln!("GPU tests on {} ({})", ctx.info.name, ctx.info.backend);
-        let pipeline = FieldPipeline::new(&ctx);
-        Ok(Gpu { ctx, pipeline })
-    });
-    match gpu {
-        Ok(gpu) => gpu,
-        Err(e) => panic!("the GPU field tests need an adapter and found none: {e}"),
-    }
+/// The field pipeline on the shared device, built once (panics, as the device does, without an
+/// adapter).
+fn pipeline() -> &'static FieldPipeline {
+    static PIPELINE: OnceLock<FieldPipeline> = OnceLock::new();
+    PIPELINE.get_or_init(|| FieldPipeline::new(shared_gpu()))
 }
 
 fn gpu_grid(scene: &Scene, spec: GridSpec, kernel: Kernel) -> FieldGrid {
-    let gpu = gpu();
-    gpu.pipeline
-        .compute(&gpu.ctx, scene, spec, kernel)
+    pipeline()
+        .compute(shared_gpu(), scene, spec, kernel)
         .unwrap_or_else(|e| panic!("GPU field failed: {e}"))
 }
 
-/// A random valid scene: points, discs and convex polygons, some reaching past the bounds, some
-/// with their own ρ0, in a world shifted far from the origin for some seeds.
+/// A random valid scene from the library's generator (points, discs and convex polygons), made
+/// harder for f32: bounds of random size with gains to match, the generator's world reaching a
+/// tenth of the bounds' side past them on every side so some obstacles lie outside the bounds,
+/// some obstacles with their own ρ0, and for odd seeds the whole scene shifted far from the
+/// origin.
 fn random_scene(seed: u64) -> Scene {
     let mut rng = Rng::new(seed);
-    let shift = if seed.is_multiple_of(2) {
-        0.0
-    } else {
-        rng.range(-5000.0, 5000.0)
-    };
     let size = rng.range(50.0, 500.0);
-    let (x0, y0) = (shift, shift * 0.5);
-    let rho0 = size * rng.range(0.1, 0.25);
-    let k_a = rng.range(0.5, 2.0);
+    let count = 3 + rng.below(6);
+    let mut spec = RandomSceneSpec::new(count, ShapeKind::ALL.to_vec(), false);
+    let rim = 0.1 * size;
+    spec.world = size + 2.0 * rim;
+    let mut scene = spec.generate(&mut rng);
+    scene.name = format!("random-{seed}");
+
+    let g = &mut scene.gains;
+    g.rho0 = size * rng.range(0.1, 0.25);
+    g.k_a = rng.range(0.5, 2.0);
     // Repulsion comparable to attraction half-way into the influence region.
-    let k_r = k_a * size * rho0.powi(3) / 8.0 * rng.range(0.1, 10.0);
-    let goal = [
-        x0 + rng.range(0.1, 0.9) * size,
-        y0 + rng.range(0.1, 0.9) * size,
-    ];
-    let start = [
-        x0 + rng.range(0.1, 0.9) * size,
-        y0 + rng.range(0.1, 0.9) * size,
-    ];
-    let mut obstacles = String::new();
-    let count = 3 + (rng.next_u64() % 6) as usize;
-    let far_enough = |c: [f64; 2], r: f64| {
-        [goal, start]
-            .iter()
-            .all(|p| DVec2::from(*p).distance(DVec2::from(c)) > r + 1e-3 * size)
-    };
-    let mut placed = 0;
-    while placed < count {
-        let c = [
-            x0 + rng.range(-0.1, 1.1) * size,
-            y0 + rng.range(-0.1, 1.1) * size,
-        ];
-        let r = size * rng.range(0.02, 0.08);
-        if !far_enough(c, r) {
-            continue;
-        }
-        obstacles += "[[obstacles]]\n";
-        match placed % 3 {
-            0 => obstacles += &format!("center = [{}, {}]\n", c[0], c[1]),
-            1 => obstacles += &format!("center = [{}, {}]\nradius = {r}\n", c[0], c[1]),
-            _ => {
-                // Vertices at sorted random angles on a circle: always convex.
-                let n = 3 + (rng.next_u64() % 5) as usize;
-                let mut angles: Vec<f64> = (0..n)
-                    .map(|k| (k as f64 + rng.range(0.1, 0.9)) * std::f64::consts::TAU / n as f64)
-                    .collect();
-                angles.sort_by(f64::total_cmp);
-                let vs: Vec<String> = angles
-                    .iter()
-                    .map(|a| format!("[{}, {}]", c[0] + r * a.cos(), c[1] + r * a.sin()))
-                    .collect();
-                obstacles += &format!("vertices = [{}]\n", vs.join(", "));
-            }
-        }
-        if rng.next_u64().is_multiple_of(3) {
-            obstacles += &format!("rho0 = {}\n", rho0 * rng.range(0.5, 1.5));
-        }
-        placed += 1;
+    g.k_r = g.k_a * size * g.rho0.powi(3) / 8.0 * rng.range(0.1, 10.0);
+    g.d_star = size * rng.range(0.1, 0.5);
+    let rho0 = g.rho0;
+    for o in &mut scene.obstacles {
+        o.rho0_overridden = rng.below(3) == 0;
+        o.rho0 = if o.rho0_overridden {
+            rho0 * rng.range(0.5, 1.5)
+        } else {
+            rho0
+        };
     }
-    let text = format!(
-        "name = \"random-{seed}\"\nbounds = [{x0}, {y0}, {}, {}]\nstart = [{}, {}]\ngoal = [{}, {}]\n\
-         [gains]\nk_a = {k_a}\nk_r = {k_r}\nrho0 = {rho0}\nd_star = {}\n{obstacles}",
-        x0 + size,
-        y0 + size,
-        start[0],
-        start[1],
-        goal[0],
-        goal[1],
-        size * rng.range(0.1, 0.5),
-    );
-    Scene::from_toml_str(&text, &format!("random-{seed}"), &[])
+
+    // The world less its rim, grown where the start or the goal lies in the rim.
+    scene.bounds = Bounds {
+        min: DVec2::splat(rim).min(scene.start).min(scene.goal),
+        max: DVec2::splat(size + rim).max(scene.start).max(scene.goal),
+    };
+    if !seed.is_multiple_of(2) {
+        let shift = rng.range(-5000.0, 5000.0);
+        scene = scene.transformed(0.0, DVec2::new(shift, 0.5 * shift));
+    }
+
+    // Through the scene file and back: the validation a scene read from disk gets.
+    let text = scene.to_toml_string();
+    Scene::from_toml_str(&text, &scene.name, &[])
         .unwrap_or_else(|e| panic!("random scene {seed} is invalid: {e}\n{text}"))
 }
 
@@ -266,11 +227,49 @@ fn check(scene: &Scene, spec: GridSpec, kernel: Kernel) -> Comparison {
     c
 }
 
+/// What the seeds of [`gpu_matches_cpu_on_random_scenes`] must exercise between them, so a
+/// change to the generator cannot quietly make the comparison easier.
+#[derive(Debug, Default)]
+struct Coverage {
+    points: bool,
+    discs: bool,
+    polygons: bool,
+    own_rho0: bool,
+    past_the_bounds: bool,
+    far_from_the_origin: bool,
+}
+
+impl Coverage {
+    fn add(&mut self, scene: &Scene) {
+        for o in &scene.obstacles {
+            match o.shape {
+                Shape::Point { .. } => self.points = true,
+                Shape::Circle { .. } => self.discs = true,
+                Shape::Polygon { .. } => self.polygons = true,
+            }
+            self.own_rho0 |= o.rho0_overridden;
+            self.past_the_bounds |= !scene.bounds.contains(o.centroid());
+        }
+        self.far_from_the_origin |= scene.bounds.min.abs().max_element() > 1000.0;
+    }
+
+    fn complete(&self) -> bool {
+        self.points
+            && self.discs
+            && self.polygons
+            && self.own_rho0
+            && self.past_the_bounds
+            && self.far_from_the_origin
+    }
+}
+
 #[test]
 fn gpu_matches_cpu_on_random_scenes() {
     let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut coverage = Coverage::default();
     for seed in 1..=6 {
         let base = random_scene(seed);
+        coverage.add(&base);
         let spec = GridSpec::new(base.bounds, 97, 83).unwrap();
         for scene in variants(&base) {
             for kernel in [Kernel::Binned, Kernel::AllPairs] {
@@ -285,6 +284,10 @@ fn gpu_matches_cpu_on_random_scenes() {
     eprintln!(
         "largest relative errors: U {:.2e}, F {:.2e}",
         worst.0, worst.1
+    );
+    assert!(
+        coverage.complete(),
+        "the random scenes miss a case: {coverage:?}"
     );
 }
 
