@@ -10,9 +10,20 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("support", &["memory", "output", "par"]),
     (
         "model",
-        &["astar", "field", "geometry", "planner", "random_scene", "rng", "scene"],
+        &[
+            "astar",
+            "field",
+            "geometry",
+            "planner",
+            "random_scene",
+            "rng",
+            "scene",
+        ],
     ),
-    ("compute", &["basins", "critical", "evaluator", "gpu", "grid"]),
+    (
+        "compute",
+        &["basins", "critical", "evaluator", "gpu", "grid"],
+    ),
     ("render", &["render"]),
     (
         "app",
@@ -109,5 +120,9 @@ fn no_modules_import_each_other_in_a_circle() {
             left.remove(leaf);
         }
     }
-    assert!(left.is_empty(), "modules on an import cycle: {:?}", left.keys());
+    assert!(
+        left.is_empty(),
+        "modules on an import cycle: {:?}",
+        left.keys()
+    );
 }
