@@ -41,6 +41,7 @@ pub mod figures;
 pub mod geometry;
 pub mod gpu;
 pub mod grid;
+pub mod map;
 pub mod memory;
 pub mod output;
 pub mod overlays;

@@ -14,6 +14,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "astar",
             "field",
             "geometry",
+            "map",
             "planner",
             "random_scene",
             "rng",
