@@ -66,11 +66,17 @@ pub fn attractive(gains: &Gains, goal: DVec2, q: DVec2) -> (f64, DVec2) {
 /// (where the direction, and so F_r, is zero).
 pub fn repulsive(gains: &Gains, obstacle: &Obstacle, q: DVec2) -> (f64, DVec2) {
     let (distance, away) = distance_and_normal(&obstacle.shape, q);
+    repulsion(gains, distance, away, obstacle.rho0)
+}
+
+/// Eq. 3 and 6 from a body's signed distance and the unit vector away from it, whatever the
+/// body: a geometric obstacle or a map component.
+pub fn repulsion(gains: &Gains, distance: f64, away: DVec2, rho0: f64) -> (f64, DVec2) {
     let rho = distance.max(gains.rho_min);
-    if rho > obstacle.rho0 {
+    if rho > rho0 {
         return (0.0, DVec2::ZERO);
     }
-    let excess = 1.0 / rho - 1.0 / obstacle.rho0;
+    let excess = 1.0 / rho - 1.0 / rho0;
     let u = 0.5 * gains.k_r * excess * excess;
     let f = gains.k_r * excess / (rho * rho) * away;
     (u, f)
@@ -85,8 +91,8 @@ pub fn vortex(f_r: DVec2, sign: f64) -> DVec2 {
 
 /// The static side rule of `auto`: turn toward the side of the obstacle–goal line the robot is
 /// on, so it goes round by the shorter way. Exactly on the line (the SAROG case), clockwise.
-pub fn side_sign(obstacle: &Obstacle, goal: DVec2, q: DVec2) -> f64 {
-    let o = obstacle.centroid();
+pub fn side_sign(centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
+    let o = centre;
     let to_robot = q - o;
     let to_goal = goal - o;
     let side = to_robot.perp_dot(to_goal);
@@ -99,12 +105,13 @@ pub fn side_sign(obstacle: &Obstacle, goal: DVec2, q: DVec2) -> f64 {
     }
 }
 
-/// The fixed sign of a direction, or the side rule for `auto`.
-pub fn direction_sign(direction: Direction, obstacle: &Obstacle, goal: DVec2, q: DVec2) -> f64 {
+/// The fixed sign of a direction, or the side rule for `auto` about a body's `centre` (a
+/// geometric obstacle's centroid, a map component's mean cell centre).
+pub fn direction_sign(direction: Direction, centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
     match direction {
         Direction::Cw => CW,
         Direction::Ccw => CCW,
-        Direction::Auto => side_sign(obstacle, goal, q),
+        Direction::Auto => side_sign(centre, goal, q),
     }
 }
 
@@ -112,11 +119,14 @@ pub fn direction_sign(direction: Direction, obstacle: &Obstacle, goal: DVec2, q:
 /// totals of eq. 7–10, as [`evaluate_with_signs`] computes them.
 pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
     let direction = scene.field.direction;
-    evaluate_with_signs(scene, q, |_, o| direction_sign(direction, o, scene.goal, q))
+    evaluate_with_signs(scene, q, |_, centre| {
+        direction_sign(direction, centre, scene.goal, q)
+    })
 }
 
-/// The field at `q` with the vortex sign of obstacle `i` given by `sign(i, obstacle)`; the
-/// planner uses this to keep the signs it latched.
+/// The field at `q` with the vortex sign of body `i` given by `sign(i, centre)`; the planner
+/// uses this to keep the signs it latched. Bodies are the geometric obstacles, then the map's
+/// components (body `obstacles.len() + c` is component c), each within its own influence.
 ///
 /// The totals of "Vortex Artificial Potential Field for Mobile Robot Path Planning":
 /// U_t = U_a + Σ U_r (eq. 7) in every mode; F_t = F_a + Σ F_r (eq. 9, equal to −∇U_t as in
@@ -125,7 +135,7 @@ pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
 pub fn evaluate_with_signs(
     scene: &Scene,
     q: DVec2,
-    mut sign: impl FnMut(usize, &Obstacle) -> f64,
+    mut sign: impl FnMut(usize, DVec2) -> f64,
 ) -> Sample {
     let mode = scene.field.mode;
     let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
@@ -134,16 +144,30 @@ pub fn evaluate_with_signs(
         f_a,
         ..Sample::default()
     };
-    for (i, obstacle) in scene.obstacles.iter().enumerate() {
-        let (u_r, f_r) = repulsive(&scene.gains, obstacle, q);
+    let mut add = |i: usize, centre: DVec2, (u_r, f_r): (f64, DVec2)| {
         if u_r == 0.0 && f_r == DVec2::ZERO {
-            continue;
+            return;
         }
         s.u_r += u_r;
         s.f_r += f_r;
         if mode.has_vortex() {
-            s.f_v += vortex(f_r, sign(i, obstacle));
+            s.f_v += vortex(f_r, sign(i, centre));
         }
+    };
+    for (i, obstacle) in scene.obstacles.iter().enumerate() {
+        add(i, obstacle.centroid(), repulsive(&scene.gains, obstacle, q));
+    }
+    if let Some(map) = &scene.map {
+        let first = scene.obstacles.len();
+        let rho0 = scene.gains.rho0;
+        map.bodies.near(q, rho0, |c, distance, away| {
+            let centre = map.bodies.components[c].centroid;
+            add(
+                first + c,
+                centre,
+                repulsion(&scene.gains, distance, away, rho0),
+            );
+        });
     }
     s.u_t = s.u_a + s.u_r;
     s.f_t = s.f_a

@@ -7,6 +7,23 @@
 
 use glam::DVec2;
 
+/// Axis-aligned world rectangle, y-up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub min: DVec2,
+    pub max: DVec2,
+}
+
+impl Bounds {
+    pub fn contains(&self, p: DVec2) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+
+    pub fn size(&self) -> DVec2 {
+        self.max - self.min
+    }
+}
+
 /// The shape of an obstacle's body.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {

@@ -64,6 +64,10 @@ pub struct PlanResult {
     /// Smallest distance from the path to each obstacle's boundary (a point's centre), in scene
     /// order; infinite entries never occur since the start itself is a path point.
     pub min_clearance: Vec<f64>,
+    /// On a map scene, the smallest distance from the path to a blocked cell, when the path came
+    /// within ρ0 of one (a map's walls can be far too many obstacles to list one by one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub map_clearance: Option<f64>,
     /// Σ |Δθ| over successive steps, in radians.
     pub turning: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -137,6 +141,8 @@ struct Tracer<'a> {
     min_clearance: Vec<f64>,
     /// Per obstacle, the vortex sign fixed when the robot first came within its ρ0.
     signs: Vec<Option<f64>>,
+    /// The least distance to a blocked map cell seen so far, within ρ0.
+    map_clearance: Option<f64>,
     trap: Option<Trap>,
     collided_with: Option<usize>,
 }
@@ -149,7 +155,8 @@ impl<'a> Tracer<'a> {
             path_length: 0.0,
             turning: 0.0,
             min_clearance: vec![f64::INFINITY; scene.obstacles.len()],
-            signs: vec![None; scene.obstacles.len()],
+            signs: vec![None; scene.body_count()],
+            map_clearance: None,
             trap: None,
             collided_with: None,
         };
@@ -159,25 +166,41 @@ impl<'a> Tracer<'a> {
 
     /// `auto` decides each obstacle's turn once, on entering its influence, so the robot cannot
     /// flip between sides as it moves across the obstacle–goal line.
+    /// Fixes the vortex sign of every body the robot has just come within ρ0 of.
     fn latch_signs(&mut self, q: DVec2) {
         let scene = self.scene;
-        for (sign, o) in self.signs.iter_mut().zip(&scene.obstacles) {
-            if sign.is_none() && signed_distance(&o.shape, q) <= o.rho0 {
+        let latch = |sign: &mut Option<f64>, centre: DVec2| {
+            if sign.is_none() {
                 *sign = Some(field::direction_sign(
                     scene.field.direction,
-                    o,
+                    centre,
                     scene.goal,
                     q,
                 ));
             }
+        };
+        for (sign, o) in self.signs.iter_mut().zip(&scene.obstacles) {
+            if signed_distance(&o.shape, q) <= o.rho0 {
+                latch(sign, o.centroid());
+            }
+        }
+        if let Some(map) = &scene.map {
+            let first = scene.obstacles.len();
+            map.bodies.near(q, scene.gains.rho0, |c, _, _| {
+                latch(
+                    &mut self.signs[first + c],
+                    map.bodies.components[c].centroid,
+                );
+            });
         }
     }
 
     fn sample(&self, q: DVec2) -> field::Sample {
         let scene = self.scene;
-        field::evaluate_with_signs(scene, q, |i, o| {
-            self.signs[i]
-                .unwrap_or_else(|| field::direction_sign(scene.field.direction, o, scene.goal, q))
+        field::evaluate_with_signs(scene, q, |i, centre| {
+            self.signs[i].unwrap_or_else(|| {
+                field::direction_sign(scene.field.direction, centre, scene.goal, q)
+            })
         })
     }
 
@@ -197,6 +220,12 @@ impl<'a> Tracer<'a> {
     fn update_clearance(&mut self, q: DVec2) {
         for (c, o) in self.min_clearance.iter_mut().zip(&self.scene.obstacles) {
             *c = c.min(signed_distance(&o.shape, q));
+        }
+        if let Some(map) = &self.scene.map {
+            let seen = &mut self.map_clearance;
+            map.bodies.near(q, self.scene.gains.rho0, |_, d, _| {
+                *seen = Some(seen.map_or(d, |s: f64| s.min(d)));
+            });
         }
     }
 
@@ -235,6 +264,7 @@ impl<'a> Tracer<'a> {
             path_length: self.path_length,
             distance_to_goal: end.distance(self.scene.goal),
             min_clearance: self.min_clearance,
+            map_clearance: self.map_clearance,
             turning: self.turning,
             trap: self.trap,
             collided_with: self.collided_with,

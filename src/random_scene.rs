@@ -121,6 +121,7 @@ impl RandomSceneSpec {
             },
             obstacles,
             render: Default::default(),
+            map: None,
         }
     }
 }

@@ -92,5 +92,14 @@ fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io
         .enumerate()
         .map(|(i, c)| format!("#{i} {c:.2}"))
         .collect();
-    writeln!(out, "minimum clearance: {}", clearances.join(", "))
+    if !clearances.is_empty() {
+        writeln!(out, "minimum clearance: {}", clearances.join(", "))?;
+    }
+    match r.map_clearance {
+        Some(c) => writeln!(out, "closest to a blocked map cell: {c:.3}"),
+        None if scene.map.is_some() => {
+            writeln!(out, "never within rho0 of a blocked map cell")
+        }
+        None => Ok(()),
+    }
 }

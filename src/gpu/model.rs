@@ -163,6 +163,11 @@ pub struct SceneData {
 impl SceneData {
     /// The scene, binned over `bounds` (the grid's), relative to the bounds' centre.
     pub fn new(scene: &Scene, bounds: &Bounds) -> Result<SceneData, GpuError> {
+        if scene.map.is_some() {
+            return Err(GpuError::Unsupported(
+                "the GPU kernels do not take map scenes yet".into(),
+            ));
+        }
         check_f32_range(scene)?;
         // The bounds' centre: halves the largest coordinate and removes any offset of the scene
         // in the plane, which is where f32 loses its digits.

@@ -95,9 +95,14 @@ impl MapBodies {
 
     /// Calls `f(component, ρ, ∇ρ)` once for every component whose body lies within `reach` of
     /// `q`, with the exact distance to its body and the unit vector from its nearest point to
-    /// `q` (zero on the body itself). Components come in no particular order.
+    /// `q`. On a body, however deep inside, ρ is 0 and ∇ρ zero: only boundary cells are
+    /// indexed, so the body holding `q` is found from `q`'s own cell. Components come in no
+    /// particular order.
     pub fn near(&self, q: DVec2, reach: f64, mut f: impl FnMut(usize, f64, DVec2)) {
         let mut nearest: Vec<(u32, f64, DVec2)> = Vec::new();
+        if let Some(c) = self.component_at(q) {
+            nearest.push((c as u32, 0.0, q));
+        }
         let g = &self.grid;
         let bin_side = g.resolution * BIN_CELLS as f64;
         let lo = ((q - reach - g.origin) / bin_side).floor();
@@ -233,6 +238,18 @@ mod tests {
                 assert!((d - (4.0f64 + 1.0).sqrt()).abs() < 1e-12, "{d}");
             }
         });
+    }
+
+    #[test]
+    fn deep_inside_a_body_the_distance_is_zero() {
+        let b = bodies(
+            "@@@@@@@@@@@@@@@@@@@@@@@@\n@@@@@@@@@@@@@@@@@@@@@@@@\n@@@@@@@@@@@@@@@@@@@@@@@@\n",
+        );
+        let mut seen = Vec::new();
+        b.near(DVec2::new(12.5, 1.5), 0.5, |c, d, away| {
+            seen.push((c, d, away))
+        });
+        assert_eq!(seen, [(0, 0.0, DVec2::ZERO)]);
     }
 
     #[test]

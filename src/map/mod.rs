@@ -15,7 +15,7 @@ use glam::DVec2;
 
 pub use bodies::MapBodies;
 
-use crate::scene::Bounds;
+use crate::geometry::Bounds;
 
 /// What one cell of a map holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,7 +79,7 @@ impl OccupancyGrid {
         let c = ((q - self.origin) / self.resolution).floor();
         let inside =
             c.x >= 0.0 && c.y >= 0.0 && c.x < self.width as f64 && c.y < self.height as f64;
-        inside.then(|| (c.x as u32, c.y as u32))
+        inside.then_some((c.x as u32, c.y as u32))
     }
 
     /// The centre of cell (i, j).

@@ -10,18 +10,26 @@ use std::path::Path;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+mod check;
+mod maps;
+
 use crate::geometry;
-pub use crate::geometry::Shape;
+pub use crate::geometry::{Bounds, Shape};
+use crate::map::UnknownAs;
+pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 
 /// The built-in scenes, embedded in the binary. The first one is the default.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
-    ("sarog", include_str!("../assets/scenes/sarog.toml")),
-    ("near-goal", include_str!("../assets/scenes/near-goal.toml")),
+    ("sarog", include_str!("../../assets/scenes/sarog.toml")),
+    (
+        "near-goal",
+        include_str!("../../assets/scenes/near-goal.toml"),
+    ),
     (
         "narrow-gap",
-        include_str!("../assets/scenes/narrow-gap.toml"),
+        include_str!("../../assets/scenes/narrow-gap.toml"),
     ),
-    ("u-trap", include_str!("../assets/scenes/u-trap.toml")),
+    ("u-trap", include_str!("../../assets/scenes/u-trap.toml")),
 ];
 
 pub const DEFAULT_SCENE: &str = "sarog";
@@ -203,23 +211,6 @@ pub struct PlannerConfig {
     pub stall_window: usize,
 }
 
-/// Axis-aligned world rectangle, y-up.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bounds {
-    pub min: DVec2,
-    pub max: DVec2,
-}
-
-impl Bounds {
-    pub fn contains(&self, p: DVec2) -> bool {
-        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
-    }
-
-    pub fn size(&self) -> DVec2 {
-        self.max - self.min
-    }
-}
-
 /// A validated scene: every number finite, every constraint of the model met.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -233,6 +224,8 @@ pub struct Scene {
     pub obstacles: Vec<Obstacle>,
     /// How figures of this scene look unless the command line says otherwise.
     pub render: RenderSettings,
+    /// An occupancy grid whose blocked components are obstacles too, after `obstacles`.
+    pub map: Option<SceneMap>,
 }
 
 /// The scene file's `[render]` section: text in the command line's own syntax. The model keeps it
@@ -287,9 +280,12 @@ mod raw {
     pub struct Scene {
         #[serde(default = "default_name")]
         pub name: String,
-        pub bounds: [f64; 4],
-        pub start: [f64; 2],
-        pub goal: [f64; 2],
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub bounds: Option<[f64; 4]>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub start: Option<[f64; 2]>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub goal: Option<[f64; 2]>,
         pub gains: Gains,
         #[serde(default)]
         pub field: Field,
@@ -299,6 +295,16 @@ mod raw {
         pub obstacles: Vec<Obstacle>,
         #[serde(default, skip_serializing_if = "is_default")]
         pub render: RenderSettings,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub map: Option<Map>,
+    }
+
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Map {
+        pub file: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub unknown: Option<String>,
     }
 
     fn is_default(r: &RenderSettings) -> bool {
@@ -412,7 +418,7 @@ impl Scene {
     /// A built-in scene by name.
     pub fn builtin(name: &str) -> Result<Scene, SceneError> {
         let text = builtin_text(name)?;
-        Scene::from_toml_str(text, &builtin_source_name(name), &[])
+        Scene::from_toml_with(text, &builtin_source_name(name), &[], &NoFiles)
     }
 
     /// Reads `--scene` as the user gave it: a path when such a file exists (or the argument looks
@@ -421,21 +427,43 @@ impl Scene {
         let arg = arg.unwrap_or(DEFAULT_SCENE);
         if names_builtin(arg) {
             let text = builtin_text(arg)?;
-            return Scene::from_toml_str(text, &builtin_source_name(arg), overrides);
+            return Scene::from_toml_with(text, &builtin_source_name(arg), overrides, &NoFiles);
+        }
+        let path = Path::new(arg);
+        let folder = Folder(path.parent().map(Path::to_path_buf).unwrap_or_default());
+        let file_name = path.file_name().map_or(arg.into(), |n| n.to_string_lossy());
+        if is_map_file(arg) {
+            let grid = load_grid(&file_name, &folder).map_err(|e| SceneError::Io {
+                source_name: arg.to_string(),
+                message: e.message,
+            })?;
+            let text = maps::map_scene_text(&file_name, &grid);
+            return Scene::from_toml_with(&text, arg, overrides, &folder);
         }
         let text = std::fs::read_to_string(arg).map_err(|e| SceneError::Io {
             source_name: arg.to_string(),
             message: e.to_string(),
         })?;
-        Scene::from_toml_str(&text, arg, overrides)
+        Scene::from_toml_with(&text, arg, overrides, &folder)
     }
 
     /// Parses and validates a scene. `source_name` is what error messages call the input;
-    /// `overrides` are `section.key=value` assignments applied before validation.
+    /// `overrides` are `section.key=value` assignments applied before validation. A `[map]`
+    /// may name only built-in maps: there is no folder to read others from.
     pub fn from_toml_str(
         text: &str,
         source_name: &str,
         overrides: &[String],
+    ) -> Result<Scene, SceneError> {
+        Scene::from_toml_with(text, source_name, overrides, &NoFiles)
+    }
+
+    /// [`Scene::from_toml_str`] with the scene's map files read through `files`.
+    pub fn from_toml_with(
+        text: &str,
+        source_name: &str,
+        overrides: &[String],
+        files: &dyn MapFiles,
     ) -> Result<Scene, SceneError> {
         let mut table: toml::Table =
             toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?;
@@ -454,7 +482,7 @@ impl Scene {
             let name = format!("{source_name} (after --set)");
             toml::from_str(&merged).map_err(|e| syntax_error(&e, &merged, &name))?
         };
-        Scene::validate(raw, source_name)
+        Scene::validate(raw, source_name, files)
     }
 
     /// Writes the scene in the file format; reading the text back gives an equal scene.
@@ -487,14 +515,14 @@ impl Scene {
             .collect();
         raw::Scene {
             name: self.name.clone(),
-            bounds: [
+            bounds: Some([
                 self.bounds.min.x,
                 self.bounds.min.y,
                 self.bounds.max.x,
                 self.bounds.max.y,
-            ],
-            start: self.start.to_array(),
-            goal: self.goal.to_array(),
+            ]),
+            start: Some(self.start.to_array()),
+            goal: Some(self.goal.to_array()),
             gains: raw::Gains {
                 k_a: self.gains.k_a,
                 k_r: self.gains.k_r,
@@ -515,16 +543,31 @@ impl Scene {
             },
             obstacles,
             render: self.render.clone(),
+            map: self.map.as_ref().map(|m| raw::Map {
+                file: m.file.clone(),
+                unknown: (m.bodies.unknown != UnknownAs::default())
+                    .then(|| m.bodies.unknown.name().to_string()),
+            }),
         }
     }
 
     /// Checks every section of the file as read and builds the scene, or names the first key
     /// that breaks a rule of the model.
-    fn validate(raw: raw::Scene, source_name: &str) -> Result<Scene, SceneError> {
-        let check = Check {
+    fn validate(
+        raw: raw::Scene,
+        source_name: &str,
+        files: &dyn MapFiles,
+    ) -> Result<Scene, SceneError> {
+        let check = check::Check {
             source: source_name,
         };
-        let (bounds, start, goal) = check.bounds_and_endpoints(&raw)?;
+        let map = match &raw.map {
+            Some(section) => Some(maps::load_section(section, &check, files)?),
+            None => None,
+        };
+        let bodies = map.as_ref().map(|m| m.bodies.as_ref());
+        let bounds = check.bounds(raw.bounds, bodies)?;
+        let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
         let gains = check.gains(&raw.gains)?;
         let planner = check.planner(&raw.planner)?;
         let obstacles = raw
@@ -546,13 +589,15 @@ impl Scene {
             planner,
             obstacles,
             render: raw.render,
+            map,
         };
         for (key, p) in [("start", start), ("goal", goal)] {
             if let Some(i) = scene.obstacle_containing(p) {
-                return Err(check.invalid(
-                    key,
-                    format!("{:?} lies inside the body of obstacles[{i}]", p.to_array()),
-                ));
+                let body = match i.checked_sub(scene.obstacles.len()) {
+                    None => format!("inside the body of obstacles[{i}]"),
+                    Some(c) => format!("on a blocked cell of the map (its obstacle {c})"),
+                };
+                return Err(check.invalid(key, format!("{:?} lies {body}", p.to_array())));
             }
         }
         Ok(scene)
@@ -560,10 +605,21 @@ impl Scene {
 
     /// The index of the first obstacle whose body holds `p` (a point obstacle's body being the
     /// disc of radius ρ_min).
+    /// Map obstacles count after the geometric ones: obstacle `obstacles.len() + c` is the
+    /// map's component c, whose body is its blocked cells' squares.
     pub fn obstacle_containing(&self, p: DVec2) -> Option<usize> {
         self.obstacles
             .iter()
             .position(|o| geometry::signed_distance(&o.shape, p) < self.body_margin(o))
+            .or_else(|| {
+                let map = self.map.as_ref()?;
+                Some(self.obstacles.len() + map.bodies.component_at(p)?)
+            })
+    }
+
+    /// Geometric obstacles and map components together: the bodies the field sums over.
+    pub fn body_count(&self) -> usize {
+        self.obstacles.len() + self.map.as_ref().map_or(0, |m| m.bodies.components.len())
     }
 
     /// Distance from an obstacle's boundary below which a position counts as inside its body.
@@ -624,190 +680,6 @@ impl Scene {
 }
 
 /// The TOML text of a built-in scene.
-/// The rules a scene file must meet, section by section; each error names the file and the key.
-struct Check<'a> {
-    source: &'a str,
-}
-
-impl Check<'_> {
-    fn invalid(&self, key: &str, message: String) -> SceneError {
-        SceneError::Invalid {
-            source_name: self.source.to_string(),
-            key: key.to_string(),
-            message,
-        }
-    }
-
-    fn finite(&self, key: &str, values: &[f64]) -> Result<(), SceneError> {
-        if values.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(self.invalid(key, "must be a finite number (not nan or inf)".into()))
-        }
-    }
-
-    fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
-        self.finite(key, &[v])?;
-        if v > 0.0 {
-            Ok(())
-        } else {
-            Err(self.invalid(key, format!("must be greater than 0, got {v}")))
-        }
-    }
-
-    /// `bounds`, `start` and `goal`: a non-empty box holding two distinct points.
-    fn bounds_and_endpoints(&self, raw: &raw::Scene) -> Result<(Bounds, DVec2, DVec2), SceneError> {
-        self.finite("bounds", &raw.bounds)?;
-        let [x0, y0, x1, y1] = raw.bounds;
-        if x1 <= x0 || y1 <= y0 {
-            return Err(self.invalid(
-                "bounds",
-                format!(
-                    "must be [xmin, ymin, xmax, ymax] with xmax > xmin and ymax > ymin, got {:?}",
-                    raw.bounds
-                ),
-            ));
-        }
-        let bounds = Bounds {
-            min: DVec2::new(x0, y0),
-            max: DVec2::new(x1, y1),
-        };
-        self.finite("start", &raw.start)?;
-        self.finite("goal", &raw.goal)?;
-        let start = DVec2::from_array(raw.start);
-        let goal = DVec2::from_array(raw.goal);
-        for (key, p) in [("start", start), ("goal", goal)] {
-            if !bounds.contains(p) {
-                return Err(self.invalid(
-                    key,
-                    format!(
-                        "{:?} lies outside the bounds {:?}",
-                        p.to_array(),
-                        raw.bounds
-                    ),
-                ));
-            }
-        }
-        if start == goal {
-            return Err(self.invalid("goal", "must differ from start".into()));
-        }
-        Ok((bounds, start, goal))
-    }
-
-    /// `[gains]`, with the defaults of the optional keys filled in.
-    fn gains(&self, g: &raw::Gains) -> Result<Gains, SceneError> {
-        self.positive("gains.k_a", g.k_a)?;
-        self.finite("gains.k_r", &[g.k_r])?;
-        if g.k_r < 0.0 {
-            return Err(self.invalid("gains.k_r", format!("must not be negative, got {}", g.k_r)));
-        }
-        self.positive("gains.rho0", g.rho0)?;
-        let d_star = g.d_star.unwrap_or(D_STAR_PER_RHO0 * g.rho0);
-        self.positive("gains.d_star", d_star)?;
-        let rho_min = g.rho_min.unwrap_or(DEFAULT_RHO_MIN);
-        self.positive("gains.rho_min", rho_min)?;
-        if rho_min >= g.rho0 {
-            return Err(self.invalid(
-                "gains.rho_min",
-                format!("must be smaller than rho0 ({}), got {rho_min}", g.rho0),
-            ));
-        }
-        Ok(Gains {
-            k_a: g.k_a,
-            k_r: g.k_r,
-            rho0: g.rho0,
-            attractive: g.attractive,
-            d_star,
-            rho_min,
-        })
-    }
-
-    /// `[planner]`: positive step and tolerance, at least one iteration, a window of two.
-    fn planner(&self, p: &raw::Planner) -> Result<PlannerConfig, SceneError> {
-        self.positive("planner.step", p.step)?;
-        self.positive("planner.goal_tolerance", p.goal_tolerance)?;
-        if p.max_iterations < 1 {
-            return Err(self.invalid(
-                "planner.max_iterations",
-                format!("must be at least 1, got {}", p.max_iterations),
-            ));
-        }
-        if p.stall_window < 2 {
-            return Err(self.invalid(
-                "planner.stall_window",
-                format!("must be at least 2, got {}", p.stall_window),
-            ));
-        }
-        Ok(PlannerConfig {
-            step: p.step,
-            max_iterations: p.max_iterations as usize,
-            goal_tolerance: p.goal_tolerance,
-            stall_window: p.stall_window as usize,
-        })
-    }
-
-    /// `[[obstacles]]` entry `i`: a point, a disc or a convex polygon, and its influence distance
-    /// (the scene's `rho0` unless it sets its own).
-    fn obstacle(&self, i: usize, o: &raw::Obstacle, rho0: f64) -> Result<Obstacle, SceneError> {
-        let key = |k: &str| format!("obstacles[{i}].{k}");
-        let shape = self.shape(i, o)?;
-        if let Some(r) = o.rho0 {
-            self.positive(&key("rho0"), r)?;
-        }
-        Ok(Obstacle {
-            shape,
-            rho0: o.rho0.unwrap_or(rho0),
-            rho0_overridden: o.rho0.is_some(),
-        })
-    }
-
-    fn shape(&self, i: usize, o: &raw::Obstacle) -> Result<Shape, SceneError> {
-        let key = |k: &str| format!("obstacles[{i}].{k}");
-        Ok(match (&o.center, o.radius, &o.vertices) {
-            (Some(c), None, None) => {
-                self.finite(&key("center"), c)?;
-                Shape::Point {
-                    center: DVec2::from_array(*c),
-                }
-            }
-            (Some(c), Some(r), None) => {
-                self.finite(&key("center"), c)?;
-                self.positive(&key("radius"), r)?;
-                Shape::Circle {
-                    center: DVec2::from_array(*c),
-                    radius: r,
-                }
-            }
-            (None, None, Some(vs)) => {
-                for v in vs {
-                    self.finite(&key("vertices"), v)?;
-                }
-                let pts: Vec<DVec2> = vs.iter().map(|v| DVec2::from_array(*v)).collect();
-                let ccw =
-                    geometry::convex_ccw(&pts).map_err(|m| self.invalid(&key("vertices"), m))?;
-                Shape::Polygon { vertices: ccw }
-            }
-            (None, Some(_), _) => {
-                return Err(self.invalid(&key("radius"), "needs a `center`".into()))
-            }
-            (Some(_), _, Some(_)) => {
-                return Err(self.invalid(
-                    &key("vertices"),
-                    "give either `center` (point or disc) or `vertices` (polygon), not both".into(),
-                ))
-            }
-            (None, None, None) => {
-                return Err(self.invalid(
-                    &format!("obstacles[{i}]"),
-                    "needs `center` (a point; add `radius` for a disc) or `vertices` (a convex \
-                     polygon)"
-                        .into(),
-                ))
-            }
-        })
-    }
-}
-
 /// Whether `--scene ARG` names a built-in scene rather than a file: no file of that name, and
 /// nothing about it that looks like a path.
 fn names_builtin(arg: &str) -> bool {

@@ -1,0 +1,228 @@
+//! The rules a scene file must meet, section by section; each error names the file and the key.
+
+use glam::DVec2;
+
+use super::{
+    raw, Bounds, Gains, Obstacle, PlannerConfig, SceneError, Shape, DEFAULT_RHO_MIN,
+    D_STAR_PER_RHO0,
+};
+use crate::geometry;
+use crate::map::MapBodies;
+
+/// The rules a scene file must meet, section by section; each error names the file and the key.
+pub(super) struct Check<'a> {
+    pub source: &'a str,
+}
+
+impl Check<'_> {
+    pub fn invalid(&self, key: &str, message: String) -> SceneError {
+        SceneError::Invalid {
+            source_name: self.source.to_string(),
+            key: key.to_string(),
+            message,
+        }
+    }
+
+    pub fn finite(&self, key: &str, values: &[f64]) -> Result<(), SceneError> {
+        if values.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(self.invalid(key, "must be a finite number (not nan or inf)".into()))
+        }
+    }
+
+    pub fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
+        self.finite(key, &[v])?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must be greater than 0, got {v}")))
+        }
+    }
+
+    /// `bounds`: a non-empty box; the map's extent when the scene has a map and no bounds.
+    pub fn bounds(
+        &self,
+        raw: Option<[f64; 4]>,
+        map: Option<&MapBodies>,
+    ) -> Result<Bounds, SceneError> {
+        let Some(b) = raw else {
+            return match map {
+                Some(map) => Ok(map.grid.extent()),
+                None => Err(self.invalid(
+                    "bounds",
+                    "required: [xmin, ymin, xmax, ymax] (only a scene with a [map] may leave it out)".into(),
+                )),
+            };
+        };
+        self.finite("bounds", &b)?;
+        let [x0, y0, x1, y1] = b;
+        if x1 <= x0 || y1 <= y0 {
+            return Err(self.invalid(
+                "bounds",
+                format!(
+                    "must be [xmin, ymin, xmax, ymax] with xmax > xmin and ymax > ymin, got {b:?}"
+                ),
+            ));
+        }
+        Ok(Bounds {
+            min: DVec2::new(x0, y0),
+            max: DVec2::new(x1, y1),
+        })
+    }
+
+    /// `start` and `goal`: two distinct points inside the bounds, and on the map if there is one.
+    pub fn endpoints(
+        &self,
+        raw: &raw::Scene,
+        bounds: &Bounds,
+        map: Option<&MapBodies>,
+    ) -> Result<(DVec2, DVec2), SceneError> {
+        let point = |key: &str, value: Option<[f64; 2]>| {
+            let Some(p) = value else {
+                let how = if map.is_some() {
+                    format!("; for a map given as --scene, add --set {key}=[x,y]")
+                } else {
+                    String::new()
+                };
+                return Err(self.invalid(key, format!("required: [x, y]{how}")));
+            };
+            self.finite(key, &p)?;
+            let q = DVec2::from_array(p);
+            if !bounds.contains(q) {
+                return Err(self.invalid(
+                    key,
+                    format!(
+                        "{p:?} lies outside the bounds {:?}",
+                        [bounds.min.x, bounds.min.y, bounds.max.x, bounds.max.y]
+                    ),
+                ));
+            }
+            if let Some(map) = map {
+                if !map.grid.extent().contains(q) {
+                    return Err(self.invalid(key, format!("{p:?} lies outside the map")));
+                }
+            }
+            Ok(q)
+        };
+        let start = point("start", raw.start)?;
+        let goal = point("goal", raw.goal)?;
+        if start == goal {
+            return Err(self.invalid("goal", "must differ from start".into()));
+        }
+        Ok((start, goal))
+    }
+
+    /// `[gains]`, with the defaults of the optional keys filled in.
+    pub fn gains(&self, g: &raw::Gains) -> Result<Gains, SceneError> {
+        self.positive("gains.k_a", g.k_a)?;
+        self.finite("gains.k_r", &[g.k_r])?;
+        if g.k_r < 0.0 {
+            return Err(self.invalid("gains.k_r", format!("must not be negative, got {}", g.k_r)));
+        }
+        self.positive("gains.rho0", g.rho0)?;
+        let d_star = g.d_star.unwrap_or(D_STAR_PER_RHO0 * g.rho0);
+        self.positive("gains.d_star", d_star)?;
+        let rho_min = g.rho_min.unwrap_or(DEFAULT_RHO_MIN);
+        self.positive("gains.rho_min", rho_min)?;
+        if rho_min >= g.rho0 {
+            return Err(self.invalid(
+                "gains.rho_min",
+                format!("must be smaller than rho0 ({}), got {rho_min}", g.rho0),
+            ));
+        }
+        Ok(Gains {
+            k_a: g.k_a,
+            k_r: g.k_r,
+            rho0: g.rho0,
+            attractive: g.attractive,
+            d_star,
+            rho_min,
+        })
+    }
+
+    /// `[planner]`: positive step and tolerance, at least one iteration, a window of two.
+    pub fn planner(&self, p: &raw::Planner) -> Result<PlannerConfig, SceneError> {
+        self.positive("planner.step", p.step)?;
+        self.positive("planner.goal_tolerance", p.goal_tolerance)?;
+        if p.max_iterations < 1 {
+            return Err(self.invalid(
+                "planner.max_iterations",
+                format!("must be at least 1, got {}", p.max_iterations),
+            ));
+        }
+        if p.stall_window < 2 {
+            return Err(self.invalid(
+                "planner.stall_window",
+                format!("must be at least 2, got {}", p.stall_window),
+            ));
+        }
+        Ok(PlannerConfig {
+            step: p.step,
+            max_iterations: p.max_iterations as usize,
+            goal_tolerance: p.goal_tolerance,
+            stall_window: p.stall_window as usize,
+        })
+    }
+
+    /// `[[obstacles]]` entry `i`: a point, a disc or a convex polygon, and its influence distance
+    /// (the scene's `rho0` unless it sets its own).
+    pub fn obstacle(&self, i: usize, o: &raw::Obstacle, rho0: f64) -> Result<Obstacle, SceneError> {
+        let key = |k: &str| format!("obstacles[{i}].{k}");
+        let shape = self.shape(i, o)?;
+        if let Some(r) = o.rho0 {
+            self.positive(&key("rho0"), r)?;
+        }
+        Ok(Obstacle {
+            shape,
+            rho0: o.rho0.unwrap_or(rho0),
+            rho0_overridden: o.rho0.is_some(),
+        })
+    }
+
+    fn shape(&self, i: usize, o: &raw::Obstacle) -> Result<Shape, SceneError> {
+        let key = |k: &str| format!("obstacles[{i}].{k}");
+        Ok(match (&o.center, o.radius, &o.vertices) {
+            (Some(c), None, None) => {
+                self.finite(&key("center"), c)?;
+                Shape::Point {
+                    center: DVec2::from_array(*c),
+                }
+            }
+            (Some(c), Some(r), None) => {
+                self.finite(&key("center"), c)?;
+                self.positive(&key("radius"), r)?;
+                Shape::Circle {
+                    center: DVec2::from_array(*c),
+                    radius: r,
+                }
+            }
+            (None, None, Some(vs)) => {
+                for v in vs {
+                    self.finite(&key("vertices"), v)?;
+                }
+                let pts: Vec<DVec2> = vs.iter().map(|v| DVec2::from_array(*v)).collect();
+                let ccw =
+                    geometry::convex_ccw(&pts).map_err(|m| self.invalid(&key("vertices"), m))?;
+                Shape::Polygon { vertices: ccw }
+            }
+            (None, Some(_), _) => {
+                return Err(self.invalid(&key("radius"), "needs a `center`".into()))
+            }
+            (Some(_), _, Some(_)) => {
+                return Err(self.invalid(
+                    &key("vertices"),
+                    "give either `center` (point or disc) or `vertices` (polygon), not both".into(),
+                ))
+            }
+            (None, None, None) => {
+                return Err(self.invalid(
+                    &format!("obstacles[{i}]"),
+                    "needs `center` (a point; add `radius` for a disc) or `vertices` (a convex \
+                     polygon)"
+                        .into(),
+                ))
+            }
+        })
+    }
+}
