@@ -8,8 +8,10 @@ use crate::basins::BasinMap;
 use crate::critical;
 use crate::field::StationaryKind;
 use crate::grid::FieldGrid;
+use crate::map::{Occupancy, OccupancyGrid};
 use crate::planner::Outcome;
 use crate::planner::{self, PlanResult};
+use crate::render::cells::CellOverlay;
 use crate::render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay, Raster};
 use crate::render::style::{Layer, Rgba, Scale, Style, SERIES_COLORS};
 use crate::scene::{Direction, FieldMode, Scene};
@@ -71,6 +73,7 @@ pub fn scene_figure<'a>(
     figure.goal = Some(scene.goal);
     figure.title = format!("Total potential Uₜ — scene {}", scene.name);
     figure.colorbar_label = potential_label(style.scale);
+    figure.cells = scene.map.as_ref().map(|m| map_cells(&m.bodies.grid));
     if style.layers.contains(Layer::Markers) {
         figure.markers.extend(critical_markers(scene, grid));
     }
@@ -125,6 +128,7 @@ pub fn basin_figure<'a>(
     let mut figure = FieldFigure::new(extent);
     figure.obstacles = &scene.obstacles;
     figure.goal = Some(scene.goal);
+    figure.cells = scene.map.as_ref().map(|m| map_cells(&m.bodies.grid));
     let setup = if scene.field.mode.has_vortex() {
         format!("{} ({})", scene.field.mode, scene.field.direction)
     } else {
@@ -177,4 +181,27 @@ pub fn basin_colors(map: &BasinMap, max_iterations: usize) -> Vec<[u8; 3]> {
             outcome_color(o).map(|c| (c as f64 + 0.45 * quick * (255.0 - c as f64)).round() as u8)
         })
         .collect()
+}
+
+/// A map's occupancy as RViz shows it: occupied cells dark, unknown grey and half see-through,
+/// free cells clear, so the field shows through everywhere a robot may go.
+pub fn map_cells(grid: &OccupancyGrid) -> CellOverlay {
+    let classes = grid
+        .cells
+        .iter()
+        .map(|c| match c {
+            Occupancy::Free => 0,
+            Occupancy::Unknown => 1,
+            Occupancy::Occupied => 2,
+        })
+        .collect();
+    let extent = grid.extent();
+    CellOverlay {
+        min: extent.min,
+        max: extent.max,
+        width: grid.width,
+        height: grid.height,
+        classes,
+        colors: vec![[0.5, 0.5, 0.5, 0.55], [0.08, 0.08, 0.08, 0.92]],
+    }
 }

@@ -27,9 +27,9 @@ pub struct RenderArgs {
     )]
     pub size: String,
     /// Layers to draw: a list (`heatmap,contours,paths`) or changes to the default set
-    /// (`+streamlines,-arrows`). Layers: heatmap, contours, arrows, streamlines, obstacles,
+    /// (`+streamlines,-arrows`). Layers: heatmap, map, contours, arrows, streamlines, obstacles,
     /// endpoints, paths, markers, axes, colorbar, title, legend; also `all`, `none`.
-    #[arg(long, value_name = "LIST")]
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     pub layers: Option<String>,
     /// viridis (default), magma, inferno, plasma, cividis, or bluered (diverging).
     #[arg(long)]

@@ -7,6 +7,7 @@
 //! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
 
 pub mod basins;
+mod maps;
 mod painter;
 mod paper;
 pub mod study;
@@ -148,6 +149,18 @@ pub fn catalog() -> Vec<FigureSpec> {
             basins::basins,
             basins::basins_caption,
         ),
+        FigureSpec::new(
+            "map_paths.png",
+            "A real map: every planner in the TurtleBot3 world",
+            maps::map_paths,
+            maps::map_paths_caption,
+        ),
+        FigureSpec::new(
+            "map_basins.png",
+            "A real map: basin maps of the TurtleBot3 world",
+            maps::map_basins,
+            maps::map_basins_caption,
+        ),
     ]
 }
 
@@ -221,10 +234,13 @@ mod tests {
     #[test]
     fn the_catalog_has_the_papers_figures_in_order() {
         let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
-        assert_eq!(files.len(), 10);
+        assert_eq!(files.len(), 12);
         for (i, file) in files.iter().take(8).enumerate() {
             assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
         }
-        assert_eq!(files[8..], ["comparison.png", "basins.png"]);
+        assert_eq!(
+            files[8..],
+            ["comparison.png", "basins.png", "map_paths.png", "map_basins.png"]
+        );
     }
 }

@@ -3,6 +3,7 @@
 
 use glam::DVec2;
 
+use super::cells::{draw_cells, CellOverlay};
 use super::draw_list::{
     CellWindow, ContourStyle, DrawList, HeatCells, HeatQuad, HeatmapLayer, MarkerShape,
 };
@@ -76,6 +77,8 @@ pub struct FieldFigure<'a> {
     pub raster: Option<Raster>,
     /// Legend entries for the raster's colours.
     pub swatches: Vec<(String, Rgba)>,
+    /// Categorical cells drawn over the heatmap (the `map` layer).
+    pub cells: Option<CellOverlay>,
     /// Draw each path wider than the ones after it, so paths that run together (several
     /// planners from one start) all stay visible as nested bands.
     pub stacked_paths: bool,
@@ -103,6 +106,7 @@ impl<'a> FieldFigure<'a> {
             colorbar_label: "potential".into(),
             raster: None,
             swatches: Vec::new(),
+            cells: None,
             stacked_paths: false,
         }
     }
@@ -213,6 +217,9 @@ pub fn field_draw_list_in_range(
     let mut list = DrawList::new(width, height);
     list.plot = Some(plot);
     draw_field_colors(&mut list, fig, style, range, &frame);
+    if let (Some(cells), true) = (&fig.cells, layers.contains(Layer::Map)) {
+        draw_cells(&mut list, cells, &frame.to_px);
+    }
     draw_flow(&mut list, fig, style, &frame);
     if layers.contains(Layer::Obstacles) {
         draw_obstacles(&mut list, fig.obstacles, &frame.to_px, m, frame.ink_on_plot);

@@ -27,6 +27,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod cells;
 #[cfg(feature = "native")]
 pub mod compare;
 pub mod draw_list;

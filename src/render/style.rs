@@ -219,10 +219,12 @@ pub enum Layer {
     Colorbar,
     Title,
     Legend,
+    /// Categorical cells over the plot (a map's occupancy), under the flow and the paths.
+    Map,
 }
 
 impl Layer {
-    pub const ALL: [Layer; 12] = [
+    pub const ALL: [Layer; 13] = [
         Layer::Heatmap,
         Layer::Contours,
         Layer::Arrows,
@@ -235,6 +237,7 @@ impl Layer {
         Layer::Colorbar,
         Layer::Title,
         Layer::Legend,
+        Layer::Map,
     ];
 
     pub fn name(self) -> &'static str {
@@ -251,6 +254,7 @@ impl Layer {
             Layer::Colorbar => "colorbar",
             Layer::Title => "title",
             Layer::Legend => "legend",
+            Layer::Map => "map",
         }
     }
 

@@ -30,6 +30,10 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         include_str!("../../assets/scenes/narrow-gap.toml"),
     ),
     ("u-trap", include_str!("../../assets/scenes/u-trap.toml")),
+    (
+        "tb3-world",
+        include_str!("../../assets/scenes/tb3-world.toml"),
+    ),
 ];
 
 pub const DEFAULT_SCENE: &str = "sarog";
@@ -269,6 +273,9 @@ pub enum SceneError {
     UnknownBuiltin { name: String, known: String },
     #[error("--set {assignment}: {message}")]
     Override { assignment: String, message: String },
+    /// A map given as `--scene` by itself that cannot be read.
+    #[error(transparent)]
+    Map(#[from] crate::map::MapError),
 }
 
 mod raw {
@@ -433,9 +440,12 @@ impl Scene {
         let folder = Folder(path.parent().map(Path::to_path_buf).unwrap_or_default());
         let file_name = path.file_name().map_or(arg.into(), |n| n.to_string_lossy());
         if is_map_file(arg) {
-            let grid = load_grid(&file_name, &folder).map_err(|e| SceneError::Io {
-                source_name: arg.to_string(),
-                message: e.message,
+            // Errors about the map itself name it as the user did.
+            let grid = load_grid(&file_name, &folder).map_err(|mut e| {
+                if e.file == file_name {
+                    e.file = arg.to_string();
+                }
+                SceneError::Map(e)
             })?;
             let text = maps::map_scene_text(&file_name, &grid);
             return Scene::from_toml_with(&text, arg, overrides, &folder);

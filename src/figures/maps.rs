@@ -1,0 +1,52 @@
+//! The report's map section: the built-in TurtleBot3 world (a ROS SLAM map) with every planner's
+//! path, and its basin map, drawn as the paper scene's comparison and basin figures are.
+
+use image::RgbaImage;
+
+use super::painter::Painter;
+use super::paper::{comparison, comparison_caption};
+use super::study::Study;
+use super::{basins, FigureOptions};
+use crate::render::RenderError;
+use crate::scene::Scene;
+
+/// The built-in map scene the section shows, whatever scene the rest of the set is drawn for.
+pub const MAP_SCENE: &str = "tb3-world";
+
+fn map_study() -> Study {
+    Study::new(&Scene::builtin(MAP_SCENE).expect("the built-in map scene is valid"))
+}
+
+pub(super) fn map_paths(
+    p: &Painter,
+    _: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
+    comparison(p, &map_study(), o)
+}
+
+pub(super) fn map_paths_caption(_: &Study) -> String {
+    format!(
+        "The TurtleBot3 world, a ROS map_server map saved by a SLAM run (0.05 m cells; occupied \
+         cells dark, unknown cells grey). Each 8-connected group of blocked cells is one obstacle, \
+         with the scene's ρ0 = {} m. {}",
+        Scene::builtin(MAP_SCENE).map_or(f64::NAN, |s| s.gains.rho0),
+        comparison_caption(&map_study())
+    )
+}
+
+pub(super) fn map_basins(
+    p: &Painter,
+    _: &Study,
+    o: &FigureOptions,
+) -> Result<RgbaImage, RenderError> {
+    basins::basins(p, &map_study(), o)
+}
+
+pub(super) fn map_basins_caption(_: &Study) -> String {
+    format!(
+        "Basin maps of the TurtleBot3 world. {} Starts on blocked or unknown cells count as \
+         collided; the map is drawn over them.",
+        basins::basins_caption(&map_study())
+    )
+}
