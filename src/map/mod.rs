@@ -7,6 +7,7 @@
 //! j = H − 1 − k. Like the rest of the model, nothing here touches the file system: readers take
 //! text and bytes, and the scene loader fetches them.
 
+pub mod astar;
 pub mod bodies;
 pub mod movingai;
 pub mod ros;
