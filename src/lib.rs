@@ -32,6 +32,7 @@ pub mod astar;
 pub mod basins;
 #[cfg(feature = "native")]
 pub mod bench;
+pub mod benchmark;
 pub mod critical;
 pub mod evaluator;
 pub mod export;

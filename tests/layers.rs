@@ -30,6 +30,7 @@ const LAYERS: &[(&str, &[&str])] = &[
         "app",
         &[
             "bench",
+            "benchmark",
             "export",
             "figure_file",
             "figures",
