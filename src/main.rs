@@ -9,9 +9,10 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 use cmd::{
-    basins, bench, compare, critical, export, figures, info, plan, render, scenes, sweep, view,
-    GlobalArgs, UsageError,
+    basins, bench, compare, critical, export, figures, info, movingai, plan, render, scenes, sweep,
+    view, GlobalArgs, UsageError,
 };
+use vortex_apf::map::MapError;
 use vortex_apf::output::OutputError;
 use vortex_apf::render::RenderError;
 use vortex_apf::scene::SceneError;
@@ -60,6 +61,9 @@ enum Command {
     /// Start a robot in every cell and map where each mode reaches the goal, gets trapped,
     /// orbits or collides.
     Basins(basins::BasinsArgs),
+    /// Run every planner variant on a Moving AI benchmark map's scenarios and compare the paths
+    /// with the optimal lengths (checked by our own grid A*).
+    Movingai(movingai::MovingaiArgs),
 }
 
 fn main() -> ExitCode {
@@ -114,6 +118,7 @@ fn whoami_uid() -> String {
 fn exit_code(err: &anyhow::Error) -> u8 {
     if err.is::<SceneError>()
         || err.is::<UsageError>()
+        || err.is::<MapError>()
         || err.is::<ScriptError>()
         || err
             .downcast_ref::<ViewerError>()
@@ -144,5 +149,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => render::run(global, args),
         Command::Figures(args) => figures::run(global, args),
         Command::Compare(args) => compare::run(args),
+        Command::Movingai(args) => movingai::run(global, args),
     }
 }

@@ -10,6 +10,7 @@ pub mod export;
 pub mod figures;
 pub mod grid;
 pub mod info;
+pub mod movingai;
 pub mod plan;
 pub mod render;
 pub mod scenes;

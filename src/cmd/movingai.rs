@@ -1,0 +1,178 @@
+//! `movingai`: the planner variants on a Moving AI benchmark map and its scenarios.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::benchmark::{self, Summary};
+use vortex_apf::map::movingai::{parse_map, parse_scen, Scenario};
+use vortex_apf::map::MapError;
+use vortex_apf::output::{prepare_output_dir, write_atomic};
+use vortex_apf::render;
+use vortex_apf::scene::Scene;
+use vortex_apf::sweep::Variant;
+use vortex_apf::Outcome;
+
+use super::{GlobalArgs, UsageError};
+
+#[derive(Args)]
+pub struct MovingaiArgs {
+    /// The benchmark map (`.map`).
+    map: PathBuf,
+    /// Its scenarios (`.scen`), planned in file order.
+    scen: PathBuf,
+    /// Planner variants to run, comma-separated: conventional, vortex-cw, vortex-ccw,
+    /// vortex-auto, hybrid-auto (all by default).
+    #[arg(long, value_delimiter = ',', value_parser = parse_variant)]
+    modes: Vec<Variant>,
+    /// Run only the first N scenarios of the file.
+    #[arg(long, value_name = "N")]
+    limit: Option<usize>,
+    /// Print the summary as one JSON object instead of tables.
+    #[arg(long)]
+    json: bool,
+    /// Folder for runs.csv, summary.md and success.png (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+}
+
+fn parse_variant(name: &str) -> Result<Variant, String> {
+    benchmark::parse_variant(name).ok_or_else(|| {
+        format!(
+            "unknown variant `{name}` (expected {})",
+            benchmark::variant_names().join(", ")
+        )
+    })
+}
+
+fn read(path: &PathBuf) -> Result<String, MapError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| MapError::new(&path.display().to_string(), format!("cannot read: {e}")))
+}
+
+/// The map scene the scenarios are planned on (default gains for the map, `--set` on top), and
+/// the scenarios, everything checked before any work starts or any file is written.
+fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<(Scene, Vec<Scenario>)> {
+    if args.limit == Some(0) {
+        return Err(UsageError("--limit must be at least 1".into()).into());
+    }
+    let map_name = args.map.display().to_string();
+    let scen_name = args.scen.display().to_string();
+    if !map_name.ends_with(".map") {
+        return Err(MapError::new(&map_name, "expected a Moving AI `.map` file").into());
+    }
+    let grid = parse_map(&read(&args.map)?, &map_name)?;
+    let mut scenarios = parse_scen(&read(&args.scen)?, &scen_name, &grid)?;
+    if scenarios.is_empty() {
+        return Err(MapError::new(&scen_name, "the file holds no scenarios").into());
+    }
+    scenarios.truncate(args.limit.unwrap_or(usize::MAX));
+    // The scene needs a start and a goal to load; each run puts its own in their place.
+    let first = scenarios
+        .iter()
+        .find(|s| s.start != s.goal)
+        .unwrap_or(&scenarios[0]);
+    let mut overrides = benchmark::endpoint_overrides(&grid, first);
+    overrides.extend(global.overrides.iter().cloned());
+    let scene = Scene::load(Some(&map_name), &overrides)?;
+    Ok((scene, scenarios))
+}
+
+pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
+    let (scene, scenarios) = inputs(global, &args)?;
+    let mut variants: Vec<Variant> = Vec::new();
+    for v in if args.modes.is_empty() {
+        Variant::ALL.to_vec()
+    } else {
+        args.modes.clone()
+    } {
+        if !variants.contains(&v) {
+            variants.push(v);
+        }
+    }
+    if let Some(dir) = &args.out_dir {
+        prepare_output_dir(dir)?;
+    }
+
+    let bar = indicatif::ProgressBar::new(scenarios.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} scenarios, {eta} left",
+        )
+        .expect("the progress template is valid")
+        .progress_chars("=> "),
+    );
+    let started = Instant::now();
+    let results = benchmark::run_benchmark(&scene, &scenarios, &variants, || bar.inc(1))?;
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    let summary = benchmark::summarise(
+        &args.map.display().to_string(),
+        &args.scen.display().to_string(),
+        &results,
+        &variants,
+    );
+
+    if let Some(dir) = &args.out_dir {
+        write_atomic(
+            &dir.join("runs.csv"),
+            benchmark::runs_csv(&results).as_bytes(),
+        )?;
+        write_atomic(
+            &dir.join("summary.md"),
+            benchmark::summary_markdown(&summary).as_bytes(),
+        )?;
+        // The plot needs a GPU adapter; without one the tables are still the study's result.
+        match render::render_line_chart(&benchmark::success_chart(&summary), 1000, 640) {
+            Ok(image) => render::write_png_atomic(&image, &dir.join("success.png"))?,
+            Err(e) => eprintln!("warning: success.png not drawn: {e}"),
+        }
+    }
+
+    if args.json {
+        println!("{}", benchmark::summary_json(&summary));
+    } else {
+        print_tables(&summary, variants.len(), seconds);
+        if let Some(dir) = &args.out_dir {
+            println!("wrote {}", dir.display());
+        }
+    }
+    Ok(())
+}
+
+fn print_tables(summary: &Summary, variants: usize, seconds: f64) {
+    println!(
+        "{}: {} scenarios x {} variants in {seconds:.1} s; A* matches {} of {} optimal lengths",
+        summary.map, summary.scenarios, variants, summary.astar.matched, summary.scenarios
+    );
+    println!(
+        "{:<14} {:>8} {:>8} {:>9} {:>10} {:>13}",
+        "variant", "reached", "trapped", "collided", "iter limit", "median ratio"
+    );
+    let ratio = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.3}"));
+    for v in &summary.variants {
+        let pct = |o: Outcome| format!("{:.1}%", 100.0 * v.all.share(o));
+        println!(
+            "{:<14} {:>8} {:>8} {:>9} {:>10} {:>13}",
+            v.variant.label(),
+            pct(Outcome::Reached),
+            pct(Outcome::Trapped),
+            pct(Outcome::Collided),
+            pct(Outcome::IterationLimit),
+            ratio(v.all.median_length_ratio)
+        );
+    }
+    println!("\nreached per bucket:");
+    print!("{:>6}", "bucket");
+    for v in &summary.variants {
+        print!(" {:>13}", v.variant.label());
+    }
+    println!();
+    for (k, bucket) in summary.buckets().into_iter().enumerate() {
+        print!("{bucket:>6}");
+        for v in &summary.variants {
+            print!(" {:>12.0}%", 100.0 * v.buckets[k].1.reached());
+        }
+        println!();
+    }
+}
