@@ -183,7 +183,7 @@ pub fn basin_colors(map: &BasinMap, max_iterations: usize) -> Vec<[u8; 3]> {
         .collect()
 }
 
-/// A map's occupancy as RViz shows it: occupied cells dark, unknown grey and half see-through,
+/// A map's occupancy as RViz shows it: occupied cells dark, unknown grey and a little see-through,
 /// free cells clear, so the field shows through everywhere a robot may go.
 pub fn map_cells(grid: &OccupancyGrid) -> CellOverlay {
     let classes = grid
@@ -202,6 +202,6 @@ pub fn map_cells(grid: &OccupancyGrid) -> CellOverlay {
         width: grid.width,
         height: grid.height,
         classes,
-        colors: vec![[0.5, 0.5, 0.5, 0.55], [0.08, 0.08, 0.08, 0.92]],
+        colors: vec![[0.55, 0.55, 0.55, 0.8], [0.08, 0.08, 0.08, 0.92]],
     }
 }
