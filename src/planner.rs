@@ -78,6 +78,18 @@ pub struct PlanResult {
     pub path: Vec<DVec2>,
 }
 
+impl PlanResult {
+    /// The closest the path came to any body: every geometric obstacle and, on a map, its
+    /// blocked cells (seen within ρ0). `None` when there is neither.
+    pub fn clearance(&self) -> Option<f64> {
+        self.min_clearance
+            .iter()
+            .copied()
+            .chain(self.map_clearance)
+            .reduce(f64::min)
+    }
+}
+
 /// A stall: net displacement over the window below this many steps (mirrored in basins.wgsl).
 pub const STALL_DISPLACEMENT_IN_STEPS: f64 = 2.0;
 /// |F_t| this small relative to |F_a| counts as a vanished force (mirrored in basins.wgsl).

@@ -215,9 +215,9 @@ fn clearance(r: &PlanResult) -> String {
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.total_cmp(b.1))
-        .map_or("—".to_string(), |(i, c)| {
-            format!("{c:.1} (obstacle {})", i + 1)
-        })
+        .map(|(i, c)| format!("{c:.1} (obstacle {})", i + 1))
+        .or_else(|| r.map_clearance.map(|c| format!("{c:.2} (a map cell)")))
+        .unwrap_or_else(|| "—".to_string())
 }
 
 fn ending(r: &PlanResult) -> String {

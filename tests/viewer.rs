@@ -179,6 +179,41 @@ fn a_scripted_drag_frees_the_conventional_robot() {
 }
 
 #[test]
+fn on_a_map_the_start_drags_and_the_path_follows() {
+    let dir = workdir("map");
+    let script = dir.join("drag.txt");
+    let saved = dir.join("edited.toml");
+    // The start sits in front of a pillar; drag it between the goal's two pillars.
+    std::fs::write(&script, "0 drag -2.0 0.0 0.3 0.02\n50 key w\n").unwrap();
+    let out = viewer()
+        .args(["--scene", "tb3-world", "--set", "field.mode=conventional"])
+        .args(["view", "--size", "640x480", "--frames", "2"])
+        .args(["--screenshot", dir.join("map.png").to_str().unwrap()])
+        .args(["--script", script.to_str().unwrap()])
+        .args(["--scene-out", saved.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let edited = Scene::load(Some(saved.to_str().unwrap()), &[]).unwrap();
+    assert!(edited.map.is_some(), "the saved scene keeps its map");
+    assert!(
+        edited.start.distance(glam::DVec2::new(0.3, 0.02)) < 0.05,
+        "{}",
+        edited.start
+    );
+    assert_eq!(plan(&edited).outcome, Outcome::Reached);
+    assert!(
+        stdout.contains("conventional: reached"),
+        "the viewer's last plan: {stdout}"
+    );
+}
+
+#[test]
 fn no_display_is_a_clear_error() {
     let out = Command::cargo_bin("vortex-apf")
         .unwrap()

@@ -240,7 +240,12 @@ mod tests {
         }
         assert_eq!(
             files[8..],
-            ["comparison.png", "basins.png", "map_paths.png", "map_basins.png"]
+            [
+                "comparison.png",
+                "basins.png",
+                "map_paths.png",
+                "map_basins.png"
+            ]
         );
     }
 }

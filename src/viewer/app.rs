@@ -346,15 +346,11 @@ impl App {
     fn add_status(&self, list: &mut DrawList) {
         let Some(plot) = list.plot else { return };
         let r = &self.state.plan;
-        let clearance = r
-            .min_clearance
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+        let clearance = r.clearance().map_or("–".into(), |c| format!("{c:.1}"));
         let lines = [
             format!("{} in {} steps", plan_label(r), r.iterations),
             format!(
-                "length {:.1}   to goal {:.1}   clearance {:.1}   turning {:.2} rad",
+                "length {:.1}   to goal {:.1}   clearance {}   turning {:.2} rad",
                 r.path_length, r.distance_to_goal, clearance, r.turning
             ),
             "? keys   t hide this box".to_string(),
