@@ -192,3 +192,27 @@ fn tiles_drawn_from_windows_of_cells_match_the_whole_grid() {
         c.visible_fraction
     );
 }
+
+#[test]
+fn drawing_instances_in_small_chunks_changes_nothing() {
+    use vortex_apf::render::{field_draw_list, offscreen, FigureRenderer, DEFAULT_TILE};
+    let ctx = gpu();
+    let scene = Scene::default_scene();
+    let grid = grid_of(&scene, 80, 60);
+    let fig = figure_of(&scene, &grid, &[FieldMode::Conventional, FieldMode::Vortex]);
+    let list = field_draw_list(&fig, &Style::default(), 400, 300).unwrap();
+    let chunk = 1000;
+    assert!(
+        list.shapes.len() * 64 > 20 * chunk,
+        "{} shapes",
+        list.shapes.len()
+    );
+    let draw = |renderer: FigureRenderer| {
+        let frame = renderer.prepare(&ctx.device, &ctx.queue, &list).unwrap();
+        offscreen::render_tiled(&ctx, &renderer, &frame, DEFAULT_TILE).unwrap()
+    };
+    let whole = draw(FigureRenderer::new(&ctx.device, offscreen::FORMAT));
+    let chunked =
+        draw(FigureRenderer::new(&ctx.device, offscreen::FORMAT).with_chunk_bytes(chunk as u64));
+    assert!(whole == chunked, "drawing in chunks changed the figure");
+}

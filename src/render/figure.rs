@@ -616,20 +616,25 @@ fn draw_obstacles(
     let ring = [ring_ink[0], ring_ink[1], ring_ink[2], 0.85];
     let (dash, gap) = (3.0 * m.line + 3.0, 2.0 * m.line + 2.0);
     for o in obstacles {
+        // An influence ring a few pixels across is a smudge, and thousands of them are most of
+        // a dense figure's shapes: leave out those too small to read.
+        let reach_px = (o.rho0 + o.extent()) as f32 * to_px.scale_x();
+        if reach_px < MIN_RING_PX {
+            continue;
+        }
         let outline = influence_outline(&o.shape, o.rho0);
         let points: Vec<[f32; 2]> = outline.iter().map(|&p| to_px.map(p)).collect();
         list.dashed_polyline(&points, m.line, ring, dash, gap);
     }
+    let dot = point_dot_radius(obstacles.len(), &to_px.rect, m);
+    // A white rim sets a dot off the heatmap; round dots a pixel or two wide it would bury.
+    let rim = if dot < 2.0 { 0.0 } else { m.line };
     for o in obstacles {
         match &o.shape {
             // A point has no body: a dot big enough to see.
-            Shape::Point { center } => list.circle(
-                to_px.map(*center),
-                0.3 * m.font,
-                BODY,
-                m.line,
-                [1.0, 1.0, 1.0, 0.9],
-            ),
+            Shape::Point { center } => {
+                list.circle(to_px.map(*center), dot, BODY, rim, [1.0, 1.0, 1.0, 0.9])
+            }
             Shape::Circle { center, radius } => list.circle(
                 to_px.map(*center),
                 (*radius as f32 * to_px.scale_x()).max(1.0),
@@ -643,6 +648,16 @@ fn draw_obstacles(
             }
         }
     }
+}
+
+/// Influence rings smaller than this many pixels across are not drawn.
+const MIN_RING_PX: f32 = 3.0;
+
+/// A point obstacle's dot: a third of the font's size, shrunk (to one pixel at least) when
+/// there are so many that dots of that size would cover the plot.
+fn point_dot_radius(count: usize, plot: &Rect, m: &Metrics) -> f32 {
+    let share = (plot.w * plot.h / (count.max(1) as f32 * std::f32::consts::PI)).sqrt();
+    (0.5 * share).clamp(1.0, 0.3 * m.font)
 }
 
 /// The legend's start and goal entries, for those a figure shows.

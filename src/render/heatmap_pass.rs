@@ -5,9 +5,9 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::draw_list::{HeatCells, HeatQuad, HeatmapLayer};
+use super::instances::InstanceChunks;
 use super::renderer::{
-    instance_buffer, linear_sampler, quad_pipelines, sampler_entry, texture_entry,
-    texture_with_data, uniform_entry,
+    linear_sampler, quad_pipelines, sampler_entry, texture_entry, texture_with_data, uniform_entry,
 };
 use super::RenderError;
 
@@ -66,8 +66,7 @@ pub struct HeatmapPass {
 pub struct HeatmapFrame {
     variant: Variant,
     group: wgpu::BindGroup,
-    quads: wgpu::Buffer,
-    count: u32,
+    quads: InstanceChunks,
 }
 
 const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
@@ -122,6 +121,7 @@ impl HeatmapPass {
         queue: &wgpu::Queue,
         layer: &HeatmapLayer,
         quads: &[HeatQuad],
+        chunk_bytes: u64,
     ) -> Result<HeatmapFrame, RenderError> {
         check_window(layer)?;
         let values = cell_texture(device, queue, layer)?;
@@ -143,13 +143,12 @@ impl HeatmapPass {
         let values_view = values.create_view(&wgpu::TextureViewDescriptor::default());
         let colormap_view = colormap.create_view(&wgpu::TextureViewDescriptor::default());
         let group = self.bind_group(device, &uniform, &values_view, &colormap_view);
-        let (quads, count) = instance_buffer(device, "heat quads", quads)
+        let quads = InstanceChunks::upload(device, "heat quads", quads, chunk_bytes)
             .ok_or_else(|| RenderError::BadInput("a heatmap with no rectangle to fill".into()))?;
         Ok(HeatmapFrame {
             variant: Variant::of(layer),
             group,
             quads,
-            count,
         })
     }
 
@@ -190,8 +189,7 @@ impl HeatmapPass {
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &HeatmapFrame) {
         pass.set_pipeline(&self.pipelines[frame.variant as usize]);
         pass.set_bind_group(1, &frame.group, &[]);
-        pass.set_vertex_buffer(0, frame.quads.slice(..));
-        pass.draw(0..6, 0..frame.count);
+        frame.quads.draw(pass, frame.quads.all());
     }
 }
 

@@ -34,6 +34,7 @@ pub mod draw_list;
 pub mod figure;
 pub mod flow;
 mod heatmap_pass;
+mod instances;
 pub mod layout;
 pub mod offscreen;
 pub mod panels;

@@ -4,10 +4,10 @@
 //! [`FigureRenderer::prepare`] and drawn, a tile at a time, with [`FigureRenderer::draw`].
 
 use bytemuck::{Pod, Zeroable};
-use wgpu::util::DeviceExt;
 
 use super::draw_list::{DrawList, HeatQuad, HeatmapLayer};
 use super::heatmap_pass::{HeatmapFrame, HeatmapPass};
+use super::instances::device_chunk_bytes;
 use super::shape_pass::{ShapeFrame, ShapePass};
 use super::text_pass::{TextFrame, TextPass};
 use super::RenderError;
@@ -28,6 +28,8 @@ pub struct Viewport {
 
 pub struct FigureRenderer {
     format: wgpu::TextureFormat,
+    /// Largest instance buffer uploaded at once; longer lists go in several.
+    chunk_bytes: u64,
     viewport_buffer: wgpu::Buffer,
     viewport_group: wgpu::BindGroup,
     heatmap: HeatmapPass,
@@ -69,12 +71,20 @@ impl FigureRenderer {
         });
         FigureRenderer {
             format,
+            chunk_bytes: device_chunk_bytes(device),
             heatmap: HeatmapPass::new(device, &viewport_layout, format),
             shapes: ShapePass::new(device, &viewport_layout, format),
             text: TextPass::new(device, &viewport_layout, format),
             viewport_buffer,
             viewport_group,
         }
+    }
+
+    /// This renderer with instance buffers of at most `bytes`: smaller chunks than the device
+    /// needs, to check that drawing in chunks gives the same picture as drawing at once.
+    pub fn with_chunk_bytes(mut self, bytes: u64) -> FigureRenderer {
+        self.chunk_bytes = bytes;
+        self
     }
 
     /// Uploads a frame: the heatmap's values and colormap, the shapes, and the glyph atlas.
@@ -85,12 +95,13 @@ impl FigureRenderer {
         list: &DrawList,
     ) -> Result<PreparedFrame, RenderError> {
         let heatmap = match &list.heatmap {
-            Some(layer) if !list.heat_quads.is_empty() => {
-                Some(
-                    self.heatmap
-                        .prepare(device, queue, layer, &list.heat_quads)?,
-                )
-            }
+            Some(layer) if !list.heat_quads.is_empty() => Some(self.heatmap.prepare(
+                device,
+                queue,
+                layer,
+                &list.heat_quads,
+                self.chunk_bytes,
+            )?),
             _ => None,
         };
         let [r, g, b, a] = list.background.map(f64::from);
@@ -116,8 +127,10 @@ impl FigureRenderer {
             height: list.height,
             background,
             heatmap,
-            shapes: self.shapes.prepare(device, &list.shapes),
-            text: self.text.prepare(device, queue, &list.texts)?,
+            shapes: self.shapes.prepare(device, &list.shapes, self.chunk_bytes),
+            text: self
+                .text
+                .prepare(device, queue, &list.texts, self.chunk_bytes)?,
         })
     }
 
@@ -131,7 +144,11 @@ impl FigureRenderer {
         layer: &HeatmapLayer,
         quads: &[HeatQuad],
     ) -> Result<(), RenderError> {
-        frame.heatmap = Some(self.heatmap.prepare(device, queue, layer, quads)?);
+        frame.heatmap =
+            Some(
+                self.heatmap
+                    .prepare(device, queue, layer, quads, self.chunk_bytes)?,
+            );
         Ok(())
     }
 
@@ -340,23 +357,6 @@ pub(super) fn quad_pipelines(
 /// A figure shader as compiled: the common part, then the pass' own.
 pub fn compose(shader_body: &str) -> String {
     format!("{COMMON_SHADER}\n{shader_body}")
-}
-
-/// A vertex buffer of instances, or `None` for an empty list (wgpu refuses empty buffers).
-pub(super) fn instance_buffer<T: Pod>(
-    device: &wgpu::Device,
-    label: &str,
-    items: &[T],
-) -> Option<(wgpu::Buffer, u32)> {
-    if items.is_empty() {
-        return None;
-    }
-    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some(label),
-        contents: bytemuck::cast_slice(items),
-        usage: wgpu::BufferUsages::VERTEX,
-    });
-    Some((buffer, items.len() as u32))
 }
 
 /// A 2-D texture filled from `data` (rows of `width × bytes_per_texel`, tightly packed).

@@ -5,7 +5,8 @@
 use std::ops::Range;
 
 use super::draw_list::{ShapeInstance, CIRCLE, RECT, SEGMENT, TRIANGLE};
-use super::renderer::{instance_buffer, quad_pipelines};
+use super::instances::InstanceChunks;
+use super::renderer::quad_pipelines;
 
 const SHADER: &str = include_str!("../../shaders/shapes.wgsl");
 
@@ -23,7 +24,7 @@ pub struct ShapePass {
 }
 
 pub struct ShapeFrame {
-    instances: wgpu::Buffer,
+    instances: InstanceChunks,
     /// Consecutive instances of one kind: (kind, instance range).
     runs: Vec<(u32, Range<u32>)>,
 }
@@ -58,18 +59,22 @@ impl ShapePass {
         }
     }
 
-    pub fn prepare(&self, device: &wgpu::Device, shapes: &[ShapeInstance]) -> Option<ShapeFrame> {
-        instance_buffer(device, "shapes", shapes).map(|(instances, _)| ShapeFrame {
+    pub fn prepare(
+        &self,
+        device: &wgpu::Device,
+        shapes: &[ShapeInstance],
+        chunk_bytes: u64,
+    ) -> Option<ShapeFrame> {
+        InstanceChunks::upload(device, "shapes", shapes, chunk_bytes).map(|instances| ShapeFrame {
             instances,
             runs: runs_of_kind(shapes),
         })
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &ShapeFrame) {
-        pass.set_vertex_buffer(0, frame.instances.slice(..));
         for (kind, range) in &frame.runs {
             pass.set_pipeline(&self.pipelines[*kind as usize]);
-            pass.draw(0..6, range.clone());
+            frame.instances.draw(pass, range.clone());
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The text pipeline: glyph quads sampling the frame's coverage atlas.
 
+use super::instances::InstanceChunks;
 use super::renderer::{
-    instance_buffer, linear_sampler, quad_pipeline, sampler_entry, texture_entry, texture_with_data,
+    linear_sampler, quad_pipeline, sampler_entry, texture_entry, texture_with_data,
 };
 use super::text::{GlyphAtlas, GlyphInstance, TextItem};
 use super::RenderError;
@@ -16,8 +17,7 @@ pub struct TextPass {
 
 pub struct TextFrame {
     atlas: wgpu::BindGroup,
-    glyphs: wgpu::Buffer,
-    count: u32,
+    glyphs: InstanceChunks,
 }
 
 const ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
@@ -63,9 +63,11 @@ impl TextPass {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         texts: &[TextItem],
+        chunk_bytes: u64,
     ) -> Result<Option<TextFrame>, RenderError> {
         let atlas = GlyphAtlas::build(texts);
-        let Some((glyphs, count)) = instance_buffer(device, "glyphs", &atlas.glyphs) else {
+        let Some(glyphs) = InstanceChunks::upload(device, "glyphs", &atlas.glyphs, chunk_bytes)
+        else {
             return Ok(None);
         };
         let texture = texture_with_data(
@@ -95,15 +97,13 @@ impl TextPass {
         Ok(Some(TextFrame {
             atlas: group,
             glyphs,
-            count,
         }))
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &TextFrame) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(1, &frame.atlas, &[]);
-        pass.set_vertex_buffer(0, frame.glyphs.slice(..));
-        pass.draw(0..6, 0..frame.count);
+        frame.glyphs.draw(pass, frame.glyphs.all());
     }
 }
 
