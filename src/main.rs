@@ -71,6 +71,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`vortex-apf plan | head -2`): nothing is wrong,
+        // there is only no one left to tell, as ripgrep and cargo behave.
+        Err(err) if is_closed_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
             ExitCode::from(exit_code(&err))
@@ -112,6 +115,17 @@ fn whoami_uid() -> String {
                 .map(str::to_string)
         })
         .unwrap_or_else(|| "user".into())
+}
+
+fn is_closed_pipe(err: &anyhow::Error) -> bool {
+    let broken = Some(std::io::ErrorKind::BrokenPipe);
+    err.chain().any(|cause| {
+        let io = cause.downcast_ref::<std::io::Error>().map(|e| e.kind());
+        let json = cause
+            .downcast_ref::<serde_json::Error>()
+            .and_then(|e| e.io_error_kind());
+        io == broken || json == broken
+    })
 }
 
 /// 2 for anything the user can fix in their input, 1 for failures at run time.

@@ -152,3 +152,30 @@ fn a_grid_beyond_free_memory_is_refused_before_any_work() {
     );
     assert!(!out_file.exists());
 }
+
+#[test]
+fn output_into_a_closed_pipe_ends_quietly_with_status_0() {
+    use std::process::{Command as Process, Stdio};
+    for args in [
+        &["plan"][..],
+        &["plan", "--json"],
+        &["scenes"],
+        &["--backend", "cpu", "critical", "--json"],
+    ] {
+        let mut child = Process::new(assert_cmd::cargo::cargo_bin("vortex-apf"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The reader goes away before the command has written anything.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(
+            !stderr.contains("error") && !stderr.contains("panicked"),
+            "{args:?}: {stderr}"
+        );
+    }
+}

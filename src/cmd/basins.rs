@@ -68,13 +68,13 @@ pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
                 (s.field.mode.name(), by_outcome)
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&by_mode)?);
+        outln!("{}", serde_json::to_string_pretty(&by_mode)?)?;
     } else {
         for (s, map) in &maps {
             let parts: Vec<String> = shares(map)
                 .map(|(o, share)| format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share))
                 .collect();
-            println!("{:<12} {}", s.field.mode.name(), parts.join(", "));
+            outln!("{:<12} {}", s.field.mode.name(), parts.join(", "))?;
         }
     }
     Ok(())

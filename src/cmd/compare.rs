@@ -40,13 +40,13 @@ pub fn run(args: CompareArgs) -> Result<()> {
         write_png_atomic(&comparison.diff, diff)?;
     }
     let within = comparison.mean <= args.threshold;
-    println!(
+    outln!(
         "FLIP mean {:.5} (threshold {}), {:.3}% of pixels visibly different: {}",
         comparison.mean,
         args.threshold,
         100.0 * comparison.visible_fraction,
         if within { "match" } else { "differ" }
-    );
+    )?;
     if !within {
         anyhow::bail!("the images differ by more than the threshold");
     }

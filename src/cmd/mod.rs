@@ -2,6 +2,23 @@
 //! `main.rs` only dispatches and maps errors to exit statuses. Every command reads the global
 //! options in [`GlobalArgs`].
 
+/// `println!` that returns the write's error instead of panicking, so output piped into a
+/// program that stops reading (`| head`) ends the command quietly (see `main.rs`).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
+
+/// `print!` as [`outln`] is `println!`.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
+
 pub mod basins;
 pub mod bench;
 pub mod compare;

@@ -130,29 +130,38 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     }
 
     if args.json {
-        println!("{}", benchmark::summary_json(&summary));
+        outln!("{}", benchmark::summary_json(&summary))?;
     } else {
-        print_tables(&summary, variants.len(), seconds);
+        print_tables(&summary, variants.len(), seconds)?;
         if let Some(dir) = &args.out_dir {
-            println!("wrote {}", dir.display());
+            outln!("wrote {}", dir.display())?;
         }
     }
     Ok(())
 }
 
-fn print_tables(summary: &Summary, variants: usize, seconds: f64) {
-    println!(
+fn print_tables(summary: &Summary, variants: usize, seconds: f64) -> std::io::Result<()> {
+    outln!(
         "{}: {} scenarios x {} variants in {seconds:.1} s; A* matches {} of {} optimal lengths",
-        summary.map, summary.scenarios, variants, summary.astar.matched, summary.scenarios
-    );
-    println!(
+        summary.map,
+        summary.scenarios,
+        variants,
+        summary.astar.matched,
+        summary.scenarios
+    )?;
+    outln!(
         "{:<14} {:>8} {:>8} {:>9} {:>10} {:>13}",
-        "variant", "reached", "trapped", "collided", "iter limit", "median ratio"
-    );
+        "variant",
+        "reached",
+        "trapped",
+        "collided",
+        "iter limit",
+        "median ratio"
+    )?;
     let ratio = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.3}"));
     for v in &summary.variants {
         let pct = |o: Outcome| format!("{:.1}%", 100.0 * v.all.share(o));
-        println!(
+        outln!(
             "{:<14} {:>8} {:>8} {:>9} {:>10} {:>13}",
             v.variant.label(),
             pct(Outcome::Reached),
@@ -160,19 +169,20 @@ fn print_tables(summary: &Summary, variants: usize, seconds: f64) {
             pct(Outcome::Collided),
             pct(Outcome::IterationLimit),
             ratio(v.all.median_length_ratio)
-        );
+        )?;
     }
-    println!("\nreached per bucket:");
-    print!("{:>6}", "bucket");
+    outln!("\nreached per bucket:")?;
+    out!("{:>6}", "bucket")?;
     for v in &summary.variants {
-        print!(" {:>13}", v.variant.label());
+        out!(" {:>13}", v.variant.label())?;
     }
-    println!();
+    outln!()?;
     for (k, bucket) in summary.buckets().into_iter().enumerate() {
-        print!("{bucket:>6}");
+        out!("{bucket:>6}")?;
         for v in &summary.variants {
-            print!(" {:>12.0}%", 100.0 * v.buckets[k].1.reached());
+            out!(" {:>12.0}%", 100.0 * v.buckets[k].1.reached())?;
         }
-        println!();
+        outln!()?;
     }
+    Ok(())
 }

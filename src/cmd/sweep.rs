@@ -78,21 +78,21 @@ pub fn run(args: SweepArgs) -> Result<()> {
         Ok(image) => render::write_png_atomic(&image, &args.out_dir.join("success.png"))?,
         Err(e) => eprintln!("warning: success.png not drawn: {e}"),
     }
-    println!(
+    outln!(
         "{} scenes x {} variants in {:.1} s; wrote {}",
         total,
         sweep::Variant::ALL.len(),
         started.elapsed().as_secs_f64(),
         args.out_dir.display()
-    );
-    println!("{:>9}  {:<14} {:>8}", "obstacles", "variant", "success");
+    )?;
+    outln!("{:>9}  {:<14} {:>8}", "obstacles", "variant", "success")?;
     for c in &cells {
-        println!(
+        outln!(
             "{:>9}  {:<14} {:>7.1}%",
             c.obstacles,
             c.variant.label(),
             100.0 * c.success_rate()
-        );
+        )?;
     }
     Ok(())
 }
