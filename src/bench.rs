@@ -28,10 +28,11 @@ const BASIN_CPU_CELLS: usize = 512 * 8;
 const BASIN_SIDE: u32 = 512;
 
 /// Every case name, in the order they run (`--case` picks among them).
-pub const CASE_NAMES: [&str; 4] = [
+pub const CASE_NAMES: [&str; 5] = [
     "paper-2048",
     "random-1k-2048",
     "random-10k-4096",
+    "tb3-map-1536",
     "basins-512",
 ];
 
@@ -84,7 +85,22 @@ pub fn cases() -> Vec<Case> {
         },
         random("random-1k-2048", 1000, 400.0, 2048),
         random("random-10k-4096", 10_000, 1265.0, 4096),
+        map_case(),
     ]
+}
+
+/// The built-in TurtleBot3 map over its whole extent at four grid cells per map cell: the
+/// cost of a field whose obstacles are a map's components.
+fn map_case() -> Case {
+    let mut scene = Scene::builtin("tb3-world").expect("the built-in map scene is valid");
+    let grid = &scene.map.as_ref().expect("tb3-world has a map").bodies.grid;
+    let side = 4 * grid.width.max(grid.height);
+    scene.bounds = grid.extent();
+    Case {
+        name: "tb3-map-1536",
+        spec: GridSpec::new(scene.bounds, side, side).expect("bench sizes are valid"),
+        scene,
+    }
 }
 
 /// The paper's gains and mode with `count` point obstacles spread uniformly over a square world.
@@ -236,7 +252,7 @@ fn basin_record(
 /// band of whole rows holding about [`PAIR_BUDGET`] pairs (the same cells, at the same places).
 fn band(case: &Case, visits_every_obstacle: bool) -> GridSpec {
     let spec = case.spec;
-    let pairs_per_row = spec.width as f64 * case.scene.obstacles.len().max(1) as f64;
+    let pairs_per_row = spec.width as f64 * case.scene.body_count().max(1) as f64;
     if !visits_every_obstacle || pairs_per_row * spec.height as f64 <= PAIR_BUDGET {
         return spec;
     }
@@ -293,7 +309,7 @@ fn record(
     let scale = case.spec.cells() as f64 / band.cells() as f64;
     let seconds = seconds * scale;
     let cells = case.spec.cells();
-    let obstacles = case.scene.obstacles.len();
+    let obstacles = case.scene.body_count();
     Record {
         case: case.name,
         evaluator,
