@@ -12,7 +12,9 @@ use super::{Occupancy, OccupancyGrid, UnknownAs};
 
 /// Cells a side of one index bin.
 const BIN_CELLS: u32 = 8;
-const NONE: u32 = u32::MAX;
+/// The label of a passable cell: no component holds it.
+pub const NO_COMPONENT: u32 = u32::MAX;
+const NONE: u32 = NO_COMPONENT;
 
 /// One obstacle of a map.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,6 +86,20 @@ impl MapBodies {
                 }
             }
         }
+    }
+
+    /// The component of each cell, row-major from the bottom (as [`OccupancyGrid::cells`]),
+    /// [`NO_COMPONENT`] where the cell is passable: what a GPU kernel looks a position up in.
+    pub fn labels(&self) -> &[u32] {
+        &self.labels
+    }
+
+    /// Every boundary cell (i, j, component): a blocked cell with a 4-neighbour that is not
+    /// blocked (or the map's edge). The distance to a body from outside it is reached on one of
+    /// these, so they are all a distance query needs besides [`MapBodies::labels`]. Each comes
+    /// once, in no particular order.
+    pub fn boundary_cells(&self) -> impl Iterator<Item = (u32, u32, u32)> + '_ {
+        self.bins.iter().flatten().copied()
     }
 
     /// The component whose body holds `q` (a blocked cell's closed square), if any.
