@@ -260,19 +260,20 @@ fn total_force(s: Sample) -> vec2<f32> {
 
 // ---- the bins (src/gpu/bins.rs) ----
 
-// The obstacles to visit from q: positions [x, y) of the bin table when q lies in the bin grid,
-// or, outside it (a robot that left the bounds), every obstacle: then `all` is set and the
-// range counts obstacles.
+// The records to visit: positions [first, end) of the bin table, or with `all` set (the
+// all-pairs kernel) the record indices themselves.
 struct Visit {
     first: u32,
     end: u32,
     all: bool,
 }
 
+// q's bin. The bins cover every record's support (src/gpu/bins.rs): outside them (a robot that
+// left the bounds) nothing is felt, and nothing is visited.
 fn visit(q: vec2<f32>) -> Visit {
     let b = floor((q - model.bin_min) * model.bin_inv_size);
     if any(b < vec2<f32>(0.0)) || any(b >= vec2<f32>(model.bin_count)) {
-        return Visit(0u, model.obstacle_count, true);
+        return Visit(0u, 0u, false);
     }
     let bin = u32(b.y) * model.bin_count.x + u32(b.x);
     return Visit(bins[bin], bins[bin + 1u], false);

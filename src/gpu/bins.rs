@@ -1,6 +1,11 @@
 //! A uniform grid of bins over the field's bounds, each listing the obstacles whose support
-//! (ρ0 plus the body's extent about its centroid) reaches into it. The binned kernel visits only
-//! its cell's bin, so its cost follows the local obstacle density instead of the total count.
+//! (ρ0 plus the body's extent about its centroid) reaches into it, and on a map scene the map's
+//! boundary cells likewise. The binned kernel visits only its cell's bin, so its cost follows the
+//! local obstacle density instead of the total count.
+//!
+//! The grid covers every support as well as the bounds, so a position outside it (a robot that
+//! left the bounds) feels nothing and visits nothing: no position ever visits every obstacle,
+//! which keeps each shader invocation's loops as short as its bin.
 
 use glam::DVec2;
 
@@ -30,14 +35,18 @@ pub struct BinGrid {
 impl BinGrid {
     /// Bins over `bounds` for `obstacles`. Supports are padded by `margin`, so a cell whose
     /// position rounds (in f32) into the neighbouring bin still finds every obstacle it feels.
-    pub fn build(bounds: &crate::scene::Bounds, obstacles: &[Obstacle], margin: f64) -> BinGrid {
-        let supports: Vec<(DVec2, f64)> = obstacles
-            .iter()
-            .map(|o| (o.centroid(), o.rho0 + o.extent() + margin))
-            .collect();
+    pub fn build(bounds: &Bounds, obstacles: &[Obstacle], margin: f64) -> BinGrid {
+        BinGrid::over(bounds, &obstacle_supports(obstacles, margin))
+    }
+
+    /// Bins over `bounds` and every support, for any bodies, each given as the disc (centre,
+    /// radius) that holds every position it feels; index k of the table is `supports[k]`. Each
+    /// bin lists its indices in ascending order.
+    pub fn over(bounds: &Bounds, supports: &[(DVec2, f64)]) -> BinGrid {
+        let bounds = &covering(bounds, supports);
         let size = bounds.size();
         let mut bin_side =
-            typical_radius(&supports).unwrap_or(size.max_element()) / BINS_PER_SUPPORT;
+            typical_radius(supports).unwrap_or(size.max_element()) / BINS_PER_SUPPORT;
         loop {
             let count = [bins_along(size.x, bin_side), bins_along(size.y, bin_side)];
             let bins = count[0] as usize * count[1] as usize;
@@ -45,8 +54,10 @@ impl BinGrid {
                 .iter()
                 .map(|&(_, r)| ((2.0 * r / bin_side).ceil() as usize + 1).pow(2))
                 .sum();
-            if bins <= MAX_BINS && entries <= MAX_ENTRIES {
-                return BinGrid::fill(bounds, count, &supports);
+            // One bin for everything is as coarse as bins get: more supports than MAX_ENTRIES
+            // (a huge map's cells) stop here, and the table's size is for the caller to refuse.
+            if (bins <= MAX_BINS && entries <= MAX_ENTRIES) || bins == 1 {
+                return BinGrid::fill(bounds, count, supports);
             }
             bin_side *= 2.0;
         }
@@ -100,6 +111,29 @@ impl BinGrid {
     }
 }
 
+/// Each obstacle's support: its centroid, and ρ0 plus its extent about the centroid plus `margin`.
+pub fn obstacle_supports(obstacles: &[Obstacle], margin: f64) -> Vec<(DVec2, f64)> {
+    obstacles
+        .iter()
+        .map(|o| (o.centroid(), o.rho0 + o.extent() + margin))
+        .collect()
+}
+
+/// `bounds` grown to hold every support's box, and then by 1e-5 of its size on every side, so a
+/// position that f32 rounds out of the grid is beyond every support.
+fn covering(bounds: &Bounds, supports: &[(DVec2, f64)]) -> Bounds {
+    let (min, max) = supports
+        .iter()
+        .fold((bounds.min, bounds.max), |(min, max), &(c, r)| {
+            (min.min(c - r), max.max(c + r))
+        });
+    let pad = 1e-5 * (max - min).max_element();
+    Bounds {
+        min: min - pad,
+        max: max + pad,
+    }
+}
+
 /// The median support radius: one huge obstacle should not coarsen the bins for all the others.
 fn typical_radius(supports: &[(DVec2, f64)]) -> Option<f64> {
     let mut radii: Vec<f64> = supports.iter().map(|&(_, r)| r).collect();
@@ -140,6 +174,14 @@ mod tests {
         ];
         let bins = BinGrid::build(&bounds, &obstacles, 0.0);
         assert!(bins.count[0] > 1 && bins.count[1] > 1);
+        // The grid covers the bounds and every support, the one at x = 300 too.
+        let end = bins.min + bins.bin_size * DVec2::new(bins.count[0] as f64, bins.count[1] as f64);
+        assert!(
+            bins.min.cmple(DVec2::new(-50.0, -10.0)).all(),
+            "{:?}",
+            bins.min
+        );
+        assert!(end.cmpge(DVec2::new(310.0, 100.0)).all(), "{end:?}");
         for by in 0..bins.count[1] {
             for bx in 0..bins.count[0] {
                 let corner = bins.min + DVec2::new(bx as f64, by as f64) * bins.bin_size;
@@ -156,7 +198,7 @@ mod tests {
             }
         }
         assert!(bins.entries() > 0);
-        assert!(!bins.table[bins.table.len() - bins.entries()..].contains(&2));
+        assert!(bins.table[bins.table.len() - bins.entries()..].contains(&2));
     }
 
     #[test]
