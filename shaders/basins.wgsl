@@ -2,8 +2,13 @@
 // src/planner.rs plan_from() steps it, until it reaches the goal, is trapped, collides or runs
 // out of iterations. The model is model.wgsl, prepended by Rust.
 //
-// One dispatch runs one tile, a band of `rows` full rows from `row0`; results are indexed over
-// the whole grid, row-major, row = y index.
+// One dispatch runs one round of one band of `rows` full rows from `row0`: each robot of the band
+// takes at most `round_steps` steps, then saves what it needs to go on (its position, step count
+// and outcome in `results`, its ring of recent positions and its latched signs in `saved`) for
+// the next round. src/gpu/basins.rs sizes rounds so that no invocation runs more loop iterations
+// than a software driver allows (kernel.rs MAX_LOOP_ITERATIONS), and runs as many rounds as
+// max_iterations needs; cutting a run into rounds changes none of its numbers. Results are
+// indexed over the whole grid, row-major, row = y index; `saved` over the band.
 
 struct Run {
     // Lower-left corner of the grid and the size of one cell, relative to the local origin.
@@ -16,6 +21,14 @@ struct Run {
     stall_window: u32,
     step: f32,
     goal_tolerance: f32,
+    // Most steps a robot takes in this round.
+    round_steps: u32,
+    // 1 in a band's first round: every robot starts at its cell centre.
+    first_round: u32,
+    // u32s each robot saves between rounds: 2 per ring position (stall_window + 1 of them),
+    // then latch_words words of latched bits and as many of ccw bits.
+    saved_stride: u32,
+    latch_words: u32,
     _pad: u32,
 }
 
@@ -29,6 +42,7 @@ struct CellResult {
 
 @group(0) @binding(4) var<uniform> run: Run;
 @group(0) @binding(5) var<storage, read_write> results: array<CellResult>;
+@group(0) @binding(6) var<storage, read_write> saved: array<u32>;
 
 // Outcome codes, named as Outcome::name in capitals: src/gpu/mirror.rs declares the same and
 // its test checks them.
@@ -111,6 +125,35 @@ fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
     return s;
 }
 
+// The ring of recent positions of one robot.
+alias Ring = array<vec2<f32>, RING>;
+
+// Keeps a robot's ring and latched signs in `saved` from u32 `at` on, for its next round.
+fn save(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
+    for (var k = 0u; k <= run.stall_window; k++) {
+        saved[at + 2u * k] = bitcast<u32>((*ring)[k].x);
+        saved[at + 2u * k + 1u] = bitcast<u32>((*ring)[k].y);
+    }
+    let bits = at + 2u * (run.stall_window + 1u);
+    for (var w = 0u; w < run.latch_words; w++) {
+        saved[bits + w] = (*latches).latched[w];
+        saved[bits + run.latch_words + w] = (*latches).ccw[w];
+    }
+}
+
+fn restore(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
+    for (var k = 0u; k <= run.stall_window; k++) {
+        let x = bitcast<f32>(saved[at + 2u * k]);
+        let y = bitcast<f32>(saved[at + 2u * k + 1u]);
+        (*ring)[k] = vec2<f32>(x, y);
+    }
+    let bits = at + 2u * (run.stall_window + 1u);
+    for (var w = 0u; w < run.latch_words; w++) {
+        (*latches).latched[w] = saved[bits + w];
+        (*latches).ccw[w] = saved[bits + run.latch_words + w];
+    }
+}
+
 @compute @workgroup_size(8, 8)
 fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= run.width || id.y >= run.rows {
@@ -118,19 +161,33 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let row = id.y + run.row0;
     let index = row * run.width + id.x;
-    var q = run.grid_min + (vec2<f32>(f32(id.x), f32(row)) + 0.5) * run.cell;
-    // A start inside a body is a collision before the first step.
-    if inside_a_body(q) {
-        results[index] = CellResult(q, COLLIDED, 0u);
-        return;
-    }
-    var latches: Latches;
-    var ring: array<vec2<f32>, RING>;
+    let at = (id.y * run.width + id.x) * run.saved_stride;
     let window = run.stall_window;
-    ring[0] = q;
+    var latches: Latches;
+    var ring: Ring;
+    var q: vec2<f32>;
     var steps = 0u;
+    if run.first_round != 0u {
+        q = run.grid_min + (vec2<f32>(f32(id.x), f32(row)) + 0.5) * run.cell;
+        // A start inside a body is a collision before the first step.
+        if inside_a_body(q) {
+            results[index] = CellResult(q, COLLIDED, 0u);
+            return;
+        }
+        ring[0] = q;
+    } else {
+        let before = results[index];
+        if before.outcome != UNDECIDED {
+            return;
+        }
+        q = before.end;
+        steps = before.iterations;
+        restore(at, &ring, &latches);
+    }
+    // plan_from()'s loop, for this round's steps.
+    let last = steps + min(run.round_steps, run.max_iterations - steps);
     var outcome = UNDECIDED;
-    while steps < run.max_iterations {
+    while steps < last {
         if distance(q, model.goal) <= run.goal_tolerance {
             outcome = REACHED;
             break;
@@ -159,8 +216,11 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
     }
-    if outcome == UNDECIDED {
+    if outcome == UNDECIDED && steps == run.max_iterations {
         outcome = select(ITERATION_LIMIT, REACHED, distance(q, model.goal) <= run.goal_tolerance);
     }
     results[index] = CellResult(q, outcome, steps);
+    if outcome == UNDECIDED {
+        save(at, &ring, &latches);
+    }
 }

@@ -12,6 +12,7 @@ use std::sync::OnceLock;
 
 use common::shared_gpu;
 use vortex_apf::basins::BasinMap;
+use vortex_apf::gpu::model::SceneData;
 use vortex_apf::gpu::BasinPipeline;
 use vortex_apf::grid::GridSpec;
 use vortex_apf::planner::{plan_from, Outcome};
@@ -155,4 +156,24 @@ fn refuses_what_the_shader_cannot_hold() {
         e.contains("stall_window") && e.contains("--backend cpu"),
         "{e}"
     );
+}
+
+/// Runs long enough, in bins busy enough, that one robot's loops would pass the 65535 iterations
+/// Mesa's llvmpipe allows one invocation (src/gpu/kernel.rs MAX_LOOP_ITERATIONS): the kernel
+/// cuts them into rounds, and the map still agrees with the planner.
+#[test]
+fn long_runs_in_busy_bins_agree_with_the_planner() {
+    let spec = RandomSceneSpec::new(40, ShapeKind::ALL.to_vec(), false);
+    let mut base = spec.generate(&mut Rng::new(5));
+    base.name = "random-40-long".into();
+    base.planner.max_iterations = 3000;
+    let data = SceneData::new(&base, &base.bounds).unwrap();
+    let loops = base.planner.max_iterations as u64 * (2 * data.bin_visit_cost + 1);
+    assert!(
+        loops > 65535,
+        "{loops} loop iterations: no round would be cut"
+    );
+    for scene in in_every_mode(&base, &[Direction::Auto, Direction::Ccw]) {
+        check(&scene, 24, 1);
+    }
 }

@@ -1,9 +1,13 @@
 //! The basin map on the GPU: `shaders/basins.wgsl` (after `shaders/model.wgsl`) starts a robot
 //! at every cell centre and steps it as [`crate::planner::plan_from`] does, in f32.
 //!
-//! The map is dispatched in bands of rows of at most [`CELLS_PER_SUBMISSION`] cells, each its own
-//! submission, so no single submission runs long enough to trip a desktop driver's watchdog
-//! (a robot may take `max_iterations` steps). The results stay on the GPU until the last band.
+//! The map is dispatched in bands of rows of at most [`CELLS_PER_SUBMISSION`] cells, and each
+//! band in rounds of a bounded number of steps per robot, each round its own submission: no
+//! submission runs long enough to trip a desktop driver's watchdog (a robot may take
+//! `max_iterations` steps), and no invocation runs more loop iterations than Mesa's llvmpipe
+//! allows ([`kernel::MAX_LOOP_ITERATIONS`]). Between rounds a robot's position, step count and
+//! outcome wait in the results, its recent positions and latched signs in a second buffer; the
+//! results stay on the GPU until the last round of the last band.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, Vec2};
@@ -39,6 +43,13 @@ pub struct GpuRun {
     pub stall_window: u32,
     pub step: f32,
     pub goal_tolerance: f32,
+    /// Most steps a robot takes in one round.
+    pub round_steps: u32,
+    /// 1 in a band's first round.
+    pub first_round: u32,
+    /// u32s each robot saves between rounds: its ring of positions, then its latch words.
+    pub saved_stride: u32,
+    pub latch_words: u32,
     pub _pad: u32,
 }
 
@@ -51,10 +62,23 @@ pub struct GpuCellResult {
     pub iterations: u32,
 }
 
-/// The basin kernel, compiled per scene variant on first use.
+/// The kernel's outputs: the results, and the robots saved between rounds.
+const OUTPUTS: u32 = 2;
+
+/// The basin kernel, compiled per scene variant on first use; `None` on an adapter with too few
+/// storage buffers per shader stage, which is said when a map is asked for.
 pub struct BasinPipeline {
-    layout: wgpu::BindGroupLayout,
-    pipelines: PipelineCache,
+    kernel: Option<(wgpu::BindGroupLayout, PipelineCache)>,
+}
+
+/// How a band's robots are cut into rounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rounds {
+    /// Steps per robot and round.
+    steps: u32,
+    count: u32,
+    saved_stride: u32,
+    latch_words: u32,
 }
 
 /// The basin map of `scene` over `spec` on the GPU (builds the pipeline; keep a
@@ -66,9 +90,13 @@ pub fn basins_gpu(ctx: &GpuContext, scene: &Scene, spec: GridSpec) -> Result<Bas
 impl BasinPipeline {
     pub fn new(ctx: &GpuContext) -> BasinPipeline {
         let device = &ctx.device;
-        let layout = model::kernel_layout(device, "basins", size_of::<GpuRun>());
-        let pipelines = PipelineCache::new(device, "basins.wgsl", SHADER, &layout);
-        BasinPipeline { layout, pipelines }
+        let storage = device.limits().max_storage_buffers_per_shader_stage;
+        let kernel = (storage >= model::storage_buffers(OUTPUTS)).then(|| {
+            let layout = model::kernel_layout(device, "basins", size_of::<GpuRun>(), OUTPUTS);
+            let pipelines = PipelineCache::new(device, "basins.wgsl", SHADER, &layout);
+            (layout, pipelines)
+        });
+        BasinPipeline { kernel }
     }
 
     /// Outcome, iterations and end point of a robot started at every cell centre of `spec`.
@@ -80,36 +108,52 @@ impl BasinPipeline {
     ) -> Result<BasinMap, GpuError> {
         check_supported(scene)?;
         let device = &ctx.device;
+        let Some((layout, pipelines)) = &self.kernel else {
+            return Err(GpuError::Unsupported(format!(
+                "the GPU basin map binds {} storage buffers in one shader stage; the adapter \
+                 allows {}",
+                model::storage_buffers(OUTPUTS),
+                device.limits().max_storage_buffers_per_shader_stage
+            )));
+        };
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
-        check_fits(spec, bytes, &device.limits())?;
         let data = SceneData::new(scene, &spec.bounds)?;
-        let pipeline = self.pipelines.get(device, "basins", Variant::of(scene));
-        let runs = band_runs(scene, spec, &data);
+        let rounds = plan_rounds(scene, &data)?;
+        let saved_bytes = band_cells(spec) as u64 * rounds.saved_stride as u64 * 4;
+        check_fits(spec, bytes, saved_bytes, &device.limits())?;
+        let pipeline = pipelines.get(device, "basins", Variant::of(scene));
+        let runs = band_runs(scene, spec, &data, rounds);
         let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
         let scene_buffers = data.upload(device)?;
         let results = kernel::output_buffer(device, "basin results", bytes);
+        let saved = kernel::output_buffer(device, "basin robots between rounds", saved_bytes);
         let staging = kernel::staging_buffer(device, "basin staging", bytes);
         let bindings = KernelBindings {
             scene: &scene_buffers,
             bands: &run_uniforms,
             band_size: size_of::<GpuRun>(),
-            output: &results,
+            outputs: &[&results, &saved],
         };
-        let bind_group = kernel::bind_group(device, &self.layout, "basins", &bindings);
-        for (b, run) in runs.iter().enumerate() {
-            let band = Band {
-                label: "basin band",
-                pipeline: &pipeline,
-                bind_group: &bind_group,
-                offset: b as u64 * stride,
-                width: spec.width,
-                rows: run.rows,
-            };
-            let mut encoder = encode_band(device, &band);
-            if b + 1 == runs.len() {
-                encoder.copy_buffer_to_buffer(&results, 0, &staging, 0, bytes);
+        let bind_group = kernel::bind_group(device, layout, "basins", &bindings);
+        // Two uniforms per band: its first round, then every later one.
+        let bands = runs.len() / 2;
+        for b in 0..bands {
+            for round in 0..rounds.count {
+                let run = 2 * b + (round > 0) as usize;
+                let band = Band {
+                    label: "basin round",
+                    pipeline: &pipeline,
+                    bind_group: &bind_group,
+                    offset: run as u64 * stride,
+                    width: spec.width,
+                    rows: runs[run].rows,
+                };
+                let mut encoder = encode_band(device, &band);
+                if b + 1 == bands && round + 1 == rounds.count {
+                    encoder.copy_buffer_to_buffer(&results, 0, &staging, 0, bytes);
+                }
+                ctx.queue.submit([encoder.finish()]);
             }
-            ctx.queue.submit([encoder.finish()]);
         }
         let cells = ctx.read_mapped(&staging, |bytes| {
             bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
@@ -118,37 +162,102 @@ impl BasinPipeline {
     }
 }
 
-/// Refuses a map whose results exceed one binding, or whose rows one dispatch cannot cover.
-fn check_fits(spec: GridSpec, bytes: u64, limits: &wgpu::Limits) -> Result<(), GpuError> {
+/// Rounds small enough that no invocation runs more than [`kernel::MAX_LOOP_ITERATIONS`] loop
+/// iterations: a step runs the step loop once and visits its position's bin twice (the force,
+/// then the collision test); a round may also test the start, restore the robot and save it.
+fn plan_rounds(scene: &Scene, data: &SceneData) -> Result<Rounds, GpuError> {
+    let window = scene.planner.stall_window as u32;
+    let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
+    let latch_words = if latches {
+        scene.body_count().div_ceil(32) as u32
+    } else {
+        0
+    };
+    let visit = data.bin_visit_cost;
+    let per_round = visit + 2 * (window as u64 + 1) + 2 * latch_words as u64 + 16;
+    let per_step = 2 * visit + 1;
+    let steps = kernel::MAX_LOOP_ITERATIONS.saturating_sub(per_round) / per_step;
+    if steps == 0 {
+        return Err(GpuError::Unsupported(format!(
+            "the busiest obstacle bin lists {visit} obstacle records and vertices, too many \
+             for one robot's step within the {} loop iterations a shader invocation may run",
+            kernel::MAX_LOOP_ITERATIONS
+        )));
+    }
+    let steps = steps.min(u32::MAX as u64) as u32;
+    Ok(Rounds {
+        steps,
+        count: (scene.planner.max_iterations as u32).div_ceil(steps).max(1),
+        saved_stride: 2 * (window + 1) + 2 * latch_words,
+        latch_words,
+    })
+}
+
+/// Rows per band: a band holds at most [`CELLS_PER_SUBMISSION`] cells, or one row.
+fn band_rows(spec: GridSpec) -> u32 {
+    (CELLS_PER_SUBMISSION / spec.width).max(1)
+}
+
+/// Cells of the largest band.
+fn band_cells(spec: GridSpec) -> u32 {
+    band_rows(spec).min(spec.height) * spec.width
+}
+
+/// Refuses a map whose results, or a band's robots saved between rounds, exceed one binding, or
+/// whose rows one dispatch cannot cover.
+fn check_fits(
+    spec: GridSpec,
+    bytes: u64,
+    saved_bytes: u64,
+    limits: &wgpu::Limits,
+) -> Result<(), GpuError> {
     let largest = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
-    if bytes > largest {
-        return Err(GpuError::TooLarge(format!(
-            "a basin map of {}x{} cells needs {bytes} bytes of results, more than one \
-             binding holds ({largest}); use a smaller --size",
-            spec.width, spec.height
-        )));
+    for (what, need) in [
+        ("results", bytes),
+        ("robots saved between rounds", saved_bytes),
+    ] {
+        if need > largest {
+            return Err(GpuError::TooLarge(format!(
+                "a basin map of {}x{} cells needs {need} bytes of {what}, more than one \
+                 binding holds ({largest}); use a smaller --size",
+                spec.width, spec.height
+            )));
+        }
     }
     kernel::check_columns(spec.width, limits)
 }
 
-/// One uniform per band of rows, each band at most [`CELLS_PER_SUBMISSION`] cells.
-fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData) -> Vec<GpuRun> {
+/// Two uniforms per band of rows (each band at most [`CELLS_PER_SUBMISSION`] cells): its first
+/// round's and every later round's.
+fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData, rounds: Rounds) -> Vec<GpuRun> {
     let planner = &scene.planner;
-    let band = (CELLS_PER_SUBMISSION / spec.width).max(1);
-    row_bands(spec.height, band)
-        .map(|(row0, rows)| GpuRun {
-            grid_min: data.relative(spec.bounds.min),
-            cell: spec.cell_size().as_vec2().to_array(),
-            width: spec.width,
-            rows,
-            row0,
-            max_iterations: planner.max_iterations as u32,
-            stall_window: planner.stall_window as u32,
-            step: planner.step as f32,
-            goal_tolerance: planner.goal_tolerance as f32,
-            _pad: 0,
+    row_bands(spec.height, band_rows(spec))
+        .flat_map(|(row0, rows)| {
+            let run = GpuRun {
+                grid_min: data.relative(spec.bounds.min),
+                cell: spec.cell_size().as_vec2().to_array(),
+                width: spec.width,
+                rows,
+                row0,
+                max_iterations: planner.max_iterations as u32,
+                stall_window: planner.stall_window as u32,
+                step: planner.step as f32,
+                goal_tolerance: planner.goal_tolerance as f32,
+                round_steps: rounds.steps,
+                first_round: 1,
+                saved_stride: rounds.saved_stride,
+                latch_words: rounds.latch_words,
+                _pad: 0,
+            };
+            [
+                run,
+                GpuRun {
+                    first_round: 0,
+                    ..run
+                },
+            ]
         })
         .collect()
 }
@@ -221,6 +330,10 @@ mod tests {
                 stall_window,
                 step,
                 goal_tolerance,
+                round_steps,
+                first_round,
+                saved_stride,
+                latch_words,
                 _pad
             )
         );
@@ -231,6 +344,24 @@ mod tests {
         let constant = |name: &str| wgsl_constant(&module, name) as usize;
         assert_eq!(constant("RING"), MAX_STALL_WINDOW + 1);
         assert_eq!(constant("LATCH_WORDS") * 32, MAX_LATCHED_OBSTACLES);
+    }
+
+    #[test]
+    fn rounds_keep_every_invocation_within_the_loop_budget() {
+        let mut scene = Scene::default_scene();
+        scene.field.mode = crate::scene::FieldMode::Vortex;
+        scene.field.direction = Direction::Auto;
+        scene.planner.max_iterations = 1_000_000;
+        let data = SceneData::new(&scene, &scene.bounds).unwrap();
+        let rounds = plan_rounds(&scene, &data).unwrap();
+        let window = scene.planner.stall_window as u64;
+        let per_round = data.bin_visit_cost + 2 * (window + 1) + 2 * rounds.latch_words as u64;
+        let per_step = 2 * data.bin_visit_cost + 1;
+        assert!(per_round + rounds.steps as u64 * per_step <= kernel::MAX_LOOP_ITERATIONS);
+        assert!(rounds.count > 1, "{rounds:?}");
+        assert!(rounds.count as u64 * rounds.steps as u64 >= 1_000_000);
+        assert_eq!(rounds.latch_words, 1);
+        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 2);
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //!
 //! The grid covers every support as well as the bounds, so a position outside it (a robot that
 //! left the bounds) feels nothing and visits nothing: no position ever visits every obstacle,
-//! which keeps each shader invocation's loops as short as its bin.
+//! which keeps each shader invocation's loops within [`super::kernel::MAX_LOOP_ITERATIONS`].
 
 use glam::DVec2;
 

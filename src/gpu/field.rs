@@ -77,7 +77,7 @@ struct Tiling {
 impl FieldPipeline {
     pub fn new(ctx: &GpuContext) -> FieldPipeline {
         let device = &ctx.device;
-        let layout = model::kernel_layout(device, "field", size_of::<GpuTile>());
+        let layout = model::kernel_layout(device, "field", size_of::<GpuTile>(), 1);
         let pipelines = PipelineCache::new(device, "field.wgsl", SHADER, &layout);
         FieldPipeline { layout, pipelines }
     }
@@ -118,6 +118,7 @@ impl FieldPipeline {
         let limits = device.limits();
         let tiling = plan_tiles(&spec, &limits)?;
         let data = SceneData::new(scene, &spec.bounds)?;
+        check_loops(&data, kernel)?;
         let pipeline = self
             .pipelines
             .get(device, kernel.entry_point(), Variant::of(scene));
@@ -196,7 +197,7 @@ impl FieldPipeline {
             scene: scene_buffers,
             bands: tile_uniforms,
             band_size: size_of::<GpuTile>(),
-            output: &output,
+            outputs: &[&output],
         };
         let bind_group = kernel::bind_group(device, &self.layout, "field", &bindings);
         Slot {
@@ -205,6 +206,23 @@ impl FieldPipeline {
             bind_group,
         }
     }
+}
+
+/// Refuses a scene one cell's visit of which would run more loop iterations than an invocation
+/// may (a bin of a huge map, or every record of one for the all-pairs kernel).
+fn check_loops(data: &SceneData, kernel: Kernel) -> Result<(), GpuError> {
+    let (cost, what) = match kernel {
+        Kernel::Binned => (data.bin_visit_cost, "the busiest obstacle bin"),
+        Kernel::AllPairs => (data.all_visit_cost, "the all-pairs kernel"),
+    };
+    if cost > kernel::MAX_LOOP_ITERATIONS {
+        return Err(GpuError::Unsupported(format!(
+            "{what} visits {cost} obstacle records and vertices per cell, more than the {} loop \
+             iterations one shader invocation may run on every adapter",
+            kernel::MAX_LOOP_ITERATIONS
+        )));
+    }
+    Ok(())
 }
 
 /// Bands of rows: as many as fit one output binding (and [`MAX_TILE_BYTES`]) and one dispatch.

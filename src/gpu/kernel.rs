@@ -1,13 +1,21 @@
-//! The host side every compute kernel shares: the dispatch limit, its buffers, its one bind
-//! group (the scene's four bindings, a per-band uniform at a dynamic offset, one output), and
-//! the encoding of one band of rows. The field and the basin map differ only in their uniform,
-//! their output and how they read it back.
+//! The host side every compute kernel shares: the dispatch limit, the loop budget of one
+//! invocation, its buffers, its one bind group (the scene's four bindings, a per-band uniform at
+//! a dynamic offset, its outputs), and the encoding of one band of rows. The field and the basin
+//! map differ only in their uniform, their outputs and how they read them back.
 
 use super::model::scene_bind_entries;
 use super::GpuError;
 
 /// `@workgroup_size(8, 8)` in every kernel.
 pub const WORKGROUP: u32 = 8;
+
+/// Loop iterations one invocation may run, all of its loops together. Mesa's llvmpipe (the
+/// lavapipe Vulkan driver, and llvmpipe under GL) ends every loop of an invocation, silently,
+/// once they have run this many iterations between them (`LP_MAX_TGSI_LOOP_ITERATIONS` in
+/// gallivm's lp_bld_limits.h): a robot of the basin map that walks a few thousand records per
+/// step would stop, with a wrong outcome, after a few dozen steps. Every kernel keeps under it
+/// on every adapter, so that no result depends on the driver.
+pub const MAX_LOOP_ITERATIONS: u64 = 65535;
 
 /// Refuses a grid wider than one dispatch can cover.
 pub fn check_columns(width: u32, limits: &wgpu::Limits) -> Result<(), GpuError> {
@@ -49,44 +57,43 @@ pub fn staging_buffer(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::B
 }
 
 /// What a kernel's bind group holds besides the scene: the bands' uniforms (one `band_size`
-/// window of them bound at a time) and the output.
+/// window of them bound at a time) and the outputs.
 pub struct KernelBindings<'a> {
     pub scene: &'a [wgpu::Buffer; 4],
     pub bands: &'a wgpu::Buffer,
     pub band_size: usize,
-    pub output: &'a wgpu::Buffer,
+    pub outputs: &'a [&'a wgpu::Buffer],
 }
 
 /// The bind group of [`super::model::kernel_layout`]: bindings 0–3 the scene, 4 the band's
-/// uniform, 5 the output.
+/// uniform, 5 on the outputs.
 pub fn bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     label: &str,
     b: &KernelBindings<'_>,
 ) -> wgpu::BindGroup {
-    let [s0, s1, s2, s3] = scene_bind_entries(b.scene);
+    let mut entries = scene_bind_entries(b.scene).to_vec();
+    entries.push(wgpu::BindGroupEntry {
+        binding: 4,
+        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer: b.bands,
+            offset: 0,
+            size: wgpu::BufferSize::new(b.band_size as u64),
+        }),
+    });
+    entries.extend(
+        (5..)
+            .zip(b.outputs)
+            .map(|(binding, output)| wgpu::BindGroupEntry {
+                binding,
+                resource: output.as_entire_binding(),
+            }),
+    );
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(label),
         layout,
-        entries: &[
-            s0,
-            s1,
-            s2,
-            s3,
-            wgpu::BindGroupEntry {
-                binding: 4,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: b.bands,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(b.band_size as u64),
-                }),
-            },
-            wgpu::BindGroupEntry {
-                binding: 5,
-                resource: b.output.as_entire_binding(),
-            },
-        ],
+        entries: &entries,
     })
 }
 

@@ -158,6 +158,11 @@ pub struct SceneData {
     pub obstacles: Vec<GpuObstacle>,
     pub vertices: Vec<[f32; 2]>,
     pub bins: Vec<u32>,
+    /// Loop iterations of the longest visit of one bin: one per record, and one per vertex of a
+    /// polygon (see [`super::kernel::MAX_LOOP_ITERATIONS`]).
+    pub bin_visit_cost: u64,
+    /// The same for a visit of every record (the all-pairs kernel).
+    pub all_visit_cost: u64,
 }
 
 impl SceneData {
@@ -219,12 +224,15 @@ impl SceneData {
             _pad1: 0,
             _pad2: 0,
         };
+        let (bin_visit_cost, all_visit_cost) = visit_costs(&obstacles, &bins);
         Ok(SceneData {
             origin,
             model,
             obstacles,
             vertices,
             bins: bins.table,
+            bin_visit_cost,
+            all_visit_cost,
         })
     }
 
@@ -304,25 +312,44 @@ impl SceneData {
     }
 }
 
+/// Loop iterations of the costliest bin's visit and of a visit of every record: a record costs
+/// one, and a polygon one more per vertex (its distance loops over its edges).
+fn visit_costs(obstacles: &[GpuObstacle], bins: &BinGrid) -> (u64, u64) {
+    let cost = |k: u32| 1 + obstacles[k as usize].vertex_count as u64;
+    let longest = (0..bins.count[1])
+        .flat_map(|by| (0..bins.count[0]).map(move |bx| (bx, by)))
+        .map(|(bx, by)| bins.bin(bx, by).iter().map(|&k| cost(k)).sum::<u64>())
+        .max()
+        .unwrap_or(0);
+    let all = (0..obstacles.len() as u32).map(cost).sum();
+    (longest, all)
+}
+
 fn mib(bytes: u64) -> f64 {
     bytes as f64 / (1u64 << 20) as f64
 }
 
 /// The bind group layout every kernel uses: the scene's bindings 0–3, the kernel's per-run
-/// uniform (one per band or tile, dynamic offset) at 4 and its output at 5.
-pub fn kernel_layout(device: &wgpu::Device, label: &str, run_size: usize) -> wgpu::BindGroupLayout {
-    let [e0, e1, e2, e3] = scene_layout_entries();
+/// uniform (one per band or tile, dynamic offset) at 4 and its `outputs` read-write storage
+/// buffers from 5 on.
+pub fn kernel_layout(
+    device: &wgpu::Device,
+    label: &str,
+    run_size: usize,
+    outputs: u32,
+) -> wgpu::BindGroupLayout {
+    let mut entries = scene_layout_entries().to_vec();
+    entries.push(uniform_entry(4, true, run_size));
+    entries.extend((5..5 + outputs).map(|binding| storage_entry(binding, false)));
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
-        entries: &[
-            e0,
-            e1,
-            e2,
-            e3,
-            uniform_entry(4, true, run_size),
-            storage_entry(5, false),
-        ],
+        entries: &entries,
     })
+}
+
+/// Storage buffers a kernel with `outputs` outputs binds in one shader stage.
+pub fn storage_buffers(outputs: u32) -> u32 {
+    3 + outputs
 }
 
 /// Layout entries of the scene's bindings (0–3), for a kernel's bind group layout.
