@@ -59,8 +59,8 @@ const STALL_DISPLACEMENT_IN_STEPS: f32 = 2.0;
 
 // The last stall_window + 1 positions, in a ring: src/gpu/basins.rs refuses larger windows.
 const RING: u32 = 64u;
-// One bit per obstacle for the latched vortex signs of `auto`: src/gpu/basins.rs refuses scenes
-// with more obstacles than LATCH_WORDS · 32 when it has to latch.
+// One bit per body (obstacles, then map components) for the latched vortex signs of `auto`:
+// src/gpu/basins.rs refuses scenes with more bodies than LATCH_WORDS · 32 when it has to latch.
 const LATCH_WORDS: u32 = 32u;
 
 // `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
@@ -70,7 +70,7 @@ fn latching() -> bool {
 }
 
 struct Latches {
-    // Bit i: obstacle i's sign is fixed.
+    // Bit i: body i's sign is fixed.
     latched: array<u32, LATCH_WORDS>,
     // Bit i: that sign is counter-clockwise.
     ccw: array<u32, LATCH_WORDS>,
@@ -84,11 +84,19 @@ fn body_margin(o: Obstacle) -> f32 {
     return 0.0;
 }
 
-// Scene::obstacle_containing(), as a yes or no.
+// Scene::obstacle_containing(), as a yes or no: a blocked map cell, or a geometric body.
 fn inside_a_body(q: vec2<f32>) -> bool {
+    if MAP && body_at(q) != NO_BODY {
+        return true;
+    }
     let v = visit(q);
     for (var k = v.first; k < v.end; k++) {
         let o = obstacles[visited_obstacle(v, k)];
+        // Map cells come after every geometric obstacle, in a bin as in the records, and
+        // body_at() has answered for them.
+        if MAP && o.shape == SHAPE_CELL {
+            break;
+        }
         if distance_and_normal(o, q).distance < body_margin(o) {
             return true;
         }
@@ -96,30 +104,54 @@ fn inside_a_body(q: vec2<f32>) -> bool {
     return false;
 }
 
-// The planner's latch_signs() then sample() at q, in one pass over q's obstacles: an obstacle
-// not listed in q's bin is farther than its ρ0, so it neither latches nor contributes.
+// The planner's latch_signs() for one body, then its share of sample() with the latched sign.
+fn add_latching(s: ptr<function, Sample>, latches: ptr<function, Latches>, b: Body, q: vec2<f32>) {
+    let word = b.index / 32u;
+    let bit = 1u << (b.index % 32u);
+    if latching() && b.dn.distance <= b.rho0 && ((*latches).latched[word] & bit) == 0u {
+        (*latches).latched[word] |= bit;
+        if direction_sign(b.centre, q) == CCW {
+            (*latches).ccw[word] |= bit;
+        }
+    }
+    let r = repulsion(b.dn, b.rho0);
+    if contributes(r) {
+        var sign = direction_sign(b.centre, q);
+        if latching() && ((*latches).latched[word] & bit) != 0u {
+            sign = select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
+        }
+        add_share(s, r, sign);
+    }
+}
+
+// The planner's latch_signs() then sample() at q, in one pass over q's records (the walk of
+// field.wgsl's sample_at): a body not listed in q's bin is farther than its ρ0, so it neither
+// latches nor contributes.
 fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
     var s = start_sample(q);
+    let own = body_at(q);
+    var walk = no_nearest();
     let v = visit(q);
     for (var k = v.first; k < v.end; k++) {
         let i = visited_obstacle(v, k);
         let o = obstacles[i];
-        let dn = distance_and_normal(o, q);
-        let word = i / 32u;
-        let bit = 1u << (i % 32u);
-        if latching() && dn.distance <= o.rho0 && ((*latches).latched[word] & bit) == 0u {
-            (*latches).latched[word] |= bit;
-            if direction_sign(o, q) == CCW {
-                (*latches).ccw[word] |= bit;
+        if MAP && o.shape == SHAPE_CELL {
+            if o.body != own {
+                let done = walk_cell(&walk, o, q);
+                if done.body != NO_BODY {
+                    add_latching(&s, latches, component_body(done), q);
+                }
             }
+        } else {
+            add_latching(&s, latches, obstacle_body(i, o, q), q);
         }
-        let r = repulsive_from(o, dn);
-        if contributes(r) {
-            var sign = direction_sign(o, q);
-            if latching() && ((*latches).latched[word] & bit) != 0u {
-                sign = select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
-            }
-            add_share(&s, r, sign);
+    }
+    if MAP {
+        if walk.body != NO_BODY {
+            add_latching(&s, latches, component_body(walk), q);
+        }
+        if own != NO_BODY {
+            add_latching(&s, latches, holding_body(own), q);
         }
     }
     return s;

@@ -24,11 +24,43 @@ fn cell_position(id: vec2<u32>) -> vec2<f32> {
     return tile.grid_min + (index + 0.5) * tile.cell;
 }
 
-fn add_obstacle(s: ptr<function, Sample>, o: Obstacle, q: vec2<f32>) {
-    let r = repulsive(o, q);
+fn add_body(s: ptr<function, Sample>, b: Body, q: vec2<f32>) {
+    let r = repulsion(b.dn, b.rho0);
     if contributes(r) {
-        add_share(s, r, direction_sign(o, q));
+        add_share(s, r, direction_sign(b.centre, q));
     }
+}
+
+// evaluate_with_signs() at q over the records `v` lists, `auto` by the static side rule: each
+// geometric obstacle, then each map component once, at its nearest listed cell.
+fn sample_at(q: vec2<f32>, v: Visit) -> Sample {
+    var s = start_sample(q);
+    let own = body_at(q);
+    var walk = no_nearest();
+    for (var k = v.first; k < v.end; k++) {
+        let i = visited_obstacle(v, k);
+        let o = obstacles[i];
+        if MAP && o.shape == SHAPE_CELL {
+            // The component holding q is added once, below, at ρ = 0.
+            if o.body != own {
+                let done = walk_cell(&walk, o, q);
+                if done.body != NO_BODY {
+                    add_body(&s, component_body(done), q);
+                }
+            }
+        } else {
+            add_body(&s, obstacle_body(i, o, q), q);
+        }
+    }
+    if MAP {
+        if walk.body != NO_BODY {
+            add_body(&s, component_body(walk), q);
+        }
+        if own != NO_BODY {
+            add_body(&s, holding_body(own), q);
+        }
+    }
+    return s;
 }
 
 fn store(id: vec2<u32>, s: Sample) {
@@ -36,31 +68,23 @@ fn store(id: vec2<u32>, s: Sample) {
     cells[id.y * tile.width + id.x] = vec4<f32>(total_potential(s), f_t, 0.0);
 }
 
-// Every obstacle for every cell: the reference kernel for `--all-pairs`.
+// Every obstacle (and every map cell) for every cell: the reference kernel for `--all-pairs`.
 @compute @workgroup_size(8, 8)
 fn field_all_pairs(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= tile.width || id.y >= tile.rows {
         return;
     }
     let q = cell_position(id.xy);
-    var s = start_sample(q);
-    for (var k = 0u; k < model.obstacle_count; k++) {
-        add_obstacle(&s, obstacles[k], q);
-    }
-    store(id.xy, s);
+    store(id.xy, sample_at(q, Visit(0u, model.obstacle_count, true)));
 }
 
-// Only the obstacles registered in the cell's bin: every obstacle whose support reaches the bin.
+// Only the records registered in the cell's bin: every obstacle and map cell whose support
+// reaches the bin.
 @compute @workgroup_size(8, 8)
 fn field_binned(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= tile.width || id.y >= tile.rows {
         return;
     }
     let q = cell_position(id.xy);
-    var s = start_sample(q);
-    let v = visit(q);
-    for (var k = v.first; k < v.end; k++) {
-        add_obstacle(&s, obstacles[visited_obstacle(v, k)], q);
-    }
-    store(id.xy, s);
+    store(id.xy, sample_at(q, visit(q)));
 }

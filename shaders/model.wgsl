@@ -3,6 +3,8 @@
 //
 // Same names and the same order of terms as the Rust model: attractive, then per obstacle
 // repulsive (distance_and_normal → rho clamp → U_r, F_r) and vortex, then the mode's totals.
+// A map's components (src/map/bodies.rs) are bodies too: each is walked as its boundary cells,
+// keeping the nearest (see "map components" below).
 // Every position is relative to a local origin chosen on the CPU (the bounds' centre), so the f32
 // coordinates stay small wherever the scene sits in the plane.
 //
@@ -21,6 +23,8 @@ override LAW: u32;
 override DIRECTION: u32;
 // Whether any obstacle is a polygon (otherwise the polygon code is compiled out).
 override POLYGONS: bool;
+// Whether the scene has a map (otherwise the map code is compiled out).
+override MAP: bool;
 
 struct Model {
     goal: vec2<f32>,
@@ -28,33 +32,50 @@ struct Model {
     bin_min: vec2<f32>,
     bin_inv_size: vec2<f32>,
     bin_count: vec2<u32>,
+    // Records: the geometric obstacles, then on a map scene its boundary cells.
     obstacle_count: u32,
     k_a: f32,
     k_r: f32,
     d_star: f32,
     rho_min: f32,
+    // The map, when MAP: ρ0 of every component, the lower-left corner of its cell (0, 0), its
+    // cells along x and y and their side; where its cell labels start in `bins`, the body index
+    // of component 0, and where the components' centroids start in `vertices`.
+    map_rho0: f32,
+    map_min: vec2<f32>,
+    map_size: vec2<u32>,
+    map_resolution: f32,
+    labels_first: u32,
+    first_component: u32,
+    centroids_first: u32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
+// A geometric obstacle, or one boundary cell of a map component (`center` its centre, `radius`
+// half its side). Records: the geometric obstacles in scene order, then the cells ordered by
+// component, so every bin lists one component's cells one after another.
 struct Obstacle {
     // The obstacle's centroid (the centre of a point or disc), relative to the local origin.
     center: vec2<f32>,
     // Disc radius; 0 for points and polygons.
     radius: f32,
     rho0: f32,
-    // 0 point, 1 circle, 2 polygon (vertices[first_vertex .. first_vertex + vertex_count], ccw).
+    // 0 point, 1 circle, 2 polygon (vertices[first_vertex .. first_vertex + vertex_count], ccw),
+    // 3 map cell.
     shape: u32,
     first_vertex: u32,
     vertex_count: u32,
-    _pad: u32,
+    // The body: an obstacle's own index; first_component + c for a cell of component c.
+    body: u32,
 }
 
 @group(0) @binding(0) var<uniform> model: Model;
 @group(0) @binding(1) var<storage, read> obstacles: array<Obstacle>;
 @group(0) @binding(2) var<storage, read> vertices: array<vec2<f32>>;
-// Bin b's obstacles are bins[bins[b] .. bins[b + 1]] (offsets first, then the indices).
+// Bin b's obstacles are bins[bins[b] .. bins[b + 1]] (offsets first, then the indices); on a
+// map scene the component label of each map cell follows, row-major from the bottom, from
+// model.labels_first on.
 @group(0) @binding(3) var<storage, read> bins: array<u32>;
 
 // Codes shared with the host: src/gpu/mirror.rs declares each under the same name, and its
@@ -62,6 +83,9 @@ struct Obstacle {
 const SHAPE_POINT: u32 = 0u;
 const SHAPE_CIRCLE: u32 = 1u;
 const SHAPE_POLYGON: u32 = 2u;
+const SHAPE_CELL: u32 = 3u;
+// The label of a map cell that no component holds.
+const NO_COMPONENT: u32 = 0xffffffffu;
 
 const LAW_QUADRATIC: u32 = 0u;
 const LAW_CONIC: u32 = 1u;
@@ -175,17 +199,13 @@ fn conic(offset: vec2<f32>, d: f32, d_star: f32) -> Term {
     return Term(model.k_a * d_star * d, -model.k_a * d_star * direction);
 }
 
-fn repulsive(o: Obstacle, q: vec2<f32>) -> Term {
-    return repulsive_from(o, distance_and_normal(o, q));
-}
-
-// repulsive() once the distance is known (the basin kernel also needs it to latch signs).
-fn repulsive_from(o: Obstacle, dn: DistanceNormal) -> Term {
+// field.rs repulsion(): eq. 3 and 6 from a body's distance, normal and ρ0, whatever the body.
+fn repulsion(dn: DistanceNormal, rho0: f32) -> Term {
     let rho = max(dn.distance, model.rho_min);
-    if rho > o.rho0 {
+    if rho > rho0 {
         return Term(0.0, vec2<f32>(0.0));
     }
-    let excess = 1.0 / rho - 1.0 / o.rho0;
+    let excess = 1.0 / rho - 1.0 / rho0;
     let u = 0.5 * model.k_r * excess * excess;
     let f = model.k_r * excess / (rho * rho) * dn.normal;
     return Term(u, f);
@@ -196,9 +216,10 @@ fn vortex(f_r: vec2<f32>, sign: f32) -> vec2<f32> {
     return sign * vec2<f32>(-f_r.y, f_r.x);
 }
 
-fn side_sign(o: Obstacle, q: vec2<f32>) -> f32 {
-    let to_robot = q - o.center;
-    let to_goal = model.goal - o.center;
+// About a body's centre: a geometric obstacle's centroid, a map component's mean cell centre.
+fn side_sign(centre: vec2<f32>, q: vec2<f32>) -> f32 {
+    let to_robot = q - centre;
+    let to_goal = model.goal - centre;
     let side = to_robot.x * to_goal.y - to_robot.y * to_goal.x;
     let tie = 1e-9 * length(to_robot) * length(to_goal);
     if side > tie {
@@ -207,14 +228,14 @@ fn side_sign(o: Obstacle, q: vec2<f32>) -> f32 {
     return CW;
 }
 
-fn direction_sign(o: Obstacle, q: vec2<f32>) -> f32 {
+fn direction_sign(centre: vec2<f32>, q: vec2<f32>) -> f32 {
     if DIRECTION == DIRECTION_CW {
         return CW;
     }
     if DIRECTION == DIRECTION_CCW {
         return CCW;
     }
-    return side_sign(o, q);
+    return side_sign(centre, q);
 }
 
 struct Sample {
@@ -256,6 +277,89 @@ fn total_force(s: Sample) -> vec2<f32> {
         return s.f_a + s.f_v;
     }
     return s.f_a + (s.f_r + s.f_v);
+}
+
+// ---- bodies: what one obstacle or map component adds ----
+
+// One body as the sum sees it: its index (obstacles, then map components, as the planner latches
+// them), its distance and normal from q, its ρ0 and the centre `auto` measures sides about.
+struct Body {
+    index: u32,
+    dn: DistanceNormal,
+    rho0: f32,
+    centre: vec2<f32>,
+}
+
+fn obstacle_body(i: u32, o: Obstacle, q: vec2<f32>) -> Body {
+    return Body(i, distance_and_normal(o, q), o.rho0, o.center);
+}
+
+// ---- map components (src/map/bodies.rs MapBodies::near) ----
+
+// No body: what body_at() gives off the map's blocked cells, and a walk before its first cell.
+const NO_BODY: u32 = 0xffffffffu;
+
+// The body index of the map component whose cell holds q (MapBodies::component_at), or NO_BODY.
+fn body_at(q: vec2<f32>) -> u32 {
+    if !MAP {
+        return NO_BODY;
+    }
+    let c = floor((q - model.map_min) / model.map_resolution);
+    if any(c < vec2<f32>(0.0)) || any(c >= vec2<f32>(model.map_size)) {
+        return NO_BODY;
+    }
+    let label = bins[model.labels_first + u32(c.y) * model.map_size.x + u32(c.x)];
+    if label == NO_COMPONENT {
+        return NO_BODY;
+    }
+    return model.first_component + label;
+}
+
+// A walk over q's records keeps the nearest cell of the component it is in, one at a time: a
+// bin lists each component's cells consecutively, so a component is done when the next starts.
+struct Nearest {
+    body: u32,
+    distance: f32,
+    // q minus the nearest point of the nearest cell's square.
+    offset: vec2<f32>,
+}
+
+fn no_nearest() -> Nearest {
+    return Nearest(NO_BODY, 3.4e38, vec2<f32>(0.0));
+}
+
+// Takes map cell o into the walk; returns the component o ends (body NO_BODY when none ends:
+// o continues the one walked, or is the first cell).
+fn walk_cell(n: ptr<function, Nearest>, o: Obstacle, q: vec2<f32>) -> Nearest {
+    var done = no_nearest();
+    if o.body != (*n).body {
+        done = *n;
+        *n = Nearest(o.body, 3.4e38, vec2<f32>(0.0));
+    }
+    let half = vec2<f32>(o.radius);
+    let offset = q - clamp(q, o.center - half, o.center + half);
+    let d = length(offset);
+    if d < (*n).distance {
+        (*n).distance = d;
+        (*n).offset = offset;
+    }
+    return done;
+}
+
+// A component as a body: ρ its nearest cell's distance, ∇ρ the unit vector from that cell to q
+// (zero on the cell), ρ0 the scene's, and its centroid.
+fn component_body(n: Nearest) -> Body {
+    var normal = vec2<f32>(0.0);
+    if n.distance > 0.0 {
+        normal = n.offset / n.distance;
+    }
+    let centroid = vertices[model.centroids_first + (n.body - model.first_component)];
+    return Body(n.body, DistanceNormal(n.distance, normal), model.map_rho0, centroid);
+}
+
+// The component holding q: ρ = 0 and no direction, however deep q is inside.
+fn holding_body(own: u32) -> Body {
+    return component_body(Nearest(own, 0.0, vec2<f32>(0.0)));
 }
 
 // ---- the bins (src/gpu/bins.rs) ----

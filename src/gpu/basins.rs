@@ -25,7 +25,8 @@ pub const SHADER: &str = include_str!("../../shaders/basins.wgsl");
 
 /// Largest stall window the shader's ring of positions holds (`RING` − 1 in basins.wgsl).
 pub const MAX_STALL_WINDOW: usize = 63;
-/// Most obstacles whose `auto` vortex signs the shader can latch (`LATCH_WORDS` · 32).
+/// Most bodies (geometric obstacles and map components together) whose `auto` vortex signs the
+/// shader can latch (`LATCH_WORDS` · 32).
 pub const MAX_LATCHED_OBSTACLES: usize = 1024;
 /// Cells per submission: a band of rows holding at most this many.
 const CELLS_PER_SUBMISSION: u32 = 1 << 16;
@@ -263,7 +264,7 @@ fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData, rounds: Rounds) ->
 }
 
 /// What the shader cannot do, said before any work: a window longer than its ring, or more
-/// obstacles than its latch bits when `auto` has to latch signs.
+/// bodies than its latch bits when `auto` has to latch signs.
 fn check_supported(scene: &Scene) -> Result<(), GpuError> {
     let planner = &scene.planner;
     if planner.stall_window > MAX_STALL_WINDOW {
@@ -279,12 +280,13 @@ fn check_supported(scene: &Scene) -> Result<(), GpuError> {
         )));
     }
     let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
-    if latches && scene.obstacles.len() > MAX_LATCHED_OBSTACLES {
+    if latches && scene.body_count() > MAX_LATCHED_OBSTACLES {
         return Err(GpuError::Unsupported(format!(
             "with field.direction = \"auto\" the GPU basin map latches at most \
              {MAX_LATCHED_OBSTACLES} obstacles' vortex signs; this scene has {} \
-             (a fixed direction, cw or ccw, has no such limit)",
-            scene.obstacles.len()
+             (geometric obstacles and map components; a fixed direction, cw or ccw, has no \
+             such limit)",
+            scene.body_count()
         )));
     }
     Ok(())

@@ -10,6 +10,11 @@ use crate::scene::{AttractiveLaw, Direction, FieldMode};
 pub const SHAPE_POINT: u32 = 0;
 pub const SHAPE_CIRCLE: u32 = 1;
 pub const SHAPE_POLYGON: u32 = 2;
+/// One boundary cell of a map component: a square, not a [`Shape`] (map components are not
+/// geometric obstacles), so [`shape_code`] never returns it.
+pub const SHAPE_CELL: u32 = 3;
+/// The label of a map cell that no component holds.
+pub const NO_COMPONENT: u32 = crate::map::bodies::NO_COMPONENT;
 
 pub const LAW_QUADRATIC: u32 = 0;
 pub const LAW_CONIC: u32 = 1;
@@ -87,6 +92,8 @@ mod tests {
             ("SHAPE_POINT", SHAPE_POINT),
             ("SHAPE_CIRCLE", SHAPE_CIRCLE),
             ("SHAPE_POLYGON", SHAPE_POLYGON),
+            ("SHAPE_CELL", SHAPE_CELL),
+            ("NO_COMPONENT", NO_COMPONENT),
             ("LAW_QUADRATIC", LAW_QUADRATIC),
             ("LAW_CONIC", LAW_CONIC),
             ("LAW_HYBRID", LAW_HYBRID),

@@ -2,18 +2,27 @@
 //! entry file), the scene as the shader reads it ([`SceneData`], bindings 0–3) and the
 //! pipeline-overridable constants that specialise a pipeline to a scene's mode, law, direction
 //! and shapes ([`Variant`]).
+//!
+//! A map scene's components travel in the same four bindings, so a kernel needs no more storage
+//! buffers for them (adapters may offer as few as four per stage): each boundary cell of the map
+//! (MapBodies::boundary_cells) is one more record after the geometric obstacles, with shape
+//! [`mirror::SHAPE_CELL`] and its component's body index, ordered by component so that every
+//! bin lists one component's cells one after another; the components' centroids follow the
+//! polygon vertices; and the cells' component labels follow the bin table, for the kernels to
+//! find the body a position lies in.
 
 use std::collections::HashMap;
 use std::num::NonZeroU64;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use bytemuck::{Pod, Zeroable};
 use glam::DVec2;
 use wgpu::util::DeviceExt;
 
-use super::bins::BinGrid;
+use super::bins::{self, BinGrid};
 use super::mirror;
 use super::GpuError;
+use crate::map::MapBodies;
 use crate::scene::{Bounds, Scene, Shape};
 
 pub const MODEL_SHADER: &str = include_str!("../../shaders/model.wgsl");
@@ -31,17 +40,31 @@ pub struct GpuModel {
     pub bin_min: [f32; 2],
     pub bin_inv_size: [f32; 2],
     pub bin_count: [u32; 2],
+    /// Records: the geometric obstacles, then on a map scene its boundary cells.
     pub obstacle_count: u32,
     pub k_a: f32,
     pub k_r: f32,
     pub d_star: f32,
     pub rho_min: f32,
+    /// ρ0 of every map component (the scene's `gains.rho0`).
+    pub map_rho0: f32,
+    /// Lower-left corner of the map's cell (0, 0), relative to the local origin.
+    pub map_min: [f32; 2],
+    /// Cells along x and y; zero without a map.
+    pub map_size: [u32; 2],
+    pub map_resolution: f32,
+    /// Where the cells' component labels start in binding 3, after the bin table.
+    pub labels_first: u32,
+    /// Body index of component 0: the count of geometric obstacles.
+    pub first_component: u32,
+    /// Where the components' centroids start in binding 2, after the polygon vertices.
+    pub centroids_first: u32,
     pub _pad0: u32,
     pub _pad1: u32,
-    pub _pad2: u32,
 }
 
-/// Mirrors `Obstacle` in model.wgsl.
+/// Mirrors `Obstacle` in model.wgsl: a geometric obstacle, or one boundary cell of a map
+/// component (shape [`mirror::SHAPE_CELL`], `center` the cell's centre, `radius` half its side).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuObstacle {
@@ -51,7 +74,9 @@ pub struct GpuObstacle {
     pub shape: u32,
     pub first_vertex: u32,
     pub vertex_count: u32,
-    pub _pad: u32,
+    /// The body the record belongs to: its own index for a geometric obstacle, the
+    /// obstacle count plus c for a cell of map component c (as [`Scene::body_count`] counts).
+    pub body: u32,
 }
 
 /// The values of model.wgsl's pipeline-overridable constants for one scene.
@@ -61,6 +86,7 @@ pub struct Variant {
     law: u32,
     direction: u32,
     polygons: bool,
+    map: bool,
 }
 
 impl Variant {
@@ -78,15 +104,18 @@ impl Variant {
                 .obstacles
                 .iter()
                 .any(|o| matches!(o.shape, Shape::Polygon { .. })),
+            map: scene.map.is_some(),
         }
     }
 
-    pub fn constants(&self) -> [(&'static str, f64); 4] {
+    pub fn constants(&self) -> [(&'static str, f64); 5] {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
         [
             ("MODE", self.mode as f64),
             ("LAW", self.law as f64),
             ("DIRECTION", self.direction as f64),
-            ("POLYGONS", if self.polygons { 1.0 } else { 0.0 }),
+            ("POLYGONS", flag(self.polygons)),
+            ("MAP", flag(self.map)),
         ]
     }
 }
@@ -155,9 +184,13 @@ impl PipelineCache {
 pub struct SceneData {
     pub origin: DVec2,
     pub model: GpuModel,
+    /// The geometric obstacles in scene order, then the map's boundary cells by component.
     pub obstacles: Vec<GpuObstacle>,
+    /// Polygon vertices, then the map components' centroids.
     pub vertices: Vec<[f32; 2]>,
     pub bins: Vec<u32>,
+    /// The map whose cell labels follow `bins` in binding 3.
+    map: Option<Arc<MapBodies>>,
     /// Loop iterations of the longest visit of one bin: one per record, and one per vertex of a
     /// polygon (see [`super::kernel::MAX_LOOP_ITERATIONS`]).
     pub bin_visit_cost: u64,
@@ -168,21 +201,17 @@ pub struct SceneData {
 impl SceneData {
     /// The scene, binned over `bounds` (the grid's), relative to the bounds' centre.
     pub fn new(scene: &Scene, bounds: &Bounds) -> Result<SceneData, GpuError> {
-        if scene.map.is_some() {
-            return Err(GpuError::Unsupported(
-                "the GPU kernels do not take map scenes yet".into(),
-            ));
-        }
         check_f32_range(scene)?;
         // The bounds' centre: halves the largest coordinate and removes any offset of the scene
         // in the plane, which is where f32 loses its digits.
         let origin = (bounds.min + bounds.max) * 0.5;
         let rel = |p: DVec2| (p - origin).as_vec2().to_array();
         let mut vertices = Vec::new();
-        let obstacles = scene
+        let mut obstacles = scene
             .obstacles
             .iter()
-            .map(|o| {
+            .zip(0..)
+            .map(|(o, body)| {
                 let (radius, first_vertex, vertex_count) = match &o.shape {
                     Shape::Point { .. } => (0.0, 0, 0),
                     Shape::Circle { radius, .. } => (*radius as f32, 0, 0),
@@ -199,7 +228,7 @@ impl SceneData {
                     shape: mirror::shape_code(&o.shape),
                     first_vertex,
                     vertex_count,
-                    _pad: 0,
+                    body,
                 }
             })
             .collect::<Vec<_>>();
@@ -208,22 +237,39 @@ impl SceneData {
         // by ρ_min, so a bin also lists every point body (radius ρ_min) it overlaps, however
         // small ρ0 is.
         let margin = 1e-5 * bounds.size().max_element() + scene.gains.rho_min;
-        let bins = BinGrid::build(bounds, &scene.obstacles, margin);
+        let mut supports = bins::obstacle_supports(&scene.obstacles, margin);
         let g = &scene.gains;
-        let model = GpuModel {
+        let mut model = GpuModel {
             goal: rel(scene.goal),
-            bin_min: rel(bins.min),
-            bin_inv_size: bins.bin_size.recip().as_vec2().to_array(),
-            bin_count: bins.count,
-            obstacle_count: obstacles.len() as u32,
             k_a: g.k_a as f32,
             k_r: g.k_r as f32,
             d_star: g.d_star as f32,
             rho_min: g.rho_min as f32,
-            _pad0: 0,
-            _pad1: 0,
-            _pad2: 0,
+            first_component: scene.obstacles.len() as u32,
+            centroids_first: vertices.len() as u32,
+            ..GpuModel::zeroed()
         };
+        let map = scene.map.as_ref().map(|m| Arc::clone(&m.bodies));
+        if let Some(bodies) = &map {
+            let cells = map_cells(bodies, scene, &rel);
+            // A cell feels a position within ρ0 of its square: within ρ0 plus half its
+            // diagonal of its centre.
+            let reach = g.rho0 + bodies.grid.resolution * std::f64::consts::FRAC_1_SQRT_2 + margin;
+            supports.extend(cells.iter().map(|&(centre, _)| (centre, reach)));
+            obstacles.extend(cells.into_iter().map(|(_, record)| record));
+            vertices.extend(bodies.components.iter().map(|c| rel(c.centroid)));
+            let grid = &bodies.grid;
+            model.map_rho0 = g.rho0 as f32;
+            model.map_min = rel(grid.origin);
+            model.map_size = [grid.width, grid.height];
+            model.map_resolution = grid.resolution as f32;
+        }
+        let bins = BinGrid::over(bounds, &supports);
+        model.bin_min = rel(bins.min);
+        model.bin_inv_size = bins.bin_size.recip().as_vec2().to_array();
+        model.bin_count = bins.count;
+        model.obstacle_count = obstacles.len() as u32;
+        model.labels_first = bins.table.len() as u32;
         let (bin_visit_cost, all_visit_cost) = visit_costs(&obstacles, &bins);
         Ok(SceneData {
             origin,
@@ -231,9 +277,15 @@ impl SceneData {
             obstacles,
             vertices,
             bins: bins.table,
+            map,
             bin_visit_cost,
             all_visit_cost,
         })
+    }
+
+    /// The map's cell labels, which binding 3 holds after the bin table (none without a map).
+    pub fn labels(&self) -> &[u32] {
+        self.map.as_ref().map_or(&[], |m| m.labels())
     }
 
     /// A position relative to the local origin, as the shader sees it.
@@ -247,21 +299,29 @@ impl SceneData {
         let largest = limits
             .max_storage_buffer_binding_size
             .min(limits.max_buffer_size);
+        let (records, points, lookups) = match self.map {
+            None => ("obstacles", "polygon vertices", "obstacle bin entries"),
+            Some(_) => (
+                "obstacles and map boundary cells",
+                "polygon vertices and map component centroids",
+                "obstacle bin entries and map cell labels",
+            ),
+        };
         let tables = [
             (
-                "obstacles",
+                records,
                 self.obstacles.len(),
                 size_of_val(self.obstacles.as_slice()),
             ),
             (
-                "polygon vertices",
+                points,
                 self.vertices.len(),
                 size_of_val(self.vertices.as_slice()),
             ),
             (
-                "obstacle bin entries",
-                self.bins.len(),
-                size_of_val(self.bins.as_slice()),
+                lookups,
+                self.bins.len() + self.labels().len(),
+                size_of_val(self.bins.as_slice()) + size_of_val(self.labels()),
             ),
         ];
         for (what, count, bytes) in tables {
@@ -303,12 +363,16 @@ impl SceneData {
                 non_empty(&self.vertices),
                 wgpu::BufferUsages::STORAGE,
             ),
-            init(
-                "bins",
-                bytemuck::cast_slice(&self.bins),
-                wgpu::BufferUsages::STORAGE,
-            ),
+            init("bins", &self.lookup_table(), wgpu::BufferUsages::STORAGE),
         ])
+    }
+
+    /// Binding 3's bytes: the bin table, then the map's cell labels.
+    fn lookup_table(&self) -> Vec<u8> {
+        let mut bytes = Vec::with_capacity(4 * (self.bins.len() + self.labels().len()));
+        bytes.extend_from_slice(bytemuck::cast_slice(&self.bins));
+        bytes.extend_from_slice(bytemuck::cast_slice(self.labels()));
+        bytes
     }
 }
 
@@ -323,6 +387,35 @@ fn visit_costs(obstacles: &[GpuObstacle], bins: &BinGrid) -> (u64, u64) {
         .unwrap_or(0);
     let all = (0..obstacles.len() as u32).map(cost).sum();
     (longest, all)
+}
+
+/// The boundary cells of the map as obstacle records, ordered by component (then row and
+/// column, so the order does not depend on MapBodies' index), each with its centre.
+fn map_cells(
+    bodies: &MapBodies,
+    scene: &Scene,
+    rel: &impl Fn(DVec2) -> [f32; 2],
+) -> Vec<(DVec2, GpuObstacle)> {
+    let mut cells: Vec<(u32, u32, u32)> = bodies.boundary_cells().collect();
+    cells.sort_unstable_by_key(|&(i, j, c)| (c, j, i));
+    let first = scene.obstacles.len() as u32;
+    let grid = &bodies.grid;
+    cells
+        .into_iter()
+        .map(|(i, j, c)| {
+            let centre = grid.centre(i, j);
+            let record = GpuObstacle {
+                center: rel(centre),
+                radius: (0.5 * grid.resolution) as f32,
+                rho0: scene.gains.rho0 as f32,
+                shape: mirror::SHAPE_CELL,
+                first_vertex: 0,
+                vertex_count: 0,
+                body: first + c,
+            };
+            (centre, record)
+        })
+        .collect()
 }
 
 fn mib(bytes: u64) -> f64 {
@@ -431,12 +524,13 @@ fn non_empty<T: Pod + Zeroable>(items: &[T]) -> &[u8] {
 }
 
 /// The largest force and potential the gains allow must be finite in f32 (the f64 model has
-/// room for far more): 1 / ρ_min³, the repulsion of every obstacle at once (|F_r| ≤ k_r / ρ_min³
-/// each) and the attraction's k_a·D·max(D, d_star), D the bounds' diagonal.
+/// room for far more): 1 / ρ_min³, the repulsion of every body at once (|F_r| ≤ k_r / ρ_min³
+/// each, a map component being one body) and the attraction's k_a·D·max(D, d_star), D the
+/// bounds' diagonal.
 fn check_f32_range(scene: &Scene) -> Result<(), GpuError> {
     const LIMIT: f64 = 1e36;
     let g = &scene.gains;
-    let n = scene.obstacles.len().max(1) as f64;
+    let n = scene.body_count().max(1) as f64;
     let inv = 1.0 / g.rho_min;
     let force = g.k_r * n * inv.powi(3);
     let diagonal = scene.bounds.size().length();
@@ -530,6 +624,46 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn map_scenes_upload_boundary_cells_by_component_and_their_labels() {
+        let text = r#"
+            start = [0.08, 2.0]
+            goal = [0.08, -1.84]
+            [gains]
+            k_a = 1.0
+            k_r = 0.3
+            rho0 = 0.5
+            [[obstacles]]
+            center = [0.5, 2.0]
+            [map]
+            file = "builtin:turtlebot3_world/map.yaml"
+        "#;
+        let scene = Scene::from_toml_str(text, "tb3", &[]).unwrap();
+        let bodies = &scene.map.as_ref().unwrap().bodies;
+        let data = SceneData::new(&scene, &scene.bounds).unwrap();
+        assert_eq!(data.obstacles[0].shape, mirror::SHAPE_POINT);
+        let cells = &data.obstacles[1..];
+        assert_eq!(cells.len(), bodies.boundary_cells().count());
+        assert!(cells.iter().all(|c| c.shape == mirror::SHAPE_CELL));
+        assert!(cells.windows(2).all(|w| w[0].body <= w[1].body));
+        assert_eq!(
+            cells[0].body, 1,
+            "components count after the geometric obstacles"
+        );
+        // Each bin lists records in ascending order: one component's cells come together.
+        let bins = data.model.bin_count[0] as usize * data.model.bin_count[1] as usize;
+        assert!((0..bins).all(|b| {
+            let list = &data.bins[data.bins[b] as usize..data.bins[b + 1] as usize];
+            list.windows(2).all(|w| w[0] < w[1])
+        }));
+        assert_eq!(data.labels(), bodies.labels());
+        assert_eq!(data.model.labels_first as usize, data.bins.len());
+        assert_eq!(data.model.first_component, 1);
+        let centroids = &data.vertices[data.model.centroids_first as usize..];
+        assert_eq!(centroids.len(), bodies.components.len());
+        assert_eq!(data.model.map_size, [384, 384]);
+    }
+
+    #[test]
     fn model_structs_match_the_shader_layout() {
         let module = validated_module("");
         assert_eq!(
@@ -545,9 +679,15 @@ pub(crate) mod tests {
                 k_r,
                 d_star,
                 rho_min,
+                map_rho0,
+                map_min,
+                map_size,
+                map_resolution,
+                labels_first,
+                first_component,
+                centroids_first,
                 _pad0,
-                _pad1,
-                _pad2
+                _pad1
             )
         );
         assert_eq!(
@@ -560,7 +700,7 @@ pub(crate) mod tests {
                 shape,
                 first_vertex,
                 vertex_count,
-                _pad
+                body
             )
         );
     }
