@@ -146,7 +146,12 @@ pub fn run(
                 (Kernel::Binned, "gpu-binned"),
                 (Kernel::AllPairs, "gpu-all-pairs"),
             ] {
-                let band = band(&case, kernel == Kernel::AllPairs);
+                let visits = if kernel == Kernel::AllPairs {
+                    every_record(&case)
+                } else {
+                    0
+                };
+                let band = band(&case, visits);
                 let with = median_seconds(repetitions, true, || {
                     gpu.field
                         .compute(&gpu.ctx, &case.scene, band, kernel)
@@ -167,7 +172,9 @@ pub fn run(
                 ));
             }
         }
-        let band = band(&case, true);
+        // The CPU reference visits every geometric obstacle and, through its index, the map's
+        // nearby cells only.
+        let band = band(&case, case.scene.obstacles.len());
         let seconds = median_seconds(repetitions, true, || {
             FieldGrid::cpu(&case.scene, band);
             Ok(())
@@ -248,16 +255,28 @@ fn basin_record(
     }
 }
 
-/// The whole grid, or for an evaluator that visits every obstacle from every cell, a centred
-/// band of whole rows holding about [`PAIR_BUDGET`] pairs (the same cells, at the same places).
-fn band(case: &Case, visits_every_obstacle: bool) -> GridSpec {
+/// The whole grid, or for an evaluator that visits `visits_per_cell` records from every cell,
+/// a centred band of whole rows holding about [`PAIR_BUDGET`] visits (the same cells, at the
+/// same places).
+fn band(case: &Case, visits_per_cell: usize) -> GridSpec {
     let spec = case.spec;
-    let pairs_per_row = spec.width as f64 * case.scene.body_count().max(1) as f64;
-    if !visits_every_obstacle || pairs_per_row * spec.height as f64 <= PAIR_BUDGET {
+    let pairs_per_row = spec.width as f64 * visits_per_cell as f64;
+    if pairs_per_row * spec.height as f64 <= PAIR_BUDGET {
         return spec;
     }
     let rows = ((PAIR_BUDGET / pairs_per_row) as u32).clamp(1, spec.height);
     centred_rows(&spec, rows)
+}
+
+/// What one cell of an evaluator that visits every record visits: every obstacle, and on a map
+/// every boundary cell.
+fn every_record(case: &Case) -> usize {
+    case.scene.obstacles.len()
+        + case
+            .scene
+            .map
+            .as_ref()
+            .map_or(0, |m| m.bodies.boundary_cells().count())
 }
 
 /// `rows` whole rows from the middle of `spec`: the same cells, at the same places.
@@ -421,11 +440,11 @@ mod tests {
     #[test]
     fn bands_are_whole_centred_rows_of_the_same_cells() {
         let case = &cases()[2];
-        let b = band(case, true);
+        let b = band(case, every_record(case));
         assert!(b.cells() as f64 * case.scene.obstacles.len() as f64 <= PAIR_BUDGET);
         assert_eq!(b.width, case.spec.width);
         let row0 = (case.spec.height - b.height) / 2;
         assert!((b.y(0) - case.spec.y(row0)).abs() < 1e-9);
-        assert_eq!(band(case, false), case.spec);
+        assert_eq!(band(case, 0), case.spec);
     }
 }

@@ -198,6 +198,40 @@ pub struct SceneData {
     pub all_visit_cost: u64,
 }
 
+/// One record per geometric obstacle, its polygon's vertices appended to `vertices`, each
+/// record its own body.
+fn geometric_records(
+    scene: &Scene,
+    rel: &impl Fn(DVec2) -> [f32; 2],
+    vertices: &mut Vec<[f32; 2]>,
+) -> Vec<GpuObstacle> {
+    scene
+        .obstacles
+        .iter()
+        .zip(0..)
+        .map(|(o, body)| {
+            let (radius, first_vertex, vertex_count) = match &o.shape {
+                Shape::Point { .. } => (0.0, 0, 0),
+                Shape::Circle { radius, .. } => (*radius as f32, 0, 0),
+                Shape::Polygon { vertices: vs } => {
+                    let first = vertices.len() as u32;
+                    vertices.extend(vs.iter().map(|&v| rel(v)));
+                    (0.0, first, vs.len() as u32)
+                }
+            };
+            GpuObstacle {
+                center: rel(o.centroid()),
+                radius,
+                rho0: o.rho0 as f32,
+                shape: mirror::shape_code(&o.shape),
+                first_vertex,
+                vertex_count,
+                body,
+            }
+        })
+        .collect()
+}
+
 impl SceneData {
     /// The scene, binned over `bounds` (the grid's), relative to the bounds' centre.
     pub fn new(scene: &Scene, bounds: &Bounds) -> Result<SceneData, GpuError> {
@@ -207,31 +241,7 @@ impl SceneData {
         let origin = (bounds.min + bounds.max) * 0.5;
         let rel = |p: DVec2| (p - origin).as_vec2().to_array();
         let mut vertices = Vec::new();
-        let mut obstacles = scene
-            .obstacles
-            .iter()
-            .zip(0..)
-            .map(|(o, body)| {
-                let (radius, first_vertex, vertex_count) = match &o.shape {
-                    Shape::Point { .. } => (0.0, 0, 0),
-                    Shape::Circle { radius, .. } => (*radius as f32, 0, 0),
-                    Shape::Polygon { vertices: vs } => {
-                        let first = vertices.len() as u32;
-                        vertices.extend(vs.iter().map(|&v| rel(v)));
-                        (0.0, first, vs.len() as u32)
-                    }
-                };
-                GpuObstacle {
-                    center: rel(o.centroid()),
-                    radius,
-                    rho0: o.rho0 as f32,
-                    shape: mirror::shape_code(&o.shape),
-                    first_vertex,
-                    vertex_count,
-                    body,
-                }
-            })
-            .collect::<Vec<_>>();
+        let mut obstacles = geometric_records(scene, &rel, &mut vertices);
         // A cell's f32 position can be off by a few ulps of the world's size: pad the supports
         // by more than that so the bin it rounds into still lists every obstacle it feels; and
         // by ρ_min, so a bin also lists every point body (radius ρ_min) it overlaps, however
