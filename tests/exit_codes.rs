@@ -131,17 +131,10 @@ fn usage_errors_exit_2_without_output() {
 
 #[test]
 fn a_grid_beyond_free_memory_is_refused_before_any_work() {
-    let dir = scratch("memory");
-    let out_file = dir.join("huge.npz");
-    // 32768² cells of three f32 arrays: 12 GiB, more than half of what a 24 GiB machine has free.
+    // 32768² cells of three f32 arrays held whole (`critical` needs them all at once; `export`
+    // streams them): 12 GiB, more than half of what a 24 GiB machine has free.
     let out = cli()
-        .args([
-            "export",
-            "--size",
-            "32768x32768",
-            "--out",
-            out_file.to_str().unwrap(),
-        ])
+        .args(["critical", "--size", "32768x32768"])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -150,5 +143,5 @@ fn a_grid_beyond_free_memory_is_refused_before_any_work() {
         stderr.contains("12288 MiB"),
         "the message gives the estimate: {stderr}"
     );
-    assert!(!out_file.exists());
+    assert!(out.stdout.is_empty());
 }
