@@ -12,6 +12,7 @@ use cmd::{
     basins, bench, compare, critical, export, figures, info, movingai, plan, render, scenes, sweep,
     view, GlobalArgs, UsageError,
 };
+use vortex_apf::export::ExportError;
 use vortex_apf::map::MapError;
 use vortex_apf::output::OutputError;
 use vortex_apf::render::RenderError;
@@ -127,6 +128,9 @@ fn exit_code(err: &anyhow::Error) -> u8 {
         || err
             .downcast_ref::<RenderError>()
             .is_some_and(RenderError::is_bad_input)
+        || err
+            .downcast_ref::<ExportError>()
+            .is_some_and(ExportError::is_bad_input)
     {
         2
     } else {

@@ -1,20 +1,22 @@
-//! `export`: the field grid to .npz (NumPy) or CSV.
+//! `export`: the field grid to .npz (NumPy) or CSV, streamed a band of rows at a time.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use anyhow::Result;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
-use vortex_apf::export::{self, ExportFormat};
+use vortex_apf::export::{Export, ExportFormat};
+use vortex_apf::output;
 
-use super::grid::{field_grid, GridArgs};
-use super::GlobalArgs;
+use super::grid::GridArgs;
+use super::{load_scene, open_evaluator, GlobalArgs};
 
 #[derive(Args)]
 pub struct ExportArgs {
     #[command(flatten)]
     grid: GridArgs,
-    /// File to write.
+    /// File to write (replaced atomically; its folder must exist).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
     /// npz (NumPy) or csv.
@@ -32,8 +34,42 @@ fn format_parser() -> impl TypedValueParser<Value = ExportFormat> {
 }
 
 pub fn run(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
-    vortex_apf::output::check_output_file(&args.out)?;
-    let (_, grid) = field_grid(global, &args.grid)?;
-    export::export(&grid, &args.out, args.format)?;
+    let started = Instant::now();
+    // Every limit before any work: the size, the scene, the folder, the file's size on disk.
+    let scene = load_scene(global)?;
+    let spec = args.grid.spec(&scene)?;
+    output::check_output_file(&args.out)?;
+    let export = Export::new(&scene, spec, args.format, &args.out)?;
+
+    let evaluator = open_evaluator(global)?;
+    remove_temporaries_on_interrupt();
+    let kernel = args.grid.kernel();
+    export.write(&mut |band| evaluator.field_by(&scene, band, kernel))?;
+
+    let on = match evaluator.gpu() {
+        Some(gpu) => format!("{} ({})", gpu.ctx.info.name, gpu.ctx.info.backend),
+        None => "the CPU".to_string(),
+    };
+    let peak = vortex_apf::memory::peak_resident()
+        .map(|b| format!(", peak memory {} MiB", b >> 20))
+        .unwrap_or_default();
+    eprintln!(
+        "wrote {} ({}x{} cells, {} MiB) in {:.2} s on {on}{peak}",
+        args.out.display(),
+        spec.width,
+        spec.height,
+        std::fs::metadata(&args.out).map_or(0, |m| m.len() >> 20),
+        started.elapsed().as_secs_f64(),
+    );
     Ok(())
+}
+
+/// Ctrl-C (or SIGTERM, SIGHUP) while the file is written removes its temporary and exits with
+/// 130, as a shell reports an interrupted command: an interrupted export leaves nothing behind.
+fn remove_temporaries_on_interrupt() {
+    // Fails only if a handler is already set, which then does the same.
+    let _ = ctrlc::set_handler(|| {
+        output::remove_temporaries();
+        std::process::exit(130);
+    });
 }

@@ -1,5 +1,5 @@
 //! `--size` and `--all-pairs` for the commands that compute one field grid (`critical`,
-//! `export`), and that grid.
+//! `export`), and that grid held whole (`critical`; `export` streams it).
 
 use anyhow::Result;
 use clap::Args;
@@ -26,17 +26,29 @@ pub struct GridArgs {
     all_pairs: bool,
 }
 
-/// The scene's field over its bounds at `--size`, by `--backend`.
+impl GridArgs {
+    /// `--size` over the scene's bounds, its sides checked.
+    pub fn spec(&self, scene: &Scene) -> Result<GridSpec> {
+        let (width, height) = parse_size("--size", &self.size, Unit::Cells)?;
+        Ok(GridSpec::new(scene.bounds, width, height).map_err(|e| UsageError(e.to_string()))?)
+    }
+
+    /// The GPU kernel `--all-pairs` asks for.
+    pub fn kernel(&self) -> Kernel {
+        if self.all_pairs {
+            Kernel::AllPairs
+        } else {
+            Kernel::Binned
+        }
+    }
+}
+
+/// The scene's field over its bounds at `--size`, by `--backend`, held whole.
 pub fn field_grid(global: &GlobalArgs, args: &GridArgs) -> Result<(Scene, FieldGrid)> {
-    let (width, height) = parse_size("--size", &args.size, Unit::Cells)?;
+    parse_size("--size", &args.size, Unit::Cells)?;
     let scene = load_scene(global)?;
-    let spec = GridSpec::new(scene.bounds, width, height).map_err(|e| UsageError(e.to_string()))?;
+    let spec = args.spec(&scene)?;
     spec.check_memory().map_err(|e| UsageError(e.to_string()))?;
-    let kernel = if args.all_pairs {
-        Kernel::AllPairs
-    } else {
-        Kernel::Binned
-    };
-    let grid = open_evaluator(global)?.field_by(&scene, spec, kernel)?;
+    let grid = open_evaluator(global)?.field_by(&scene, spec, args.kernel())?;
     Ok((scene, grid))
 }
