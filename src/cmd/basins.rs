@@ -45,6 +45,22 @@ pub struct BasinsArgs {
     pub panel: u32,
 }
 
+/// Bytes a basin map holds per cell while it is made and drawn: its outcome, iterations and end
+/// point, and the CPU's or the GPU's copy of them on the way.
+const BYTES_PER_CELL: u64 = 48;
+
+/// Refuses maps that would not fit in memory (all of them are held at once), before any work.
+fn check_memory(w: u32, h: u32, modes: usize) -> Result<(), UsageError> {
+    let needed = w as u64 * h as u64 * BYTES_PER_CELL * modes as u64;
+    vortex_apf::memory::check_share(needed).map_err(|s| {
+        UsageError(format!(
+            "--size {w}x{h}: {modes} basin maps need about {} MiB, more than half of the {} MiB free; use a smaller --size",
+            s.needed >> 20,
+            s.available >> 20
+        ))
+    })
+}
+
 pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let (w, h) = parse_size("--size", &args.size, Unit::Cells)?;
     let scene = load_scene(global)?;
@@ -52,6 +68,7 @@ pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let modes = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
     check_output_path(&args.out)?;
     check_size(args.panel * modes.len() as u32, args.panel)?;
+    check_memory(w, h, modes.len())?;
 
     // The panels are drawn on the GPU whatever `--backend` says; it picks who traces the robots.
     let ctx = GpuContext::headless()?;
