@@ -54,14 +54,23 @@ pub fn run(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
         .map(|b| format!(", peak memory {} MiB", b >> 20))
         .unwrap_or_default();
     eprintln!(
-        "wrote {} ({}x{} cells, {} MiB) in {:.2} s on {on}{peak}",
+        "wrote {} ({}x{} cells, {}) in {:.2} s on {on}{peak}",
         args.out.display(),
         spec.width,
         spec.height,
-        std::fs::metadata(&args.out).map_or(0, |m| m.len() >> 20),
+        size_text(std::fs::metadata(&args.out).map_or(0, |m| m.len())),
         started.elapsed().as_secs_f64(),
     );
     Ok(())
+}
+
+/// `1234 bytes`, `56 KiB`, `789 MiB`: whole units, rounded down.
+fn size_text(bytes: u64) -> String {
+    match bytes {
+        0..1024 => format!("{bytes} bytes"),
+        1024..0x10_0000 => format!("{} KiB", bytes >> 10),
+        _ => format!("{} MiB", bytes >> 20),
+    }
 }
 
 /// Ctrl-C (or SIGTERM, SIGHUP) while the file is written removes its temporary and exits with
