@@ -49,7 +49,11 @@ fn settle_temporary(temporary: &Path, path: Option<&Path>) -> io::Result<()> {
     list.paths.retain(|p| p != temporary);
     match path {
         Some(path) if !list.abandoned => fs::rename(temporary, path),
-        _ => {
+        Some(_) => {
+            let _ = fs::remove_file(temporary);
+            Err(io::Error::other("interrupted"))
+        }
+        None => {
             let _ = fs::remove_file(temporary);
             Ok(())
         }
