@@ -431,7 +431,17 @@ mod tests {
     fn cases_have_the_sizes_and_densities_of_the_issue() {
         let cases = cases();
         let names: Vec<_> = cases.iter().map(|c| c.name).collect();
-        assert_eq!(names, ["paper-2048", "random-1k-2048", "random-10k-4096"]);
+        assert_eq!(
+            names,
+            [
+                "paper-2048",
+                "random-1k-2048",
+                "random-10k-4096",
+                "tb3-map-1536"
+            ]
+        );
+        let map = &cases[3];
+        assert_eq!(map.spec.width, 4 * 384, "four grid cells per map cell");
         let density = |c: &Case| c.scene.obstacles.len() as f64 / c.scene.bounds.size().x.powi(2);
         assert!((density(&cases[1]) / density(&cases[2]) - 1.0).abs() < 0.01);
         assert_eq!(cases[2].spec.cells(), 4096 * 4096);
