@@ -30,6 +30,7 @@
 
 pub mod astar;
 pub mod basins;
+pub mod bins;
 #[cfg(feature = "native")]
 pub mod bench;
 pub mod benchmark;

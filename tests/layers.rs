@@ -12,6 +12,7 @@ const LAYERS: &[(&str, &[&str])] = &[
         "model",
         &[
             "astar",
+            "bins",
             "field",
             "geometry",
             "map",
