@@ -116,7 +116,9 @@ pub fn direction_sign(direction: Direction, centre: DVec2, goal: DVec2, q: DVec2
 }
 
 /// The field at `q` with the scene's mode and direction, `auto` by the static side rule: the
-/// totals of eq. 7–10, as [`evaluate_with_signs`] computes them.
+/// totals of eq. 7–10, as [`evaluate_with_signs`] computes them. This visits every obstacle:
+/// it is the reference; the planner and the CPU grids evaluate through
+/// `obstacle_index::ObstacleIndex`, which gives the same sample from the nearby ones.
 pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
     let direction = scene.field.direction;
     evaluate_with_signs(scene, q, |_, centre| {
@@ -134,6 +136,20 @@ pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
 /// vortex mode, and F_a + Σ (F_r + F_v) in hybrid mode.
 pub fn evaluate_with_signs(
     scene: &Scene,
+    q: DVec2,
+    sign: impl FnMut(usize, DVec2) -> f64,
+) -> Sample {
+    evaluate_among(scene, 0..scene.obstacles.len(), q, sign)
+}
+
+/// [`evaluate_with_signs`] with the sum over the geometric obstacles `candidates` only (the map's
+/// components are found by [`crate::map::MapBodies::near`] as before). Obstacles out of reach
+/// add nothing — their terms are skipped, not added as zeros — so when `candidates` is ascending
+/// and holds every obstacle within its ρ0 of `q`, the sample is the one over all obstacles, bit
+/// for bit. The spatial index, `obstacle_index::ObstacleIndex`, supplies such candidates.
+pub fn evaluate_among(
+    scene: &Scene,
+    candidates: impl IntoIterator<Item = usize>,
     q: DVec2,
     mut sign: impl FnMut(usize, DVec2) -> f64,
 ) -> Sample {
@@ -154,7 +170,8 @@ pub fn evaluate_with_signs(
             s.f_v += vortex(f_r, sign(i, centre));
         }
     };
-    for (i, obstacle) in scene.obstacles.iter().enumerate() {
+    for i in candidates {
+        let obstacle = &scene.obstacles[i];
         add(i, obstacle.centroid(), repulsive(&scene.gains, obstacle, q));
     }
     if let Some(map) = &scene.map {

@@ -30,10 +30,10 @@
 
 pub mod astar;
 pub mod basins;
-pub mod bins;
 #[cfg(feature = "native")]
 pub mod bench;
 pub mod benchmark;
+pub mod bins;
 pub mod critical;
 pub mod evaluator;
 pub mod export;
@@ -45,6 +45,7 @@ pub mod gpu;
 pub mod grid;
 pub mod map;
 pub mod memory;
+pub mod obstacle_index;
 pub mod output;
 pub mod overlays;
 pub mod par;

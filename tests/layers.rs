@@ -16,6 +16,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "field",
             "geometry",
             "map",
+            "obstacle_index",
             "planner",
             "random_scene",
             "rng",

@@ -1,0 +1,315 @@
+//! The CPU's spatial index: which geometric obstacles can matter at a position, so the planner,
+//! the CPU grid and the CPU basin map pay for the obstacles near a point instead of all of them.
+//!
+//! [`ObstacleIndex`] bins the obstacles with the GPU kernels' builder ([`BinGrid`]): each bin
+//! lists, in ascending order, every obstacle whose support — ρ0 (or its body margin, if larger)
+//! plus the body's extent about its centroid — meets the bin. Nothing outside its support can
+//! repel, latch a vortex sign or hold a position inside its body, so a sum over a bin adds the
+//! same non-zero terms in the same order as the sum over every obstacle ([`field`] skips the zero
+//! ones): indexed results equal the unindexed ones bit for bit, not just to round-off.
+//!
+//! The index borrows the scene it was built from. While it lives the scene cannot change, so an
+//! edited scene (the viewer mutates `scene.obstacles`) can never be evaluated through a stale
+//! index; building one costs one pass over the obstacles, done once per plan, grid or basin map.
+//! Map components are not binned here: [`crate::map::MapBodies::near`] indexes them already.
+//!
+//! [`closest_approaches`] answers the other per-obstacle question a plan asks — how close the
+//! path came to each obstacle — with a 2-d tree over the path instead of every obstacle at
+//! every step.
+
+use glam::DVec2;
+
+use crate::bins::BinGrid;
+use crate::field::{self, Sample};
+use crate::geometry::{signed_distance, Bounds};
+use crate::scene::{Obstacle, Scene};
+
+/// Bins per typical support radius along each axis. The CPU visits a bin's list once per
+/// evaluation, so moderately fine bins pay (about twice the obstacles that really reach a
+/// point are visited) without registering each obstacle in too many bins.
+const BINS_PER_SUPPORT: f64 = 2.0;
+
+/// A scene with its obstacles binned: evaluate, test containment and list candidates by the
+/// obstacles near a position.
+#[derive(Debug, Clone)]
+pub struct ObstacleIndex<'a> {
+    scene: &'a Scene,
+    /// `None` for [`ObstacleIndex::exhaustive`].
+    bins: Option<BinGrid>,
+    /// Every obstacle index, ascending: the candidates of an exhaustive index.
+    all: Vec<u32>,
+}
+
+impl<'a> ObstacleIndex<'a> {
+    /// Bins `scene`'s geometric obstacles over the box that holds all their supports, so a
+    /// position outside the box (outside the scene's bounds too) is correctly reached by none.
+    pub fn new(scene: &'a Scene) -> ObstacleIndex<'a> {
+        let mut supports: Vec<(DVec2, f64)> = scene
+            .obstacles
+            .iter()
+            .map(|o| (o.centroid(), reach(scene, o)))
+            .collect();
+        // Round-off can put a position in the bin next to the one it lies in, and a distance
+        // computed one way a few ulps from the same distance computed another: pad every support
+        // by far more than either.
+        let scale = supports
+            .iter()
+            .map(|&(c, r)| c.abs().max_element() + r)
+            .fold(1.0, f64::max);
+        let margin = 1e-9 * scale;
+        for support in &mut supports {
+            support.1 += margin;
+        }
+        let bounds = supports
+            .iter()
+            .map(|&(c, r)| Bounds {
+                min: c - r,
+                max: c + r,
+            })
+            .reduce(|a, b| Bounds {
+                min: a.min.min(b.min),
+                max: a.max.max(b.max),
+            })
+            .unwrap_or(scene.bounds);
+        let bins = BinGrid::from_supports(&bounds, &supports, BINS_PER_SUPPORT);
+        ObstacleIndex {
+            scene,
+            bins: Some(bins),
+            all: Vec::new(),
+        }
+    }
+
+    /// The reference the bins are tested against: every obstacle is a candidate everywhere,
+    /// which is how the model was evaluated before the index (one pass over all obstacles per
+    /// evaluation). Same results, at O(obstacles) per evaluation.
+    pub fn exhaustive(scene: &'a Scene) -> ObstacleIndex<'a> {
+        ObstacleIndex {
+            scene,
+            bins: None,
+            all: (0..scene.obstacles.len() as u32).collect(),
+        }
+    }
+
+    /// The scene this index was built from.
+    pub fn scene(&self) -> &'a Scene {
+        self.scene
+    }
+
+    /// The bins, for tests and statistics (`None` for an exhaustive index).
+    pub fn bins(&self) -> Option<&BinGrid> {
+        self.bins.as_ref()
+    }
+
+    /// Indices of the geometric obstacles that may reach `q`, ascending: a superset of those
+    /// within their ρ0 of `q` or holding `q` in their body.
+    pub fn near(&self, q: DVec2) -> impl Iterator<Item = usize> + '_ {
+        let candidates = match &self.bins {
+            Some(bins) => bins.near(q),
+            None => &self.all,
+        };
+        candidates.iter().map(|&i| i as usize)
+    }
+
+    /// [`field::evaluate`] through the index: the same sample, bit for bit.
+    pub fn evaluate(&self, q: DVec2) -> Sample {
+        let scene = self.scene;
+        let direction = scene.field.direction;
+        self.evaluate_with_signs(q, |_, centre| {
+            field::direction_sign(direction, centre, scene.goal, q)
+        })
+    }
+
+    /// [`field::evaluate_with_signs`] through the index: the same sample, bit for bit.
+    pub fn evaluate_with_signs(&self, q: DVec2, sign: impl FnMut(usize, DVec2) -> f64) -> Sample {
+        field::evaluate_among(self.scene, self.near(q), q, sign)
+    }
+
+    /// [`Scene::obstacle_containing`] through the index: the same body.
+    pub fn obstacle_containing(&self, q: DVec2) -> Option<usize> {
+        let scene = self.scene;
+        self.near(q)
+            .find(|&i| {
+                let o = &scene.obstacles[i];
+                signed_distance(&o.shape, q) < scene.body_margin(o)
+            })
+            .or_else(|| {
+                let map = scene.map.as_ref()?;
+                Some(scene.obstacles.len() + map.bodies.component_at(q)?)
+            })
+    }
+}
+
+/// How far from its centroid an obstacle can matter: it repels within ρ0 of its body, holds a
+/// position within its body margin (a point's ρ_min), and its body lies within its extent.
+fn reach(scene: &Scene, o: &Obstacle) -> f64 {
+    o.rho0.max(scene.body_margin(o)) + o.extent()
+}
+
+/// For each obstacle, the least signed distance from any of `path`'s points to its body (a
+/// point obstacle's centre): the same numbers as taking the minimum over every point, found by
+/// a branch-and-bound search of a 2-d tree over the path.
+///
+/// Exact because the body lies in the disc of its extent about its centroid, so a point at
+/// distance d from the centroid is at least d − extent from the body, and at most d (the
+/// centroid is in the body): points that cannot beat the best so far are skipped, never a point
+/// that could.
+pub fn closest_approaches(obstacles: &[Obstacle], path: &[DVec2]) -> Vec<f64> {
+    if path.is_empty() {
+        return vec![f64::INFINITY; obstacles.len()];
+    }
+    let tree = PointTree::new(path);
+    obstacles
+        .iter()
+        .map(|o| {
+            let centre = o.centroid();
+            let extent = o.extent();
+            // Below any rounding in the bound d − extent, far above none.
+            let slack = 1e-9 * (1.0 + centre.abs().max_element() + extent);
+            tree.min_by(
+                |min, max| centre.clamp(min, max).distance(centre) - extent - slack,
+                |p| signed_distance(&o.shape, p),
+            )
+        })
+        .collect()
+}
+
+/// Leaves hold at most this many points.
+const LEAF: usize = 8;
+
+/// A static 2-d tree over a point set: each node's box and its points' range in `points`, which
+/// the build reorders.
+struct PointTree {
+    points: Vec<DVec2>,
+    nodes: Vec<Node>,
+}
+
+struct Node {
+    min: DVec2,
+    max: DVec2,
+    range: (usize, usize),
+    /// The two halves, when the node is not a leaf.
+    children: Option<(usize, usize)>,
+}
+
+impl PointTree {
+    fn new(points: &[DVec2]) -> PointTree {
+        let mut tree = PointTree {
+            points: points.to_vec(),
+            nodes: Vec::with_capacity(2 * points.len() / LEAF + 1),
+        };
+        tree.build(0, points.len());
+        tree
+    }
+
+    /// Adds the node over `points[lo..hi]` (and its subtree); returns its index.
+    fn build(&mut self, lo: usize, hi: usize) -> usize {
+        let slice = &mut self.points[lo..hi];
+        let (min, max) = slice.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(a, b), &p| (a.min(p), b.max(p)),
+        );
+        let index = self.nodes.len();
+        self.nodes.push(Node {
+            min,
+            max,
+            range: (lo, hi),
+            children: None,
+        });
+        if hi - lo > LEAF {
+            let axis = usize::from((max - min).y > (max - min).x);
+            let mid = (hi - lo) / 2;
+            slice.select_nth_unstable_by(mid, |a, b| a[axis].total_cmp(&b[axis]));
+            let left = self.build(lo, lo + mid);
+            let right = self.build(lo + mid, hi);
+            self.nodes[index].children = Some((left, right));
+        }
+        index
+    }
+
+    /// The least `value(p)` over the points, where `bound(min, max)` is at most `value` of any
+    /// point in the box [min, max]: boxes whose bound exceeds the best so far are skipped.
+    fn min_by(&self, bound: impl Fn(DVec2, DVec2) -> f64, value: impl Fn(DVec2) -> f64) -> f64 {
+        let mut best = f64::INFINITY;
+        let mut stack = vec![(0usize, f64::NEG_INFINITY)];
+        while let Some((index, lower)) = stack.pop() {
+            if lower > best {
+                continue;
+            }
+            let node = &self.nodes[index];
+            match node.children {
+                None => {
+                    for &p in &self.points[node.range.0..node.range.1] {
+                        best = best.min(value(p));
+                    }
+                }
+                Some((a, b)) => {
+                    let bound_of = |i: usize| bound(self.nodes[i].min, self.nodes[i].max);
+                    let (la, lb) = (bound_of(a), bound_of(b));
+                    // The nearer half last, so it is searched first.
+                    let (near, far) = if la <= lb {
+                        ((a, la), (b, lb))
+                    } else {
+                        ((b, lb), (a, la))
+                    };
+                    if far.1 <= best {
+                        stack.push(far);
+                    }
+                    if near.1 <= best {
+                        stack.push(near);
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random_scene::{RandomSceneSpec, ShapeKind};
+    use crate::rng::Rng;
+
+    #[test]
+    fn closest_approaches_equal_the_minimum_over_every_point() {
+        let mut rng = Rng::new(7);
+        let scene = RandomSceneSpec::new(300, ShapeKind::ALL.to_vec(), false).generate(&mut rng);
+        // A wandering path, with repeated points and a few inside bodies.
+        let mut path = vec![scene.start];
+        for k in 0..2000 {
+            let last = *path.last().unwrap();
+            let step = DVec2::from_angle(rng.range(0.0, std::f64::consts::TAU));
+            path.push(if k % 97 == 0 { last } else { last + 3.0 * step });
+        }
+        path.extend(scene.obstacles.iter().take(5).map(Obstacle::centroid));
+        let fast = closest_approaches(&scene.obstacles, &path);
+        for (o, got) in scene.obstacles.iter().zip(&fast) {
+            let want = path
+                .iter()
+                .map(|&p| signed_distance(&o.shape, p))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(*got, want);
+        }
+        assert!(fast[..5].iter().all(|&c| c <= 0.0));
+    }
+
+    #[test]
+    fn a_single_point_path_and_no_obstacles() {
+        let scene = Scene::default_scene();
+        let got = closest_approaches(&scene.obstacles, &[scene.start]);
+        for (o, c) in scene.obstacles.iter().zip(got) {
+            assert_eq!(c, signed_distance(&o.shape, scene.start));
+        }
+        assert!(closest_approaches(&[], &[scene.start]).is_empty());
+    }
+
+    #[test]
+    fn positions_off_the_bins_are_reached_by_nothing() {
+        let scene = Scene::default_scene();
+        let index = ObstacleIndex::new(&scene);
+        let far = scene.bounds.max + DVec2::splat(1e6);
+        assert_eq!(index.near(far).count(), 0);
+        assert_eq!(index.evaluate(far), field::evaluate(&scene, far));
+        assert_eq!(index.near(DVec2::NAN).count(), 0);
+    }
+}
