@@ -6,7 +6,8 @@
 use glam::DVec2;
 
 use crate::grid::GridSpec;
-use crate::planner::{plan_from, Outcome};
+use crate::obstacle_index::ObstacleIndex;
+use crate::planner::{run_from, Outcome};
 use crate::scene::Scene;
 
 /// Per-cell results, row-major with row index = y index, as every grid in the crate.
@@ -37,12 +38,14 @@ pub fn outcome_index(o: Outcome) -> usize {
 }
 
 /// Plans from every cell centre of `spec` with the scene's mode and direction, on all cores.
+/// The obstacles are indexed once for the whole map, and each robot keeps only how its run
+/// ended ([`run_from`]), so a step costs the obstacles near the robot.
 pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
+    let obstacles = ObstacleIndex::new(scene);
     let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices(spec.cells(), |index| {
         let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
-        let r = plan_from(scene, spec.position(i, j));
-        let end = *r.path.last().expect("a path holds its start");
-        (r.outcome, r.iterations as u32, end)
+        let r = run_from(&obstacles, spec.position(i, j));
+        (r.outcome, r.iterations as u32, r.end)
     });
     BasinMap {
         spec,

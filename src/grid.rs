@@ -6,7 +6,7 @@
 
 use glam::DVec2;
 
-use crate::field;
+use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Bounds, Scene};
 
 /// Largest grid side accepted: 3 arrays of 32768² f32 are already 12 GiB of host memory.
@@ -146,14 +146,17 @@ impl FieldGrid {
     }
 
     /// The f64 reference model at every cell, rows in parallel (`auto` by the static side rule).
+    /// Each cell asks only the obstacles near it ([`ObstacleIndex`], built once for the grid),
+    /// which gives the sample [`crate::field::evaluate`] gives from all of them.
     pub fn cpu(scene: &Scene, spec: GridSpec) -> FieldGrid {
+        let index = ObstacleIndex::new(scene);
         let mut grid = FieldGrid::zeroed(spec);
         let w = spec.width as usize;
         let planes = [&mut grid.potential, &mut grid.force_x, &mut grid.force_y];
         crate::par::for_each_row3(w, planes.map(|p| p.as_mut_slice()), |j, u, fx, fy| {
             let y = spec.y(j as u32);
             for i in 0..w {
-                let s = field::evaluate(scene, DVec2::new(spec.x(i as u32), y));
+                let s = index.evaluate(DVec2::new(spec.x(i as u32), y));
                 u[i] = s.u_t as f32;
                 fx[i] = s.f_t.x as f32;
                 fy[i] = s.f_t.y as f32;
@@ -205,7 +208,7 @@ mod tests {
         let spec = GridSpec::new(scene.bounds, 37, 23).unwrap();
         let grid = FieldGrid::cpu(&scene, spec);
         for (i, j) in [(0, 0), (36, 0), (0, 22), (18, 11)] {
-            let s = field::evaluate(&scene, spec.position(i, j));
+            let s = crate::field::evaluate(&scene, spec.position(i, j));
             let k = spec.index(i, j);
             assert_eq!(grid.potential[k], s.u_t as f32);
             assert_eq!(

@@ -8,12 +8,20 @@
 //!   "no progress over a short window" is what catches it before round-off slides it off;
 //! - `collided`: a step ended inside an obstacle's body;
 //! - `iteration_limit`: none of these within max_iterations (endless orbits end here).
+//!
+//! Every step asks only the obstacles near the robot ([`ObstacleIndex`]): the field, the body
+//! test and the `auto` latch give what asking every obstacle would give, so a step costs the
+//! local obstacle density, not the obstacle count. The per-obstacle clearances are found once,
+//! after the run, from the whole path ([`closest_approaches`]).
+
+use std::collections::HashMap;
 
 use glam::DVec2;
 use serde::Serialize;
 
 use crate::field::{self, StationaryKind};
 use crate::geometry::signed_distance;
+use crate::obstacle_index::{closest_approaches, ObstacleIndex};
 use crate::scene::{Direction, FieldMode, Scene};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -95,21 +103,57 @@ pub const STALL_DISPLACEMENT_IN_STEPS: f64 = 2.0;
 /// |F_t| this small relative to |F_a| counts as a vanished force (mirrored in basins.wgsl).
 pub const VANISHED_FORCE: f64 = 1e-9;
 
+/// How a run ended, without the path and its per-obstacle metrics: what a basin map keeps of
+/// each robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunEnd {
+    pub outcome: Outcome,
+    /// Steps taken.
+    pub iterations: usize,
+    /// Where the robot stopped.
+    pub end: DVec2,
+}
+
 /// Traces the path for the scene's mode and direction.
 pub fn plan(scene: &Scene) -> PlanResult {
     plan_from(scene, scene.start)
 }
 
-/// Traces the path from `start` instead of the scene's start (the basin map starts a robot in
-/// every cell). A start inside a body is a collision before the first step.
+/// Traces the path from `start` instead of the scene's start. A start inside a body is a
+/// collision before the first step. Builds the scene's [`ObstacleIndex`] (one pass over the
+/// obstacles); to plan from many starts, build it once and call [`plan_with`] or [`run_from`].
 pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
+    plan_with(&ObstacleIndex::new(scene), start)
+}
+
+/// [`plan_from`] on an indexed scene.
+pub fn plan_with(index: &ObstacleIndex, start: DVec2) -> PlanResult {
+    trace(index, start, true).finish()
+}
+
+/// The outcome, step count and end of [`plan_with`]'s run, without its clearances (the basin map
+/// starts a robot in every cell and keeps only these).
+pub fn run_from(index: &ObstacleIndex, start: DVec2) -> RunEnd {
+    let tracer = trace(index, start, false);
+    RunEnd {
+        outcome: tracer.outcome.expect("a finished trace has an outcome"),
+        iterations: tracer.path.len() - 1,
+        end: *tracer.path.last().expect("the path holds the start"),
+    }
+}
+
+/// Runs the robot from `start` to its outcome; `clearance` says whether to follow the map
+/// clearance on the way (the per-obstacle clearances come from the path in `finish`).
+fn trace<'a>(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: bool) -> Tracer<'a> {
+    let scene = index.scene();
     let cfg = &scene.planner;
-    let mut tracer = Tracer::new(scene, start);
+    let mut tracer = Tracer::new(index, start, clearance);
     let mut q = start;
     let mut outcome = None;
-    if let Some(i) = scene.obstacle_containing(start) {
+    if let Some(i) = index.obstacle_containing(start) {
         tracer.collided_with = Some(i);
-        return tracer.finish(Outcome::Collided);
+        tracer.outcome = Some(Outcome::Collided);
+        return tracer;
     }
     for _ in 0..cfg.max_iterations {
         if q.distance(scene.goal) <= cfg.goal_tolerance {
@@ -125,7 +169,7 @@ pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
         }
         q += cfg.step * sample.f_t.normalize();
         tracer.advance(q);
-        if let Some(i) = scene.obstacle_containing(q) {
+        if let Some(i) = index.obstacle_containing(q) {
             tracer.collided_with = Some(i);
             outcome = Some(Outcome::Collided);
             break;
@@ -136,41 +180,50 @@ pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
             break;
         }
     }
-    let outcome = outcome.unwrap_or(if q.distance(scene.goal) <= cfg.goal_tolerance {
-        Outcome::Reached
-    } else {
-        Outcome::IterationLimit
-    });
-    tracer.finish(outcome)
+    tracer.outcome = Some(
+        outcome.unwrap_or(if q.distance(scene.goal) <= cfg.goal_tolerance {
+            Outcome::Reached
+        } else {
+            Outcome::IterationLimit
+        }),
+    );
+    tracer
 }
 
 /// The state of one run: the path so far, its metrics, and the latched vortex signs.
 struct Tracer<'a> {
+    index: &'a ObstacleIndex<'a>,
     scene: &'a Scene,
     path: Vec<DVec2>,
     path_length: f64,
     turning: f64,
-    min_clearance: Vec<f64>,
-    /// Per obstacle, the vortex sign fixed when the robot first came within its ρ0.
-    signs: Vec<Option<f64>>,
+    /// Whether to follow the map clearance (a basin map does not need it).
+    clearance: bool,
+    /// Per body, the vortex sign fixed when the robot first came within its ρ0 (`auto` only:
+    /// a fixed direction's sign needs no latch). Only bodies met are held, so a run's memory
+    /// follows where it went, not the obstacle count.
+    signs: HashMap<usize, f64>,
     /// The least distance to a blocked map cell seen so far, within ρ0.
     map_clearance: Option<f64>,
     trap: Option<Trap>,
     collided_with: Option<usize>,
+    outcome: Option<Outcome>,
 }
 
 impl<'a> Tracer<'a> {
-    fn new(scene: &'a Scene, start: DVec2) -> Self {
+    fn new(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: bool) -> Self {
         let mut tracer = Tracer {
-            scene,
+            index,
+            scene: index.scene(),
             path: vec![start],
             path_length: 0.0,
             turning: 0.0,
-            min_clearance: vec![f64::INFINITY; scene.obstacles.len()],
-            signs: vec![None; scene.body_count()],
+            clearance,
+            signs: HashMap::new(),
             map_clearance: None,
             trap: None,
             collided_with: None,
+            outcome: None,
         };
         tracer.update_clearance(start);
         tracer
@@ -181,36 +234,33 @@ impl<'a> Tracer<'a> {
     /// Fixes the vortex sign of every body the robot has just come within ρ0 of.
     fn latch_signs(&mut self, q: DVec2) {
         let scene = self.scene;
-        let latch = |sign: &mut Option<f64>, centre: DVec2| {
-            if sign.is_none() {
-                *sign = Some(field::direction_sign(
-                    scene.field.direction,
-                    centre,
-                    scene.goal,
-                    q,
-                ));
-            }
+        if scene.field.direction != Direction::Auto {
+            return;
+        }
+        let signs = &mut self.signs;
+        let mut latch = |body: usize, centre: DVec2| {
+            signs
+                .entry(body)
+                .or_insert_with(|| field::side_sign(centre, scene.goal, q));
         };
-        for (sign, o) in self.signs.iter_mut().zip(&scene.obstacles) {
+        for i in self.index.near(q) {
+            let o = &scene.obstacles[i];
             if signed_distance(&o.shape, q) <= o.rho0 {
-                latch(sign, o.centroid());
+                latch(i, o.centroid());
             }
         }
         if let Some(map) = &scene.map {
             let first = scene.obstacles.len();
             map.bodies.near(q, scene.gains.rho0, |c, _, _| {
-                latch(
-                    &mut self.signs[first + c],
-                    map.bodies.components[c].centroid,
-                );
+                latch(first + c, map.bodies.components[c].centroid);
             });
         }
     }
 
     fn sample(&self, q: DVec2) -> field::Sample {
         let scene = self.scene;
-        field::evaluate_with_signs(scene, q, |i, centre| {
-            self.signs[i].unwrap_or_else(|| {
+        self.index.evaluate_with_signs(q, |i, centre| {
+            self.signs.get(&i).copied().unwrap_or_else(|| {
                 field::direction_sign(scene.field.direction, centre, scene.goal, q)
             })
         })
@@ -230,8 +280,8 @@ impl<'a> Tracer<'a> {
     }
 
     fn update_clearance(&mut self, q: DVec2) {
-        for (c, o) in self.min_clearance.iter_mut().zip(&self.scene.obstacles) {
-            *c = c.min(signed_distance(&o.shape, q));
+        if !self.clearance {
+            return;
         }
         if let Some(map) = &self.scene.map {
             let seen = &mut self.map_clearance;
@@ -266,16 +316,16 @@ impl<'a> Tracer<'a> {
         });
     }
 
-    fn finish(self, outcome: Outcome) -> PlanResult {
+    fn finish(self) -> PlanResult {
         let end = *self.path.last().expect("the path holds the start");
         PlanResult {
-            outcome,
+            outcome: self.outcome.expect("a finished trace has an outcome"),
             mode: self.scene.field.mode,
             direction: self.scene.field.direction,
             iterations: self.path.len() - 1,
             path_length: self.path_length,
             distance_to_goal: end.distance(self.scene.goal),
-            min_clearance: self.min_clearance,
+            min_clearance: closest_approaches(&self.scene.obstacles, &self.path),
             map_clearance: self.map_clearance,
             turning: self.turning,
             trap: self.trap,
