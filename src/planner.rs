@@ -96,6 +96,19 @@ impl PlanResult {
             .chain(self.map_clearance)
             .reduce(f64::min)
     }
+
+    /// The `k` geometric obstacles the path came closest to, as (index, clearance), nearest
+    /// first (ties by index): what a summary prints instead of one number per obstacle.
+    pub fn closest(&self, k: usize) -> Vec<(usize, f64)> {
+        let mut all: Vec<(usize, f64)> = self.min_clearance.iter().copied().enumerate().collect();
+        let order = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0));
+        if k < all.len() {
+            all.select_nth_unstable_by(k, order);
+            all.truncate(k);
+        }
+        all.sort_by(order);
+        all
+    }
 }
 
 /// A stall: net displacement over the window below this many steps (mirrored in basins.wgsl).
@@ -382,6 +395,16 @@ mod tests {
         (2..path.len())
             .find(|&k| (path[k] - path[k - 1]).dot(path[k - 1] - path[k - 2]) < 0.0)
             .expect("the path turns back at some point")
+    }
+
+    #[test]
+    fn closest_lists_the_nearest_obstacles_first() {
+        let mut r = plan(&Scene::default_scene());
+        r.min_clearance = vec![5.0, 1.0, 3.0, 1.0, -2.0, 9.0];
+        assert_eq!(r.closest(3), vec![(4, -2.0), (1, 1.0), (3, 1.0)]);
+        assert_eq!(r.closest(10).len(), 6);
+        assert_eq!(r.closest(10)[5], (5, 9.0));
+        assert!(r.closest(0).is_empty());
     }
 
     #[test]

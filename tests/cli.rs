@@ -214,3 +214,78 @@ fn sweep_writes_its_results_and_refuses_bad_arguments() {
     }
     assert!(!std::path::Path::new("/tmp/vortex-apf-never").exists());
 }
+
+#[test]
+fn plan_lists_the_closest_approaches_and_counts_the_obstacles() {
+    let text = cli().arg("plan").output().unwrap();
+    let text = String::from_utf8(text.stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("closest approaches"))
+        .unwrap_or_else(|| panic!("no closest approaches in:\n{text}"));
+    assert!(
+        line.starts_with("closest approaches (all 3 obstacles): #"),
+        "{line}"
+    );
+    assert_eq!(line.matches('#').count(), 3, "{line}");
+
+    // Many obstacles: five listed, nearest first, with the count; JSON keeps every one.
+    let mut spec = vortex_apf::random_scene::RandomSceneSpec::new(
+        20_000,
+        vec![vortex_apf::random_scene::ShapeKind::Points],
+        false,
+    );
+    spec.world = 1300.0;
+    let mut scene = spec.generate(&mut vortex_apf::rng::Rng::new(4));
+    scene.gains.rho0 = 5.0;
+    for o in &mut scene.obstacles {
+        o.rho0 = 5.0;
+    }
+    let file = tempdir().join("points-20000.toml");
+    std::fs::write(&file, scene.to_toml_string()).unwrap();
+    let file = file.to_str().unwrap();
+    let out = cli().args(["--scene", file, "plan"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("closest approaches"))
+        .unwrap_or_else(|| panic!("no closest approaches in:\n{text}"));
+    let (head, list) = line.split_once(": ").unwrap();
+    assert_eq!(
+        head,
+        "closest approaches (the 5 nearest of 20000 obstacles)"
+    );
+    let listed: Vec<(usize, f64)> = list
+        .split(", ")
+        .map(|item| {
+            let (index, clearance) = item.strip_prefix('#').unwrap().split_once(' ').unwrap();
+            (index.parse().unwrap(), clearance.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(listed.len(), 5, "{line}");
+    assert!(listed.windows(2).all(|w| w[0].1 <= w[1].1), "{line}");
+    assert!(text.len() < 1000, "the summary stays short:\n{text}");
+
+    let v = plan_json(&["--scene", file]);
+    let all: Vec<f64> = v["min_clearance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_f64().unwrap())
+        .collect();
+    assert_eq!(all.len(), 20_000);
+    let least = all.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(listed[0].0, all.iter().position(|&c| c == least).unwrap());
+    for (i, c) in listed {
+        assert!(
+            (all[i] - c).abs() <= 0.005 + 1e-9,
+            "#{i}: {c} vs {}",
+            all[i]
+        );
+    }
+}

@@ -55,6 +55,9 @@ pub fn run(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
     Ok(())
 }
 
+/// Obstacles the summary lists by clearance; `--json` keeps every one.
+const CLOSEST_LISTED: usize = 5;
+
 fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io::Result<()> {
     writeln!(
         out,
@@ -86,14 +89,19 @@ fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io
         "path length {:.2}, distance to goal {:.2}, turning {:.2} rad",
         r.path_length, r.distance_to_goal, r.turning
     )?;
-    let clearances: Vec<String> = r
-        .min_clearance
-        .iter()
-        .enumerate()
-        .map(|(i, c)| format!("#{i} {c:.2}"))
-        .collect();
-    if !clearances.is_empty() {
-        writeln!(out, "minimum clearance: {}", clearances.join(", "))?;
+    let count = r.min_clearance.len();
+    if count > 0 {
+        let closest: Vec<String> = r
+            .closest(CLOSEST_LISTED)
+            .iter()
+            .map(|(i, c)| format!("#{i} {c:.2}"))
+            .collect();
+        let which = if count <= CLOSEST_LISTED {
+            format!("all {count} obstacles")
+        } else {
+            format!("the {CLOSEST_LISTED} nearest of {count} obstacles")
+        };
+        writeln!(out, "closest approaches ({which}): {}", closest.join(", "))?;
     }
     match r.map_clearance {
         Some(c) => writeln!(out, "closest to a blocked map cell: {c:.3}"),
