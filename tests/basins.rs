@@ -123,3 +123,84 @@ fn basins_command_prints_shares_and_refuses_bad_input() {
         );
     }
 }
+
+/// `count` point obstacles in a square world of side `world`, ρ0 = 5: the crowded scenes of
+/// issue #18 (200,000 in 4000 × 4000 has the density of 50,000 in 2000 × 2000), as a file.
+fn write_points_scene(dir: &std::path::Path, count: usize, world: f64) -> std::path::PathBuf {
+    use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
+    let mut spec = RandomSceneSpec::new(count, vec![ShapeKind::Points], false);
+    spec.world = world;
+    let mut scene = spec.generate(&mut vortex_apf::rng::Rng::new(18));
+    scene.gains.rho0 = 5.0;
+    for o in &mut scene.obstacles {
+        o.rho0 = 5.0;
+    }
+    let file = dir.join(format!("points-{count}.toml"));
+    std::fs::write(&file, scene.to_toml_string()).unwrap();
+    file
+}
+
+/// Runs the binary to its end, or fails the test once `deadline` has passed: a planner that
+/// visited every obstacle at every step would take hours here, the indexed one seconds.
+fn run_with_deadline(args: &[&str], deadline: std::time::Duration) -> std::process::Output {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vortex-apf"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > deadline {
+            child.kill().unwrap();
+            panic!(
+                "`vortex-apf {}` still running after {deadline:?}",
+                args.join(" ")
+            );
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_cpu_basin_map_of_fifty_thousand_obstacles_finishes() {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-many-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = write_points_scene(&dir, 50_000, 2000.0);
+    let png = dir.join("basins.png");
+    let out = run_with_deadline(
+        &[
+            "--scene",
+            scene.to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "basins",
+            "--size",
+            "64x64",
+            "--modes",
+            "vortex",
+            "--panel",
+            "128",
+            "--json",
+            "--out",
+            png.to_str().unwrap(),
+        ],
+        std::time::Duration::from_secs(1200),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let shares = v["vortex"].as_object().unwrap();
+    assert_eq!(shares.len(), 4);
+    let total: f64 = shares.values().map(|x| x.as_f64().unwrap()).sum();
+    assert!((total - 1.0).abs() < 1e-9, "{shares:?}");
+    // Among so many obstacles some robots hit one and some get through.
+    assert!(shares["collided"].as_f64().unwrap() > 0.0, "{shares:?}");
+    assert!(shares["reached"].as_f64().unwrap() > 0.0, "{shares:?}");
+    assert!(png.exists());
+}

@@ -134,3 +134,31 @@ fn metrics_are_consistent_with_the_path() {
     assert!(r.turning > 0.5, "going round obstacle 2 turns the robot");
     assert!(r.min_clearance.iter().all(|c| c.is_finite() && *c > 0.0));
 }
+
+/// The spatial index is only a faster way to the same numbers: on every built-in scene, in every
+/// mode and direction, the indexed plan is the exhaustive one (same outcome, same steps, paths
+/// equal to round-off — in fact exactly).
+#[test]
+fn every_builtin_scene_plans_the_same_with_and_without_the_index() {
+    use vortex_apf::obstacle_index::ObstacleIndex;
+    use vortex_apf::planner::plan_with;
+    for (name, _) in vortex_apf::scene::BUILTIN_SCENES {
+        for mode in FieldMode::ALL {
+            for direction in [Direction::Cw, Direction::Ccw, Direction::Auto] {
+                let mut scene = Scene::builtin(name).unwrap();
+                scene.field.mode = mode;
+                scene.field.direction = direction;
+                let fast = plan(&scene);
+                let slow = plan_with(&ObstacleIndex::exhaustive(&scene), scene.start);
+                let what = format!("{name}, {mode} {direction}");
+                assert_eq!(fast.outcome, slow.outcome, "{what}");
+                assert_eq!(fast.iterations, slow.iterations, "{what}");
+                assert_eq!(fast.path.len(), slow.path.len(), "{what}");
+                for (a, b) in fast.path.iter().zip(&slow.path) {
+                    assert!(a.distance(*b) <= 1e-6, "{what}: {a} vs {b}");
+                }
+                assert_eq!(fast, slow, "{what}");
+            }
+        }
+    }
+}

@@ -1,11 +1,15 @@
 //! Properties over random valid scenes and random input bytes: nothing is ever non-finite, every
-//! run ends in one of its outcomes, and no input makes scene parsing panic.
+//! run ends in one of its outcomes, and no input makes scene parsing panic. On crowded random
+//! scenes (10^3–10^4 obstacles) the spatial index changes nothing: its field, bodies, plans and
+//! grids are the exhaustive evaluation's.
 
 use glam::DVec2;
 use proptest::prelude::*;
 use vortex_apf::field::evaluate;
 use vortex_apf::geometry::signed_distance;
-use vortex_apf::planner::{plan, Outcome};
+use vortex_apf::grid::{FieldGrid, GridSpec};
+use vortex_apf::obstacle_index::ObstacleIndex;
+use vortex_apf::planner::{plan, plan_with, Outcome};
 use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf::rng::Rng;
 use vortex_apf::scene::{Direction, FieldMode, Scene, Shape, BUILTIN_SCENES};
@@ -102,6 +106,139 @@ proptest! {
             let message = e.to_string();
             prop_assert!(message.starts_with("mutated.toml"), "{message}");
             prop_assert!(message.lines().count() <= 3, "{message}");
+        }
+    }
+}
+
+/// A random scene of `count` obstacles of every shape in a world sized for about one obstacle's
+/// influence per position on average: crowded enough that every step meets obstacles, sparse
+/// enough that robots travel.
+fn crowded_scene(seed: u64, count: usize) -> Scene {
+    let mut spec = RandomSceneSpec::new(count, ShapeKind::ALL.to_vec(), seed.is_multiple_of(2));
+    spec.world = 40.0 * (count as f64).sqrt();
+    RandomSceneSpec::generate(&spec, &mut Rng::new(seed))
+}
+
+#[test]
+fn the_index_gives_the_unindexed_field_and_bodies_on_crowded_scenes() {
+    for (seed, count) in [(1, 1_000), (2, 3_000), (3, 10_000)] {
+        let scene = crowded_scene(seed, count);
+        let index = ObstacleIndex::new(&scene);
+        let bins = index.bins().expect("a built index has bins");
+        assert!(
+            bins.count[0] > 8 && bins.count[1] > 8,
+            "{count} obstacles: {:?}",
+            bins.count
+        );
+        // Every centre and vertex of the smaller scenes, a sample of them in the larger.
+        let step = (count / 1_000).max(1);
+        let mut points: Vec<DVec2> = awkward_points(&scene, seed)
+            .into_iter()
+            .step_by(step)
+            .collect();
+        let mut rng = Rng::new(seed);
+        let size = scene.bounds.size();
+        // Beyond the bounds too: the robot may leave them.
+        points.extend((0..4000).map(|_| {
+            scene.bounds.min - 0.1 * size + DVec2::new(rng.unit(), rng.unit()) * 1.2 * size
+        }));
+        let mut felt = 0;
+        for q in points {
+            let (fast, slow) = (index.evaluate(q), evaluate(&scene, q));
+            for (a, b) in [
+                (fast.u_t, slow.u_t),
+                (fast.f_t.x, slow.f_t.x),
+                (fast.f_t.y, slow.f_t.y),
+                (fast.f_r.x, slow.f_r.x),
+                (fast.f_v.y, slow.f_v.y),
+            ] {
+                assert!(
+                    (a - b).abs() <= 1e-12 * b.abs(),
+                    "{count} obstacles, at {q}: {fast:?} vs {slow:?}"
+                );
+            }
+            // In fact the same sum, term for term.
+            assert_eq!(fast, slow, "{count} obstacles, at {q}");
+            assert_eq!(
+                index.obstacle_containing(q),
+                scene.obstacle_containing(q),
+                "{count} obstacles, at {q}"
+            );
+            // Every obstacle within its ρ0 is a candidate.
+            let near: Vec<usize> = index.near(q).collect();
+            assert!(near.windows(2).all(|w| w[0] < w[1]));
+            for (i, o) in scene.obstacles.iter().enumerate() {
+                if signed_distance(&o.shape, q) <= o.rho0 {
+                    assert!(near.binary_search(&i).is_ok(), "obstacle {i} at {q}");
+                    felt += 1;
+                }
+            }
+        }
+        assert!(
+            felt > 1000,
+            "{count} obstacles: the probes must feel obstacles"
+        );
+    }
+}
+
+#[test]
+fn indexed_plans_equal_exhaustive_ones_on_crowded_scenes() {
+    let mut outcomes = std::collections::BTreeSet::new();
+    for (seed, count) in [(11, 1_000), (12, 2_000), (13, 4_000), (14, 10_000)] {
+        for (mode, direction) in [
+            (FieldMode::Vortex, Direction::Auto),
+            (FieldMode::Conventional, Direction::Cw),
+            (FieldMode::Hybrid, Direction::Ccw),
+        ] {
+            let mut scene = crowded_scene(seed, count);
+            scene.field.mode = mode;
+            scene.field.direction = direction;
+            let fast = plan(&scene);
+            let slow = plan_with(&ObstacleIndex::exhaustive(&scene), scene.start);
+            let what = format!("{count} obstacles, {mode} {direction}");
+            assert_eq!(fast.outcome, slow.outcome, "{what}");
+            assert_eq!(fast.iterations, slow.iterations, "{what}");
+            assert_eq!(fast.collided_with, slow.collided_with, "{what}");
+            assert_eq!(fast.path.len(), slow.path.len(), "{what}");
+            for (a, b) in fast.path.iter().zip(&slow.path) {
+                assert!(a.distance(*b) <= 1e-6, "{what}: {a} vs {b}");
+            }
+            // The clearances, found from the whole path after the run, are the minima over its
+            // points.
+            for (i, o) in scene.obstacles.iter().enumerate() {
+                let brute = fast
+                    .path
+                    .iter()
+                    .map(|&p| signed_distance(&o.shape, p))
+                    .fold(f64::INFINITY, f64::min);
+                assert_eq!(fast.min_clearance[i], brute, "{what}, obstacle {i}");
+            }
+            assert_eq!(fast, slow, "{what}");
+            outcomes.insert(fast.outcome.name());
+        }
+    }
+    assert!(
+        outcomes.len() >= 2,
+        "the runs must end in different ways: {outcomes:?}"
+    );
+}
+
+#[test]
+fn indexed_cpu_grids_equal_the_unindexed_model() {
+    for (seed, count) in [(21, 2_000), (22, 10_000)] {
+        let scene = crowded_scene(seed, count);
+        let spec = GridSpec::new(scene.bounds, 96, 80).unwrap();
+        let grid = FieldGrid::cpu(&scene, spec);
+        for j in 0..spec.height {
+            for i in 0..spec.width {
+                let s = evaluate(&scene, spec.position(i, j));
+                let k = spec.index(i, j);
+                assert_eq!(
+                    (grid.potential[k], grid.force_x[k], grid.force_y[k]),
+                    (s.u_t as f32, s.f_t.x as f32, s.f_t.y as f32),
+                    "{count} obstacles, cell ({i}, {j})"
+                );
+            }
         }
     }
 }
