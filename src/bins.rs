@@ -69,32 +69,25 @@ impl BinGrid {
 
     fn fill(bounds: &Bounds, count: [u32; 2], supports: &[(DVec2, f64)]) -> BinGrid {
         let bin_size = bounds.size() / DVec2::new(count[0] as f64, count[1] as f64);
-        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); count[0] as usize * count[1] as usize];
-        let last = |n: u32| n as i64 - 1;
-        for (index, &(center, radius)) in supports.iter().enumerate() {
-            let lo = ((center - radius - bounds.min) / bin_size).floor();
-            let hi = ((center + radius - bounds.min) / bin_size).floor();
-            let (x0, x1) = ((lo.x as i64).max(0), (hi.x as i64).min(last(count[0])));
-            let (y0, y1) = ((lo.y as i64).max(0), (hi.y as i64).min(last(count[1])));
-            for by in y0..=y1 {
-                for bx in x0..=x1 {
-                    let corner = bounds.min + DVec2::new(bx as f64, by as f64) * bin_size;
-                    let nearest = center.clamp(corner, corner + bin_size);
-                    if nearest.distance_squared(center) <= radius * radius {
-                        lists[by as usize * count[0] as usize + bx as usize].push(index as u32);
-                    }
-                }
-            }
-        }
-        let mut table =
-            Vec::with_capacity(lists.len() + 1 + lists.iter().map(Vec::len).sum::<usize>());
-        let mut next = lists.len() as u32 + 1;
-        for list in &lists {
+        let bins = count[0] as usize * count[1] as usize;
+        // Two passes over the (bin, obstacle) pairs, counting then placing, instead of a list
+        // per bin: a million small vectors cost more than the pairs themselves.
+        let mut sizes = vec![0u32; bins];
+        for_each_pair(bounds, count, bin_size, supports, |b, _| sizes[b] += 1);
+        let mut table = Vec::with_capacity(bins + 1);
+        let mut next = bins as u32 + 1;
+        for size in &sizes {
             table.push(next);
-            next += list.len() as u32;
+            next += size;
         }
         table.push(next);
-        table.extend(lists.into_iter().flatten());
+        let mut cursor = table[..bins].to_vec();
+        table.resize(next as usize, 0);
+        // Obstacles are visited in index order, so each bin's list comes out ascending.
+        for_each_pair(bounds, count, bin_size, supports, |b, index| {
+            table[cursor[b] as usize] = index;
+            cursor[b] += 1;
+        });
         BinGrid {
             min: bounds.min,
             bin_size,
@@ -125,6 +118,33 @@ impl BinGrid {
     /// How many (bin, obstacle) registrations the table holds.
     pub fn entries(&self) -> usize {
         self.table.len() - self.count[0] as usize * self.count[1] as usize - 1
+    }
+}
+
+/// Calls `visit(bin, obstacle)` for every bin each support disc meets, obstacle by obstacle in
+/// index order.
+fn for_each_pair(
+    bounds: &Bounds,
+    count: [u32; 2],
+    bin_size: DVec2,
+    supports: &[(DVec2, f64)],
+    mut visit: impl FnMut(usize, u32),
+) {
+    let last = |n: u32| n as i64 - 1;
+    for (index, &(center, radius)) in supports.iter().enumerate() {
+        let lo = ((center - radius - bounds.min) / bin_size).floor();
+        let hi = ((center + radius - bounds.min) / bin_size).floor();
+        let (x0, x1) = ((lo.x as i64).max(0), (hi.x as i64).min(last(count[0])));
+        let (y0, y1) = ((lo.y as i64).max(0), (hi.y as i64).min(last(count[1])));
+        for by in y0..=y1 {
+            for bx in x0..=x1 {
+                let corner = bounds.min + DVec2::new(bx as f64, by as f64) * bin_size;
+                let nearest = center.clamp(corner, corner + bin_size);
+                if nearest.distance_squared(center) <= radius * radius {
+                    visit(by as usize * count[0] as usize + bx as usize, index as u32);
+                }
+            }
+        }
     }
 }
 
