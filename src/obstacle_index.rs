@@ -152,23 +152,57 @@ fn reach(scene: &Scene, o: &Obstacle) -> f64 {
 /// Exact because the body lies in the disc of its extent about its centroid, so a point at
 /// distance d from the centroid is at least d − extent from the body, and at most d (the
 /// centroid is in the body): points that cannot beat the best so far are skipped, never a point
-/// that could.
+/// that could. Obstacles are taken in Z order of their centroids, each search starting from the
+/// path point nearest the one before, so most of the tree is skipped from the first step.
 pub fn closest_approaches(obstacles: &[Obstacle], path: &[DVec2]) -> Vec<f64> {
+    let mut clearances = vec![f64::INFINITY; obstacles.len()];
     if path.is_empty() {
-        return vec![f64::INFINITY; obstacles.len()];
+        return clearances;
     }
     let tree = PointTree::new(path);
-    obstacles
+    let centres: Vec<DVec2> = obstacles.iter().map(Obstacle::centroid).collect();
+    let mut order: Vec<usize> = (0..obstacles.len()).collect();
+    let keys = z_order(&centres);
+    order.sort_unstable_by_key(|&i| keys[i]);
+    let mut stack = Vec::new();
+    let mut guess = path[0];
+    for i in order {
+        let (o, centre) = (&obstacles[i], centres[i]);
+        let extent = o.extent();
+        // Below any rounding in the bound d − extent, far above none.
+        let slack = 1e-9 * (1.0 + centre.abs().max_element() + extent);
+        let (clearance, at) = tree.min_by(
+            |min, max| centre.clamp(min, max).distance(centre) - extent - slack,
+            |p| signed_distance(&o.shape, p),
+            guess,
+            &mut stack,
+        );
+        clearances[i] = clearance;
+        guess = at;
+    }
+    clearances
+}
+
+/// Each point's position along a Z-order (Morton) curve over the points' bounding box: sorting
+/// by it keeps points that are close in the plane mostly close in the order.
+fn z_order(points: &[DVec2]) -> Vec<u64> {
+    let (min, max) = points.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(a, b), &p| (a.min(p), b.max(p)),
+    );
+    let scale = DVec2::splat(65535.0) / (max - min).max(DVec2::splat(f64::MIN_POSITIVE));
+    let spread = |v: f64| {
+        let mut x = v as u64 & 0xffff;
+        x = (x | (x << 8)) & 0x00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333;
+        (x | (x << 1)) & 0x5555_5555
+    };
+    points
         .iter()
-        .map(|o| {
-            let centre = o.centroid();
-            let extent = o.extent();
-            // Below any rounding in the bound d − extent, far above none.
-            let slack = 1e-9 * (1.0 + centre.abs().max_element() + extent);
-            tree.min_by(
-                |min, max| centre.clamp(min, max).distance(centre) - extent - slack,
-                |p| signed_distance(&o.shape, p),
-            )
+        .map(|&p| {
+            let cell = ((p - min) * scale).clamp(DVec2::ZERO, DVec2::splat(65535.0));
+            spread(cell.x) | (spread(cell.y) << 1)
         })
         .collect()
 }
@@ -226,11 +260,20 @@ impl PointTree {
         index
     }
 
-    /// The least `value(p)` over the points, where `bound(min, max)` is at most `value` of any
-    /// point in the box [min, max]: boxes whose bound exceeds the best so far are skipped.
-    fn min_by(&self, bound: impl Fn(DVec2, DVec2) -> f64, value: impl Fn(DVec2) -> f64) -> f64 {
-        let mut best = f64::INFINITY;
-        let mut stack = vec![(0usize, f64::NEG_INFINITY)];
+    /// The least `value(p)` over the points and a point that gives it, where `bound(min, max)`
+    /// is at most `value` of any point in the box [min, max]: boxes whose bound exceeds the best
+    /// so far are skipped. The search starts from `guess`, one of the points: the better the
+    /// guess, the more is skipped. `stack` is scratch space, kept between searches.
+    fn min_by(
+        &self,
+        bound: impl Fn(DVec2, DVec2) -> f64,
+        value: impl Fn(DVec2) -> f64,
+        guess: DVec2,
+        stack: &mut Vec<(usize, f64)>,
+    ) -> (f64, DVec2) {
+        let (mut best, mut at) = (value(guess), guess);
+        stack.clear();
+        stack.push((0, f64::NEG_INFINITY));
         while let Some((index, lower)) = stack.pop() {
             if lower > best {
                 continue;
@@ -239,7 +282,10 @@ impl PointTree {
             match node.children {
                 None => {
                     for &p in &self.points[node.range.0..node.range.1] {
-                        best = best.min(value(p));
+                        let v = value(p);
+                        if v < best {
+                            (best, at) = (v, p);
+                        }
                     }
                 }
                 Some((a, b)) => {
@@ -260,7 +306,7 @@ impl PointTree {
                 }
             }
         }
-        best
+        (best, at)
     }
 }
 
