@@ -60,7 +60,9 @@ impl BinGrid {
                 .iter()
                 .map(|&(_, r)| ((2.0 * r / bin_side).ceil() as usize + 1).pow(2))
                 .sum();
-            if bins <= MAX_BINS && entries <= MAX_ENTRIES {
+            // One bin is as coarse as it gets: past a few million obstacles the estimate (at
+            // least 4 registrations each) never fits the cap, and the loop would never end.
+            if (bins <= MAX_BINS && entries <= MAX_ENTRIES) || bins == 1 {
                 return BinGrid::fill(bounds, count, supports);
             }
             bin_side *= 2.0;
@@ -230,6 +232,18 @@ mod tests {
             assert!(bins.near(outside).is_empty());
         }
         assert_eq!(bins.locate(DVec2::NAN), None);
+    }
+
+    #[test]
+    fn more_obstacles_than_the_caps_allow_end_in_one_bin() {
+        let bounds = Bounds {
+            min: DVec2::ZERO,
+            max: DVec2::ONE,
+        };
+        let supports = vec![(DVec2::splat(0.5), 0.1); (MAX_ENTRIES / 4) + 1];
+        let bins = BinGrid::from_supports(&bounds, &supports, 1.0);
+        assert_eq!(bins.count, [1, 1]);
+        assert_eq!(bins.entries(), supports.len());
     }
 
     #[test]
