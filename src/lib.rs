@@ -33,6 +33,7 @@ pub mod basins;
 #[cfg(feature = "native")]
 pub mod bench;
 pub mod benchmark;
+pub mod bins;
 pub mod critical;
 pub mod evaluator;
 pub mod export;
@@ -44,6 +45,7 @@ pub mod gpu;
 pub mod grid;
 pub mod map;
 pub mod memory;
+pub mod obstacle_index;
 pub mod output;
 pub mod overlays;
 pub mod par;

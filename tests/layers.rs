@@ -12,9 +12,11 @@ const LAYERS: &[(&str, &[&str])] = &[
         "model",
         &[
             "astar",
+            "bins",
             "field",
             "geometry",
             "map",
+            "obstacle_index",
             "planner",
             "random_scene",
             "rng",
