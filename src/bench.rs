@@ -17,7 +17,10 @@ use crate::evaluator::{Evaluator, GpuKernels};
 use crate::gpu::{GpuError, Kernel};
 use crate::grid::{FieldGrid, GridSpec};
 use crate::rng::Rng;
-use crate::scene::{Bounds, Obstacle, Scene, Shape};
+use std::sync::Arc;
+
+use crate::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
+use crate::scene::{Bounds, Obstacle, Scene, SceneMap, Shape};
 
 /// Cell–obstacle pairs one timed run of a slow evaluator may cover (a fraction of a second at
 /// the ~0.1–0.2 G pairs/s of a 2-core machine).
@@ -28,11 +31,12 @@ const BASIN_CPU_CELLS: usize = 512 * 8;
 const BASIN_SIDE: u32 = 512;
 
 /// Every case name, in the order they run (`--case` picks among them).
-pub const CASE_NAMES: [&str; 5] = [
+pub const CASE_NAMES: [&str; 6] = [
     "paper-2048",
     "random-1k-2048",
     "random-10k-4096",
     "tb3-map-1536",
+    "map-4096",
     "basins-512",
 ];
 
@@ -86,7 +90,50 @@ pub fn cases() -> Vec<Case> {
         random("random-1k-2048", 1000, 400.0, 2048),
         random("random-10k-4096", 10_000, 1265.0, 4096),
         map_case(),
+        large_map_case(),
     ]
+}
+
+/// Cells a side of the large map case's map, and of its grid.
+const LARGE_MAP_SIDE: u32 = 4096;
+
+/// A 4096×4096 map of 0.05 m cells with 3,000 seeded rectangular blocks, its field at one grid
+/// cell per map cell: the distances to a large map's bodies, for every cell of it.
+fn large_map_case() -> Case {
+    let n = LARGE_MAP_SIDE as usize;
+    let mut cells = vec![Occupancy::Free; n * n];
+    let mut rng = Rng::new(0x4096);
+    for _ in 0..3000 {
+        let (w, h) = (rng.range(2.0, 40.0) as usize, rng.range(2.0, 40.0) as usize);
+        let (x, y) = (
+            rng.range(0.0, (n - w) as f64) as usize,
+            rng.range(0.0, (n - h) as f64) as usize,
+        );
+        for j in y..y + h {
+            cells[j * n + x..j * n + x + w].fill(Occupancy::Occupied);
+        }
+    }
+    let grid = OccupancyGrid {
+        width: LARGE_MAP_SIDE,
+        height: LARGE_MAP_SIDE,
+        resolution: 0.05,
+        origin: DVec2::ZERO,
+        cells,
+    };
+    let mut scene = Scene::builtin("tb3-world").expect("the built-in map scene is valid");
+    scene.bounds = grid.extent();
+    scene.map = Some(SceneMap {
+        file: "a seeded 4096x4096 map".into(),
+        bodies: Arc::new(MapBodies::new(grid, UnknownAs::Obstacle)),
+    });
+    // The field only needs a goal; a blocked one would merely sit inside a body.
+    scene.goal = scene.bounds.min + 0.7 * scene.bounds.size();
+    Case {
+        name: "map-4096",
+        spec: GridSpec::new(scene.bounds, LARGE_MAP_SIDE, LARGE_MAP_SIDE)
+            .expect("bench sizes are valid"),
+        scene,
+    }
 }
 
 /// The built-in TurtleBot3 map over its whole extent at four grid cells per map cell: the
@@ -142,34 +189,8 @@ pub fn run(
     let mut records = Vec::new();
     for case in cases().into_iter().filter(|c| wanted(c.name)) {
         if let Some(gpu) = gpu {
-            for (kernel, evaluator) in [
-                (Kernel::Binned, "gpu-binned"),
-                (Kernel::AllPairs, "gpu-all-pairs"),
-            ] {
-                let visits = if kernel == Kernel::AllPairs {
-                    every_record(&case)
-                } else {
-                    0
-                };
-                let band = band(&case, visits);
-                let with = median_seconds(repetitions, true, || {
-                    gpu.field
-                        .compute(&gpu.ctx, &case.scene, band, kernel)
-                        .map(drop)
-                })?;
-                // The run above has compiled the pipeline and warmed the caches.
-                let without = median_seconds(repetitions, false, || {
-                    gpu.field
-                        .compute_without_readback(&gpu.ctx, &case.scene, band, kernel)
-                })?;
-                records.push(record(
-                    &case,
-                    evaluator,
-                    band,
-                    with,
-                    Some(without),
-                    &gpu.ctx.info.name,
-                ));
+            for kernel in [Kernel::Binned, Kernel::AllPairs] {
+                records.extend(gpu_record(gpu, &case, kernel, repetitions)?);
             }
         }
         // The CPU reference visits every geometric obstacle and, through its index, the map's
@@ -185,6 +206,38 @@ pub fn run(
         records.extend(basin_records(gpu, repetitions)?);
     }
     Ok(records)
+}
+
+/// One GPU field kernel timed on `case`, with and without the read-back; `None` when the
+/// kernel refuses the case as beyond what it can do (all-pairs on a large map), which the
+/// table then leaves out rather than failing the whole run.
+fn gpu_record(
+    gpu: &GpuKernels,
+    case: &Case,
+    kernel: Kernel,
+    repetitions: usize,
+) -> Result<Option<Record>, GpuError> {
+    let (visits, name) = match kernel {
+        Kernel::AllPairs => (every_record(case), "gpu-all-pairs"),
+        Kernel::Binned => (0, "gpu-binned"),
+    };
+    let band = band(case, visits);
+    let timed = median_seconds(repetitions, true, || {
+        gpu.field
+            .compute(&gpu.ctx, &case.scene, band, kernel)
+            .map(drop)
+    });
+    let with = match timed {
+        Err(GpuError::Unsupported(_)) => return Ok(None),
+        other => other?,
+    };
+    // The run above has compiled the pipeline and warmed the caches.
+    let without = median_seconds(repetitions, false, || {
+        gpu.field
+            .compute_without_readback(&gpu.ctx, &case.scene, band, kernel)
+    })?;
+    let device = &gpu.ctx.info.name;
+    Ok(Some(record(case, name, band, with, Some(without), device)))
 }
 
 fn cpu_name() -> String {

@@ -191,8 +191,6 @@ fn for_each_pair(
     }
 }
 
-
-
 #[cfg(test)]
 mod tests {
     use super::*;

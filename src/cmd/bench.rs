@@ -13,8 +13,8 @@ pub struct BenchArgs {
     /// Timed repetitions per measurement (after one warm-up); the median is reported.
     #[arg(long, default_value_t = 3)]
     repetitions: usize,
-    /// Only these cases (comma-separated or repeated): paper-2048, random-1k-2048, tb3-map-1536,
-    /// random-10k-4096, basins-512. Default: all of them.
+    /// Only these cases (comma-separated or repeated): paper-2048, random-1k-2048,
+    /// random-10k-4096, tb3-map-1536, map-4096, basins-512. Default: all of them.
     #[arg(long = "case", value_name = "NAME", value_delimiter = ',', value_parser = parse_case)]
     cases: Vec<String>,
     /// Print a JSON list of records.
