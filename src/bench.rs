@@ -490,9 +490,11 @@ mod tests {
                 "paper-2048",
                 "random-1k-2048",
                 "random-10k-4096",
-                "tb3-map-1536"
+                "tb3-map-1536",
+                "map-4096"
             ]
         );
+        assert_eq!(cases[4].spec.cells(), 4096 * 4096);
         let map = &cases[3];
         assert_eq!(map.spec.width, 4 * 384, "four grid cells per map cell");
         let density = |c: &Case| c.scene.obstacles.len() as f64 / c.scene.bounds.size().x.powi(2);
