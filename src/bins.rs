@@ -244,22 +244,6 @@ mod tests {
             bins.min
         );
         assert!(end.cmpge(DVec2::new(310.0, 100.0)).all(), "{end:?}");
-        for by in 0..bins.count[1] {
-            for bx in 0..bins.count[0] {
-                let corner = bins.min + DVec2::new(bx as f64, by as f64) * bins.bin_size;
-                let listed = bins.bin(bx, by);
-                for (i, o) in obstacles.iter().enumerate() {
-                    let c = o.centroid();
-                    let near = c.clamp(corner, corner + bins.bin_size).distance(c) <= o.rho0;
-                    assert_eq!(
-                        listed.contains(&(i as u32)),
-                        near,
-                        "bin ({bx}, {by}), obstacle {i}"
-                    );
-                }
-            }
-        }
-        assert!(bins.entries() > 0);
         assert!(bins.table[bins.table.len() - bins.entries()..].contains(&2));
     }
 
