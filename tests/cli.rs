@@ -1,5 +1,7 @@
 //! The command line as users meet it: outputs, JSON keys, exit codes and error messages.
 
+mod common;
+
 use std::path::Path;
 
 use assert_cmd::Command;
@@ -86,42 +88,7 @@ fn scenes_show_reads_back_unchanged() {
 #[test]
 fn bad_scenes_fail_with_one_clear_line_and_exit_2() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_scenes");
-    let mut checked = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        let text = std::fs::read_to_string(&path).unwrap();
-        let expected = text
-            .lines()
-            .next()
-            .and_then(|l| l.strip_prefix("# expect: "))
-            .unwrap();
-        let out = cli()
-            .args(["--scene", path.to_str().unwrap(), "plan"])
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        let name = path.file_name().unwrap().to_string_lossy();
-        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
-        assert!(
-            out.stdout.is_empty(),
-            "{name}: nothing may be printed on stdout"
-        );
-        assert!(
-            stderr.contains(name.as_ref()),
-            "{name}: the message names the file: {stderr}"
-        );
-        assert!(
-            stderr.contains(expected),
-            "{name}: expected `{expected}` in: {stderr}"
-        );
-        assert!(
-            (1..=3).contains(&stderr.trim_end().lines().count()),
-            "{name}: {stderr}"
-        );
-        assert!(!stderr.contains("panicked"));
-        checked += 1;
-    }
-    assert!(checked >= 20);
+    assert!(common::check_refusal_corpus(&dir) >= 20);
 }
 
 #[test]

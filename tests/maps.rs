@@ -2,6 +2,8 @@
 //! against the geometric scene it was rasterised from, map scenes in the commands, and one clear
 //! line for each kind of broken map.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -289,40 +291,7 @@ fn every_field_command_takes_a_map_scene() {
 #[test]
 fn broken_maps_fail_with_one_clear_line_and_exit_2() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_maps");
-    let mut checked = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
-        let expected = text
-            .lines()
-            .next()
-            .and_then(|l| l.strip_prefix("# expect: "))
-            .unwrap();
-        let out = cli()
-            .args(["--scene", path.to_str().unwrap(), "plan"])
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        let name = path.file_name().unwrap().to_string_lossy();
-        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
-        assert!(
-            out.stdout.is_empty(),
-            "{name}: nothing may be printed on stdout"
-        );
-        assert!(
-            stderr.contains(name.as_ref()),
-            "{name}: the message names the file: {stderr}"
-        );
-        assert!(
-            stderr.contains(expected),
-            "{name}: expected `{expected}` in: {stderr}"
-        );
-        assert_eq!(stderr.trim_end().lines().count(), 1, "{name}: {stderr}");
-        checked += 1;
-    }
+    let checked = common::check_refusal_corpus(&dir);
     assert!(checked >= 14, "{checked}");
     // The same maps given as --scene by themselves.
     for (file, expected) in [

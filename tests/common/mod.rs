@@ -82,3 +82,47 @@ pub fn check_snapshot(name: &str, actual: &RgbaImage) {
         );
     }
 }
+
+/// Runs `plan` on every `.toml` scene in `dir` (a corpus of bad inputs, each starting with a line
+/// `# expect: TEXT`) and checks each is refused as the README promises: exit status 2, nothing
+/// on stdout, one line on stderr naming the file and holding TEXT, no panic. Returns how many
+/// were checked.
+pub fn check_refusal_corpus(dir: &std::path::Path) -> usize {
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expected = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .unwrap_or_else(|| panic!("{}: no `# expect:` line", path.display()));
+        let out = assert_cmd::Command::cargo_bin("vortex-apf")
+            .unwrap()
+            .args(["--scene", path.to_str().unwrap(), "plan"])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let name = path.file_name().unwrap().to_string_lossy();
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(
+            out.stdout.is_empty(),
+            "{name}: nothing may be printed on stdout"
+        );
+        assert!(
+            stderr.contains(name.as_ref()),
+            "{name}: the message names the file: {stderr}"
+        );
+        assert!(
+            stderr.contains(expected),
+            "{name}: expected `{expected}` in: {stderr}"
+        );
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{name}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+        checked += 1;
+    }
+    checked
+}
