@@ -1,5 +1,5 @@
 //! The GPU kernels on map scenes against the f64 reference: the field (both kernels) and the
-//! basin map, on the real maps in ../shared/maps and on seeded random maps of blocked blobs,
+//! basin map, on the real maps in tests/data/maps and on seeded random maps of blocked blobs,
 //! with geometric obstacles beside the map's components.
 //!
 //! A map component's ρ is the distance to the union of its cells' squares (src/map/bodies.rs);
@@ -39,7 +39,7 @@ const MAX_DISAGREEMENT: f64 = 0.02;
 /// Share of agreeing cells whose iteration counts must be close: tests/gpu_basins.rs's.
 const MIN_CLOSE_ITERATIONS: f64 = 0.9;
 
-const MAPS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/maps");
+const MAPS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/maps");
 
 fn field_pipeline() -> &'static FieldPipeline {
     static PIPELINE: OnceLock<FieldPipeline> = OnceLock::new();

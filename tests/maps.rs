@@ -23,7 +23,7 @@ fn cli() -> Command {
 
 fn shared_map(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/maps")
+        .join("tests/data/maps")
         .join(path)
 }
 

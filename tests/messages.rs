@@ -160,7 +160,7 @@ fn bad_sizes_options_and_outputs_are_one_line_and_exit_2() {
     let in_dir = |name: &str| dir.join(name).to_str().unwrap().to_string();
     let in_missing = |name: &str| missing.join(name).to_str().unwrap().to_string();
     let (npz, png) = (in_dir("field.npz"), in_dir("field.png"));
-    let arena = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/movingai_arena");
+    let arena = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_arena");
     let (map, scen) = (
         arena.join("arena.map").to_str().unwrap().to_string(),
         arena.join("arena.map.scen").to_str().unwrap().to_string(),

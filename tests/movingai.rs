@@ -1,4 +1,4 @@
-//! The Moving AI benchmark study on the real arena map (`../shared/maps/movingai_arena/`): our
+//! The Moving AI benchmark study on the real arena map (`tests/data/maps/movingai_arena/`): our
 //! grid A* reproduces the file's optimal lengths, the `movingai` command reports what it says it
 //! does, and bad input is one line and exit status 2 with nothing written.
 
@@ -19,7 +19,7 @@ const VARIANTS: [&str; 5] = [
 const OUTCOMES: [&str; 4] = ["reached", "trapped", "collided", "iteration_limit"];
 
 fn arena() -> (PathBuf, PathBuf) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/movingai_arena");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_arena");
     (dir.join("arena.map"), dir.join("arena.map.scen"))
 }
 
