@@ -9,7 +9,7 @@ mod common;
 
 use std::sync::OnceLock;
 
-use common::shared_gpu;
+use common::{setup_variants, shared_gpu};
 use glam::DVec2;
 use vortex_apf::field;
 use vortex_apf::geometry::signed_distance;
@@ -18,6 +18,12 @@ use vortex_apf::grid::{FieldGrid, GridSpec};
 use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf::rng::Rng;
 use vortex_apf::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Scene, Shape};
+
+const EVERY_LAW: [AttractiveLaw; 3] = [
+    AttractiveLaw::Quadratic,
+    AttractiveLaw::Conic,
+    AttractiveLaw::Hybrid,
+];
 
 /// Largest relative error allowed, away from the clamped singularities.
 const TOLERANCE: f64 = 1e-4;
@@ -80,32 +86,6 @@ fn random_scene(seed: u64) -> Scene {
     let text = scene.to_toml_string();
     Scene::from_toml_str(&text, &scene.name, &[])
         .unwrap_or_else(|e| panic!("random scene {seed} is invalid: {e}\n{text}"))
-}
-
-/// Every attractive law × every mode × every direction that matters for it.
-fn variants(scene: &Scene) -> Vec<Scene> {
-    let mut out = Vec::new();
-    for law in [
-        AttractiveLaw::Quadratic,
-        AttractiveLaw::Conic,
-        AttractiveLaw::Hybrid,
-    ] {
-        for mode in FieldMode::ALL {
-            let directions: &[Direction] = if mode.has_vortex() {
-                &[Direction::Cw, Direction::Ccw, Direction::Auto]
-            } else {
-                &[Direction::Auto]
-            };
-            for &direction in directions {
-                let mut s = scene.clone();
-                s.gains.attractive = law;
-                s.field.mode = mode;
-                s.field.direction = direction;
-                out.push(s);
-            }
-        }
-    }
-    out
 }
 
 /// Whether the cell at `q` is close enough to a clamp, a kink or a tie of the model that f32
@@ -271,7 +251,7 @@ fn gpu_matches_cpu_on_random_scenes() {
         let base = random_scene(seed);
         coverage.add(&base);
         let spec = GridSpec::new(base.bounds, 97, 83).unwrap();
-        for scene in variants(&base) {
+        for scene in setup_variants(&base, &EVERY_LAW) {
             for kernel in [Kernel::Binned, Kernel::AllPairs] {
                 let c = check(&scene, spec, kernel);
                 worst = (
@@ -337,7 +317,7 @@ fn finite_everywhere_including_centres_vertices_goal_and_bounds() {
     };
     let spec = GridSpec::new(bounds, 101, 101).unwrap();
     assert_eq!(spec.position(70, 20), base.goal);
-    for scene in variants(&base) {
+    for scene in setup_variants(&base, &EVERY_LAW) {
         for kernel in [Kernel::Binned, Kernel::AllPairs] {
             check(&scene, spec, kernel);
         }

@@ -15,7 +15,7 @@ mod common;
 use std::collections::HashMap;
 use std::sync::{Arc, OnceLock};
 
-use common::shared_gpu;
+use common::{setup_variants as variants, shared_gpu};
 use glam::DVec2;
 use vortex_apf::field;
 use vortex_apf::geometry::signed_distance;
@@ -209,28 +209,6 @@ fn scene_on_map(name: &str, grid: OccupancyGrid, rng: &mut Rng) -> Scene {
 
 fn bodies(scene: &Scene) -> &MapBodies {
     &scene.map.as_ref().expect("a map scene").bodies
-}
-
-/// Every attractive law × mode × direction that matters for it.
-fn variants(scene: &Scene, laws: &[AttractiveLaw]) -> Vec<Scene> {
-    let mut out = Vec::new();
-    for &law in laws {
-        for mode in FieldMode::ALL {
-            let directions: &[Direction] = if mode.has_vortex() {
-                &[Direction::Cw, Direction::Ccw, Direction::Auto]
-            } else {
-                &[Direction::Auto]
-            };
-            for &direction in directions {
-                let mut s = scene.clone();
-                s.gains.attractive = law;
-                s.field.mode = mode;
-                s.field.direction = direction;
-                out.push(s);
-            }
-        }
-    }
-    out
 }
 
 /// Every body's distance from `q`, with the centre `auto` measures sides about and its ρ0:

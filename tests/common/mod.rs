@@ -126,3 +126,30 @@ pub fn check_refusal_corpus(dir: &std::path::Path) -> usize {
     }
     checked
 }
+
+/// `scene` in every attractive law of `laws` × every mode × every direction that matters for
+/// the mode (conventional has none), for checks that must hold in each set-up.
+pub fn setup_variants(
+    scene: &vortex_apf::Scene,
+    laws: &[vortex_apf::scene::AttractiveLaw],
+) -> Vec<vortex_apf::Scene> {
+    use vortex_apf::{Direction, FieldMode};
+    let mut out = Vec::new();
+    for &law in laws {
+        for mode in FieldMode::ALL {
+            let directions: &[Direction] = if mode.has_vortex() {
+                &[Direction::Cw, Direction::Ccw, Direction::Auto]
+            } else {
+                &[Direction::Auto]
+            };
+            for &direction in directions {
+                let mut s = scene.clone();
+                s.gains.attractive = law;
+                s.field.mode = mode;
+                s.field.direction = direction;
+                out.push(s);
+            }
+        }
+    }
+    out
+}
