@@ -247,3 +247,90 @@ fn bad_scripts_are_refused_before_a_window_opens() {
         "{stderr}"
     );
 }
+
+/// Reads the viewer's stderr on a thread, so the test can wait for a line without blocking.
+fn stderr_lines(child: &mut Child) -> std::sync::mpsc::Receiver<String> {
+    use std::io::BufRead;
+    let stderr = child.stderr.take().expect("stderr is piped");
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            if send.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    receive
+}
+
+/// Waits (bounded) for a stderr line containing `text`; returns the line.
+fn wait_for(lines: &std::sync::mpsc::Receiver<String>, text: &str) -> String {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    loop {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        match lines.recv_timeout(left) {
+            Ok(line) if line.contains(text) => return line,
+            Ok(_) => continue,
+            Err(_) => panic!("the viewer never printed a line with `{text}`"),
+        }
+    }
+}
+
+#[test]
+fn a_watched_scene_file_reloads_and_a_broken_one_keeps_the_last_good_scene() {
+    let dir = workdir("watch");
+    let file = dir.join("watched.toml");
+    let saved = dir.join("saved.toml");
+    let script = dir.join("late-save.txt");
+    let mut scene = Scene::default_scene();
+    scene.field.mode = vortex_apf::FieldMode::Conventional;
+    std::fs::write(&file, scene.to_toml_string()).unwrap();
+    // Save and quit well after the edits below, which each take a poll (a fifth of a second).
+    std::fs::write(&script, "10000 key w\n10100 key q\n").unwrap();
+    let mut child = Process::new(assert_cmd::cargo::cargo_bin("vortex-apf"))
+        .env("DISPLAY", display())
+        .args(["--scene", file.to_str().unwrap(), "view", "--watch"])
+        .args(["--size", "640x480", "--script", script.to_str().unwrap()])
+        .args(["--scene-out", saved.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let lines = stderr_lines(&mut child);
+    wait_for(&lines, "watching");
+
+    std::fs::write(&file, "[gains]\nk_a = \"strong\"\n").unwrap();
+    let error = wait_for(&lines, "watched.toml");
+    assert!(error.contains("k_a"), "the error names the key: {error}");
+
+    scene.field.mode = vortex_apf::FieldMode::Vortex;
+    std::fs::write(&file, scene.to_toml_string()).unwrap();
+    wait_for(&lines, "reloaded");
+
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "the viewer failed: {stdout}");
+    let edited = Scene::load(Some(saved.to_str().unwrap()), &[]).unwrap();
+    assert_eq!(edited.field.mode, vortex_apf::FieldMode::Vortex);
+    assert!(
+        stdout.contains("vortex") && stdout.contains("reached"),
+        "the viewer's last plan follows the file: {stdout}"
+    );
+}
+
+#[test]
+fn watching_a_built_in_scene_is_refused() {
+    let out = viewer()
+        .args(["--scene", "sarog", "view", "--watch"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--watch") && stderr.contains("scenes --show sarog"),
+        "{stderr}"
+    );
+}

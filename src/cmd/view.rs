@@ -1,10 +1,12 @@
 //! `view`: the interactive window.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
+use vortex_apf::scene::{self, Scene};
 use vortex_apf::viewer::app::ViewOptions;
+use vortex_apf::viewer::watch::SceneWatch;
 use vortex_apf::{overlays, render, render_settings};
 
 use super::size::{parse_size, Unit};
@@ -35,6 +37,10 @@ pub struct ViewArgs {
     /// Where the `w` key saves the edited scene (default: SCENE-edited.toml).
     #[arg(long, value_name = "FILE")]
     scene_out: Option<PathBuf>,
+    /// Follow the `--scene` file: reload and replan whenever it changes on disk. A file that
+    /// does not load leaves the last good scene on screen, with the error in the outcome box.
+    #[arg(long)]
+    watch: bool,
 }
 
 pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
@@ -52,6 +58,10 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
     if let Some(path) = &args.screenshot {
         render::png::check_output_path(path)?;
     }
+    let watch = args
+        .watch
+        .then(|| watch_scene(global, &scene))
+        .transpose()?;
     let options = ViewOptions {
         size: (width, height),
         screenshot: args.screenshot,
@@ -62,6 +72,7 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
             .scene_out
             .unwrap_or_else(|| PathBuf::from(format!("{}-edited.toml", scene.name))),
         backend: global.backend,
+        watch,
     };
     let bench = options.bench_frames;
     let style = render_settings::scene_style(&scene)?;
@@ -88,4 +99,19 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
         r.path_length
     );
     Ok(())
+}
+
+/// The watch on `--scene`'s file; a built-in scene has no file to follow.
+fn watch_scene(global: &GlobalArgs, scene: &Scene) -> Result<SceneWatch, UsageError> {
+    if scene::names_builtin(&global.scene) {
+        return Err(UsageError(format!(
+            "--watch follows a scene file, and `{}` is a built-in scene: save it with `vortex-apf scenes --show {} > {}.toml` and watch that",
+            global.scene, global.scene, global.scene
+        )));
+    }
+    Ok(SceneWatch::new(
+        Path::new(&global.scene),
+        &global.overrides,
+        scene,
+    ))
 }

@@ -689,10 +689,9 @@ impl Scene {
     }
 }
 
-/// The TOML text of a built-in scene.
 /// Whether `--scene ARG` names a built-in scene rather than a file: no file of that name, and
 /// nothing about it that looks like a path.
-fn names_builtin(arg: &str) -> bool {
+pub fn names_builtin(arg: &str) -> bool {
     let looks_like_path = arg.contains('/') || arg.contains('\\') || arg.ends_with(".toml");
     !looks_like_path && !Path::new(arg).exists()
 }

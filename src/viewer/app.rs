@@ -16,6 +16,7 @@ use winit::window::{Window, WindowId};
 use super::input::{Input, KEYMAP};
 use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
+use super::watch::{Change, SceneWatch};
 use crate::basins::BasinMap;
 use crate::evaluator::{Backend, Evaluator};
 use crate::gpu::{GpuContext, GpuError};
@@ -42,6 +43,8 @@ pub struct ViewOptions {
     pub scene_out: PathBuf,
     /// Who computes the field grid (`--backend`): the window itself always needs the GPU.
     pub backend: Backend,
+    /// The scene file to follow (`--watch`): reloaded and replanned when it changes on disk.
+    pub watch: Option<SceneWatch>,
 }
 
 /// Frame times of a `--bench-frames` run, in milliseconds, sorted.
@@ -163,6 +166,8 @@ fn basin_spec(field: GridSpec) -> Result<GridSpec, ViewerError> {
     GridSpec::new(field.bounds, side(field.width), side(field.height))
         .map_err(|e| ViewerError::Io(e.to_string()))
 }
+/// The colour of the watched file's error in the outcome box.
+const NOTICE_COLOR: [f32; 4] = [0.75, 0.05, 0.05, 1.0];
 /// Mouse moves a scripted drag is split into.
 const DRAG_STEPS: usize = 8;
 
@@ -276,6 +281,9 @@ impl App {
                 let path = &self.options.scene_out;
                 write_atomic(path, self.state.scene.to_toml_string().as_bytes())
                     .map_err(|e| ViewerError::Io(format!("{}: {e}", path.display())))?;
+                if let Some(watch) = &mut self.options.watch {
+                    watch.wrote(path, &self.state.scene);
+                }
                 eprintln!("saved {}", path.display());
             }
         }
@@ -333,7 +341,7 @@ impl App {
             add_basins(&mut figure, map, scene.planner.max_iterations);
         }
         let mut list = field_draw_list(&figure, &self.state.style, width, height)?;
-        if self.state.show_status {
+        if self.state.show_status || self.state.notice.is_some() {
             self.add_status(&mut list);
         }
         if self.state.show_help {
@@ -347,7 +355,7 @@ impl App {
         let Some(plot) = list.plot else { return };
         let r = &self.state.plan;
         let clearance = r.clearance().map_or("–".into(), |c| format!("{c:.1}"));
-        let lines = [
+        let mut lines = vec![
             format!("{} in {} steps", plan_label(r), r.iterations),
             format!(
                 "length {:.1}   to goal {:.1}   clearance {}   turning {:.2} rad",
@@ -355,12 +363,20 @@ impl App {
             ),
             "? keys   t hide this box".to_string(),
         ];
+        // The watched file's error stays on screen, over the last scene that loaded, until the
+        // file is fixed.
+        let notice = self.state.notice.as_ref();
+        lines.extend(notice.map(|n| format!("not reloaded: {n}")));
         let size = 13.0;
+        let widest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
         let box_rect = Rect {
             x: plot.x + 6.0,
             y: plot.y + 6.0,
-            w: 430.0,
-            h: 3.0 * size * 1.35 + 10.0,
+            // As wide as the longest line, within the plot, and never narrower than it was.
+            w: (widest as f32 * 0.6 * size + 16.0)
+                .min(plot.w - 12.0)
+                .max(430.0),
+            h: lines.len() as f32 * size * 1.35 + 10.0,
         };
         list.rect(
             box_rect,
@@ -370,13 +386,17 @@ impl App {
             4.0,
         );
         for (i, line) in lines.iter().enumerate() {
-            list.texts.push(TextItem::new(
+            let mut text = TextItem::new(
                 line.clone(),
                 [box_rect.x + 8.0, box_rect.y + 6.0 + i as f32 * size * 1.35],
                 size,
                 HAlign::Left,
                 VAlign::Top,
-            ));
+            );
+            if i == 3 {
+                text.color = NOTICE_COLOR;
+            }
+            list.texts.push(text);
         }
     }
 
@@ -439,6 +459,42 @@ impl App {
         self.last_list = Some(list);
         self.frames_drawn += 1;
         Ok(())
+    }
+
+    /// Reloads the watched scene file when it changed; a file that does not load leaves the
+    /// last good scene on screen with the error in the outcome box.
+    fn follow_file(&mut self) {
+        let Some(watch) = &mut self.options.watch else {
+            return;
+        };
+        let Some(change) = watch.poll() else { return };
+        let path = watch.path().display().to_string();
+        match change {
+            Change::Reloaded { scene, style } => {
+                self.state.replace_scene(*scene, style);
+                self.field_stale = true;
+                eprintln!("reloaded {path}");
+            }
+            Change::Failed(message) => {
+                eprintln!("{message}");
+                self.state.notice = Some(message);
+            }
+        }
+        if let Some(g) = &self.gfx {
+            g.window.request_redraw();
+        }
+    }
+
+    /// When the event loop must wake next with nothing happening: for the next scripted event
+    /// or the next look at the watched file.
+    fn next_wake(&self) -> Option<Instant> {
+        let script = self.options.script.get(self.script_next);
+        let script = script.map(|next| self.started + Duration::from_millis(next.at_ms));
+        let watch = self.options.watch.as_ref().map(SceneWatch::next_look);
+        match (script, watch) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
     }
 
     /// Replays the script's actions that are due, through the same path as real input.
@@ -545,6 +601,12 @@ impl ApplicationHandler for App {
                 g.window.request_redraw();
                 self.gfx = Some(g);
                 self.started = Instant::now();
+                if let Some(watch) = &self.options.watch {
+                    eprintln!(
+                        "watching {}: saving it reloads the scene",
+                        watch.path().display()
+                    );
+                }
             }
             Err(e) => self.fail(event_loop, e),
         }
@@ -616,17 +678,14 @@ impl ApplicationHandler for App {
         if self.gfx.is_none() || self.error.is_some() {
             return;
         }
+        self.follow_file();
         self.replay_due(event_loop);
         if !self.driven() {
-            // Redraw only on change; wake for the next scripted event, if any.
-            match self.options.script.get(self.script_next) {
-                Some(next) => {
-                    event_loop.set_control_flow(ControlFlow::WaitUntil(
-                        self.started + Duration::from_millis(next.at_ms),
-                    ));
-                }
-                None => event_loop.set_control_flow(ControlFlow::Wait),
-            }
+            // Redraw only on change; wake for the next scripted event or look at the file.
+            event_loop.set_control_flow(match self.next_wake() {
+                Some(at) => ControlFlow::WaitUntil(at),
+                None => ControlFlow::Wait,
+            });
             return;
         }
         if self.finished() {

@@ -8,3 +8,4 @@ pub mod edit;
 pub mod input;
 pub mod script;
 pub mod state;
+pub mod watch;

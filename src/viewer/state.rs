@@ -50,6 +50,8 @@ pub struct ViewerState {
     pub show_basins: bool,
     /// The latest plan of the current scene, mode and direction.
     pub plan: PlanResult,
+    /// A one-line message for the outcome box: why the watched scene file did not load.
+    pub notice: Option<String>,
     cursor: DVec2,
     drag: Option<Drag>,
 }
@@ -70,6 +72,7 @@ impl ViewerState {
             show_status: true,
             show_basins: false,
             plan,
+            notice: None,
             cursor: DVec2::ZERO,
             drag: None,
         }
@@ -111,6 +114,21 @@ impl ViewerState {
         }
         response.redraw |= response.field_changed || scene_changed;
         response
+    }
+
+    /// Puts a scene loaded from elsewhere (the watched file) in place of the current one and
+    /// plans it; the view stays unless the scene's bounds moved, and a drag in progress ends.
+    pub fn replace_scene(&mut self, scene: Scene, style: Option<Style>) {
+        if scene.bounds != self.scene.bounds {
+            self.camera = Camera::fit(scene.bounds);
+        }
+        if let Some(style) = style {
+            self.style = style;
+        }
+        self.plan = plan(&scene);
+        self.scene = scene;
+        self.drag = None;
+        self.notice = None;
     }
 
     /// Whether the pointer is dragging a handle or the view.
