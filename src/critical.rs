@@ -10,6 +10,7 @@ use glam::DVec2;
 
 use crate::field::{self, StationaryKind};
 use crate::grid::FieldGrid;
+use crate::obstacle_index::ObstacleIndex;
 use crate::scene::Scene;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -31,7 +32,10 @@ pub fn find(scene: &Scene, grid: &FieldGrid) -> Vec<CriticalPoint> {
     let cell = spec.cell_size();
     // Small against a cell, large against f64 rounding of the world's coordinates.
     let h = 1e-3 * cell.min_element();
-    let force = |q: DVec2| field::evaluate(scene, q).f_t;
+    // Through the index: the same samples bit for bit, at the cost of the obstacles near each
+    // point (a dense scene brackets a square at nearly every obstacle).
+    let index = ObstacleIndex::new(scene);
+    let force = |q: DVec2| index.evaluate(q).f_t;
     let mut points: Vec<CriticalPoint> = Vec::new();
     for j in 0..spec.height.saturating_sub(1) {
         for i in 0..spec.width.saturating_sub(1) {
@@ -64,7 +68,7 @@ pub fn find(scene: &Scene, grid: &FieldGrid) -> Vec<CriticalPoint> {
             points.push(CriticalPoint {
                 position: q.to_array(),
                 kind: s.kind,
-                potential: field::evaluate(scene, q).u_t,
+                potential: index.evaluate(q).u_t,
                 spirals: s.spirals,
             });
         }
