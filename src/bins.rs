@@ -46,7 +46,12 @@ impl BinGrid {
     /// Bins over `bounds` and every support, for any bodies, each given as the disc (centre,
     /// radius) that holds every position it feels; index k of the table is `supports[k]`.
     pub fn over(bounds: &Bounds, supports: &[(DVec2, f64)]) -> BinGrid {
-        BinGrid::from_supports(&covering(bounds, supports), supports, BINS_PER_SUPPORT)
+        BinGrid::over_with(bounds, supports, BINS_PER_SUPPORT)
+    }
+
+    /// [`BinGrid::over`] with `bins_per_support` bins to a typical support radius.
+    pub fn over_with(bounds: &Bounds, supports: &[(DVec2, f64)], bins_per_support: f64) -> BinGrid {
+        BinGrid::from_supports(&covering(bounds, supports), supports, bins_per_support)
     }
 
     /// Bins over `bounds` for support discs `(centre, radius)`, one per obstacle in index order,

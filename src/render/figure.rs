@@ -14,7 +14,7 @@ use super::layout::{
 use super::style::{rgb8, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style};
 use super::text::{Fonts, HAlign, TextItem, VAlign};
 use super::RenderError;
-use crate::geometry::{influence_outline, signed_distance};
+use crate::geometry::influence_outline;
 use crate::grid::FieldGrid;
 use crate::scene::{Obstacle, Shape};
 
@@ -421,13 +421,14 @@ fn contour_style(style: &Style, range: &ColorRange, frame: &FieldFrame) -> Optio
 /// The force's direction, as streamlines and as arrows where those layers show, both spaced
 /// by `arrow_count` along the longer side and kept outside the obstacles' bodies.
 fn draw_flow(list: &mut DrawList, fig: &FieldFigure, style: &Style, frame: &FieldFrame) {
-    let outside_bodies = |p: DVec2| {
-        fig.obstacles
-            .iter()
-            .all(|o| signed_distance(&o.shape, p) > 0.0)
-    };
     let bounds = fig.grid.spec.bounds;
     let long_side = (bounds.max - bounds.min).max_element();
+    let bodies = flow::OutsideBodies::new(
+        fig.obstacles,
+        &bounds,
+        long_side / style.arrow_count.max(2) as f64,
+    );
+    let outside_bodies = |p: DVec2| bodies.contains(p);
     if style.layers.contains(Layer::Streamlines) {
         // Sparser than the arrows: a streamline carries more ink than an arrow.
         let separation = long_side / (0.6 * style.arrow_count.max(2) as f64);

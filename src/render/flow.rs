@@ -3,7 +3,43 @@
 
 use glam::DVec2;
 
+use crate::bins::BinGrid;
+use crate::geometry::{signed_distance, Bounds};
 use crate::grid::FieldGrid;
+use crate::scene::Obstacle;
+
+/// Whether positions lie outside every obstacle's body, where arrows and streamlines may go.
+/// The bodies are binned, so a dense scene costs the bodies near a position, not all of them.
+pub struct OutsideBodies<'a> {
+    obstacles: &'a [Obstacle],
+    bins: BinGrid,
+}
+
+impl<'a> OutsideBodies<'a> {
+    /// Bins over `bounds` about `spacing` across (the lattice's spacing is about right).
+    pub fn new(obstacles: &'a [Obstacle], bounds: &Bounds, spacing: f64) -> Self {
+        // Each body's disc about its centroid, padded against round-off and never smaller than
+        // half a bin: a point obstacle has no body but still gets a bin, and registering a disc
+        // too large only adds candidates, which the exact test below turns away.
+        let pad = 1e-9 * (1.0 + bounds.size().max_element());
+        let supports: Vec<(DVec2, f64)> = obstacles
+            .iter()
+            .map(|o| (o.centroid(), (o.extent() + pad).max(0.5 * spacing)))
+            .collect();
+        OutsideBodies {
+            obstacles,
+            bins: BinGrid::over_with(bounds, &supports, 1.0),
+        }
+    }
+
+    /// Outside every body (the same answer as testing each obstacle in turn).
+    pub fn contains(&self, p: DVec2) -> bool {
+        self.bins
+            .near(p)
+            .iter()
+            .all(|&i| signed_distance(&self.obstacles[i as usize].shape, p) > 0.0)
+    }
+}
 
 /// The force at `p`, bilinear between cell centres (clamped at the border).
 pub fn sample_force(grid: &FieldGrid, p: DVec2) -> DVec2 {
