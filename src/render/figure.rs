@@ -616,15 +616,16 @@ fn draw_obstacles(
 ) {
     let ring = [ring_ink[0], ring_ink[1], ring_ink[2], 0.85];
     let (dash, gap) = (3.0 * m.line + 3.0, 2.0 * m.line + 2.0);
+    // A ring too small to hold a few dashes reads as a smudge, not a dashed circle, and
+    // thousands of them are most of a dense figure's shapes: leave those out.
+    let min_reach_px = MIN_RING_DASHES * (dash + gap) / std::f32::consts::TAU;
     for o in obstacles {
-        // An influence ring a few pixels across is a smudge, and thousands of them are most of
-        // a dense figure's shapes: leave out those too small to read.
         let reach_px = (o.rho0 + o.extent()) as f32 * to_px.scale_x();
-        if reach_px < MIN_RING_PX {
+        if reach_px < min_reach_px {
             continue;
         }
         let outline = influence_outline(&o.shape, o.rho0);
-        let points: Vec<[f32; 2]> = outline.iter().map(|&p| to_px.map(p)).collect();
+        let points = thinned(outline.iter().map(|&p| to_px.map(p)), RING_VERTEX_PX);
         list.dashed_polyline(&points, m.line, ring, dash, gap);
     }
     let dot = point_dot_radius(obstacles.len(), &to_px.rect, m);
@@ -651,8 +652,31 @@ fn draw_obstacles(
     }
 }
 
-/// Influence rings smaller than this many pixels across are not drawn.
-const MIN_RING_PX: f32 = 3.0;
+/// Influence rings whose circumference holds fewer dashes (and gaps) than this are not drawn.
+const MIN_RING_DASHES: f32 = 3.0;
+/// A ring's outline keeps a vertex only this many pixels past the last one kept: a dash is
+/// drawn as one segment per outline edge, and a small ring's edges are fractions of a pixel.
+const RING_VERTEX_PX: f32 = 0.75;
+
+/// `points` without those closer than `min_px` to the last one kept; the last point always
+/// stays, so a closed outline stays closed.
+fn thinned(points: impl Iterator<Item = [f32; 2]>, min_px: f32) -> Vec<[f32; 2]> {
+    let mut kept: Vec<[f32; 2]> = Vec::new();
+    let mut last_skipped = None;
+    for p in points {
+        let far = kept.last().is_none_or(|q: &[f32; 2]| {
+            (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) >= min_px * min_px
+        });
+        if far {
+            kept.push(p);
+            last_skipped = None;
+        } else {
+            last_skipped = Some(p);
+        }
+    }
+    kept.extend(last_skipped);
+    kept
+}
 
 /// A point obstacle's dot: a third of the font's size, shrunk (to one pixel at least) when
 /// there are so many that dots of that size would cover the plot.
