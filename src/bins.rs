@@ -21,6 +21,11 @@ pub const BINS_PER_SUPPORT: f64 = 16.0;
 /// Caps that keep the table small whatever the scene: the bins are coarsened until both hold.
 const MAX_BINS: usize = 1 << 20;
 const MAX_ENTRIES: usize = 1 << 24;
+/// Bins per obstacle, at most (but never fewer than `MIN_BINS` in all): past that the bins are
+/// mostly empty, and a table rebuilt for every frame of the viewer costs more to fill and
+/// upload than its finer bins save.
+const BINS_PER_OBSTACLE: usize = 16;
+const MIN_BINS: usize = 4096;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct BinGrid {
@@ -65,6 +70,7 @@ impl BinGrid {
         let size = bounds.size();
         let mut bin_side =
             typical_radius(supports).unwrap_or(size.max_element()) / bins_per_support;
+        let max_bins = MAX_BINS.min((BINS_PER_OBSTACLE * supports.len()).max(MIN_BINS));
         loop {
             let count = [bins_along(size.x, bin_side), bins_along(size.y, bin_side)];
             let bins = count[0] as usize * count[1] as usize;
@@ -74,7 +80,7 @@ impl BinGrid {
                 .sum();
             // One bin is as coarse as it gets: past a few million obstacles the estimate (at
             // least 4 registrations each) never fits the cap, and the loop would never end.
-            if (bins <= MAX_BINS && entries <= MAX_ENTRIES) || bins == 1 {
+            if (bins <= max_bins && entries <= MAX_ENTRIES) || bins == 1 {
                 return BinGrid::fill(bounds, count, supports);
             }
             bin_side *= 2.0;
