@@ -41,10 +41,21 @@ pub fn outcome_index(o: Outcome) -> usize {
 /// The obstacles are indexed once for the whole map, and each robot keeps only how its run
 /// ended ([`run_from`]), so a step costs the obstacles near the robot.
 pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
+    basins_cpu_counted(scene, spec, &|_| {})
+}
+
+/// [`basins_cpu`], calling `robots_done(n)` as each run of n robots ends (from any thread): a map
+/// of a dense scene takes seconds to minutes on the CPU, and a shell can show how far it is.
+pub fn basins_cpu_counted(
+    scene: &Scene,
+    spec: GridSpec,
+    robots_done: &(dyn Fn(u64) + Sync),
+) -> BasinMap {
     let obstacles = ObstacleIndex::new(scene);
     let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices(spec.cells(), |index| {
         let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
         let r = run_from(&obstacles, spec.position(i, j));
+        robots_done(1);
         (r.outcome, r.iterations as u32, r.end)
     });
     BasinMap {

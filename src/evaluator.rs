@@ -4,7 +4,7 @@
 //! `--backend`. Callers ask for a grid or a map and never look at the backend themselves, so the
 //! fallback rule below holds everywhere:
 //!
-//! - `cpu`: the f64 reference ([`FieldGrid::cpu`], [`basins_cpu`]), always;
+//! - `cpu`: the f64 reference ([`FieldGrid::cpu`], [`crate::basins::basins_cpu`]), always;
 //! - `gpu`: the WGSL kernels; any GPU failure is the caller's error;
 //! - `auto`: the WGSL kernels until the first GPU failure (no adapter, a scene beyond f32's
 //!   range or the adapter's limits, a device fault). That failure is reported in one warning
@@ -14,8 +14,9 @@
 use std::cell::Cell;
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
-use crate::basins::{basins_cpu, BasinMap};
+use crate::basins::{basins_cpu_counted, BasinMap};
 use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use crate::grid::{FieldGrid, GridSpec};
 use crate::scene::Scene;
@@ -81,6 +82,17 @@ impl GpuKernels {
 /// Where a warning line goes; the shells print it, tests may collect it.
 pub type Warn = fn(&str);
 
+/// Told how far a CPU basin map is: a shell shows it as a progress bar. The GPU's maps take
+/// seconds; the CPU's (after a fallback, say) can take minutes on a dense scene.
+pub trait Progress: Send + Sync {
+    /// A map of `robots` runs begins.
+    fn begin(&self, robots: u64);
+    /// `robots` more runs ended (called from any thread).
+    fn advance(&self, robots: u64);
+    /// The map is done.
+    fn end(&self);
+}
+
 /// Fills field grids and basin maps by the rule in the module's documentation.
 pub struct Evaluator {
     requested: Backend,
@@ -89,6 +101,7 @@ pub struct Evaluator {
     /// Set by the first GPU failure under `auto`: the CPU does the rest.
     fell_back: Cell<bool>,
     warn: Warn,
+    progress: Option<Arc<dyn Progress>>,
 }
 
 /// Prints `warning: …` on stderr: the default [`Warn`].
@@ -121,6 +134,7 @@ impl Evaluator {
             gpu,
             fell_back: Cell::new(false),
             warn,
+            progress: None,
         })
     }
 
@@ -131,12 +145,19 @@ impl Evaluator {
             gpu: (backend != Backend::Cpu).then(|| GpuKernels::new(ctx.clone())),
             fell_back: Cell::new(false),
             warn: warn_on_stderr,
+            progress: None,
         }
     }
 
     /// Sends this evaluator's warnings to `warn` instead of stderr.
     pub fn with_warnings(mut self, warn: Warn) -> Evaluator {
         self.warn = warn;
+        self
+    }
+
+    /// Reports the progress of every basin map computed on the CPU to `progress`.
+    pub fn with_progress(mut self, progress: Arc<dyn Progress>) -> Evaluator {
+        self.progress = Some(progress);
         self
     }
 
@@ -172,8 +193,18 @@ impl Evaluator {
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
         self.either(
             |gpu| gpu.basins.compute(&gpu.ctx, scene, spec),
-            || basins_cpu(scene, spec),
+            || self.basins_on_cpu(scene, spec),
         )
+    }
+
+    fn basins_on_cpu(&self, scene: &Scene, spec: GridSpec) -> BasinMap {
+        let Some(progress) = &self.progress else {
+            return basins_cpu_counted(scene, spec, &|_| {});
+        };
+        progress.begin(spec.cells() as u64);
+        let map = basins_cpu_counted(scene, spec, &|n| progress.advance(n));
+        progress.end();
+        map
     }
 
     /// The one fallback rule: the GPU while it works; under `auto` its first failure moves this
@@ -205,6 +236,44 @@ fn fallback_message(e: &GpuError) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::basins::basins_cpu;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::Mutex;
+
+    /// Keeps what a CPU basin map reported.
+    #[derive(Default)]
+    struct Tally {
+        begun: Mutex<Vec<u64>>,
+        done: AtomicU64,
+        ended: AtomicU64,
+    }
+
+    impl Progress for Tally {
+        fn begin(&self, robots: u64) {
+            self.begun.lock().unwrap().push(robots);
+        }
+        fn advance(&self, robots: u64) {
+            self.done.fetch_add(robots, Ordering::Relaxed);
+        }
+        fn end(&self) {
+            self.ended.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    #[test]
+    fn a_cpu_basin_map_reports_every_robot_and_the_same_map() {
+        let scene = Scene::default_scene();
+        let spec = GridSpec::new(scene.bounds, 12, 10).unwrap();
+        let tally = Arc::new(Tally::default());
+        let evaluator = Evaluator::open(Backend::Cpu)
+            .unwrap()
+            .with_progress(tally.clone());
+        let map = evaluator.basins(&scene, spec).unwrap();
+        assert_eq!(map, basins_cpu(&scene, spec));
+        assert_eq!(*tally.begun.lock().unwrap(), [120]);
+        assert_eq!(tally.done.load(Ordering::Relaxed), 120);
+        assert_eq!(tally.ended.load(Ordering::Relaxed), 1);
+    }
 
     #[test]
     fn backends_parse_by_name() {

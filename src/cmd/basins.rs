@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use anyhow::Result;
 use clap::Args;
@@ -14,6 +15,7 @@ use vortex_apf::render::png::check_output_path;
 use vortex_apf::render::{check_size, write_png_atomic, RenderError};
 use vortex_apf::scene::parse_mode_list;
 
+use super::progress::RobotBar;
 use super::size::{parse_size, Unit};
 use super::{load_scene, GlobalArgs, UsageError};
 
@@ -72,7 +74,8 @@ pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
 
     // The panels are drawn on the GPU whatever `--backend` says; it picks who traces the robots.
     let ctx = GpuContext::headless()?;
-    let maps = basin_maps(&Evaluator::on(&ctx, global.backend), &scene, spec, &modes)?;
+    let evaluator = Evaluator::on(&ctx, global.backend).with_progress(Arc::new(RobotBar::new()));
+    let maps = basin_maps(&evaluator, &scene, spec, &modes)?;
     let image = basins_image(&ctx, &maps, args.panel)?;
     write_png_atomic(&image, &args.out)?;
 

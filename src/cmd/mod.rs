@@ -29,6 +29,7 @@ pub mod grid;
 pub mod info;
 pub mod movingai;
 pub mod plan;
+pub mod progress;
 pub mod render;
 pub mod scenes;
 pub mod size;
