@@ -475,16 +475,18 @@ impl Scene {
         overrides: &[String],
         files: &dyn MapFiles,
     ) -> Result<Scene, SceneError> {
-        let mut table: toml::Table =
-            toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?;
-        for assignment in overrides {
-            apply_override(&mut table, assignment)?;
-        }
-        // With overrides, the text the user wrote no longer matches the table, so report errors
-        // from re-serialised text, which still names the key.
+        // Without overrides the text goes straight into the scene's types: a generic table of
+        // a dense scene costs several KiB an obstacle (600 MiB for 200,000 points).
         let raw: raw::Scene = if overrides.is_empty() {
             toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?
         } else {
+            let mut table: toml::Table =
+                toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?;
+            for assignment in overrides {
+                apply_override(&mut table, assignment)?;
+            }
+            // The text the user wrote no longer matches the table, so errors are reported from
+            // re-serialised text, which still names the key.
             let merged = toml::to_string(&table).map_err(|e| SceneError::Override {
                 assignment: overrides.join(" "),
                 message: e.to_string(),
