@@ -19,7 +19,8 @@ use crate::map::OccupancyGrid;
 use crate::planner::{plan, Outcome};
 use crate::render::figure::LineChart;
 use crate::scene::Scene;
-use crate::sweep::Variant;
+use crate::shard::Shard;
+use crate::sweep::{StudyFiles, Variant};
 
 /// How close our A* length must come to a scenario's optimal length to count as a match.
 pub const MATCH_TOLERANCE: f64 = 1e-3;
@@ -99,18 +100,21 @@ impl ScenarioResult {
     }
 }
 
-/// Plans every scenario on `scene`'s map with every variant of `variants`, and runs our A* on
-/// each. `scene` gives the gains and the planner settings; its start, goal, mode and direction
-/// are replaced per run. Scenarios run in parallel and come back in file order, so the results
-/// do not depend on the thread count. `progress` is called once per finished scenario.
+/// Plans every scenario of `shard` ([`Shard::WHOLE`] for all of them) on `scene`'s map with
+/// every variant of `variants`, and runs our A* on each. `scene` gives the gains and the planner
+/// settings; its start, goal, mode and direction are replaced per run. Scenarios run in parallel
+/// and come back in file order, so the results depend neither on the thread count nor on how the
+/// study is split. `progress` is called once per finished scenario.
 pub fn run_benchmark(
     scene: &Scene,
     scenarios: &[Scenario],
     variants: &[Variant],
+    shard: Shard,
     progress: impl Fn() + Sync,
 ) -> Result<Vec<ScenarioResult>, BenchmarkError> {
     let map = &scene.map.as_ref().ok_or(BenchmarkError::NoMap)?.bodies.grid;
-    Ok(crate::par::map_indices(scenarios.len(), |index| {
+    let indices: Vec<usize> = shard.items(scenarios.len()).collect();
+    Ok(crate::par::map_slice(&indices, |&index| {
         let scenario = &scenarios[index];
         let astar_length = shortest_path(
             map,
@@ -424,6 +428,16 @@ pub fn summary_markdown(summary: &Summary) -> String {
     )
 }
 
+/// The study's output files (as `--out-dir` writes them) for `results`, every scenario of the
+/// study in file order, summarised as `summary`.
+pub fn study_files(summary: &Summary, results: &[ScenarioResult]) -> StudyFiles {
+    StudyFiles {
+        runs_csv: runs_csv(results),
+        summary_md: summary_markdown(summary),
+        chart: success_chart(summary),
+    }
+}
+
 /// Reached share (%) against bucket, one series per variant.
 pub fn success_chart(summary: &Summary) -> LineChart {
     let series = summary
@@ -582,7 +596,7 @@ mod tests {
         let scenarios = parse_scen(scen, "t.scen", &grid).unwrap();
         let scene = scene(MAP, &scenarios[0]);
         let variants = Variant::ALL.to_vec();
-        let results = run_benchmark(&scene, &scenarios, &variants, || {}).unwrap();
+        let results = run_benchmark(&scene, &scenarios, &variants, Shard::WHOLE, || {}).unwrap();
         assert_eq!(results.len(), 2);
         assert!(results.iter().all(ScenarioResult::astar_matches));
         let summary = summarise("t.map", "t.scen", &results, &variants);

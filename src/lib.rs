@@ -56,6 +56,8 @@ pub mod render_settings;
 pub mod report;
 pub mod rng;
 pub mod scene;
+pub mod shard;
+pub mod shard_file;
 pub mod sweep;
 pub mod viewer;
 

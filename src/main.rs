@@ -9,14 +9,15 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 use cmd::{
-    basins, bench, compare, critical, export, figures, info, movingai, plan, render, scenes, sweep,
-    view, GlobalArgs, UsageError,
+    basins, bench, compare, critical, export, figures, info, merge, movingai, plan, render, scenes,
+    sweep, view, GlobalArgs, UsageError,
 };
 use vortex_apf::export::ExportError;
 use vortex_apf::map::MapError;
 use vortex_apf::output::OutputError;
 use vortex_apf::render::RenderError;
 use vortex_apf::scene::SceneError;
+use vortex_apf::shard_file::MergeError;
 use vortex_apf::viewer::app::ViewerError;
 use vortex_apf::viewer::script::ScriptError;
 
@@ -65,6 +66,9 @@ enum Command {
     /// Run every planner variant on a Moving AI benchmark map's scenarios and compare the paths
     /// with the optimal lengths (checked by our own grid A*).
     Movingai(movingai::MovingaiArgs),
+    /// Put the shards of a `sweep` or `movingai` study (run with `--shard K/N`) back together
+    /// into what the unsharded run writes.
+    Merge(merge::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -134,6 +138,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
     if err.is::<SceneError>()
         || err.is::<UsageError>()
         || err.is::<MapError>()
+        || err.is::<MergeError>()
         || err.is::<ScriptError>()
         || err
             .downcast_ref::<ViewerError>()
@@ -168,5 +173,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures(args) => figures::run(global, args),
         Command::Compare(args) => compare::run(args),
         Command::Movingai(args) => movingai::run(global, args),
+        Command::Merge(args) => merge::run(args),
     }
 }

@@ -17,14 +17,14 @@
 use std::collections::HashMap;
 
 use glam::DVec2;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::field::{self, StationaryKind};
 use crate::geometry::signed_distance;
 use crate::obstacle_index::{closest_approaches, ObstacleIndex};
 use crate::scene::{Direction, FieldMode, Scene};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     Reached,

@@ -9,6 +9,7 @@ use crate::random_scene::{RandomSceneSpec, ShapeKind};
 use crate::render::figure::LineChart;
 use crate::rng::Rng;
 use crate::scene::{Direction, FieldMode};
+use crate::shard::Shard;
 
 /// One planner set-up the study compares.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -92,17 +93,23 @@ impl Run {
     }
 }
 
-/// Plans every scene of the study with every variant. Scenes are drawn from generators seeded per
-/// scene, and results are collected in order, so the output does not depend on the thread count.
-/// `progress` is called once per finished scene.
-pub fn run_sweep(cfg: &SweepConfig, progress: impl Fn() + Sync) -> Vec<Run> {
-    let jobs: Vec<(usize, usize)> = cfg
-        .obstacle_counts
+/// The study's scenes, obstacle count major: the obstacle count of each.
+fn scene_obstacle_counts(cfg: &SweepConfig) -> Vec<usize> {
+    cfg.obstacle_counts
         .iter()
-        .flat_map(|&count| (0..cfg.scenes).map(move |i| (count, i)))
-        .collect();
-    crate::par::map_indices(jobs.len(), |scene_index| {
-        let (count, _) = jobs[scene_index];
+        .flat_map(|&count| std::iter::repeat_n(count, cfg.scenes))
+        .collect()
+}
+
+/// Plans every scene of `shard` ([`Shard::WHOLE`] for the whole study) with every variant.
+/// Scenes are drawn from generators seeded per scene (by its index in the whole study), and
+/// results are collected in order, so the output depends neither on the thread count nor on how
+/// the study is split. `progress` is called once per finished scene.
+pub fn run_sweep(cfg: &SweepConfig, shard: Shard, progress: impl Fn() + Sync) -> Vec<Run> {
+    let counts = scene_obstacle_counts(cfg);
+    let scenes: Vec<usize> = shard.items(counts.len()).collect();
+    crate::par::map_slice(&scenes, |&scene_index| {
+        let count = counts[scene_index];
         let scene_seed = Rng::for_item(cfg.seed, scene_index as u64).next_u64();
         let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);
         let mut scene = spec.generate(&mut Rng::new(scene_seed));
@@ -168,6 +175,31 @@ pub fn runs_csv(cfg: &SweepConfig, runs: &[Run]) -> String {
         );
     }
     out
+}
+
+/// What a study writes to its output folder, built in one place so that a run in one process
+/// and a run merged from shards write the same bytes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyFiles {
+    pub runs_csv: String,
+    pub summary_md: String,
+    /// Drawn to `success.png` where there is a GPU adapter to draw it.
+    pub chart: LineChart,
+}
+
+/// The sweep's output files for `runs`, the runs of every scene of the study in order.
+pub fn study_files(cfg: &SweepConfig, runs: &[Run]) -> StudyFiles {
+    let cells = summarise(cfg, runs);
+    StudyFiles {
+        runs_csv: runs_csv(cfg, runs),
+        summary_md: summary_markdown(cfg, &cells),
+        chart: success_chart(cfg, &cells),
+    }
+}
+
+/// How many scenes the study plans: its items, as [`Shard`] splits them.
+pub fn scene_count(cfg: &SweepConfig) -> usize {
+    cfg.scenes * cfg.obstacle_counts.len()
 }
 
 /// Success statistics of one variant at one obstacle count, over solvable scenes only.

@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// Each top-level module of `src/` and its layer, lowest first.
 const LAYERS: &[(&str, &[&str])] = &[
-    ("support", &["memory", "output", "par"]),
+    ("support", &["memory", "output", "par", "shard"]),
     (
         "model",
         &[
@@ -39,6 +39,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "overlays",
             "render_settings",
             "report",
+            "shard_file",
             "sweep",
             "viewer",
         ],

@@ -2,6 +2,7 @@
 
 use vortex_apf::planner::Outcome;
 use vortex_apf::random_scene::ShapeKind;
+use vortex_apf::shard::Shard;
 use vortex_apf::sweep::{run_sweep, runs_csv, summarise, SweepConfig, Variant};
 use vortex_apf::{Direction, FieldMode};
 
@@ -20,7 +21,7 @@ fn csv_with_threads(cfg: &SweepConfig, threads: usize) -> String {
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| runs_csv(cfg, &run_sweep(cfg, || {})))
+    pool.install(|| runs_csv(cfg, &run_sweep(cfg, Shard::WHOLE, || {})))
 }
 
 #[test]
@@ -47,7 +48,7 @@ fn vortex_auto_beats_conventional_on_aligned_scenes() {
         obstacle_counts: vec![5],
         ..config(220, true)
     };
-    let runs = run_sweep(&cfg, || {});
+    let runs = run_sweep(&cfg, Shard::WHOLE, || {});
     let cells = summarise(&cfg, &runs);
     let rate = |mode, direction| {
         let c = cells

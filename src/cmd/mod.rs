@@ -27,6 +27,7 @@ pub mod export;
 pub mod figures;
 pub mod grid;
 pub mod info;
+pub mod merge;
 pub mod movingai;
 pub mod plan;
 pub mod render;
@@ -35,12 +36,18 @@ pub mod size;
 pub mod sweep;
 pub mod view;
 
+use std::path::Path;
+
 use anyhow::Result;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
 use vortex_apf::evaluator::{Backend, Evaluator};
+use vortex_apf::output::write_atomic;
+
 use vortex_apf::render_settings;
 use vortex_apf::scene::{self, Scene};
+use vortex_apf::shard::Shard;
+use vortex_apf::sweep::StudyFiles;
 
 #[derive(Args)]
 pub struct GlobalArgs {
@@ -79,4 +86,26 @@ pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
 /// The evaluator `--backend` asks for, on a device of its own.
 pub fn open_evaluator(global: &GlobalArgs) -> Result<Evaluator> {
     Ok(Evaluator::open(global.backend)?)
+}
+
+/// `--shard`'s value: `K/N`, or `auto` for the Slurm array task this process runs as.
+pub fn parse_shard(text: &str) -> Result<Shard, String> {
+    let shard = if text == "auto" {
+        Shard::from_slurm(|name| std::env::var(name).ok())
+    } else {
+        Shard::parse(text)
+    };
+    shard.map_err(|e| e.to_string())
+}
+
+/// Writes a study's `runs.csv`, `summary.md` and `success.png` into `dir`, each atomically.
+pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
+    write_atomic(&dir.join("runs.csv"), files.runs_csv.as_bytes())?;
+    write_atomic(&dir.join("summary.md"), files.summary_md.as_bytes())?;
+    // The plot needs a GPU adapter; without one the tables are still the study's result.
+    match vortex_apf::render::render_line_chart(&files.chart, 1000, 640) {
+        Ok(image) => vortex_apf::render::write_png_atomic(&image, &dir.join("success.png"))?,
+        Err(e) => eprintln!("warning: success.png not drawn: {e}"),
+    }
+    Ok(())
 }

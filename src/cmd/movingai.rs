@@ -9,8 +9,9 @@ use vortex_apf::benchmark::{self, Summary};
 use vortex_apf::map::movingai::{parse_map, parse_scen, Scenario};
 use vortex_apf::map::MapError;
 use vortex_apf::output::{prepare_output_dir, write_atomic};
-use vortex_apf::render;
 use vortex_apf::scene::Scene;
+use vortex_apf::shard::Shard;
+use vortex_apf::shard_file::{ShardFile, Study};
 use vortex_apf::sweep::Variant;
 use vortex_apf::Outcome;
 
@@ -32,9 +33,15 @@ pub struct MovingaiArgs {
     /// Print the summary as one JSON object instead of tables.
     #[arg(long)]
     json: bool,
-    /// Folder for runs.csv, summary.md and success.png (created if missing).
+    /// Folder for runs.csv, summary.md and success.png (created if missing); with --shard, for
+    /// the shard's file, shard-K-of-N.json.
     #[arg(long, value_name = "DIR")]
     out_dir: Option<PathBuf>,
+    /// Run only shard K of N (K from 0; scenario i is shard i mod N's) and write its results to
+    /// DIR/shard-K-of-N.json, for `vortex-apf merge` (needs --out-dir). `auto`: the Slurm array
+    /// task's shard (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT).
+    #[arg(long, value_name = "K/N|auto", value_parser = super::parse_shard, requires = "out_dir", conflicts_with = "json")]
+    shard: Option<Shard>,
 }
 
 fn parse_variant(name: &str) -> Result<Variant, String> {
@@ -51,9 +58,17 @@ fn read(path: &PathBuf) -> Result<String, MapError> {
         .map_err(|e| MapError::new(&path.display().to_string(), format!("cannot read: {e}")))
 }
 
-/// The map scene the scenarios are planned on (default gains for the map, `--set` on top), and
-/// the scenarios, everything checked before any work starts or any file is written.
-fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<(Scene, Vec<Scenario>)> {
+/// What the study reads: the map scene the scenarios are planned on (default gains for the map,
+/// `--set` on top), the scenarios, and the two files' texts (a shard records their digests).
+struct Inputs {
+    scene: Scene,
+    scenarios: Vec<Scenario>,
+    map_text: String,
+    scen_text: String,
+}
+
+/// The study's inputs, everything checked before any work starts or any file is written.
+fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<Inputs> {
     if args.limit == Some(0) {
         return Err(UsageError("--limit must be at least 1".into()).into());
     }
@@ -62,8 +77,10 @@ fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<(Scene, Vec<Scenar
     if !map_name.ends_with(".map") {
         return Err(MapError::new(&map_name, "expected a Moving AI `.map` file").into());
     }
-    let grid = parse_map(&read(&args.map)?, &map_name)?;
-    let mut scenarios = parse_scen(&read(&args.scen)?, &scen_name, &grid)?;
+    let map_text = read(&args.map)?;
+    let scen_text = read(&args.scen)?;
+    let grid = parse_map(&map_text, &map_name)?;
+    let mut scenarios = parse_scen(&scen_text, &scen_name, &grid)?;
     if scenarios.is_empty() {
         return Err(MapError::new(&scen_name, "the file holds no scenarios").into());
     }
@@ -76,11 +93,16 @@ fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<(Scene, Vec<Scenar
     let mut overrides = benchmark::endpoint_overrides(&grid, first);
     overrides.extend(global.overrides.iter().cloned());
     let scene = Scene::load(Some(&map_name), &overrides)?;
-    Ok((scene, scenarios))
+    Ok(Inputs {
+        scene,
+        scenarios,
+        map_text,
+        scen_text,
+    })
 }
 
 pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
-    let (scene, scenarios) = inputs(global, &args)?;
+    let inputs = inputs(global, &args)?;
     let mut variants: Vec<Variant> = Vec::new();
     for v in if args.modes.is_empty() {
         Variant::ALL.to_vec()
@@ -94,8 +116,9 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     if let Some(dir) = &args.out_dir {
         prepare_output_dir(dir)?;
     }
-
-    let bar = indicatif::ProgressBar::new(scenarios.len() as u64).with_style(
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let count = shard.items(inputs.scenarios.len()).count();
+    let bar = indicatif::ProgressBar::new(count as u64).with_style(
         indicatif::ProgressStyle::with_template(
             "{elapsed_precise} [{bar:40}] {pos}/{len} scenarios, {eta} left",
         )
@@ -103,32 +126,43 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
         .progress_chars("=> "),
     );
     let started = Instant::now();
-    let results = benchmark::run_benchmark(&scene, &scenarios, &variants, || bar.inc(1))?;
+    let results =
+        benchmark::run_benchmark(&inputs.scene, &inputs.scenarios, &variants, shard, || {
+            bar.inc(1)
+        })?;
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
-    let summary = benchmark::summarise(
-        &args.map.display().to_string(),
-        &args.scen.display().to_string(),
-        &results,
-        &variants,
+    let (map, scen) = (
+        args.map.display().to_string(),
+        args.scen.display().to_string(),
     );
-
-    if let Some(dir) = &args.out_dir {
+    if let (Some(dir), Some(shard)) = (&args.out_dir, args.shard) {
+        let study = Study::movingai(
+            (&map, &inputs.map_text),
+            (&scen, &inputs.scen_text),
+            inputs.scenarios.len(),
+            &variants,
+            &inputs.scene,
+        );
+        let path = dir.join(shard.file_name());
         write_atomic(
-            &dir.join("runs.csv"),
-            benchmark::runs_csv(&results).as_bytes(),
+            &path,
+            ShardFile::movingai(study, shard, &results)
+                .to_json()
+                .as_bytes(),
         )?;
-        write_atomic(
-            &dir.join("summary.md"),
-            benchmark::summary_markdown(&summary).as_bytes(),
-        )?;
-        // The plot needs a GPU adapter; without one the tables are still the study's result.
-        match render::render_line_chart(&benchmark::success_chart(&summary), 1000, 640) {
-            Ok(image) => render::write_png_atomic(&image, &dir.join("success.png"))?,
-            Err(e) => eprintln!("warning: success.png not drawn: {e}"),
-        }
+        return outln!(
+            "shard {shard}: {count} of {} scenarios x {} variants in {seconds:.1} s; wrote {}",
+            inputs.scenarios.len(),
+            variants.len(),
+            path.display()
+        )
+        .map_err(Into::into);
     }
-
+    let summary = benchmark::summarise(&map, &scen, &results, &variants);
+    if let Some(dir) = &args.out_dir {
+        super::write_study(dir, &benchmark::study_files(&summary, &results))?;
+    }
     if args.json {
         outln!("{}", benchmark::summary_json(&summary))?;
     } else {

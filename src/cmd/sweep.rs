@@ -6,7 +6,8 @@ use anyhow::Result;
 use clap::Args;
 use vortex_apf::output::{prepare_output_dir, write_atomic};
 use vortex_apf::random_scene::ShapeKind;
-use vortex_apf::render;
+use vortex_apf::shard::Shard;
+use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::{self, SweepConfig};
 
 use super::UsageError;
@@ -28,9 +29,15 @@ pub struct SweepArgs {
     /// Obstacle shapes to draw from: points, discs, polygons (comma-separated).
     #[arg(long, value_delimiter = ',', default_value = "points,discs,polygons", value_parser = parse_shape)]
     shapes: Vec<ShapeKind>,
-    /// Folder for runs.csv, summary.md and success.png (created if missing).
+    /// Folder for runs.csv, summary.md and success.png (created if missing); with --shard, for
+    /// the shard's file, shard-K-of-N.json.
     #[arg(long, value_name = "DIR")]
     out_dir: PathBuf,
+    /// Run only shard K of N (K from 0; scene i is shard i mod N's) and write its results to
+    /// DIR/shard-K-of-N.json, for `vortex-apf merge`. `auto`: the Slurm array task's shard
+    /// (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT).
+    #[arg(long, value_name = "K/N|auto", value_parser = super::parse_shard)]
+    shard: Option<Shard>,
 }
 
 fn parse_shape(s: &str) -> Result<ShapeKind, String> {
@@ -55,7 +62,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
         aligned: args.aligned,
         shapes: args.shapes,
     };
-    let total = (cfg.scenes * cfg.obstacle_counts.len()) as u64;
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let total = shard.items(sweep::scene_count(&cfg)).count() as u64;
     let bar = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template(
             "{elapsed_precise} [{bar:40}] {pos}/{len} scenes, {eta} left",
@@ -64,27 +72,31 @@ pub fn run(args: SweepArgs) -> Result<()> {
         .progress_chars("=> "),
     );
     let started = std::time::Instant::now();
-    let runs = sweep::run_sweep(&cfg, || bar.inc(1));
+    let runs = sweep::run_sweep(&cfg, shard, || bar.inc(1));
     bar.finish_and_clear();
-    let cells = sweep::summarise(&cfg, &runs);
-    let summary = sweep::summary_markdown(&cfg, &cells);
-    write_atomic(
-        &args.out_dir.join("runs.csv"),
-        sweep::runs_csv(&cfg, &runs).as_bytes(),
-    )?;
-    write_atomic(&args.out_dir.join("summary.md"), summary.as_bytes())?;
-    // The plot needs a GPU adapter; without one the tables are still the study's result.
-    match render::render_line_chart(&sweep::success_chart(&cfg, &cells), 1000, 640) {
-        Ok(image) => render::write_png_atomic(&image, &args.out_dir.join("success.png"))?,
-        Err(e) => eprintln!("warning: success.png not drawn: {e}"),
+    let seconds = started.elapsed().as_secs_f64();
+    if args.shard.is_some() {
+        let path = args.out_dir.join(shard.file_name());
+        write_atomic(
+            &path,
+            ShardFile::sweep(&cfg, shard, &runs).to_json().as_bytes(),
+        )?;
+        outln!(
+            "shard {shard}: {total} of {} scenes x {} variants in {seconds:.1} s; wrote {}",
+            sweep::scene_count(&cfg),
+            sweep::Variant::ALL.len(),
+            path.display()
+        )?;
+        return Ok(());
     }
+    super::write_study(&args.out_dir, &sweep::study_files(&cfg, &runs))?;
     outln!(
-        "{} scenes x {} variants in {:.1} s; wrote {}",
+        "{} scenes x {} variants in {seconds:.1} s; wrote {}",
         total,
         sweep::Variant::ALL.len(),
-        started.elapsed().as_secs_f64(),
         args.out_dir.display()
     )?;
+    let cells = sweep::summarise(&cfg, &runs);
     outln!("{:>9}  {:<14} {:>8}", "obstacles", "variant", "success")?;
     for c in &cells {
         outln!(

@@ -1,0 +1,42 @@
+//! `merge`: the shards of one `sweep` or `movingai` study, put back together.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::Args;
+use vortex_apf::output::prepare_output_dir;
+use vortex_apf::shard_file;
+
+#[derive(Args)]
+pub struct MergeArgs {
+    /// The folder the shards wrote to (`--shard K/N --out-dir DIR`): every shard-K-of-N.json in
+    /// it is read, and all of them must be the shards of one study.
+    dir: PathBuf,
+    /// Folder for runs.csv, summary.md and success.png (created if missing): what the study
+    /// writes when it runs unsharded.
+    #[arg(long, value_name = "OUT")]
+    out_dir: PathBuf,
+}
+
+pub fn run(args: MergeArgs) -> Result<()> {
+    let started = Instant::now();
+    // Every shard is read and checked before the output folder is touched.
+    let shards = shard_file::read_shards(&args.dir)?;
+    let merged = shard_file::merge(&args.dir, &shards)?;
+    prepare_output_dir(&args.out_dir)?;
+    super::write_study(&args.out_dir, &merged.files())?;
+    let (command, items) = merged.describe();
+    outln!(
+        "merged {} shards of a {command} study ({items} {}) in {:.1} s; wrote {}",
+        shards.len(),
+        if command == "sweep" {
+            "scenes"
+        } else {
+            "scenarios"
+        },
+        started.elapsed().as_secs_f64(),
+        args.out_dir.display()
+    )?;
+    Ok(())
+}

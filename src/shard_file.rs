@@ -1,0 +1,639 @@
+//! A shard's results, as `sweep --shard` and `movingai --shard` write them (one JSON file per
+//! shard, [`Shard::file_name`]), and `merge`, which puts the shards of one study back together
+//! into exactly what the unsharded run writes.
+//!
+//! Each file records the study it belongs to (the program's version and every input that changes
+//! a result: seed, scenes, map and scenario files by name and content, gains and planner
+//! settings, variants) beside the shard's own runs, kept at full precision so that the merged
+//! summary's medians are the unsharded run's to the last bit. `merge` refuses, by file name,
+//! shards that are missing, that appear twice, or that come from a different study.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::benchmark::{self, ScenarioResult};
+use crate::map::movingai::Scenario;
+use crate::planner::Outcome;
+use crate::random_scene::ShapeKind;
+use crate::scene::Scene;
+use crate::shard::Shard;
+use crate::sweep::{self, StudyFiles, SweepConfig, Variant};
+
+/// The first field of every shard file, so a file of some other kind is told apart at once.
+pub const FORMAT: &str = "vortex-apf shard 1";
+
+/// A shard file that cannot be read or merged: the file (or folder) and the problem.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct MergeError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+fn fail(path: &Path, message: impl Into<String>) -> MergeError {
+    MergeError {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// The inputs that make a study what it is: two shards merge only when these are equal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "command", rename_all = "lowercase")]
+pub enum Study {
+    Sweep {
+        scenes: usize,
+        seed: u64,
+        obstacles: Vec<usize>,
+        aligned: bool,
+        shapes: Vec<String>,
+    },
+    Movingai {
+        /// The files as the user named them (the summary prints these names).
+        map: String,
+        scen: String,
+        /// FNV-1a 64 of each file's bytes: the same name on another machine may hold another map.
+        map_digest: String,
+        scen_digest: String,
+        /// Scenarios in the study (after `--limit`).
+        scenarios: usize,
+        variants: Vec<String>,
+        /// The map scene the scenarios are planned on (gains, field, planner), as its TOML reads.
+        scene: Value,
+    },
+}
+
+impl Study {
+    pub fn sweep(cfg: &SweepConfig) -> Study {
+        Study::Sweep {
+            scenes: cfg.scenes,
+            seed: cfg.seed,
+            obstacles: cfg.obstacle_counts.clone(),
+            aligned: cfg.aligned,
+            shapes: cfg.shapes.iter().map(|s| s.name().to_string()).collect(),
+        }
+    }
+
+    /// A `movingai` study of the files named `map` and `scen` holding `map_text` and
+    /// `scen_text`, its first `scenarios` scenarios planned on `scene` with `variants`.
+    pub fn movingai(
+        (map, map_text): (&str, &str),
+        (scen, scen_text): (&str, &str),
+        scenarios: usize,
+        variants: &[Variant],
+        scene: &Scene,
+    ) -> Study {
+        let table: toml::Value =
+            toml::from_str(&scene.to_toml_string()).expect("a scene's TOML reads back");
+        Study::Movingai {
+            map: map.to_string(),
+            scen: scen.to_string(),
+            map_digest: digest(map_text.as_bytes()),
+            scen_digest: digest(scen_text.as_bytes()),
+            scenarios,
+            variants: variants.iter().map(|v| v.label()).collect(),
+            scene: serde_json::to_value(table).expect("TOML values are JSON values"),
+        }
+    }
+
+    /// Items in the whole study: scenes of a sweep, scenarios of a benchmark.
+    fn items(&self) -> usize {
+        match self {
+            Study::Sweep {
+                scenes, obstacles, ..
+            } => scenes * obstacles.len(),
+            Study::Movingai { scenarios, .. } => *scenarios,
+        }
+    }
+}
+
+/// FNV-1a, 64 bits, in hex: enough to tell two versions of a file apart, with no dependency.
+fn digest(bytes: &[u8]) -> String {
+    let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    format!("{hash:016x}")
+}
+
+/// An f64 in JSON: a number when finite, else `"inf"`, `"-inf"` or `"nan"` (JSON has no such
+/// numbers, and a sweep without obstacles has an infinite clearance).
+mod float {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        match *x {
+            x if x.is_finite() => s.serialize_f64(x),
+            x if x.is_nan() => s.serialize_str("nan"),
+            x if x > 0.0 => s.serialize_str("inf"),
+            _ => s.serialize_str("-inf"),
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Text {
+        Number(f64),
+        Word(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Text::deserialize(d)? {
+            Text::Number(x) => Ok(x),
+            Text::Word(w) => match w.as_str() {
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                "nan" => Ok(f64::NAN),
+                _ => Err(serde::de::Error::custom(format!("`{w}` is not a number"))),
+            },
+        }
+    }
+}
+
+/// A sweep's run of one scene with one variant.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct SweepRecord {
+    scene: usize,
+    scene_seed: u64,
+    obstacles: usize,
+    variant: String,
+    outcome: Outcome,
+    iterations: usize,
+    #[serde(with = "float")]
+    path_length: f64,
+    #[serde(with = "float")]
+    distance_to_goal: f64,
+    astar_length: Option<f64>,
+    #[serde(with = "float")]
+    min_clearance: f64,
+    #[serde(with = "float")]
+    turning: f64,
+}
+
+/// A benchmark scenario with each variant's run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct ScenarioRecord {
+    index: usize,
+    bucket: u32,
+    start: (u32, u32),
+    goal: (u32, u32),
+    optimal_length: f64,
+    astar_length: Option<f64>,
+    runs: Vec<BenchmarkRecord>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct BenchmarkRecord {
+    variant: String,
+    outcome: Outcome,
+    iterations: usize,
+    #[serde(with = "float")]
+    path_length: f64,
+    #[serde(with = "float")]
+    distance_to_goal: f64,
+    map_clearance: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Results {
+    Sweep(Vec<SweepRecord>),
+    Movingai(Vec<ScenarioRecord>),
+}
+
+/// One shard's file: the study, which shard, and its runs.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ShardFile {
+    format: String,
+    version: String,
+    study: Study,
+    shard: usize,
+    shards: usize,
+    results: Results,
+}
+
+impl ShardFile {
+    /// Shard `shard` of the sweep `cfg`, with its runs from [`sweep::run_sweep`].
+    pub fn sweep(cfg: &SweepConfig, shard: Shard, runs: &[sweep::Run]) -> ShardFile {
+        let records = runs
+            .iter()
+            .map(|r| SweepRecord {
+                scene: r.scene,
+                scene_seed: r.scene_seed,
+                obstacles: r.obstacles,
+                variant: r.variant.label(),
+                outcome: r.outcome,
+                iterations: r.iterations,
+                path_length: r.path_length,
+                distance_to_goal: r.distance_to_goal,
+                astar_length: r.astar_length,
+                min_clearance: r.min_clearance,
+                turning: r.turning,
+            })
+            .collect();
+        ShardFile::new(Study::sweep(cfg), shard, Results::Sweep(records))
+    }
+
+    /// Shard `shard` of the benchmark `study`, with its results from
+    /// [`benchmark::run_benchmark`].
+    pub fn movingai(study: Study, shard: Shard, results: &[ScenarioResult]) -> ShardFile {
+        let records = results
+            .iter()
+            .map(|r| ScenarioRecord {
+                index: r.index,
+                bucket: r.scenario.bucket,
+                start: r.scenario.start,
+                goal: r.scenario.goal,
+                optimal_length: r.scenario.optimal_length,
+                astar_length: r.astar_length,
+                runs: r
+                    .runs
+                    .iter()
+                    .map(|run| BenchmarkRecord {
+                        variant: run.variant.label(),
+                        outcome: run.outcome,
+                        iterations: run.iterations,
+                        path_length: run.path_length,
+                        distance_to_goal: run.distance_to_goal,
+                        map_clearance: run.map_clearance,
+                    })
+                    .collect(),
+            })
+            .collect();
+        ShardFile::new(study, shard, Results::Movingai(records))
+    }
+
+    fn new(study: Study, shard: Shard, results: Results) -> ShardFile {
+        ShardFile {
+            format: FORMAT.into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            study,
+            shard: shard.index,
+            shards: shard.count,
+            results,
+        }
+    }
+
+    /// The file's text: one line of JSON (a study of thousands of scenarios stays small).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a shard file always serialises")
+    }
+
+    /// The file `path` holds, checked to be a shard file of this format whose shard exists.
+    pub fn parse(path: &Path, text: &str) -> Result<ShardFile, MergeError> {
+        let format = serde_json::from_str::<Value>(text)
+            .map_err(|e| fail(path, format!("not JSON: {e}")))?
+            .get("format")
+            .and_then(Value::as_str)
+            .map(str::to_string);
+        if format.as_deref() != Some(FORMAT) {
+            return Err(fail(
+                path,
+                format!("not a shard file (its `format` is not \"{FORMAT}\")"),
+            ));
+        }
+        let file: ShardFile = serde_json::from_str(text)
+            .map_err(|e| fail(path, format!("a damaged shard file: {e}")))?;
+        Shard::new(file.shard, file.shards).map_err(|e| fail(path, e.to_string()))?;
+        Ok(file)
+    }
+
+    fn shard(&self) -> Shard {
+        Shard {
+            index: self.shard,
+            count: self.shards,
+        }
+    }
+
+    /// What two shards must share to be merged.
+    fn identity(&self) -> Value {
+        serde_json::json!({
+            "version": self.version,
+            "shards": self.shards,
+            "study": self.study,
+        })
+    }
+
+    /// The study's item (scene or scenario) index of each of this shard's records, in order.
+    fn item_indices(&self) -> Vec<usize> {
+        match &self.results {
+            Results::Sweep(runs) => {
+                let mut scenes: Vec<usize> = runs.iter().map(|r| r.scene).collect();
+                scenes.dedup();
+                scenes
+            }
+            Results::Movingai(scenarios) => scenarios.iter().map(|s| s.index).collect(),
+        }
+    }
+}
+
+/// The first key (in sorted order, dotted from the top) at which two identities differ, as
+/// `KEY is A here, B in`, for the caller to finish with the other file's name.
+fn first_difference(here: &Value, there: &Value, key: &str) -> Option<String> {
+    match (here, there) {
+        (Value::Object(a), Value::Object(b)) => {
+            let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+            keys.into_iter().find_map(|k| {
+                let sub = if key.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{key}.{k}")
+                };
+                first_difference(
+                    a.get(k).unwrap_or(&Value::Null),
+                    b.get(k).unwrap_or(&Value::Null),
+                    &sub,
+                )
+            })
+        }
+        (a, b) if a == b => None,
+        (a, b) => Some(format!("{key} is {a} here, {b} in")),
+    }
+}
+
+/// The shard files of `dir` (`shard-*.json`), by name, read and parsed.
+pub fn read_shards(dir: &Path) -> Result<Vec<(PathBuf, ShardFile)>, MergeError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| fail(dir, format!("cannot read: {e}")))?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            name.is_some_and(|n| n.starts_with("shard-") && n.ends_with(".json")) && p.is_file()
+        })
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        return Err(fail(
+            dir,
+            "no shard files (shard-K-of-N.json) in this folder",
+        ));
+    }
+    paths
+        .into_iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| fail(&path, format!("cannot read: {e}")))?;
+            let file = ShardFile::parse(&path, &text)?;
+            Ok((path, file))
+        })
+        .collect()
+}
+
+/// A whole study put back together from its shards.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Merged {
+    Sweep {
+        cfg: SweepConfig,
+        runs: Vec<sweep::Run>,
+    },
+    Movingai {
+        summary: benchmark::Summary,
+        results: Vec<ScenarioResult>,
+    },
+}
+
+impl Merged {
+    /// The files the unsharded run writes.
+    pub fn files(&self) -> StudyFiles {
+        match self {
+            Merged::Sweep { cfg, runs } => sweep::study_files(cfg, runs),
+            Merged::Movingai { summary, results } => benchmark::study_files(summary, results),
+        }
+    }
+
+    /// "sweep" or "movingai", and how many items (scenes, scenarios) the study holds.
+    pub fn describe(&self) -> (&'static str, usize) {
+        match self {
+            Merged::Sweep { cfg, .. } => ("sweep", sweep::scene_count(cfg)),
+            Merged::Movingai { results, .. } => ("movingai", results.len()),
+        }
+    }
+}
+
+/// Checks that `shards` (as [`read_shards`] gives them, for the folder `dir`) are every shard of
+/// one study, once each, and merges them.
+pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
+    let (first_path, first) = shards
+        .first()
+        .ok_or_else(|| fail(dir, "no shard files in this folder"))?;
+    let mut by_index: BTreeMap<usize, &PathBuf> = BTreeMap::new();
+    for (path, file) in shards {
+        if let Some(diff) = first_difference(&file.identity(), &first.identity(), "") {
+            return Err(fail(
+                path,
+                format!(
+                    "from a different study than {}: {diff} {}",
+                    first_path.display(),
+                    first_path.display()
+                ),
+            ));
+        }
+        if let Some(other) = by_index.insert(file.shard, path) {
+            return Err(fail(
+                path,
+                format!(
+                    "shard {} twice: here and in {}",
+                    file.shard(),
+                    other.display()
+                ),
+            ));
+        }
+        let expected: Vec<usize> = file.shard().items(file.study.items()).collect();
+        if file.item_indices() != expected {
+            return Err(fail(
+                path,
+                format!("does not hold shard {}'s items of the study", file.shard()),
+            ));
+        }
+    }
+    let missing: Vec<String> = (0..first.shards)
+        .filter(|k| !by_index.contains_key(k))
+        .map(|k| Shard::new(k, first.shards).expect("k < N").file_name())
+        .collect();
+    if !missing.is_empty() {
+        return Err(fail(
+            dir,
+            format!(
+                "{} of {} shards missing: {}",
+                missing.len(),
+                first.shards,
+                missing.join(", ")
+            ),
+        ));
+    }
+    let files: Vec<(&Path, &ShardFile)> = shards.iter().map(|(p, f)| (p.as_path(), f)).collect();
+    match &first.study {
+        Study::Sweep { .. } => merge_sweep(&first.study, &files),
+        Study::Movingai { .. } => merge_movingai(&first.study, &files),
+    }
+}
+
+fn variant(path: &Path, name: &str) -> Result<Variant, MergeError> {
+    benchmark::parse_variant(name).ok_or_else(|| fail(path, format!("unknown variant `{name}`")))
+}
+
+fn merge_sweep(study: &Study, files: &[(&Path, &ShardFile)]) -> Result<Merged, MergeError> {
+    let Study::Sweep {
+        scenes,
+        seed,
+        obstacles,
+        aligned,
+        shapes,
+    } = study
+    else {
+        unreachable!("merge_sweep is called for sweeps")
+    };
+    let (first_path, _) = files[0];
+    let shapes = shapes
+        .iter()
+        .map(|s| {
+            ShapeKind::parse(s).ok_or_else(|| fail(first_path, format!("unknown shape `{s}`")))
+        })
+        .collect::<Result<_, _>>()?;
+    let cfg = SweepConfig {
+        scenes: *scenes,
+        seed: *seed,
+        obstacle_counts: obstacles.clone(),
+        aligned: *aligned,
+        shapes,
+    };
+    let mut runs = Vec::new();
+    for (path, file) in files {
+        let Results::Sweep(records) = &file.results else {
+            return Err(fail(path, "holds benchmark results in a sweep study"));
+        };
+        for r in records {
+            runs.push(sweep::Run {
+                scene: r.scene,
+                scene_seed: r.scene_seed,
+                obstacles: r.obstacles,
+                variant: variant(path, &r.variant)?,
+                outcome: r.outcome,
+                iterations: r.iterations,
+                path_length: r.path_length,
+                distance_to_goal: r.distance_to_goal,
+                astar_length: r.astar_length,
+                min_clearance: r.min_clearance,
+                turning: r.turning,
+            });
+        }
+    }
+    // Stable: each scene's runs keep their variant order.
+    runs.sort_by_key(|r| r.scene);
+    Ok(Merged::Sweep { cfg, runs })
+}
+
+fn merge_movingai(study: &Study, files: &[(&Path, &ShardFile)]) -> Result<Merged, MergeError> {
+    let Study::Movingai {
+        map,
+        scen,
+        variants,
+        ..
+    } = study
+    else {
+        unreachable!("merge_movingai is called for benchmarks")
+    };
+    let (first_path, _) = files[0];
+    let variants = variants
+        .iter()
+        .map(|v| variant(first_path, v))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut results = Vec::new();
+    for (path, file) in files {
+        let Results::Movingai(records) = &file.results else {
+            return Err(fail(path, "holds sweep results in a benchmark study"));
+        };
+        for r in records {
+            results.push(scenario_result(path, r, &variants)?);
+        }
+    }
+    results.sort_by_key(|r| r.index);
+    let summary = benchmark::summarise(map, scen, &results, &variants);
+    Ok(Merged::Movingai { summary, results })
+}
+
+fn scenario_result(
+    path: &Path,
+    r: &ScenarioRecord,
+    variants: &[Variant],
+) -> Result<ScenarioResult, MergeError> {
+    let runs = r
+        .runs
+        .iter()
+        .map(|run| {
+            Ok(benchmark::Run {
+                variant: variant(path, &run.variant)?,
+                outcome: run.outcome,
+                iterations: run.iterations,
+                path_length: run.path_length,
+                distance_to_goal: run.distance_to_goal,
+                map_clearance: run.map_clearance,
+            })
+        })
+        .collect::<Result<Vec<_>, MergeError>>()?;
+    if runs
+        .iter()
+        .map(|run| run.variant)
+        .ne(variants.iter().copied())
+    {
+        return Err(fail(
+            path,
+            format!(
+                "scenario {}: its runs are not the study's variants",
+                r.index
+            ),
+        ));
+    }
+    Ok(ScenarioResult {
+        index: r.index,
+        scenario: Scenario {
+            bucket: r.bucket,
+            start: r.start,
+            goal: r.goal,
+            optimal_length: r.optimal_length,
+        },
+        astar_length: r.astar_length,
+        runs,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_infinite_clearance_survives_the_file() {
+        let record = SweepRecord {
+            scene: 0,
+            scene_seed: 1,
+            obstacles: 0,
+            variant: "conventional".into(),
+            outcome: Outcome::Reached,
+            iterations: 3,
+            path_length: 0.1 + 0.2,
+            distance_to_goal: 1e-300,
+            astar_length: Some(std::f64::consts::PI),
+            min_clearance: f64::INFINITY,
+            turning: -0.0,
+        };
+        let text = serde_json::to_string(&record).unwrap();
+        let back: SweepRecord = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.min_clearance, f64::INFINITY);
+        assert_eq!(back.path_length.to_bits(), (0.1f64 + 0.2).to_bits());
+        assert_eq!(back.distance_to_goal, 1e-300);
+        assert_eq!(back.astar_length, Some(std::f64::consts::PI));
+    }
+
+    #[test]
+    fn differences_name_their_key() {
+        let a = serde_json::json!({"study": {"seed": 1, "scenes": 4}, "version": "1"});
+        let b = serde_json::json!({"study": {"seed": 2, "scenes": 4}, "version": "1"});
+        assert_eq!(
+            first_difference(&a, &b, "").as_deref(),
+            Some("study.seed is 1 here, 2 in")
+        );
+        assert_eq!(first_difference(&a, &a, ""), None);
+    }
+}
