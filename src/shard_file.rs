@@ -330,7 +330,7 @@ impl ShardFile {
 }
 
 /// The first key (in sorted order, dotted from the top) at which two identities differ, as
-/// `KEY is A here, B in`, for the caller to finish with the other file's name.
+/// `KEY is A here, B there`.
 fn first_difference(here: &Value, there: &Value, key: &str) -> Option<String> {
     match (here, there) {
         (Value::Object(a), Value::Object(b)) => {
@@ -349,7 +349,7 @@ fn first_difference(here: &Value, there: &Value, key: &str) -> Option<String> {
             })
         }
         (a, b) if a == b => None,
-        (a, b) => Some(format!("{key} is {a} here, {b} in")),
+        (a, b) => Some(format!("{key} is {a} here, {b} there")),
     }
 }
 
@@ -424,8 +424,7 @@ pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, Merg
             return Err(fail(
                 path,
                 format!(
-                    "from a different study than {}: {diff} {}",
-                    first_path.display(),
+                    "from a different study than {}: {diff}",
                     first_path.display()
                 ),
             ));
@@ -632,7 +631,7 @@ mod tests {
         let b = serde_json::json!({"study": {"seed": 2, "scenes": 4}, "version": "1"});
         assert_eq!(
             first_difference(&a, &b, "").as_deref(),
-            Some("study.seed is 1 here, 2 in")
+            Some("study.seed is 1 here, 2 there")
         );
         assert_eq!(first_difference(&a, &a, ""), None);
     }

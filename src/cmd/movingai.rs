@@ -40,7 +40,7 @@ pub struct MovingaiArgs {
     /// Run only shard K of N (K from 0; scenario i is shard i mod N's) and write its results to
     /// DIR/shard-K-of-N.json, for `vortex-apf merge` (needs --out-dir). `auto`: the Slurm array
     /// task's shard (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT).
-    #[arg(long, value_name = "K/N|auto", value_parser = super::parse_shard, requires = "out_dir", conflicts_with = "json")]
+    #[arg(long, value_name = "K/N|auto", value_parser = super::parse_shard, conflicts_with = "json")]
     shard: Option<Shard>,
 }
 
@@ -71,6 +71,12 @@ struct Inputs {
 fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<Inputs> {
     if args.limit == Some(0) {
         return Err(UsageError("--limit must be at least 1".into()).into());
+    }
+    if args.shard.is_some() && args.out_dir.is_none() {
+        return Err(UsageError(
+            "--shard needs --out-dir DIR, the folder its shard-K-of-N.json goes to".into(),
+        )
+        .into());
     }
     let map_name = args.map.display().to_string();
     let scen_name = args.scen.display().to_string();

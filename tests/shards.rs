@@ -1,0 +1,296 @@
+//! Sharded studies: `sweep` and `movingai` split N ways with `--shard K/N` (or `auto`, from a
+//! Slurm array task's variables) and put back together by `merge` give byte for byte the files
+//! of the unsharded run; `merge` refuses missing, doubled and foreign shards by name, exit 2,
+//! with nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use assert_cmd::Command;
+
+const STUDY_FILES: [&str; 3] = ["runs.csv", "summary.md", "success.png"];
+
+fn cli() -> Command {
+    let mut cmd = Command::cargo_bin("vortex-apf").unwrap();
+    for var in [
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_COUNT",
+        "SLURM_ARRAY_TASK_MIN",
+    ] {
+        cmd.env_remove(var);
+    }
+    cmd
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-shards-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn arena() -> (PathBuf, PathBuf) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_arena");
+    (dir.join("arena.map"), dir.join("arena.map.scen"))
+}
+
+fn ok(output: Output) -> Output {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+/// A refusal: exit status 2 and one line on stderr holding every one of `words`.
+fn refused(output: Output, words: &[&str]) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("error:"))
+        .unwrap_or_else(|| panic!("no error line in {stderr}"));
+    for word in words {
+        assert!(line.contains(word), "`{word}` not in: {line}");
+    }
+}
+
+fn sweep(extra: &[&str], out: &Path) -> Output {
+    cli()
+        .args([
+            "sweep",
+            "--scenes",
+            "5",
+            "--obstacles",
+            "5,20",
+            "--seed",
+            "3",
+        ])
+        .args(extra)
+        .arg("--out-dir")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+fn movingai(extra: &[&str], out: &Path) -> Output {
+    let (map, scen) = arena();
+    cli()
+        .arg("movingai")
+        .arg(map)
+        .arg(scen)
+        .args(["--limit", "30"])
+        .args(extra)
+        .arg("--out-dir")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+fn merge(shards: &Path, out: &Path) -> Output {
+    cli()
+        .arg("merge")
+        .arg(shards)
+        .arg("--out-dir")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+fn assert_same_files(whole: &Path, merged: &Path) {
+    for name in STUDY_FILES {
+        let a = std::fs::read(whole.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let b = std::fs::read(merged.join(name)).unwrap_or_else(|e| panic!("merged {name}: {e}"));
+        assert!(a == b, "merged {name} differs from the unsharded run's");
+    }
+}
+
+#[test]
+fn a_sweep_in_three_shards_merges_into_the_unsharded_files() {
+    let dir = scratch("sweep");
+    ok(sweep(&[], &dir.join("whole")));
+    for k in 0..3 {
+        ok(sweep(&["--shard", &format!("{k}/3")], &dir.join("shards")));
+    }
+    // Only the shard files: a shard writes no study files of its own.
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("shards"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "shard-0-of-3.json",
+            "shard-1-of-3.json",
+            "shard-2-of-3.json"
+        ]
+    );
+    let out = ok(merge(&dir.join("shards"), &dir.join("merged")));
+    assert!(String::from_utf8_lossy(&out.stdout)
+        .contains("merged 3 shards of a sweep study (10 scenes)"));
+    assert_same_files(&dir.join("whole"), &dir.join("merged"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_benchmark_from_slurm_task_ids_merges_into_the_unsharded_files() {
+    let dir = scratch("movingai");
+    ok(movingai(&[], &dir.join("whole")));
+    // Tasks numbered from 1, run out of order, one of them retried: the retry replaces its file.
+    for id in [4, 2, 1, 3, 2] {
+        let (map, scen) = arena();
+        ok(cli()
+            .arg("movingai")
+            .arg(map)
+            .arg(scen)
+            .args(["--limit", "30", "--shard", "auto", "--out-dir"])
+            .arg(dir.join("shards"))
+            .env("SLURM_ARRAY_TASK_ID", id.to_string())
+            .env("SLURM_ARRAY_TASK_COUNT", "4")
+            .env("SLURM_ARRAY_TASK_MIN", "1")
+            .output()
+            .unwrap());
+    }
+    assert_eq!(std::fs::read_dir(dir.join("shards")).unwrap().count(), 4);
+    ok(merge(&dir.join("shards"), &dir.join("merged")));
+    assert_same_files(&dir.join("whole"), &dir.join("merged"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn merge_refuses_missing_doubled_and_foreign_shards_by_name() {
+    let dir = scratch("refusals");
+    let shards = dir.join("shards");
+    for k in [0, 2] {
+        ok(movingai(&["--shard", &format!("{k}/3")], &shards));
+    }
+    let out = dir.join("out");
+    refused(
+        merge(&shards, &out),
+        &["1 of 3 shards missing: shard-1-of-3.json"],
+    );
+
+    ok(movingai(&["--shard", "1/3"], &shards));
+    let copy = shards.join("shard-2-of-3 (copy).json");
+    std::fs::copy(shards.join("shard-2-of-3.json"), &copy).unwrap();
+    refused(
+        merge(&shards, &out),
+        &["shard 2/3 twice", "shard-2-of-3.json", "(copy)"],
+    );
+    std::fs::remove_file(&copy).unwrap();
+
+    // A shard of the same map with other gains, standing in for shard 1.
+    let other = dir.join("other");
+    ok(movingai(
+        &["--set", "gains.rho0=8", "--shard", "1/3"],
+        &other,
+    ));
+    std::fs::copy(
+        other.join("shard-1-of-3.json"),
+        shards.join("shard-1-of-3.json"),
+    )
+    .unwrap();
+    refused(
+        merge(&shards, &out),
+        &[
+            "shard-1-of-3.json",
+            "from a different study",
+            "study.scene.gains.",
+        ],
+    );
+
+    // A shard of another split of the same study.
+    ok(movingai(&["--shard", "1/2"], &shards));
+    std::fs::remove_file(shards.join("shard-1-of-3.json")).unwrap();
+    refused(
+        merge(&shards, &out),
+        &["shard-1-of-2.json", "shards is 2 here, 3 there"],
+    );
+    std::fs::remove_file(shards.join("shard-1-of-2.json")).unwrap();
+
+    std::fs::write(
+        shards.join("shard-1-of-3.json"),
+        "{\"format\": \"something else\"}",
+    )
+    .unwrap();
+    refused(
+        merge(&shards, &out),
+        &["shard-1-of-3.json", "not a shard file"],
+    );
+    refused(merge(&dir.join("empty"), &out), &["empty", "cannot read"]);
+    assert!(!out.exists(), "a refused merge writes nothing");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn merge_refuses_shards_of_other_seeds_and_versions() {
+    let dir = scratch("seeds");
+    let shards = dir.join("shards");
+    ok(sweep(&["--shard", "0/2"], &shards));
+    let other = dir.join("other");
+    ok(cli()
+        .args([
+            "sweep",
+            "--scenes",
+            "5",
+            "--obstacles",
+            "5,20",
+            "--seed",
+            "4",
+        ])
+        .args(["--shard", "1/2", "--out-dir"])
+        .arg(&other)
+        .output()
+        .unwrap());
+    std::fs::copy(
+        other.join("shard-1-of-2.json"),
+        shards.join("shard-1-of-2.json"),
+    )
+    .unwrap();
+    refused(
+        merge(&shards, &dir.join("out")),
+        &[
+            "shard-1-of-2.json",
+            "study.seed is 4 here, 3 there",
+            "shard-0-of-2.json",
+        ],
+    );
+    // The same shard as written by another version of the program.
+    ok(sweep(&["--shard", "1/2"], &shards));
+    let path = shards.join("shard-0-of-2.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let version = format!("\"version\":\"{}\"", env!("CARGO_PKG_VERSION"));
+    assert!(text.contains(&version));
+    std::fs::write(&path, text.replace(&version, "\"version\":\"0.0.1\"")).unwrap();
+    refused(merge(&shards, &dir.join("out")), &["version is"]);
+    assert!(!dir.join("out").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_shard_values_are_refused_before_any_work() {
+    let dir = scratch("bad-values");
+    let out = dir.join("out");
+    refused(sweep(&["--shard", "3/3"], &out), &["--shard", "3/3"]);
+    refused(sweep(&["--shard", "two"], &out), &["--shard", "K/N"]);
+    refused(
+        sweep(&["--shard", "auto"], &out),
+        &["--shard", "SLURM_ARRAY_TASK_ID is not set"],
+    );
+    let (map, scen) = arena();
+    refused(
+        cli()
+            .arg("movingai")
+            .arg(&map)
+            .arg(&scen)
+            .args(["--shard", "0/2"])
+            .output()
+            .unwrap(),
+        &["--shard needs --out-dir"],
+    );
+    refused(movingai(&["--shard", "0/2", "--json"], &out), &["--json"]);
+    assert!(!out.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(&dir);
+}
