@@ -203,6 +203,22 @@ enum Results {
     Movingai(Vec<ScenarioRecord>),
 }
 
+impl Results {
+    fn sweep(&self) -> Option<&Vec<SweepRecord>> {
+        match self {
+            Results::Sweep(runs) => Some(runs),
+            Results::Movingai(_) => None,
+        }
+    }
+
+    fn movingai(&self) -> Option<&Vec<ScenarioRecord>> {
+        match self {
+            Results::Movingai(scenarios) => Some(scenarios),
+            Results::Sweep(_) => None,
+        }
+    }
+}
+
 /// One shard's file: the study, which shard, and its runs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ShardFile {
@@ -415,6 +431,50 @@ impl Merged {
 /// Checks that `shards` (as [`read_shards`] gives them, for the folder `dir`) are every shard of
 /// one study, once each, and merges them.
 pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
+    check_complete(dir, shards)?;
+    let (first_path, first) = &shards[0];
+    let variant_of = |name: &String| variant(first_path, name);
+    match &first.study {
+        Study::Sweep {
+            scenes,
+            seed,
+            obstacles,
+            aligned,
+            shapes,
+        } => {
+            let cfg = SweepConfig {
+                scenes: *scenes,
+                seed: *seed,
+                obstacle_counts: obstacles.clone(),
+                aligned: *aligned,
+                shapes: shapes
+                    .iter()
+                    .map(|s| {
+                        ShapeKind::parse(s)
+                            .ok_or_else(|| fail(first_path, format!("unknown shape `{s}`")))
+                    })
+                    .collect::<Result<_, _>>()?,
+            };
+            merge_sweep(cfg, shards)
+        }
+        Study::Movingai {
+            map,
+            scen,
+            variants,
+            ..
+        } => {
+            let variants = variants
+                .iter()
+                .map(variant_of)
+                .collect::<Result<Vec<_>, _>>()?;
+            merge_movingai(map, scen, &variants, shards)
+        }
+    }
+}
+
+/// Every shard of one study is here, once: the same identity as the first file, no shard twice,
+/// each holding its own items, none missing.
+fn check_complete(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<(), MergeError> {
     let (first_path, first) = shards
         .first()
         .ok_or_else(|| fail(dir, "no shard files in this folder"))?;
@@ -462,94 +522,72 @@ pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, Merg
             ),
         ));
     }
-    let files: Vec<(&Path, &ShardFile)> = shards.iter().map(|(p, f)| (p.as_path(), f)).collect();
-    match &first.study {
-        Study::Sweep { .. } => merge_sweep(&first.study, &files),
-        Study::Movingai { .. } => merge_movingai(&first.study, &files),
-    }
+    Ok(())
 }
 
 fn variant(path: &Path, name: &str) -> Result<Variant, MergeError> {
     benchmark::parse_variant(name).ok_or_else(|| fail(path, format!("unknown variant `{name}`")))
 }
 
-fn merge_sweep(study: &Study, files: &[(&Path, &ShardFile)]) -> Result<Merged, MergeError> {
-    let Study::Sweep {
-        scenes,
-        seed,
-        obstacles,
-        aligned,
-        shapes,
-    } = study
-    else {
-        unreachable!("merge_sweep is called for sweeps")
-    };
-    let (first_path, _) = files[0];
-    let shapes = shapes
-        .iter()
-        .map(|s| {
-            ShapeKind::parse(s).ok_or_else(|| fail(first_path, format!("unknown shape `{s}`")))
-        })
-        .collect::<Result<_, _>>()?;
-    let cfg = SweepConfig {
-        scenes: *scenes,
-        seed: *seed,
-        obstacle_counts: obstacles.clone(),
-        aligned: *aligned,
-        shapes,
-    };
-    let mut runs = Vec::new();
-    for (path, file) in files {
-        let Results::Sweep(records) = &file.results else {
-            return Err(fail(path, "holds benchmark results in a sweep study"));
-        };
-        for r in records {
-            runs.push(sweep::Run {
-                scene: r.scene,
-                scene_seed: r.scene_seed,
-                obstacles: r.obstacles,
-                variant: variant(path, &r.variant)?,
-                outcome: r.outcome,
-                iterations: r.iterations,
-                path_length: r.path_length,
-                distance_to_goal: r.distance_to_goal,
-                astar_length: r.astar_length,
-                min_clearance: r.min_clearance,
-                turning: r.turning,
-            });
-        }
+/// Every shard's records of one kind (`pick` finds them), each with its file; a shard holding
+/// the other kind is refused as `wrong`.
+fn records<'a, T>(
+    shards: &'a [(PathBuf, ShardFile)],
+    pick: fn(&Results) -> Option<&Vec<T>>,
+    wrong: &str,
+) -> Result<Vec<(&'a Path, &'a T)>, MergeError> {
+    let mut all = Vec::new();
+    for (path, file) in shards {
+        let records = pick(&file.results).ok_or_else(|| fail(path, wrong))?;
+        all.extend(records.iter().map(|r| (path.as_path(), r)));
     }
+    Ok(all)
+}
+
+fn merge_sweep(cfg: SweepConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
+    let mut runs = records(
+        shards,
+        Results::sweep,
+        "holds benchmark results in a sweep study",
+    )?
+    .into_iter()
+    .map(|(path, r)| {
+        Ok(sweep::Run {
+            scene: r.scene,
+            scene_seed: r.scene_seed,
+            obstacles: r.obstacles,
+            variant: variant(path, &r.variant)?,
+            outcome: r.outcome,
+            iterations: r.iterations,
+            path_length: r.path_length,
+            distance_to_goal: r.distance_to_goal,
+            astar_length: r.astar_length,
+            min_clearance: r.min_clearance,
+            turning: r.turning,
+        })
+    })
+    .collect::<Result<Vec<_>, MergeError>>()?;
     // Stable: each scene's runs keep their variant order.
     runs.sort_by_key(|r| r.scene);
     Ok(Merged::Sweep { cfg, runs })
 }
 
-fn merge_movingai(study: &Study, files: &[(&Path, &ShardFile)]) -> Result<Merged, MergeError> {
-    let Study::Movingai {
-        map,
-        scen,
-        variants,
-        ..
-    } = study
-    else {
-        unreachable!("merge_movingai is called for benchmarks")
-    };
-    let (first_path, _) = files[0];
-    let variants = variants
-        .iter()
-        .map(|v| variant(first_path, v))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut results = Vec::new();
-    for (path, file) in files {
-        let Results::Movingai(records) = &file.results else {
-            return Err(fail(path, "holds sweep results in a benchmark study"));
-        };
-        for r in records {
-            results.push(scenario_result(path, r, &variants)?);
-        }
-    }
+fn merge_movingai(
+    map: &str,
+    scen: &str,
+    variants: &[Variant],
+    shards: &[(PathBuf, ShardFile)],
+) -> Result<Merged, MergeError> {
+    let mut results = records(
+        shards,
+        Results::movingai,
+        "holds sweep results in a benchmark study",
+    )?
+    .into_iter()
+    .map(|(path, r)| scenario_result(path, r, variants))
+    .collect::<Result<Vec<_>, _>>()?;
     results.sort_by_key(|r| r.index);
-    let summary = benchmark::summarise(map, scen, &results, &variants);
+    let summary = benchmark::summarise(map, scen, &results, variants);
     Ok(Merged::Movingai { summary, results })
 }
 

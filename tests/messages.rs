@@ -65,7 +65,8 @@ fn check(case: &Case) -> Option<String> {
     cmd.args(&case.args)
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
-        .env_remove("WGPU_ADAPTER_NAME");
+        .env_remove("WGPU_ADAPTER_NAME")
+        .env_remove("SLURM_ARRAY_TASK_ID");
     for (key, value) in &case.env {
         cmd.env(key, value);
     }
@@ -215,6 +216,20 @@ fn bad_sizes_options_and_outputs_are_one_line_and_exit_2() {
         vec!["sweep", "--scenes", "2", "--out-dir", under],
         vec!["figures", "--out-dir", under],
         vec!["movingai", &map, &scen, "--limit", "1", "--out-dir", under],
+        // Shards: a shard with nowhere to go, a folder with no shards (this one), or none at all.
+        vec!["movingai", &map, &scen, "--shard", "0/2"],
+        vec![
+            "merge",
+            dir.to_str().unwrap(),
+            "--out-dir",
+            &in_dir("merged"),
+        ],
+        vec![
+            "merge",
+            missing.to_str().unwrap(),
+            "--out-dir",
+            &in_dir("merged"),
+        ],
         // No display for the window.
         vec!["view"],
     ] {
@@ -223,6 +238,8 @@ fn bad_sizes_options_and_outputs_are_one_line_and_exit_2() {
     for args in [
         vec!["bench", "--case", "nope"],
         vec!["sweep", "--shapes", "nope"],
+        vec!["sweep", "--shard", "2/2", "--out-dir", &in_dir("shards")],
+        vec!["sweep", "--shard", "auto", "--out-dir", &in_dir("shards")],
         vec!["export", "--format", "xls", "--out", &npz],
         vec!["--backend", "tpu", "plan"],
     ] {

@@ -56,17 +56,12 @@ fn refused(output: Output, words: &[&str]) {
     }
 }
 
+/// A small sweep of seed 3, or of `--seed` in `extra`.
 fn sweep(extra: &[&str], out: &Path) -> Output {
+    let seed = extra.iter().any(|a| *a == "--seed");
     cli()
-        .args([
-            "sweep",
-            "--scenes",
-            "5",
-            "--obstacles",
-            "5,20",
-            "--seed",
-            "3",
-        ])
+        .args(["sweep", "--scenes", "5", "--obstacles", "5,20"])
+        .args(if seed { &[][..] } else { &["--seed", "3"][..] })
         .args(extra)
         .arg("--out-dir")
         .arg(out)
@@ -230,20 +225,7 @@ fn merge_refuses_shards_of_other_seeds_and_versions() {
     let shards = dir.join("shards");
     ok(sweep(&["--shard", "0/2"], &shards));
     let other = dir.join("other");
-    ok(cli()
-        .args([
-            "sweep",
-            "--scenes",
-            "5",
-            "--obstacles",
-            "5,20",
-            "--seed",
-            "4",
-        ])
-        .args(["--shard", "1/2", "--out-dir"])
-        .arg(&other)
-        .output()
-        .unwrap());
+    ok(sweep(&["--seed", "4", "--shard", "1/2"], &other));
     std::fs::copy(
         other.join("shard-1-of-2.json"),
         shards.join("shard-1-of-2.json"),
