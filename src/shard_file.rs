@@ -152,12 +152,9 @@ mod float {
     }
 }
 
-/// A sweep's run of one scene with one variant.
+/// What every run records, in a sweep and in a benchmark alike.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct SweepRecord {
-    scene: usize,
-    scene_seed: u64,
-    obstacles: usize,
+struct PlanRecord {
     variant: String,
     outcome: Outcome,
     iterations: usize,
@@ -165,6 +162,28 @@ struct SweepRecord {
     path_length: f64,
     #[serde(with = "float")]
     distance_to_goal: f64,
+}
+
+impl PlanRecord {
+    fn new(variant: Variant, outcome: Outcome, iterations: usize, path: (f64, f64)) -> Self {
+        PlanRecord {
+            variant: variant.label(),
+            outcome,
+            iterations,
+            path_length: path.0,
+            distance_to_goal: path.1,
+        }
+    }
+}
+
+/// A sweep's run of one scene with one variant.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct SweepRecord {
+    scene: usize,
+    scene_seed: u64,
+    obstacles: usize,
+    #[serde(flatten)]
+    plan: PlanRecord,
     astar_length: Option<f64>,
     #[serde(with = "float")]
     min_clearance: f64,
@@ -186,13 +205,8 @@ struct ScenarioRecord {
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct BenchmarkRecord {
-    variant: String,
-    outcome: Outcome,
-    iterations: usize,
-    #[serde(with = "float")]
-    path_length: f64,
-    #[serde(with = "float")]
-    distance_to_goal: f64,
+    #[serde(flatten)]
+    plan: PlanRecord,
     map_clearance: Option<f64>,
 }
 
@@ -239,11 +253,12 @@ impl ShardFile {
                 scene: r.scene,
                 scene_seed: r.scene_seed,
                 obstacles: r.obstacles,
-                variant: r.variant.label(),
-                outcome: r.outcome,
-                iterations: r.iterations,
-                path_length: r.path_length,
-                distance_to_goal: r.distance_to_goal,
+                plan: PlanRecord::new(
+                    r.variant,
+                    r.outcome,
+                    r.iterations,
+                    (r.path_length, r.distance_to_goal),
+                ),
                 astar_length: r.astar_length,
                 min_clearance: r.min_clearance,
                 turning: r.turning,
@@ -268,11 +283,12 @@ impl ShardFile {
                     .runs
                     .iter()
                     .map(|run| BenchmarkRecord {
-                        variant: run.variant.label(),
-                        outcome: run.outcome,
-                        iterations: run.iterations,
-                        path_length: run.path_length,
-                        distance_to_goal: run.distance_to_goal,
+                        plan: PlanRecord::new(
+                            run.variant,
+                            run.outcome,
+                            run.iterations,
+                            (run.path_length, run.distance_to_goal),
+                        ),
                         map_clearance: run.map_clearance,
                     })
                     .collect(),
@@ -556,11 +572,11 @@ fn merge_sweep(cfg: SweepConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merg
             scene: r.scene,
             scene_seed: r.scene_seed,
             obstacles: r.obstacles,
-            variant: variant(path, &r.variant)?,
-            outcome: r.outcome,
-            iterations: r.iterations,
-            path_length: r.path_length,
-            distance_to_goal: r.distance_to_goal,
+            variant: variant(path, &r.plan.variant)?,
+            outcome: r.plan.outcome,
+            iterations: r.plan.iterations,
+            path_length: r.plan.path_length,
+            distance_to_goal: r.plan.distance_to_goal,
             astar_length: r.astar_length,
             min_clearance: r.min_clearance,
             turning: r.turning,
@@ -601,11 +617,11 @@ fn scenario_result(
         .iter()
         .map(|run| {
             Ok(benchmark::Run {
-                variant: variant(path, &run.variant)?,
-                outcome: run.outcome,
-                iterations: run.iterations,
-                path_length: run.path_length,
-                distance_to_goal: run.distance_to_goal,
+                variant: variant(path, &run.plan.variant)?,
+                outcome: run.plan.outcome,
+                iterations: run.plan.iterations,
+                path_length: run.plan.path_length,
+                distance_to_goal: run.plan.distance_to_goal,
                 map_clearance: run.map_clearance,
             })
         })
@@ -646,11 +662,7 @@ mod tests {
             scene: 0,
             scene_seed: 1,
             obstacles: 0,
-            variant: "conventional".into(),
-            outcome: Outcome::Reached,
-            iterations: 3,
-            path_length: 0.1 + 0.2,
-            distance_to_goal: 1e-300,
+            plan: PlanRecord::new(Variant::ALL[0], Outcome::Reached, 3, (0.1 + 0.2, 1e-300)),
             astar_length: Some(std::f64::consts::PI),
             min_clearance: f64::INFINITY,
             turning: -0.0,
@@ -658,8 +670,8 @@ mod tests {
         let text = serde_json::to_string(&record).unwrap();
         let back: SweepRecord = serde_json::from_str(&text).unwrap();
         assert_eq!(back.min_clearance, f64::INFINITY);
-        assert_eq!(back.path_length.to_bits(), (0.1f64 + 0.2).to_bits());
-        assert_eq!(back.distance_to_goal, 1e-300);
+        assert_eq!(back.plan.path_length.to_bits(), (0.1f64 + 0.2).to_bits());
+        assert_eq!(back.plan.distance_to_goal, 1e-300);
         assert_eq!(back.astar_length, Some(std::f64::consts::PI));
     }
 

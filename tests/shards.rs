@@ -58,7 +58,7 @@ fn refused(output: Output, words: &[&str]) {
 
 /// A small sweep of seed 3, or of `--seed` in `extra`.
 fn sweep(extra: &[&str], out: &Path) -> Output {
-    let seed = extra.iter().any(|a| *a == "--seed");
+    let seed = extra.contains(&"--seed");
     cli()
         .args(["sweep", "--scenes", "5", "--obstacles", "5,20"])
         .args(if seed { &[][..] } else { &["--seed", "3"][..] })

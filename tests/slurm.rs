@@ -228,8 +228,8 @@ fn short_hostname() -> String {
     text(&out.stdout).trim().to_string()
 }
 
-/// One node (this machine) in one partition, everything Slurm keeps under `dir`, and the
-/// munge socket of this test.
+/// One node (this machine, by its short name, reached at 127.0.0.1 so no name lookup is needed)
+/// in one partition, everything Slurm keeps under `dir`, and the munge socket of this test.
 fn slurm_conf(dir: &Path, munge_socket: &Path) -> String {
     let host = short_hostname();
     let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -242,14 +242,14 @@ fn slurm_conf(dir: &Path, munge_socket: &Path) -> String {
     let memory_mib = (total_kib / 1024).saturating_sub(1024).max(256);
     let d = dir.display();
     format!(
-        "ClusterName=vortextest\nSlurmctldHost={host}\nSlurmctldPort={}\nSlurmdPort={}\n\
+        "ClusterName=vortextest\nSlurmctldHost={host}(127.0.0.1)\nSlurmctldPort={}\nSlurmdPort={}\n\
          AuthType=auth/munge\nAuthInfo=socket={}\nCredType=cred/munge\nMpiDefault=none\n\
          ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\nSlurmUser=root\n\
          SlurmdUser=root\nStateSaveLocation={d}/state\nSlurmdSpoolDir={d}/spool\n\
          SlurmctldPidFile={d}/slurmctld.pid\nSlurmdPidFile={d}/slurmd.pid\n\
          SlurmctldLogFile={d}/slurmctld.log\nSlurmdLogFile={d}/slurmd.log\n\
          SelectType=select/cons_tres\nSelectTypeParameters=CR_Core\nReturnToService=2\n\
-         NodeName={host} CPUs={cpus} RealMemory={memory_mib} State=UNKNOWN\n\
+         NodeName={host} NodeAddr=127.0.0.1 CPUs={cpus} RealMemory={memory_mib} State=UNKNOWN\n\
          PartitionName=main Nodes={host} Default=YES MaxTime=INFINITE State=UP\n",
         free_port(),
         free_port(),

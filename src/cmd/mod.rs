@@ -47,6 +47,7 @@ use vortex_apf::output::write_atomic;
 use vortex_apf::render_settings;
 use vortex_apf::scene::{self, Scene};
 use vortex_apf::shard::Shard;
+use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::StudyFiles;
 
 #[derive(Args)]
@@ -107,5 +108,24 @@ pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
         Ok(image) => vortex_apf::render::write_png_atomic(&image, &dir.join("success.png"))?,
         Err(e) => eprintln!("warning: success.png not drawn: {e}"),
     }
+    Ok(())
+}
+
+/// Writes shard `shard`'s file into `dir` and says what it ran: `done` of the study's `total`
+/// items (scenes, scenarios), with `variants` planner variants each, in `seconds`.
+pub fn write_shard(
+    dir: &Path,
+    shard: Shard,
+    file: &ShardFile,
+    (done, total, items): (usize, usize, &str),
+    variants: usize,
+    seconds: f64,
+) -> Result<()> {
+    let path = dir.join(shard.file_name());
+    write_atomic(&path, file.to_json().as_bytes())?;
+    outln!(
+        "shard {shard}: {done} of {total} {items} x {variants} variants in {seconds:.1} s; wrote {}",
+        path.display()
+    )?;
     Ok(())
 }

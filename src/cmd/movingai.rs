@@ -8,7 +8,7 @@ use clap::Args;
 use vortex_apf::benchmark::{self, Summary};
 use vortex_apf::map::movingai::{parse_map, parse_scen, Scenario};
 use vortex_apf::map::MapError;
-use vortex_apf::output::{prepare_output_dir, write_atomic};
+use vortex_apf::output::prepare_output_dir;
 use vortex_apf::scene::Scene;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::{ShardFile, Study};
@@ -150,20 +150,9 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
             &variants,
             &inputs.scene,
         );
-        let path = dir.join(shard.file_name());
-        write_atomic(
-            &path,
-            ShardFile::movingai(study, shard, &results)
-                .to_json()
-                .as_bytes(),
-        )?;
-        return outln!(
-            "shard {shard}: {count} of {} scenarios x {} variants in {seconds:.1} s; wrote {}",
-            inputs.scenarios.len(),
-            variants.len(),
-            path.display()
-        )
-        .map_err(Into::into);
+        let file = ShardFile::movingai(study, shard, &results);
+        let items = (count, inputs.scenarios.len(), "scenarios");
+        return super::write_shard(dir, shard, &file, items, variants.len(), seconds);
     }
     let summary = benchmark::summarise(&map, &scen, &results, &variants);
     if let Some(dir) = &args.out_dir {

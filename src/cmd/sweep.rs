@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::output::{prepare_output_dir, write_atomic};
+use vortex_apf::output::prepare_output_dir;
 use vortex_apf::random_scene::ShapeKind;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
@@ -76,18 +76,16 @@ pub fn run(args: SweepArgs) -> Result<()> {
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     if args.shard.is_some() {
-        let path = args.out_dir.join(shard.file_name());
-        write_atomic(
-            &path,
-            ShardFile::sweep(&cfg, shard, &runs).to_json().as_bytes(),
-        )?;
-        outln!(
-            "shard {shard}: {total} of {} scenes x {} variants in {seconds:.1} s; wrote {}",
-            sweep::scene_count(&cfg),
+        let file = ShardFile::sweep(&cfg, shard, &runs);
+        let items = (total as usize, sweep::scene_count(&cfg), "scenes");
+        return super::write_shard(
+            &args.out_dir,
+            shard,
+            &file,
+            items,
             sweep::Variant::ALL.len(),
-            path.display()
-        )?;
-        return Ok(());
+            seconds,
+        );
     }
     super::write_study(&args.out_dir, &sweep::study_files(&cfg, &runs))?;
     outln!(
