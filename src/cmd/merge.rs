@@ -27,14 +27,17 @@ pub fn run(args: MergeArgs) -> Result<()> {
     prepare_output_dir(&args.out_dir)?;
     super::write_study(&args.out_dir, &merged.files())?;
     let (command, items) = merged.describe();
+    let what = if command == "sweep" {
+        "scenes"
+    } else {
+        "scenarios"
+    };
+    let parts = match shards.len() {
+        1 => "the one shard".to_string(),
+        n => format!("{n} shards"),
+    };
     outln!(
-        "merged {} shards of a {command} study ({items} {}) in {:.1} s; wrote {}",
-        shards.len(),
-        if command == "sweep" {
-            "scenes"
-        } else {
-            "scenarios"
-        },
+        "merged {parts} of a {command} study ({items} {what}) in {:.1} s; wrote {}",
         started.elapsed().as_secs_f64(),
         args.out_dir.display()
     )?;
