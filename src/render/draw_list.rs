@@ -4,6 +4,7 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::layout::Rect;
+use super::lic::LicLayer;
 use super::style::{Colormap, Rgba};
 use super::text::TextItem;
 
@@ -154,7 +155,8 @@ impl HeatQuad {
     }
 }
 
-/// Everything one frame draws, back to front: background, heatmap quads, shapes, text.
+/// Everything one frame draws, back to front: background, heatmap quads, the LIC texture,
+/// shapes, text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrawList {
     pub width: u32,
@@ -162,6 +164,7 @@ pub struct DrawList {
     pub background: Rgba,
     pub heatmap: Option<HeatmapLayer>,
     pub heat_quads: Vec<HeatQuad>,
+    pub lic: Option<LicLayer>,
     pub shapes: Vec<ShapeInstance>,
     pub texts: Vec<TextItem>,
     /// Where a field figure's plot sits, so a viewer can map pointer pixels back to the world.
@@ -176,6 +179,7 @@ impl DrawList {
             background: [1.0; 4],
             heatmap: None,
             heat_quads: Vec::new(),
+            lic: None,
             shapes: Vec::new(),
             texts: Vec::new(),
             plot: None,

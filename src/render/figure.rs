@@ -11,7 +11,8 @@ use super::flow;
 use super::layout::{
     linear_ticks, nice_step, scale_ticks, Frame, Metrics, PlotLayout, Rect, Tick, WorldToPixel,
 };
-use super::style::{rgb8, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style};
+use super::lic::LicLayer;
+use super::style::{default_lic_length, rgb8, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style};
 use super::text::{Fonts, HAlign, TextItem, VAlign};
 use super::RenderError;
 use crate::geometry::{influence_outline, signed_distance};
@@ -217,6 +218,9 @@ pub fn field_draw_list_in_range(
     let mut list = DrawList::new(width, height);
     list.plot = Some(plot);
     draw_field_colors(&mut list, fig, style, range, &frame);
+    if layers.contains(Layer::Lic) {
+        list.lic = Some(lic_layer(fig, style, &frame));
+    }
     if let (Some(cells), true) = (&fig.cells, layers.contains(Layer::Map)) {
         draw_cells(&mut list, cells, &frame.to_px);
     }
@@ -416,6 +420,17 @@ fn contour_style(style: &Style, range: &ColorRange, frame: &FieldFrame) -> Optio
             width: frame.m.line,
             color: [ink[0], ink[1], ink[2], 0.45],
         })
+}
+
+/// The LIC texture of the force over the plot: tinting the potential's colours where they show
+/// (not a raster's), grey alone otherwise.
+fn lic_layer(fig: &FieldFigure, style: &Style, frame: &FieldFrame) -> LicLayer {
+    let bounds = fig.grid.spec.bounds;
+    let length = style
+        .lic_length
+        .unwrap_or_else(|| default_lic_length(bounds.size()));
+    let tint = frame.shows_colors && fig.raster.is_none();
+    LicLayer::new(fig.grid, fig.goal, frame.to_px, length, tint)
 }
 
 /// The force's direction, as streamlines and as arrows where those layers show, both spaced

@@ -36,6 +36,8 @@ pub mod flow;
 mod heatmap_pass;
 mod instances;
 pub mod layout;
+pub mod lic;
+mod lic_pass;
 pub mod offscreen;
 pub mod panels;
 pub mod png;

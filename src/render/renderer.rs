@@ -1,4 +1,4 @@
-//! The figure renderer: three pipelines (heatmap, shapes, text) drawing a [`DrawList`] into any
+//! The figure renderer: four pipelines (heatmap, LIC, shapes, text) drawing a [`DrawList`] into any
 //! colour target — an offscreen texture ([`super::offscreen`]) or, for a viewer, a window's
 //! surface texture. Pipelines are made once per target format; each frame is uploaded with
 //! [`FigureRenderer::prepare`] and drawn, a tile at a time, with [`FigureRenderer::draw`].
@@ -8,6 +8,7 @@ use bytemuck::{Pod, Zeroable};
 use super::draw_list::{DrawList, HeatQuad, HeatmapLayer};
 use super::heatmap_pass::{HeatmapFrame, HeatmapPass};
 use super::instances::device_chunk_bytes;
+use super::lic_pass::{LicFrame, LicPass};
 use super::shape_pass::{ShapeFrame, ShapePass};
 use super::text_pass::{TextFrame, TextPass};
 use super::RenderError;
@@ -33,6 +34,7 @@ pub struct FigureRenderer {
     viewport_buffer: wgpu::Buffer,
     viewport_group: wgpu::BindGroup,
     heatmap: HeatmapPass,
+    lic: LicPass,
     shapes: ShapePass,
     text: TextPass,
 }
@@ -43,6 +45,7 @@ pub struct PreparedFrame {
     pub height: u32,
     background: wgpu::Color,
     heatmap: Option<HeatmapFrame>,
+    lic: Option<LicFrame>,
     shapes: Option<ShapeFrame>,
     text: Option<TextFrame>,
 }
@@ -73,6 +76,7 @@ impl FigureRenderer {
             format,
             chunk_bytes: device_chunk_bytes(device),
             heatmap: HeatmapPass::new(device, &viewport_layout, format),
+            lic: LicPass::new(device, &viewport_layout, format),
             shapes: ShapePass::new(device, &viewport_layout, format),
             text: TextPass::new(device, &viewport_layout, format),
             viewport_buffer,
@@ -87,7 +91,8 @@ impl FigureRenderer {
         self
     }
 
-    /// Uploads a frame: the heatmap's values and colormap, the shapes, and the glyph atlas.
+    /// Uploads a frame: the heatmap's values and colormap, the LIC layer's directions, the
+    /// shapes, and the glyph atlas.
     pub fn prepare(
         &self,
         device: &wgpu::Device,
@@ -127,6 +132,10 @@ impl FigureRenderer {
             height: list.height,
             background,
             heatmap,
+            lic: match &list.lic {
+                Some(layer) => Some(self.lic.prepare(device, queue, layer, self.chunk_bytes)?),
+                None => None,
+            },
             shapes: self.shapes.prepare(device, &list.shapes, self.chunk_bytes),
             text: self
                 .text
@@ -221,6 +230,9 @@ impl FigureRenderer {
         if let Some(h) = &frame.heatmap {
             self.heatmap.draw(&mut pass, h);
         }
+        if let Some(l) = &frame.lic {
+            self.lic.draw(&mut pass, l);
+        }
         if let Some(s) = &frame.shapes {
             self.shapes.draw(&mut pass, s);
         }
@@ -312,6 +324,31 @@ pub(super) fn quad_pipelines(
     format: wgpu::TextureFormat,
     fragment_entries: &[&str],
 ) -> Vec<wgpu::RenderPipeline> {
+    let premultiplied: Vec<(&str, wgpu::BlendState)> = fragment_entries
+        .iter()
+        .map(|&e| (e, wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING))
+        .collect();
+    blended_quad_pipelines(
+        device,
+        label,
+        shader_body,
+        layouts,
+        instance,
+        format,
+        &premultiplied,
+    )
+}
+
+/// [`quad_pipelines`] with a blend of each entry point's own.
+pub(super) fn blended_quad_pipelines(
+    device: &wgpu::Device,
+    label: &str,
+    shader_body: &str,
+    layouts: &[Option<&wgpu::BindGroupLayout>],
+    instance: wgpu::VertexBufferLayout,
+    format: wgpu::TextureFormat,
+    fragment_entries: &[(&str, wgpu::BlendState)],
+) -> Vec<wgpu::RenderPipeline> {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
         source: wgpu::ShaderSource::Wgsl(compose(shader_body).into()),
@@ -324,7 +361,7 @@ pub(super) fn quad_pipelines(
     let buffers = [Some(instance)];
     fragment_entries
         .iter()
-        .map(|&entry| {
+        .map(|&(entry, blend)| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -343,7 +380,7 @@ pub(super) fn quad_pipelines(
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        blend: Some(blend),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),

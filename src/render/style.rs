@@ -221,10 +221,13 @@ pub enum Layer {
     Legend,
     /// Categorical cells over the plot (a map's occupancy), under the flow and the paths.
     Map,
+    /// Line integral convolution: noise streaked along the force's direction, tinting the
+    /// heatmap's colours (or in grey without them).
+    Lic,
 }
 
 impl Layer {
-    pub const ALL: [Layer; 13] = [
+    pub const ALL: [Layer; 14] = [
         Layer::Heatmap,
         Layer::Contours,
         Layer::Arrows,
@@ -238,6 +241,7 @@ impl Layer {
         Layer::Title,
         Layer::Legend,
         Layer::Map,
+        Layer::Lic,
     ];
 
     pub fn name(self) -> &'static str {
@@ -255,6 +259,7 @@ impl Layer {
             Layer::Title => "title",
             Layer::Legend => "legend",
             Layer::Map => "map",
+            Layer::Lic => "lic",
         }
     }
 
@@ -321,9 +326,12 @@ impl Layers {
 }
 
 impl Default for Layers {
-    /// Everything except streamlines: arrows already show the force's direction.
+    /// Everything except streamlines and the LIC texture: arrows already show the force's
+    /// direction.
     fn default() -> Layers {
-        Layers::all().without(Layer::Streamlines)
+        Layers::all()
+            .without(Layer::Streamlines)
+            .without(Layer::Lic)
     }
 }
 
@@ -384,6 +392,15 @@ pub struct Style {
     pub contour_levels: u32,
     /// Arrows along the plot's longer side.
     pub arrow_count: u32,
+    /// Length of the LIC layer's streaks in world units; `None` for a length from the bounds
+    /// ([`default_lic_length`]).
+    pub lic_length: Option<f64>,
+}
+
+/// The LIC streak length when none is asked for: a twelfth of the bounds' longer side, long
+/// enough to show the flow's direction and short enough to follow its turns.
+pub fn default_lic_length(bounds_size: glam::DVec2) -> f64 {
+    bounds_size.max_element() / 12.0
 }
 
 impl Default for Style {
@@ -395,6 +412,7 @@ impl Default for Style {
             limits: Limits::default(),
             contour_levels: 10,
             arrow_count: 20,
+            lic_length: None,
         }
     }
 }
