@@ -82,6 +82,11 @@ fn comparison() {
 }
 
 #[test]
+fn flow() {
+    snapshot("flow");
+}
+
+#[test]
 fn basins() {
     snapshot("basins");
 }

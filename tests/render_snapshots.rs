@@ -216,3 +216,57 @@ fn drawing_instances_in_small_chunks_changes_nothing() {
         draw(FigureRenderer::new(&ctx.device, offscreen::FORMAT).with_chunk_bytes(chunk as u64));
     assert!(whole == chunked, "drawing in chunks changed the figure");
 }
+
+/// The LIC layer over the heatmap (tinting its colours) and alone in grey, with the paths on
+/// top: the noise comes from a fixed seed, so both drivers draw the references.
+#[test]
+fn lic_tinted_and_grey() {
+    let scene = Scene::default_scene();
+    let grid = grid_of(&scene, 160, 160);
+    let fig = figure_of(&scene, &grid, &[FieldMode::Vortex]);
+    let tinted = Style {
+        layers: Layers::default()
+            .with(Layer::Lic)
+            .without(Layer::Arrows)
+            .without(Layer::Contours),
+        ..Style::default()
+    };
+    let image = render_field(&gpu(), &fig, &tinted, 400, 300).unwrap();
+    check_snapshot("field_lic_tinted", &image);
+    let grey = Style {
+        layers: Layers::parse("lic,obstacles,endpoints,paths,axes,title").unwrap(),
+        lic_length: Some(60.0),
+        ..Style::default()
+    };
+    let image = render_field(&gpu(), &fig, &grey, 400, 300).unwrap();
+    check_snapshot("field_lic_grey", &image);
+}
+
+/// The LIC texture is a function of the figure pixel, not of the tile drawing it: small tiles
+/// give the figure drawn at once, and a longer streak gives a different picture.
+#[test]
+fn lic_tiles_match_the_whole_figure_and_the_length_matters() {
+    let scene = Scene::default_scene();
+    let grid = grid_of(&scene, 96, 96);
+    let fig = figure_of(&scene, &grid, &[]);
+    let style = |length| Style {
+        layers: Layers::parse("lic").unwrap(),
+        lic_length: Some(length),
+        ..Style::default()
+    };
+    let list = vortex_apf::render::field_draw_list(&fig, &style(30.0), 300, 200).unwrap();
+    let ctx = gpu();
+    let whole = render_draw_list_tiled(&ctx, &list, 4096).unwrap();
+    let tiled = render_draw_list_tiled(&ctx, &list, 64).unwrap();
+    let c = compare_images(&whole, &tiled).unwrap();
+    assert!(
+        c.mean < 1e-3 && c.visible_fraction < 1e-3,
+        "LIC tiles differ: mean {} visible {}",
+        c.mean,
+        c.visible_fraction
+    );
+    let longer = vortex_apf::render::field_draw_list(&fig, &style(120.0), 300, 200).unwrap();
+    let longer = render_draw_list_tiled(&ctx, &longer, 4096).unwrap();
+    let c = compare_images(&whole, &longer).unwrap();
+    assert!(c.visible_fraction > 0.2, "{}", c.visible_fraction);
+}

@@ -15,7 +15,7 @@ use vortex_apf::render::{check_size, Scale};
 use vortex_apf::report;
 
 use super::size::{parse_size, Unit};
-use super::{load_scene, GlobalArgs, UsageError};
+use super::{check_lic_length, load_scene, GlobalArgs, UsageError};
 
 #[derive(Debug, Clone, Args)]
 pub struct FiguresArgs {
@@ -56,6 +56,10 @@ pub struct FiguresArgs {
     /// Draw only these figures: names such as `fig4` or `comparison`, comma-separated.
     #[arg(long, value_name = "LIST")]
     pub only: Option<String>,
+    /// The `flow` figure's LIC streak length in world units (default: a twelfth of the
+    /// scene's longer side).
+    #[arg(long, value_name = "LENGTH", allow_negative_numbers = true)]
+    pub lic_length: Option<f64>,
 }
 
 const GRID_RANGE: RangeInclusive<u32> = 16..=4096;
@@ -90,6 +94,7 @@ fn options(args: &FiguresArgs) -> Result<FigureOptions> {
             text => Some(text.parse::<Clip>()?),
         },
         heights,
+        lic_length: check_lic_length(args.lic_length)?,
     })
 }
 

@@ -68,6 +68,16 @@ fn backend_parser() -> impl TypedValueParser<Value = Backend> {
 #[error("{0}")]
 pub struct UsageError(pub String);
 
+/// `--lic-length` as given, refused unless a positive, finite length in world units.
+pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> {
+    match length {
+        Some(v) if !(v.is_finite() && v > 0.0) => Err(UsageError(format!(
+            "--lic-length {v}: expected a positive length in world units"
+        ))),
+        other => Ok(other),
+    }
+}
+
 /// The scene `--scene` and `--set` describe, its `[render]` section checked.
 pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
     Ok(render_settings::load(

@@ -11,7 +11,7 @@ use vortex_apf::render_settings;
 use vortex_apf::scene::{parse_mode_list, RenderSettings};
 
 use super::size::{parse_size, Unit};
-use super::{load_scene, GlobalArgs};
+use super::{check_lic_length, load_scene, GlobalArgs};
 
 #[derive(Debug, Clone, Args)]
 pub struct RenderArgs {
@@ -28,7 +28,8 @@ pub struct RenderArgs {
     pub size: String,
     /// Layers to draw: a list (`heatmap,contours,paths`) or changes to the default set
     /// (`+streamlines,-arrows`). Layers: heatmap, map, contours, arrows, streamlines, obstacles,
-    /// endpoints, paths, markers, axes, colorbar, title, legend; also `all`, `none`.
+    /// endpoints, paths, markers, axes, colorbar, title, legend, lic (line integral
+    /// convolution of F_t, off by default); also `all`, `none`.
     #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     pub layers: Option<String>,
     /// viridis (default), magma, inferno, plasma, cividis, or bluered (diverging).
@@ -50,6 +51,10 @@ pub struct RenderArgs {
     /// Title (default: names the scene and the field).
     #[arg(long)]
     pub title: Option<String>,
+    /// The `lic` layer's streak length in world units (default: a twelfth of the scene's
+    /// longer side).
+    #[arg(long, value_name = "LENGTH", allow_negative_numbers = true)]
+    pub lic_length: Option<f64>,
     /// Largest tile drawn at once, in pixels; bigger figures are drawn in tiles.
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TILE)]
     pub tile: u32,
@@ -64,7 +69,8 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
     };
     let scene = load_scene(global)?;
     // The command line wins over the scene file's [render] section, key by key.
-    let style = render_settings::style(
+    let lic_length = check_lic_length(args.lic_length)?;
+    let mut style = render_settings::style(
         &scene.render,
         &RenderSettings {
             layers: args.layers.clone(),
@@ -73,6 +79,7 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
             limits: args.limits.clone(),
         },
     )?;
+    style.lic_length = lic_length;
     let modes = match &args.modes {
         None => vec![scene.field.mode],
         Some(list) => parse_mode_list(list).map_err(RenderError::BadInput)?,

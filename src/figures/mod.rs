@@ -7,6 +7,7 @@
 //! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
 
 pub mod basins;
+mod flow;
 mod maps;
 mod painter;
 mod paper;
@@ -37,6 +38,8 @@ pub struct FigureOptions {
     pub clip: Option<Clip>,
     /// How the surfaces' heights follow the potential: linear or log.
     pub heights: Scale,
+    /// The `flow` figure's LIC streak length in world units; `None` for one from the bounds.
+    pub lic_length: Option<f64>,
 }
 
 impl Default for FigureOptions {
@@ -48,6 +51,7 @@ impl Default for FigureOptions {
             view: View::default(),
             clip: None,
             heights: Scale::Linear,
+            lic_length: None,
         }
     }
 }
@@ -142,6 +146,12 @@ pub fn catalog() -> Vec<FigureSpec> {
             "Comparison of every planner",
             comparison,
             comparison_caption,
+        ),
+        FigureSpec::new(
+            "flow.png",
+            "The flow: conventional against vortex, as line integral convolution",
+            flow::flow,
+            flow::flow_caption,
         ),
         FigureSpec::new(
             "basins.png",

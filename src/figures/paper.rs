@@ -565,12 +565,12 @@ fn occupied(fig: &FieldFigure) -> Vec<DVec2> {
 
 /// One panel of a two-panel figure: no wider than a square plot with its colorbar needs, so
 /// the pair is not mostly margin.
-fn panel_of_two((w, h): (u32, u32)) -> (u32, u32) {
+pub(super) fn panel_of_two((w, h): (u32, u32)) -> (u32, u32) {
     (w.min(h + h / 5), h)
 }
 
 /// "trapped after 203 steps", for a panel's title.
-fn outcome_title(r: &PlanResult) -> String {
+pub(super) fn outcome_title(r: &PlanResult) -> String {
     match r.outcome {
         Outcome::Reached => format!("reached the goal in {} steps", r.iterations),
         other => format!(
