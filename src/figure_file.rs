@@ -59,7 +59,12 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
         ));
     }
     let ctx = GpuContext::headless()?;
-    let spec = grid_spec(scene, request)?;
+    let spec = match request.grid {
+        Some((w, h)) => {
+            GridSpec::new(scene.bounds, w, h).map_err(|e| RenderError::BadInput(e.to_string()))?
+        }
+        None => default_grid_spec(scene, request.width, request.height)?,
+    };
     let overview_spec = spec.at_most(OVERVIEW_SIDE);
     overview_spec
         .check_memory()
@@ -111,21 +116,16 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
     })
 }
 
-/// The field grid the heatmap shows: the request's, or about one cell per pixel of the plot.
-fn grid_spec(scene: &Scene, request: &FigureRequest) -> Result<GridSpec, RenderError> {
-    let (gw, gh) = match request.grid {
-        Some(size) => size,
-        None => {
-            // The plot is a little smaller than the figure.
-            let size = scene.bounds.size();
-            let long =
-                (request.width.max(request.height) as f64 * 0.8).min(MAX_DEFAULT_GRID as f64);
-            let scale = long / size.max_element();
-            (
-                ((size.x * scale).round() as u32).max(2),
-                ((size.y * scale).round() as u32).max(2),
-            )
-        }
-    };
+/// About one grid cell per pixel of a `width`×`height` figure's plot, capped at
+/// [`MAX_DEFAULT_GRID`] along the longer side.
+pub fn default_grid_spec(scene: &Scene, width: u32, height: u32) -> Result<GridSpec, RenderError> {
+    // The plot is a little smaller than the figure.
+    let size = scene.bounds.size();
+    let long = (width.max(height) as f64 * 0.8).min(MAX_DEFAULT_GRID as f64);
+    let scale = long / size.max_element();
+    let (gw, gh) = (
+        ((size.x * scale).round() as u32).max(2),
+        ((size.y * scale).round() as u32).max(2),
+    );
     GridSpec::new(scene.bounds, gw, gh).map_err(|e| RenderError::BadInput(e.to_string()))
 }

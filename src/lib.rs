@@ -28,6 +28,7 @@
 //! assert!(vortex.iterations < scene.planner.max_iterations);
 //! ```
 
+pub mod animate;
 pub mod astar;
 pub mod basins;
 #[cfg(feature = "native")]

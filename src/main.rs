@@ -9,8 +9,8 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 use cmd::{
-    basins, bench, compare, critical, export, figures, info, movingai, plan, render, scenes, sweep,
-    view, GlobalArgs, UsageError,
+    animate, basins, bench, compare, critical, export, figures, info, movingai, plan, render,
+    scenes, sweep, view, GlobalArgs, UsageError,
 };
 use vortex_apf::export::ExportError;
 use vortex_apf::map::MapError;
@@ -52,6 +52,9 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Draw the field, the obstacles and the planner's paths as a PNG figure (on the GPU).
     Render(render::RenderArgs),
+    /// Animate every mode's robot moving along its path (and tracers carried by the field) over
+    /// the field, as an animated GIF or PNG.
+    Animate(animate::AnimateArgs),
     /// Draw the paper's figures 1–8 and a comparison of every planner as PNGs (and, with
     /// `--report`, a self-contained report.html).
     Figures(figures::FiguresArgs),
@@ -165,6 +168,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Export(args) => export::run(global, args),
         Command::Bench(args) => bench::run(global, args),
         Command::Render(args) => render::run(global, args),
+        Command::Animate(args) => animate::run(global, args),
         Command::Figures(args) => figures::run(global, args),
         Command::Compare(args) => compare::run(args),
         Command::Movingai(args) => movingai::run(global, args),

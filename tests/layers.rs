@@ -31,6 +31,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     (
         "app",
         &[
+            "animate",
             "bench",
             "benchmark",
             "export",

@@ -19,6 +19,7 @@ macro_rules! out {
     }};
 }
 
+pub mod animate;
 pub mod basins;
 pub mod bench;
 pub mod compare;

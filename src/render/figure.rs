@@ -46,7 +46,7 @@ pub enum MarkerKind {
 
 impl MarkerKind {
     /// The marker's shape and fill, shared by the figures and their legends so they agree.
-    pub(super) fn look(self) -> (MarkerShape, Rgba) {
+    pub fn look(self) -> (MarkerShape, Rgba) {
         match self {
             MarkerKind::Trap => (MarkerShape::Cross, rgb8(0xe4, 0x1a, 0x1c)),
             MarkerKind::Minimum => (MarkerShape::Disc, rgb8(0xff, 0xff, 0xff)),

@@ -152,7 +152,10 @@ fn box_blur(values: &mut [f32], w: usize, h: usize, radius: usize) {
             prefix[i + 1] = prefix[i] + v as f64;
         }
         for (i, v) in line.iter_mut().enumerate() {
-            let (a, b) = (i.saturating_sub(radius), (i + radius + 1).min(prefix.len() - 1));
+            let (a, b) = (
+                i.saturating_sub(radius),
+                (i + radius + 1).min(prefix.len() - 1),
+            );
             *v = ((prefix[b] - prefix[a]) / (b - a) as f64) as f32;
         }
     });

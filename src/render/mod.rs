@@ -27,6 +27,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod animation;
 pub mod cells;
 #[cfg(feature = "native")]
 pub mod compare;
@@ -38,6 +39,7 @@ mod instances;
 pub mod layout;
 pub mod lic;
 mod lic_pass;
+pub mod motion;
 pub mod offscreen;
 pub mod panels;
 pub mod png;

@@ -294,17 +294,19 @@ impl Layers {
     /// Parses `heatmap,contours,…` (exactly those) or `+streamlines,-arrows` (changes to the
     /// defaults). `all` and `none` are accepted as well.
     pub fn parse(text: &str) -> Result<Layers, RenderError> {
+        Layers::parse_over(text, Layers::default())
+    }
+
+    /// [`Layers::parse`] with changes (`+lic,-axes`) made to `base` instead of the defaults:
+    /// for a command whose own default set differs.
+    pub fn parse_over(text: &str, base: Layers) -> Result<Layers, RenderError> {
         let items: Vec<&str> = text
             .split(',')
             .map(str::trim)
             .filter(|s| !s.is_empty())
             .collect();
         let relative = !items.is_empty() && items.iter().all(|s| s.starts_with(['+', '-']));
-        let mut set = if relative {
-            Layers::default()
-        } else {
-            Layers::NONE
-        };
+        let mut set = if relative { base } else { Layers::NONE };
         for item in items {
             let (add, name) = match item.strip_prefix('-') {
                 Some(name) => (false, name),

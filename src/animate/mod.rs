@@ -1,0 +1,227 @@
+//! Animations of a scene (`vortex-apf animate`): each planner's robot moving along its path at a
+//! common speed ([`timeline`]), optionally with tracers carried by the field ([`tracers`]), over
+//! the field figure `render` draws. The still part (heatmap, LIC, obstacles, axes, colorbar) is
+//! drawn once; each frame draws what moves over it on the GPU, reads it back and hands it to the
+//! GIF or APNG encoder, which keeps only the frame before it.
+
+pub mod timeline;
+pub mod tracers;
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use crate::evaluator::{Backend, Evaluator};
+use crate::figure_file::default_grid_spec;
+use crate::gpu::GpuContext;
+use crate::overlays::{plan_modes, scene_figure};
+use crate::render::animation::{write_animation_atomic, AnimationFormat, AnimationSpec, MAX_FPS};
+use crate::render::figure::{field_draw_list, MarkerKind};
+use crate::render::layout::WorldToPixel;
+use crate::render::motion::{motion_draw_list, trail_color, Backdrop, Motion};
+use crate::render::png::check_output_path;
+use crate::render::{
+    check_size, offscreen, FigureRenderer, Layer, Layers, RenderError, Rgba, Style, DEFAULT_TILE,
+};
+use crate::scene::{FieldMode, Scene};
+use timeline::Timeline;
+use tracers::Tracers;
+
+/// Longest animation accepted, in seconds.
+pub const MAX_SECONDS: f64 = 120.0;
+/// Most tracers accepted.
+pub const MAX_PARTICLES: usize = 20_000;
+/// Tracers move this many times faster than the robots: fast enough to read as flow.
+const TRACER_SPEEDUP: f64 = 1.5;
+
+/// What `animate` draws, besides the scene.
+#[derive(Debug, Clone)]
+pub struct AnimationRequest {
+    /// A `.gif` or `.png` (APNG) file.
+    pub out: PathBuf,
+    pub width: u32,
+    pub height: u32,
+    pub fps: u32,
+    pub seconds: f64,
+    /// One robot per mode, each in the scene's direction.
+    pub modes: Vec<FieldMode>,
+    pub particles: usize,
+    /// The backdrop's look; `paths` shows the trails, `markers` the traps, `legend` the legend.
+    pub style: Style,
+    pub backend: Backend,
+}
+
+/// The layers an animation shows unless told otherwise: the potential tinted by its LIC
+/// texture, the obstacles, start and goal, the trails and traps, the frame and the legend.
+pub fn default_layers() -> Layers {
+    Layers::default()
+        .with(Layer::Lic)
+        .without(Layer::Arrows)
+        .without(Layer::Contours)
+}
+
+/// What was written, for the command's closing line.
+#[derive(Debug, Clone)]
+pub struct AnimationWritten {
+    pub frames: u32,
+    pub bytes: u64,
+    /// Drawing the still backdrop (field, LIC) once.
+    pub backdrop: Duration,
+    /// Drawing and reading back the frames.
+    pub drawing: Duration,
+    /// Quantising, compressing and writing the frames.
+    pub encoding: Duration,
+    pub adapter: String,
+}
+
+/// The number of frames `fps` and `seconds` make, refusing values out of range.
+pub fn frame_count(fps: u32, seconds: f64) -> Result<u32, RenderError> {
+    if fps == 0 || fps > MAX_FPS {
+        return Err(RenderError::BadInput(format!(
+            "--fps {fps}: expected 1 to {MAX_FPS} frames per second"
+        )));
+    }
+    if !(seconds.is_finite() && seconds > 0.0 && seconds <= MAX_SECONDS) {
+        return Err(RenderError::BadInput(format!(
+            "--seconds {seconds}: expected more than 0 and at most {MAX_SECONDS}"
+        )));
+    }
+    Ok(((fps as f64 * seconds).round() as u32).max(1))
+}
+
+/// Refuses a request that cannot be drawn, before any work: the file's extension and folder,
+/// the size, the frame rate and length, the number of tracers.
+pub fn check_request(request: &AnimationRequest) -> Result<(AnimationFormat, u32), RenderError> {
+    let format = AnimationFormat::of_path(&request.out)?;
+    check_output_path(&request.out)?;
+    check_size(request.width, request.height)?;
+    let frames = frame_count(request.fps, request.seconds)?;
+    if request.particles > MAX_PARTICLES {
+        return Err(RenderError::BadInput(format!(
+            "--particles {}: at most {MAX_PARTICLES}",
+            request.particles
+        )));
+    }
+    if request.modes.is_empty() {
+        return Err(RenderError::BadInput(
+            "--modes: name at least one mode".into(),
+        ));
+    }
+    Ok((format, frames))
+}
+
+/// Draws the animation into `request.out`, calling `progress(frames done)` after each frame.
+pub fn write_animation(
+    scene: &Scene,
+    request: &AnimationRequest,
+    progress: &mut dyn FnMut(u32),
+) -> Result<AnimationWritten, RenderError> {
+    let (format, frames) = check_request(request)?;
+    let started = Instant::now();
+    let ctx = GpuContext::headless()?;
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    let plans = plan_modes(scene, &request.modes);
+    let timeline = Timeline::new(&plans, request.seconds);
+    let backdrop = draw_backdrop(&ctx, &renderer, scene, request, &timeline)?;
+    let backdrop_time = started.elapsed();
+    let layers = request.style.layers;
+    let mut tracers = Tracers::new(scene, request.particles);
+    let spec = AnimationSpec {
+        width: request.width,
+        height: request.height,
+        fps: request.fps,
+        frames,
+        exact_colors: exact_colors(&timeline),
+    };
+    let (mut drawing, mut encoding) = (Duration::ZERO, Duration::ZERO);
+    write_animation_atomic(&request.out, format, &spec, |push| {
+        let dt = 1.0 / request.fps as f64;
+        for k in 0..frames {
+            let drawn = Instant::now();
+            let t = k as f64 * dt;
+            let mut motion = Motion::default();
+            if layers.contains(Layer::Paths) {
+                motion.movers = (0..timeline.tracks.len())
+                    .map(|i| timeline.mover(i, t))
+                    .collect();
+                if !layers.contains(Layer::Markers) {
+                    motion.movers.iter_mut().for_each(|m| m.trapped = false);
+                }
+            }
+            motion.tracers = tracers.tails();
+            let list = motion_draw_list(&backdrop, &motion);
+            let frame = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
+            let image = offscreen::render_tiled(&ctx, &renderer, &frame, DEFAULT_TILE)?;
+            let encoded = Instant::now();
+            drawing += encoded - drawn;
+            push(&image)?;
+            encoding += encoded.elapsed();
+            tracers.advance(dt, TRACER_SPEEDUP * timeline.speed * dt);
+            progress(k + 1);
+        }
+        Ok(())
+    })?;
+    let bytes = std::fs::metadata(&request.out).map_or(0, |m| m.len());
+    Ok(AnimationWritten {
+        frames,
+        bytes,
+        backdrop: backdrop_time,
+        drawing,
+        encoding,
+        adapter: format!("{} ({})", ctx.info.name, ctx.info.backend),
+    })
+}
+
+/// The still part of every frame: the scene's field figure with the request's layers, less
+/// what moves (paths, traps) and the legend, which each frame draws itself.
+fn draw_backdrop(
+    ctx: &GpuContext,
+    renderer: &FigureRenderer,
+    scene: &Scene,
+    request: &AnimationRequest,
+    timeline: &Timeline,
+) -> Result<Backdrop, RenderError> {
+    let evaluator = Evaluator::on(ctx, request.backend);
+    let grid = evaluator.field(
+        scene,
+        default_grid_spec(scene, request.width, request.height)?,
+    )?;
+    let style = Style {
+        layers: request.style.layers.without(Layer::Legend),
+        ..request.style.clone()
+    };
+    let mut figure = scene_figure(&grid, scene, &[], &style);
+    let names: Vec<&str> = timeline.tracks.iter().map(|t| t.name.as_str()).collect();
+    figure.title = format!("Scene {} — {}", scene.name, names.join(" vs "));
+    figure.markers.retain(|m| m.kind != MarkerKind::Trap);
+    let list = field_draw_list(&figure, &style, request.width, request.height)?;
+    let prepared = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
+    let image = offscreen::render_tiled(ctx, renderer, &prepared, DEFAULT_TILE)?;
+    let to_px = WorldToPixel {
+        world_min: scene.bounds.min,
+        world_max: scene.bounds.max,
+        rect: list.plot.expect("a field figure has a plot"),
+    };
+    let mut backdrop = Backdrop::new(&image, to_px, request.style.layers.contains(Layer::Legend));
+    backdrop.occupied = timeline
+        .tracks
+        .iter()
+        .flat_map(|t| t.path.iter())
+        .chain([scene.start, scene.goal].iter())
+        .map(|&p| to_px.map(p))
+        .collect();
+    Ok(backdrop)
+}
+
+/// Colours a GIF keeps exact: the robots' (so a robot can be found by its colour), their
+/// trails', the trap marker's and white.
+fn exact_colors(timeline: &Timeline) -> Vec<[u8; 3]> {
+    let bytes = |c: Rgba| [c[0], c[1], c[2]].map(|v| (v * 255.0).round() as u8);
+    let mut colors: Vec<[u8; 3]> = timeline
+        .tracks
+        .iter()
+        .flat_map(|t| [bytes(t.color), bytes(trail_color(t.color))])
+        .collect();
+    colors.push(bytes(MarkerKind::Trap.look().1));
+    colors.push([255, 255, 255]);
+    colors
+}

@@ -1,0 +1,203 @@
+//! Where each robot is at time t: every planned path is followed at one common speed, chosen so
+//! that the longest path that ends (reached, trapped or collided) is done a little before the
+//! animation is, which leaves a moment to read the outcomes. A robot whose planner ran out of
+//! steps (circling) has a longer path than that, so it keeps moving to the last frame.
+
+use glam::DVec2;
+
+use crate::overlays::plan_color;
+use crate::planner::{Outcome, PlanResult};
+use crate::render::motion::Mover;
+use crate::render::Rgba;
+
+/// The share of the animation by which the longest ending path is done.
+pub const ARRIVAL_SHARE: f64 = 0.85;
+/// A trail's length, as a share of that path's length.
+const TRAIL_SHARE: f64 = 0.2;
+
+/// One robot's planned path, measured along its length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// "conventional", "vortex (cw)".
+    pub name: String,
+    pub color: Rgba,
+    pub outcome: Outcome,
+    /// The path's points: the start, then one per planner step.
+    pub path: Vec<DVec2>,
+    /// Distance along the path to each point.
+    arc: Vec<f64>,
+}
+
+impl Track {
+    fn new(plan: &PlanResult) -> Track {
+        let name = if plan.mode.has_vortex() {
+            format!("{} ({})", plan.mode, plan.direction)
+        } else {
+            plan.mode.to_string()
+        };
+        let mut arc = Vec::with_capacity(plan.path.len());
+        let mut total = 0.0;
+        for (i, p) in plan.path.iter().enumerate() {
+            if i > 0 {
+                total += p.distance(plan.path[i - 1]);
+            }
+            arc.push(total);
+        }
+        Track {
+            name,
+            color: plan_color(plan.mode, plan.direction),
+            outcome: plan.outcome,
+            path: plan.path.clone(),
+            arc,
+        }
+    }
+
+    pub fn length(&self) -> f64 {
+        self.arc.last().copied().unwrap_or(0.0)
+    }
+
+    /// The point `s` along the path (clamped to its ends), and the steps taken to get there.
+    pub fn at(&self, s: f64) -> (DVec2, usize) {
+        let Some(&last) = self.path.last() else {
+            return (DVec2::ZERO, 0);
+        };
+        if s >= self.length() {
+            return (last, self.path.len() - 1);
+        }
+        // The last point at or before s.
+        let i = self.arc.partition_point(|&a| a <= s).saturating_sub(1);
+        let span = self.arc[i + 1] - self.arc[i];
+        let t = if span > 0.0 {
+            (s - self.arc[i]) / span
+        } else {
+            0.0
+        };
+        (self.path[i].lerp(self.path[i + 1], t), i)
+    }
+
+    /// The path from `from` to `to` along it: the points between and both ends.
+    fn stretch(&self, from: f64, to: f64) -> Vec<DVec2> {
+        let (start, first) = self.at(from.max(0.0));
+        let (end, last) = self.at(to);
+        let mut points = vec![start];
+        points.extend(self.path[(first + 1).min(last + 1)..=last].iter().copied());
+        points.push(end);
+        points
+    }
+}
+
+/// Every robot's track and the common speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timeline {
+    pub tracks: Vec<Track>,
+    /// World units per second, the same for every robot.
+    pub speed: f64,
+    trail: f64,
+}
+
+impl Timeline {
+    pub fn new(plans: &[PlanResult], seconds: f64) -> Timeline {
+        let tracks: Vec<Track> = plans.iter().map(Track::new).collect();
+        let longest = |ending: bool| {
+            tracks
+                .iter()
+                .filter(|t| !ending || t.outcome != Outcome::IterationLimit)
+                .map(Track::length)
+                .fold(0.0, f64::max)
+        };
+        let reference = match longest(true) {
+            l if l > 0.0 => l,
+            _ => longest(false),
+        };
+        let reference = if reference > 0.0 { reference } else { 1.0 };
+        Timeline {
+            speed: reference / (ARRIVAL_SHARE * seconds),
+            trail: TRAIL_SHARE * reference,
+            tracks,
+        }
+    }
+
+    /// Robot `i` at `t` seconds: where it is, its trail, and its legend text (steps so far, or
+    /// the outcome once it has arrived).
+    pub fn mover(&self, i: usize, t: f64) -> Mover {
+        let track = &self.tracks[i];
+        let s = self.speed * t;
+        let (position, steps) = track.at(s);
+        let arrived = s >= track.length();
+        let label = match (arrived, track.outcome) {
+            (_, Outcome::IterationLimit) => {
+                format!("{}: still going, step {steps}", track.name)
+            }
+            (false, _) => format!("{}: step {steps}", track.name),
+            (true, Outcome::Reached) => format!("{}: reached the goal, step {steps}", track.name),
+            (true, outcome) => format!("{}: {} at step {steps}", track.name, outcome.name()),
+        };
+        Mover {
+            label,
+            color: track.color,
+            position,
+            trail: track.stretch(s - self.trail, s),
+            trapped: arrived && track.outcome == Outcome::Trapped,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overlays::plan_modes;
+    use crate::scene::{FieldMode, Scene};
+
+    #[test]
+    fn robots_share_one_speed_and_follow_their_paths() {
+        let scene = Scene::default_scene();
+        let plans = plan_modes(&scene, &[FieldMode::Conventional, FieldMode::Vortex]);
+        let timeline = Timeline::new(&plans, 6.0);
+        let longest = timeline
+            .tracks
+            .iter()
+            .map(Track::length)
+            .fold(0.0, f64::max);
+        assert!((timeline.speed - longest / (ARRIVAL_SHARE * 6.0)).abs() < 1e-9);
+        for (i, plan) in plans.iter().enumerate() {
+            assert_eq!(timeline.mover(i, 0.0).position, scene.start);
+            let end = timeline.mover(i, 6.0);
+            assert_eq!(end.position, *plan.path.last().unwrap());
+            assert_eq!(end.trapped, plan.outcome == Outcome::Trapped);
+            // One second in, each has gone `speed` along its own path.
+            let one = timeline.mover(i, 1.0).position;
+            let (expected, _) = timeline.tracks[i].at(timeline.speed);
+            assert!(one.distance(expected) < 1e-9);
+            assert!(one.distance(scene.start) <= timeline.speed + 1e-9);
+        }
+        let trapped = timeline.mover(0, 6.0);
+        assert!(
+            trapped.label.starts_with("conventional: trapped at step"),
+            "{}",
+            trapped.label
+        );
+        assert_eq!(*trapped.trail.last().unwrap(), trapped.position);
+    }
+
+    #[test]
+    fn points_along_a_path_are_measured_by_length() {
+        let track = Track {
+            name: "t".into(),
+            color: [1.0; 4],
+            outcome: Outcome::Reached,
+            path: vec![DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 3.0)],
+            arc: vec![0.0, 1.0, 4.0],
+        };
+        assert_eq!(track.at(0.5), (DVec2::new(0.5, 0.0), 0));
+        assert_eq!(track.at(2.5), (DVec2::new(1.0, 1.5), 1));
+        assert_eq!(track.at(9.0), (DVec2::new(1.0, 3.0), 2));
+        assert_eq!(
+            track.stretch(0.5, 2.5),
+            vec![
+                DVec2::new(0.5, 0.0),
+                DVec2::new(1.0, 0.0),
+                DVec2::new(1.0, 1.5)
+            ]
+        );
+    }
+}
