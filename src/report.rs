@@ -20,7 +20,12 @@ pub struct About {
     /// The GPU adapter that drew them, with its backend.
     pub adapter: String,
     pub options: FigureOptions,
+    /// The animation's file in the same folder (`animate`'s GIF), shown above the figures.
+    pub animation: Option<String>,
 }
+
+/// The animation a report shows, by default: a small GIF of the robots and tracers.
+pub const ANIMATION_FILE: &str = "animation.gif";
 
 /// Writes `dir/report.html` (atomically), embedding the figures already written in `dir`.
 pub fn write(
@@ -39,12 +44,28 @@ pub fn write(
         let png = std::fs::read(&path).map_err(|e| io(&path, e))?;
         embedded.push((figure, png));
     }
+    let animation = match &about.animation {
+        Some(file) => {
+            let path = dir.join(file);
+            Some((
+                file.as_str(),
+                std::fs::read(&path).map_err(|e| io(&path, e))?,
+            ))
+        }
+        None => None,
+    };
     let path = dir.join(FILE_NAME);
-    write_atomic(&path, html(study, &embedded, about).as_bytes()).map_err(|e| io(&path, e))
+    let page = html(study, &embedded, animation, about);
+    write_atomic(&path, page.as_bytes()).map_err(|e| io(&path, e))
 }
 
-/// The page, with each figure's PNG bytes.
-fn html(study: &Study, figures: &[(&WrittenFigure, Vec<u8>)], about: &About) -> String {
+/// The page, with each figure's PNG bytes and the animation's GIF bytes.
+fn html(
+    study: &Study,
+    figures: &[(&WrittenFigure, Vec<u8>)],
+    animation: Option<(&str, Vec<u8>)>,
+    about: &About,
+) -> String {
     let scene = &study.scene;
     let mut page = String::new();
     let name = escape(&scene.name);
@@ -56,6 +77,9 @@ fn html(study: &Study, figures: &[(&WrittenFigure, Vec<u8>)], about: &About) -> 
          <p>Artificial potential field path planning, conventional and with a vortex field, on \
          one scene: the potentials, the paths, and how each planner set-up ends.</p>\n"
     );
+    if let Some((file, gif)) = animation {
+        animation_section(&mut page, study, file, &gif);
+    }
     scene_section(&mut page, scene);
     outcomes_section(&mut page, study);
     page.push_str("<h2>Figures</h2>\n");
@@ -97,6 +121,27 @@ padding:.3em .7em;text-align:left}td.n{text-align:right;font-variant-numeric:tab
 th{background:#f3f3f3}figure{margin:2em 0}figure img{max-width:100%;height:auto;border:1px \
 solid #eee}figcaption{margin-top:.5em}pre{background:#f7f7f7;padding:1em;overflow-x:auto}\
 footer{margin-top:3em;font-size:.85em;color:#666}";
+
+/// The robots moving, as `animate` draws them, with what to look for.
+fn animation_section(page: &mut String, study: &Study, file: &str, gif: &[u8]) {
+    let ends: Vec<String> = [FieldMode::Conventional, FieldMode::Vortex]
+        .iter()
+        .map(|&mode| {
+            let r = study.plan(mode, study.scene.field.direction);
+            format!("{mode} {}", r.outcome.name().replace('_', " "))
+        })
+        .collect();
+    let _ = write!(
+        page,
+        "<figure id=\"animation\">\n<img src=\"data:image/gif;base64,{data}\" \
+         alt=\"the robots moving\">\n<figcaption><b>The robots moving</b> over the potential \
+         with its LIC texture, white tracers carried along F<sub>t</sub>: {ends}. \
+         <a href=\"{file}\">{file}</a></figcaption>\n</figure>\n",
+        data = base64(gif),
+        ends = escape(&ends.join("; ")),
+        file = escape(file),
+    );
+}
 
 fn scene_section(page: &mut String, scene: &Scene) {
     let g = &scene.gains;
@@ -311,8 +356,15 @@ mod tests {
         let about = About {
             adapter: "test adapter".into(),
             options: FigureOptions::default(),
+            animation: None,
         };
-        let page = html(&study, &[(&figure, vec![1, 2, 3])], &about);
+        let page = html(
+            &study,
+            &[(&figure, vec![1, 2, 3])],
+            Some(("animation.gif", vec![4, 5])),
+            &about,
+        );
+        assert!(page.contains("data:image/gif;base64,BAU="));
         assert!(page.contains("&lt;a&amp;b&gt;") && !page.contains("<a&b>"));
         assert!(page.contains("data:image/png;base64,AQID"));
         assert!(

@@ -131,6 +131,7 @@ fn the_command_writes_every_figure_and_a_self_contained_report() {
     names.sort();
     let mut expected: Vec<String> = catalog().iter().map(|s| s.file.to_string()).collect();
     expected.push("report.html".into());
+    expected.push("animation.gif".into());
     expected.sort();
     // Written atomically: no temporary files are left beside them.
     assert_eq!(names, expected);
@@ -141,6 +142,13 @@ fn the_command_writes_every_figure_and_a_self_contained_report() {
     );
     assert!(page.contains("<td>conventional</td><td>—</td><td>trapped</td>"));
     assert!(page.contains("Figure 8. Paths of APF with the vortex field"));
+    // The animation is embedded too, and is a GIF.
+    assert_eq!(
+        page.matches("<img src=\"data:image/gif;base64,R0lGOD")
+            .count(),
+        1
+    );
+    assert!(page.contains("The flow: conventional against vortex"));
     std::fs::remove_dir_all(root).unwrap();
 }
 

@@ -50,6 +50,28 @@ pub struct AnimationRequest {
     pub backend: Backend,
 }
 
+impl AnimationRequest {
+    /// A short, small animation of conventional against vortex with tracers, as the figure
+    /// set's report shows: 5 s at 15 fps, at most 640 pixels wide.
+    pub fn preview(out: PathBuf, (width, height): (u32, u32), backend: Backend) -> Self {
+        let scale = (640.0 / width as f64).min(1.0);
+        AnimationRequest {
+            out,
+            width: (width as f64 * scale).round() as u32,
+            height: (height as f64 * scale).round().max(1.0) as u32,
+            fps: 15,
+            seconds: 5.0,
+            modes: vec![FieldMode::Conventional, FieldMode::Vortex],
+            particles: 150,
+            style: Style {
+                layers: default_layers(),
+                ..Style::default()
+            },
+            backend,
+        }
+    }
+}
+
 /// The layers an animation shows unless told otherwise: the potential tinted by its LIC
 /// texture, the obstacles, start and goal, the trails and traps, the frame and the legend.
 pub fn default_layers() -> Layers {

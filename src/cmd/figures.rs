@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
+use vortex_apf::animate::{write_animation, AnimationRequest};
 use vortex_apf::figures::study::Study;
 use vortex_apf::figures::{select, write_figure, FigureOptions, Painter};
 use vortex_apf::output::prepare_output_dir;
@@ -109,7 +110,8 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     let painter = Painter::new(global.backend)?;
     let study = Study::new(&scene);
 
-    let steps = specs.len() as u64 + u64::from(args.report);
+    // The report adds its animation and its page.
+    let steps = specs.len() as u64 + 2 * u64::from(args.report);
     let bar = indicatif::ProgressBar::new(steps).with_style(
         indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
             .expect("the progress template is valid")
@@ -128,10 +130,19 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
         bar.inc(1);
     }
     if args.report {
+        bar.set_message(report::ANIMATION_FILE);
+        let animation = AnimationRequest::preview(
+            args.out_dir.join(report::ANIMATION_FILE),
+            options.size,
+            global.backend,
+        );
+        write_animation(&scene, &animation, &mut |_| {})?;
+        bar.inc(1);
         bar.set_message(report::FILE_NAME);
         let about = report::About {
             adapter: format!("{} ({})", painter.ctx.info.name, painter.ctx.info.backend),
             options,
+            animation: Some(report::ANIMATION_FILE.to_string()),
         };
         report::write(&args.out_dir, &study, &written, &about)?;
         bar.inc(1);
@@ -141,7 +152,11 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
         "wrote {} figure{}{} to {} in {:.1} s on {} ({})",
         written.len(),
         if written.len() == 1 { "" } else { "s" },
-        if args.report { " and report.html" } else { "" },
+        if args.report {
+            " and report.html (with animation.gif)"
+        } else {
+            ""
+        },
         args.out_dir.display(),
         started.elapsed().as_secs_f64(),
         painter.ctx.info.name,
