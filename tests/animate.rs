@@ -3,6 +3,8 @@
 //! written. The GIFs are decoded with the `gif` crate and composed frame by frame, as a viewer
 //! shows them. Runs on whatever adapter wgpu finds (lavapipe, or llvmpipe with WGPU_BACKEND=gl).
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -31,12 +33,7 @@ fn animate(out: &Path, args: &[&str]) -> (i32, String) {
         .args(args)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&output.stderr)
-        .lines()
-        .filter(|l| !l.contains("XDG_RUNTIME_DIR"))
-        .collect::<Vec<_>>()
-        .join("\n");
-    (output.status.code().unwrap_or(-1), stderr)
+    common::exit_and_stderr(&output)
 }
 
 /// A GIF's size and its frames as shown, each an RGB canvas.
@@ -222,13 +219,14 @@ fn the_same_command_writes_the_same_bytes() {
 #[test]
 fn bad_values_are_refused_with_exit_2_and_no_file() {
     let dir = scratch("refused");
-    let cases: [(&str, &[&str], &str); 6] = [
+    let cases: [(&str, &[&str], &str); 7] = [
         ("a.gif", &["--fps", "0"], "--fps 0"),
         ("a.gif", &["--fps", "-5"], "--fps -5"),
         ("a.gif", &["--fps", "120"], "--fps 120"),
         ("a.gif", &["--seconds", "0"], "--seconds 0"),
         ("a.gif", &["--seconds", "-2"], "--seconds -2"),
         ("a.mp4", &[], "a.mp4"),
+        ("a.gif", &["--lic-length", "0"], "--lic-length 0"),
     ];
     for (name, args, says) in cases {
         let out = dir.join(name);

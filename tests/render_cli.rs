@@ -1,6 +1,8 @@
 //! `vortex-apf render` and `vortex-apf compare` as users meet them: files written or not,
 //! exit codes, and one-line errors.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -29,12 +31,7 @@ fn render(out: &Path, args: &[&str]) -> (i32, String) {
         .args(args)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&output.stderr)
-        .lines()
-        .filter(|l| !l.contains("XDG_RUNTIME_DIR"))
-        .collect::<Vec<_>>()
-        .join("\n");
-    (output.status.code().unwrap_or(-1), stderr)
+    common::exit_and_stderr(&output)
 }
 
 #[test]

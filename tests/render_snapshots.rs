@@ -126,8 +126,17 @@ fn tiles_join_without_seams() {
     let list = vortex_apf::render::field_draw_list(&fig, &Style::default(), 300, 200).unwrap();
     let ctx = gpu();
     let whole = render_draw_list_tiled(&ctx, &list, 4096).unwrap();
-    let tiled = render_draw_list_tiled(&ctx, &list, 64).unwrap();
-    let c = compare_images(&whole, &tiled).unwrap();
+    assert_tiles_match(&ctx, &list, &whole);
+}
+
+/// `list` drawn in 64-pixel tiles looks like `whole`, the same list drawn at once.
+fn assert_tiles_match(
+    ctx: &vortex_apf::gpu::GpuContext,
+    list: &vortex_apf::render::DrawList,
+    whole: &image::RgbaImage,
+) {
+    let tiled = render_draw_list_tiled(ctx, list, 64).unwrap();
+    let c = compare_images(whole, &tiled).unwrap();
     assert!(
         c.mean < 1e-3 && c.visible_fraction < 1e-3,
         "tiles differ: mean {} visible {}",
@@ -257,14 +266,7 @@ fn lic_tiles_match_the_whole_figure_and_the_length_matters() {
     let list = vortex_apf::render::field_draw_list(&fig, &style(30.0), 300, 200).unwrap();
     let ctx = gpu();
     let whole = render_draw_list_tiled(&ctx, &list, 4096).unwrap();
-    let tiled = render_draw_list_tiled(&ctx, &list, 64).unwrap();
-    let c = compare_images(&whole, &tiled).unwrap();
-    assert!(
-        c.mean < 1e-3 && c.visible_fraction < 1e-3,
-        "LIC tiles differ: mean {} visible {}",
-        c.mean,
-        c.visible_fraction
-    );
+    assert_tiles_match(&ctx, &list, &whole);
     let longer = vortex_apf::render::field_draw_list(&fig, &style(120.0), 300, 200).unwrap();
     let longer = render_draw_list_tiled(&ctx, &longer, 4096).unwrap();
     let c = compare_images(&whole, &longer).unwrap();

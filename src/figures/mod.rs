@@ -89,8 +89,15 @@ impl FigureSpec {
     }
 }
 
-/// The figures in the order the report shows them.
+/// The figures in the order the report shows them: the paper's, then ours.
 pub fn catalog() -> Vec<FigureSpec> {
+    let mut figures = paper_figures();
+    figures.extend(further_figures());
+    figures
+}
+
+/// The paper's figures 1–8 and the comparison of every planner.
+fn paper_figures() -> Vec<FigureSpec> {
     use paper::*;
     vec![
         FigureSpec::new(
@@ -147,6 +154,12 @@ pub fn catalog() -> Vec<FigureSpec> {
             comparison,
             comparison_caption,
         ),
+    ]
+}
+
+/// What the paper does not show: the flow as LIC, the basin maps and a real map.
+fn further_figures() -> Vec<FigureSpec> {
+    vec![
         FigureSpec::new(
             "flow.png",
             "The flow: conventional against vortex, as line integral convolution",

@@ -13,6 +13,16 @@ use image::RgbaImage;
 use vortex_apf::gpu::GpuContext;
 use vortex_apf::render::{compare_images, write_png_atomic};
 
+/// A finished command's exit code and its stderr, without Mesa's XDG_RUNTIME_DIR noise.
+pub fn exit_and_stderr(output: &std::process::Output) -> (i32, String) {
+    let stderr = String::from_utf8_lossy(&output.stderr)
+        .lines()
+        .filter(|l| !l.contains("XDG_RUNTIME_DIR"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    (output.status.code().unwrap_or(-1), stderr)
+}
+
 /// Mean FLIP error allowed: lavapipe and llvmpipe differ by about 1e-4 on these figures.
 const MAX_MEAN: f32 = 0.003;
 /// Share of plainly different pixels allowed.
