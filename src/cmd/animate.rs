@@ -19,7 +19,8 @@ pub struct AnimateArgs {
     /// atomically; its folder must exist).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// One robot per mode, each in the scene's direction.
+    /// One robot per mode, each in the scene's direction. The field drawn behind them (and
+    /// carrying the tracers) is the scene's own mode's.
     #[arg(long, value_name = "LIST", default_value = "conventional,vortex")]
     pub modes: String,
     /// Frames per second (1 to 50).
@@ -30,7 +31,7 @@ pub struct AnimateArgs {
         allow_negative_numbers = true
     )]
     pub fps: i64,
-    /// Length of the animation in seconds.
+    /// Length of the animation in seconds (more than 0, at most 120).
     #[arg(
         long,
         value_name = "S",
@@ -47,7 +48,7 @@ pub struct AnimateArgs {
     )]
     pub size: String,
     /// Tracers carried along the field's direction (seeded; they start again when they reach
-    /// the goal or leave the bounds).
+    /// the goal, leave the bounds or have lived 2 to 4 s).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub particles: usize,
     /// Layers, as for `render` (a list, or `+x,-y` changes to this command's default:
