@@ -257,7 +257,7 @@ mod tests {
     #[test]
     fn the_catalog_has_the_papers_figures_in_order() {
         let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
-        assert_eq!(files.len(), 12);
+        assert_eq!(files.len(), 13);
         for (i, file) in files.iter().take(8).enumerate() {
             assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
         }
@@ -265,6 +265,7 @@ mod tests {
             files[8..],
             [
                 "comparison.png",
+                "flow.png",
                 "basins.png",
                 "map_paths.png",
                 "map_basins.png"
