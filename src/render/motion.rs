@@ -140,7 +140,8 @@ fn draw_mover(list: &mut DrawList, mover: &Mover, to_px: &WorldToPixel, m: &Metr
     }
 }
 
-/// Each tracer as a small white dot with a short fading tail.
+/// Each tracer as a small white dot with a short fading tail: every tail first, then every
+/// dot, so the shape pass draws two runs of one kind instead of two per tracer.
 fn draw_tracers(list: &mut DrawList, tracers: &[Vec<DVec2>], to_px: &WorldToPixel, m: &Metrics) {
     for tail in tracers {
         let points: Vec<[f32; 2]> = tail.iter().map(|&p| to_px.map(p)).collect();
@@ -155,8 +156,14 @@ fn draw_tracers(list: &mut DrawList, tracers: &[Vec<DVec2>], to_px: &WorldToPixe
                 false,
             );
         }
-        if let Some(&head) = points.last() {
-            list.circle(head, 1.3 * m.line + 0.6, [1.0; 4], 0.0, [0.0; 4]);
-        }
+    }
+    for head in tracers.iter().filter_map(|tail| tail.last()) {
+        list.circle(
+            to_px.map(*head),
+            1.3 * m.line + 0.6,
+            [1.0; 4],
+            0.0,
+            [0.0; 4],
+        );
     }
 }
