@@ -7,6 +7,7 @@
 //! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
 
 pub mod basins;
+mod flow;
 mod maps;
 mod painter;
 mod paper;
@@ -37,6 +38,8 @@ pub struct FigureOptions {
     pub clip: Option<Clip>,
     /// How the surfaces' heights follow the potential: linear or log.
     pub heights: Scale,
+    /// The `flow` figure's LIC streak length in world units; `None` for one from the bounds.
+    pub lic_length: Option<f64>,
 }
 
 impl Default for FigureOptions {
@@ -48,6 +51,7 @@ impl Default for FigureOptions {
             view: View::default(),
             clip: None,
             heights: Scale::Linear,
+            lic_length: None,
         }
     }
 }
@@ -85,8 +89,15 @@ impl FigureSpec {
     }
 }
 
-/// The figures in the order the report shows them.
+/// The figures in the order the report shows them: the paper's, then ours.
 pub fn catalog() -> Vec<FigureSpec> {
+    let mut figures = paper_figures();
+    figures.extend(further_figures());
+    figures
+}
+
+/// The paper's figures 1–8 and the comparison of every planner.
+fn paper_figures() -> Vec<FigureSpec> {
     use paper::*;
     vec![
         FigureSpec::new(
@@ -142,6 +153,18 @@ pub fn catalog() -> Vec<FigureSpec> {
             "Comparison of every planner",
             comparison,
             comparison_caption,
+        ),
+    ]
+}
+
+/// What the paper does not show: the flow as LIC, the basin maps and a real map.
+fn further_figures() -> Vec<FigureSpec> {
+    vec![
+        FigureSpec::new(
+            "flow.png",
+            "The flow: conventional against vortex, as line integral convolution",
+            flow::flow,
+            flow::flow_caption,
         ),
         FigureSpec::new(
             "basins.png",
@@ -234,7 +257,7 @@ mod tests {
     #[test]
     fn the_catalog_has_the_papers_figures_in_order() {
         let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
-        assert_eq!(files.len(), 12);
+        assert_eq!(files.len(), 13);
         for (i, file) in files.iter().take(8).enumerate() {
             assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
         }
@@ -242,6 +265,7 @@ mod tests {
             files[8..],
             [
                 "comparison.png",
+                "flow.png",
                 "basins.png",
                 "map_paths.png",
                 "map_basins.png"

@@ -27,6 +27,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod animation;
 pub mod cells;
 #[cfg(feature = "native")]
 pub mod compare;
@@ -36,6 +37,9 @@ pub mod flow;
 mod heatmap_pass;
 mod instances;
 pub mod layout;
+pub mod lic;
+mod lic_pass;
+pub mod motion;
 pub mod offscreen;
 pub mod panels;
 pub mod png;

@@ -221,10 +221,13 @@ pub enum Layer {
     Legend,
     /// Categorical cells over the plot (a map's occupancy), under the flow and the paths.
     Map,
+    /// Line integral convolution: noise streaked along the force's direction, tinting the
+    /// heatmap's colours (or in grey without them).
+    Lic,
 }
 
 impl Layer {
-    pub const ALL: [Layer; 13] = [
+    pub const ALL: [Layer; 14] = [
         Layer::Heatmap,
         Layer::Contours,
         Layer::Arrows,
@@ -238,6 +241,7 @@ impl Layer {
         Layer::Title,
         Layer::Legend,
         Layer::Map,
+        Layer::Lic,
     ];
 
     pub fn name(self) -> &'static str {
@@ -255,6 +259,7 @@ impl Layer {
             Layer::Title => "title",
             Layer::Legend => "legend",
             Layer::Map => "map",
+            Layer::Lic => "lic",
         }
     }
 
@@ -289,17 +294,19 @@ impl Layers {
     /// Parses `heatmap,contours,…` (exactly those) or `+streamlines,-arrows` (changes to the
     /// defaults). `all` and `none` are accepted as well.
     pub fn parse(text: &str) -> Result<Layers, RenderError> {
+        Layers::parse_over(text, Layers::default())
+    }
+
+    /// [`Layers::parse`] with changes (`+lic,-axes`) made to `base` instead of the defaults:
+    /// for a command whose own default set differs.
+    pub fn parse_over(text: &str, base: Layers) -> Result<Layers, RenderError> {
         let items: Vec<&str> = text
             .split(',')
             .map(str::trim)
             .filter(|s| !s.is_empty())
             .collect();
         let relative = !items.is_empty() && items.iter().all(|s| s.starts_with(['+', '-']));
-        let mut set = if relative {
-            Layers::default()
-        } else {
-            Layers::NONE
-        };
+        let mut set = if relative { base } else { Layers::NONE };
         for item in items {
             let (add, name) = match item.strip_prefix('-') {
                 Some(name) => (false, name),
@@ -321,9 +328,12 @@ impl Layers {
 }
 
 impl Default for Layers {
-    /// Everything except streamlines: arrows already show the force's direction.
+    /// Everything except streamlines and the LIC texture: arrows already show the force's
+    /// direction.
     fn default() -> Layers {
-        Layers::all().without(Layer::Streamlines)
+        Layers::all()
+            .without(Layer::Streamlines)
+            .without(Layer::Lic)
     }
 }
 
@@ -384,6 +394,15 @@ pub struct Style {
     pub contour_levels: u32,
     /// Arrows along the plot's longer side.
     pub arrow_count: u32,
+    /// Length of the LIC layer's streaks in world units; `None` for a length from the bounds
+    /// ([`default_lic_length`]).
+    pub lic_length: Option<f64>,
+}
+
+/// The LIC streak length when none is asked for: a twelfth of the bounds' longer side, long
+/// enough to show the flow's direction and short enough to follow its turns.
+pub fn default_lic_length(bounds_size: glam::DVec2) -> f64 {
+    bounds_size.max_element() / 12.0
 }
 
 impl Default for Style {
@@ -395,6 +414,7 @@ impl Default for Style {
             limits: Limits::default(),
             contour_levels: 10,
             arrow_count: 20,
+            lic_length: None,
         }
     }
 }
