@@ -38,6 +38,54 @@ const BYTES_PER_CELL: u64 = 12;
 /// need the rest.
 const MEMORY_SHARE: f64 = 0.5;
 
+/// What a size counts, for its messages.
+#[derive(Debug, Clone, Copy)]
+pub enum SizeUnit {
+    Pixels,
+    Cells,
+}
+
+impl SizeUnit {
+    fn one(self) -> &'static str {
+        match self {
+            SizeUnit::Pixels => "pixel",
+            SizeUnit::Cells => "cell",
+        }
+    }
+}
+
+/// The one parser for every size a user types (`--size`, `--grid`, a link's `size=`): `WxH`,
+/// `W×H`, or one number for a square, each side from 1 to [`MAX_SIDE`]. `what` names the flag or
+/// key in the one-line message that says what is wrong.
+pub fn parse_size(what: &str, text: &str, unit: SizeUnit) -> Result<(u32, u32), String> {
+    let bad = || {
+        format!(
+            "{what} `{text}`: expected WIDTHxHEIGHT in {}s (or one number for a square), e.g. 1600x1200",
+            unit.one()
+        )
+    };
+    let side = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
+    let (width, height) = match text.split_once(['x', 'X', '×']) {
+        Some((w, h)) => (side(w)?, side(h)?),
+        None => {
+            let n = side(text)?;
+            (n, n)
+        }
+    };
+    let one = unit.one();
+    if width == 0 || height == 0 {
+        return Err(format!(
+            "{what} {width}x{height}: both sides must be at least 1 {one}"
+        ));
+    }
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(format!(
+            "{what} {width}x{height}: each side must be at most {MAX_SIDE} {one}s"
+        ));
+    }
+    Ok((width, height))
+}
+
 impl GridSpec {
     pub fn new(bounds: Bounds, width: u32, height: u32) -> Result<GridSpec, GridError> {
         if !(1..=MAX_SIDE).contains(&width) || !(1..=MAX_SIDE).contains(&height) {

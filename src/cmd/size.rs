@@ -1,56 +1,14 @@
-//! The one parser for every size on the command line (`--size`, `--grid`): `WxH`, `W×H`, or one
-//! number for a square, each side from 1 to [`MAX_SIDE`], whatever it counts.
+//! Sizes on the command line (`--size`, `--grid`), read by the library's one size parser
+//! ([`vortex_apf::grid::parse_size`]: `WxH`, `W×H` or one number for a square), with its
+//! message as a usage error (exit status 2).
 
 use super::UsageError;
 
-/// Largest side of any size on the command line, in pixels or cells alike: figures are written a
-/// band at a time up to this, and finer grids are never held whole.
-pub use vortex_apf::grid::MAX_SIDE;
-
-/// What a size counts, for its messages.
-#[derive(Debug, Clone, Copy)]
-pub enum Unit {
-    Pixels,
-    Cells,
-}
-
-impl Unit {
-    fn one(self) -> &'static str {
-        match self {
-            Unit::Pixels => "pixel",
-            Unit::Cells => "cell",
-        }
-    }
-}
+pub use vortex_apf::grid::SizeUnit as Unit;
 
 /// Parses the value of `flag` as `(width, height)`, or says in one line what is wrong with it.
 pub fn parse_size(flag: &str, text: &str, unit: Unit) -> Result<(u32, u32), UsageError> {
-    let bad = || {
-        UsageError(format!(
-            "{flag} `{text}`: expected WIDTHxHEIGHT in {}s (or one number for a square), e.g. 1600x1200",
-            unit.one()
-        ))
-    };
-    let side = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
-    let (width, height) = match text.split_once(['x', 'X', '×']) {
-        Some((w, h)) => (side(w)?, side(h)?),
-        None => {
-            let n = side(text)?;
-            (n, n)
-        }
-    };
-    let one = unit.one();
-    if width == 0 || height == 0 {
-        return Err(UsageError(format!(
-            "{flag} {width}x{height}: both sides must be at least 1 {one}"
-        )));
-    }
-    if width > MAX_SIDE || height > MAX_SIDE {
-        return Err(UsageError(format!(
-            "{flag} {width}x{height}: each side must be at most {MAX_SIDE} {one}s"
-        )));
-    }
-    Ok((width, height))
+    vortex_apf::grid::parse_size(flag, text, unit).map_err(UsageError)
 }
 
 #[cfg(test)]

@@ -107,6 +107,16 @@ impl BasinPipeline {
         scene: &Scene,
         spec: GridSpec,
     ) -> Result<BasinMap, GpuError> {
+        pollster::block_on(self.compute_async(ctx, scene, spec))
+    }
+
+    /// [`BasinPipeline::compute`] for a browser, which awaits the read-back instead of blocking.
+    pub async fn compute_async(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        spec: GridSpec,
+    ) -> Result<BasinMap, GpuError> {
         check_supported(scene)?;
         let device = &ctx.device;
         let Some((layout, pipelines)) = &self.kernel else {
@@ -156,9 +166,11 @@ impl BasinPipeline {
                 ctx.queue.submit([encoder.finish()]);
             }
         }
-        let cells = ctx.read_mapped(&staging, |bytes| {
-            bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
-        })?;
+        let cells = ctx
+            .read_mapped_async(&staging, |bytes| {
+                bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
+            })
+            .await?;
         Ok(to_basin_map(spec, data.origin, &cells))
     }
 }

@@ -14,6 +14,15 @@ use super::GpuError;
 /// instead of hanging the program.
 pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 
+/// What a device is opened for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    /// The WGSL kernels: an adapter without compute shaders is refused.
+    Compute,
+    /// Drawing only (a browser's WebGL2, where the CPU computes the field).
+    Drawing,
+}
+
 /// An open device and its queue, with what the adapter reported about itself.
 #[derive(Clone)]
 pub struct GpuContext {
@@ -46,7 +55,7 @@ impl GpuContext {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = pollster::block_on(pick_adapter(&instance))?;
-        GpuContext::from_adapter(&adapter)
+        pollster::block_on(GpuContext::open(&adapter, Needs::Compute))
     }
 
     /// Opens a device that can present to `surface` (a window's), from the instance that made it.
@@ -63,34 +72,39 @@ impl GpuContext {
         .map_err(|e| GpuError::NoAdapter {
             message: e.to_string(),
         })?;
-        let ctx = GpuContext::from_adapter(&adapter)?;
+        let ctx = pollster::block_on(GpuContext::open(&adapter, Needs::Compute))?;
         Ok((ctx, adapter))
     }
 
-    fn from_adapter(adapter: &wgpu::Adapter) -> Result<GpuContext, GpuError> {
+    /// Opens a device on `adapter`. Asynchronous because a browser cannot block on it; native
+    /// callers wrap it in `pollster::block_on`.
+    pub async fn open(adapter: &wgpu::Adapter, needs: Needs) -> Result<GpuContext, GpuError> {
         let info = adapter.get_info();
-        if !adapter
-            .get_downlevel_capabilities()
-            .flags
-            .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+        if needs == Needs::Compute
+            && !adapter
+                .get_downlevel_capabilities()
+                .flags
+                .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
         {
             return Err(GpuError::NoComputeShaders { adapter: info.name });
         }
         // The adapter's own limits, not the WebGPU defaults: they allow larger storage bindings,
         // so the field needs fewer tiles.
         let limits = adapter.limits();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("vortex-apf"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits,
-            experimental_features: wgpu::ExperimentalFeatures::disabled(),
-            memory_hints: wgpu::MemoryHints::Performance,
-            trace: wgpu::Trace::Off,
-        }))
-        .map_err(|e| GpuError::Device {
-            adapter: info.name.clone(),
-            message: e.to_string(),
-        })?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("vortex-apf"),
+                required_features: wgpu::Features::empty(),
+                required_limits: limits,
+                experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            })
+            .await
+            .map_err(|e| GpuError::Device {
+                adapter: info.name.clone(),
+                message: e.to_string(),
+            })?;
         let info = AdapterSummary::new(&info, &device.limits());
         let fault = Arc::new(Mutex::new(None));
         let record = |fault: &Arc<Mutex<Option<String>>>| {
@@ -143,6 +157,36 @@ impl GpuContext {
                     .to_string(),
             }),
             None => Ok(()),
+        }
+    }
+
+    /// [`GpuContext::read_mapped`] for code that also runs in a browser, which cannot block:
+    /// there the mapping is awaited; natively it is the blocking read.
+    pub async fn read_mapped_async<R>(
+        &self,
+        buffer: &wgpu::Buffer,
+        read: impl FnOnce(&[u8]) -> R,
+    ) -> Result<R, GpuError> {
+        #[cfg(not(target_arch = "wasm32"))]
+        return self.read_mapped(buffer, read);
+        #[cfg(target_arch = "wasm32")]
+        {
+            let mapped = super::mapping::Mapping::default();
+            let signal = mapped.clone();
+            buffer
+                .slice(..)
+                .map_async(wgpu::MapMode::Read, move |result| signal.finish(result));
+            let result = mapped.await;
+            self.check()?;
+            result.map_err(|e| GpuError::Readback(e.to_string()))?;
+            let value = {
+                let view = buffer
+                    .get_mapped_range(..)
+                    .map_err(|e| GpuError::Readback(e.to_string()))?;
+                read(&view)
+            };
+            buffer.unmap();
+            Ok(value)
         }
     }
 

@@ -90,8 +90,19 @@ impl FieldPipeline {
         spec: GridSpec,
         kernel: Kernel,
     ) -> Result<FieldGrid, GpuError> {
+        pollster::block_on(self.compute_async(ctx, scene, spec, kernel))
+    }
+
+    /// [`FieldPipeline::compute`] for a browser, which awaits the read-back instead of blocking.
+    pub async fn compute_async(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        spec: GridSpec,
+        kernel: Kernel,
+    ) -> Result<FieldGrid, GpuError> {
         let mut grid = FieldGrid::zeroed(spec);
-        self.run(ctx, scene, spec, kernel, Some(&mut grid))?;
+        self.run(ctx, scene, spec, kernel, Some(&mut grid)).await?;
         Ok(grid)
     }
 
@@ -103,10 +114,10 @@ impl FieldPipeline {
         spec: GridSpec,
         kernel: Kernel,
     ) -> Result<(), GpuError> {
-        self.run(ctx, scene, spec, kernel, None)
+        pollster::block_on(self.run(ctx, scene, spec, kernel, None))
     }
 
-    fn run(
+    async fn run(
         &self,
         ctx: &GpuContext,
         scene: &Scene,
@@ -171,13 +182,13 @@ impl FieldPipeline {
             ctx.queue.submit([encoder.finish()]);
             if let Some(grid) = out.as_deref_mut() {
                 if let Some((previous, previous_slot)) = pending.take() {
-                    read_tile(ctx, previous_slot, tiling, previous, grid)?;
+                    read_tile(ctx, previous_slot, tiling, previous, grid).await?;
                 }
                 pending = Some((t, slot));
             }
         }
         match (out, pending) {
-            (Some(grid), Some((last, slot))) => read_tile(ctx, slot, tiling, last, grid),
+            (Some(grid), Some((last, slot))) => read_tile(ctx, slot, tiling, last, grid).await,
             _ => ctx.wait(),
         }
     }
@@ -251,7 +262,7 @@ fn plan_tiles(spec: &GridSpec, limits: &wgpu::Limits) -> Result<Tiling, GpuError
 }
 
 /// Maps the slot's staging buffer and spreads tile `t`'s cells into the grid's three planes.
-fn read_tile(
+async fn read_tile(
     ctx: &GpuContext,
     slot: &Slot,
     tiling: Tiling,
@@ -265,7 +276,7 @@ fn read_tile(
     let row0 = (t * tiling.rows) as usize;
     let rows = (tiling.rows as usize).min(grid.spec.height as usize - row0);
     let cells = row0 * width..(row0 + rows) * width;
-    ctx.read_mapped(staging, |bytes| {
+    ctx.read_mapped_async(staging, |bytes| {
         let values: &[[f32; 4]] = bytemuck::cast_slice(&bytes[..cells.len() * CELL_BYTES as usize]);
         let planes = grid.potential[cells.clone()]
             .iter_mut()
@@ -275,6 +286,7 @@ fn read_tile(
             (*u, *fx, *fy) = (v[0], v[1], v[2]);
         }
     })
+    .await
 }
 
 #[cfg(test)]

@@ -7,11 +7,13 @@ pub mod bins;
 pub mod context;
 pub mod field;
 pub mod kernel;
+#[cfg(target_arch = "wasm32")]
+pub mod mapping;
 pub mod mirror;
 pub mod model;
 
 pub use basins::{basins_gpu, BasinPipeline};
-pub use context::{AdapterSummary, GpuContext};
+pub use context::{AdapterSummary, GpuContext, Needs};
 pub use field::{FieldPipeline, Kernel};
 
 /// Where to get a software adapter on a machine without a GPU.

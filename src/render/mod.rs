@@ -134,8 +134,24 @@ pub fn render_draw_list(ctx: &GpuContext, list: &DrawList) -> Result<RgbaImage, 
     render_draw_list_tiled(ctx, list, DEFAULT_TILE)
 }
 
+/// [`render_draw_list`] for a browser, which awaits the read-back instead of blocking.
+pub async fn render_draw_list_async(
+    ctx: &GpuContext,
+    list: &DrawList,
+) -> Result<RgbaImage, RenderError> {
+    draw_list_in_tiles(ctx, list, DEFAULT_TILE).await
+}
+
 /// [`render_draw_list`] with tiles of at most `tile` pixels a side.
 pub fn render_draw_list_tiled(
+    ctx: &GpuContext,
+    list: &DrawList,
+    tile: u32,
+) -> Result<RgbaImage, RenderError> {
+    pollster::block_on(draw_list_in_tiles(ctx, list, tile))
+}
+
+async fn draw_list_in_tiles(
     ctx: &GpuContext,
     list: &DrawList,
     tile: u32,
@@ -143,7 +159,7 @@ pub fn render_draw_list_tiled(
     check_size(list.width, list.height)?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
     let frame = renderer.prepare(&ctx.device, &ctx.queue, list)?;
-    offscreen::render_tiled(ctx, &renderer, &frame, tile)
+    offscreen::render_tiled_async(ctx, &renderer, &frame, tile).await
 }
 
 /// A field figure, `width`×`height` pixels.

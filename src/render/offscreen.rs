@@ -19,12 +19,23 @@ pub fn render_tiled(
     frame: &PreparedFrame,
     tile: u32,
 ) -> Result<RgbaImage, RenderError> {
-    render_tiles(
+    pollster::block_on(render_tiled_async(ctx, renderer, frame, tile))
+}
+
+/// [`render_tiled`] for a browser, which awaits the read-back instead of blocking.
+pub async fn render_tiled_async(
+    ctx: &GpuContext,
+    renderer: &FigureRenderer,
+    frame: &PreparedFrame,
+    tile: u32,
+) -> Result<RgbaImage, RenderError> {
+    render_tiles_async(
         ctx,
         [frame.width, frame.height],
         tile,
         |encoder, view, size, origin| renderer.draw(&ctx.queue, encoder, view, size, origin, frame),
     )
+    .await
 }
 
 /// Reads back a `size` image drawn a tile at a time by `draw(encoder, target, tile_size,
@@ -34,11 +45,20 @@ pub fn render_tiles(
     ctx: &GpuContext,
     size: [u32; 2],
     tile: u32,
+    draw: impl FnMut(&mut wgpu::CommandEncoder, &wgpu::TextureView, [u32; 2], [u32; 2]),
+) -> Result<RgbaImage, RenderError> {
+    pollster::block_on(render_tiles_async(ctx, size, tile, draw))
+}
+
+async fn render_tiles_async(
+    ctx: &GpuContext,
+    size: [u32; 2],
+    tile: u32,
     mut draw: impl FnMut(&mut wgpu::CommandEncoder, &wgpu::TextureView, [u32; 2], [u32; 2]),
 ) -> Result<RgbaImage, RenderError> {
     let mut image = RgbaImage::new(size[0], size[1]);
     let row_bytes = size[0] as usize * 4;
-    render_bands(
+    render_bands_async(
         ctx,
         size,
         tile,
@@ -52,7 +72,8 @@ pub fn render_tiles(
             pixels[start..start + rows.len()].copy_from_slice(rows);
             Ok(())
         },
-    )?;
+    )
+    .await?;
     Ok(image)
 }
 
@@ -61,6 +82,21 @@ pub fn render_tiles(
 /// to `band(first_row, rows)` as tightly packed RGBA8 rows, top band first. A figure of any size
 /// can so be written out while it is drawn. `draw` may fail, which stops the drawing.
 pub fn render_bands(
+    ctx: &GpuContext,
+    size: [u32; 2],
+    tile: u32,
+    draw: impl FnMut(
+        &mut wgpu::CommandEncoder,
+        &wgpu::TextureView,
+        [u32; 2],
+        [u32; 2],
+    ) -> Result<(), RenderError>,
+    band: impl FnMut(u32, &[u8]) -> Result<(), RenderError>,
+) -> Result<(), RenderError> {
+    pollster::block_on(render_bands_async(ctx, size, tile, draw, band))
+}
+
+async fn render_bands_async(
     ctx: &GpuContext,
     size: [u32; 2],
     tile: u32,
@@ -96,7 +132,8 @@ pub fn render_bands(
                 [tile_width, band_height],
                 width,
                 &mut rows,
-            )?;
+            )
+            .await?;
         }
         band(y0, &rows[..width as usize * band_height as usize * 4])?;
     }
@@ -187,7 +224,7 @@ impl TileTarget {
 
 /// Maps the staging buffer and copies the `size` part of the tile that lies inside the image
 /// into the band of rows at column `x0`.
-fn read_tile(
+async fn read_tile(
     ctx: &GpuContext,
     staging: &wgpu::Buffer,
     padded_row: u32,
@@ -197,12 +234,13 @@ fn read_tile(
     band: &mut [u8],
 ) -> Result<(), RenderError> {
     let w = size[0] as usize * 4;
-    ctx.read_mapped(staging, |data| {
+    ctx.read_mapped_async(staging, |data| {
         for row in 0..size[1] as usize {
             let src = &data[row * padded_row as usize..][..w];
             let start = (row * image_width as usize + x0 as usize) * 4;
             band[start..start + w].copy_from_slice(src);
         }
-    })?;
+    })
+    .await?;
     Ok(())
 }

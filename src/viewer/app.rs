@@ -13,19 +13,17 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 use winit::window::{Window, WindowId};
 
-use super::input::{Input, KEYMAP};
+use super::frame::{self, basin_spec, field_spec, DRAG_GRID_PER_PIXEL, GRID_PER_PIXEL};
+use super::input::Input;
 use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
 use crate::basins::BasinMap;
 use crate::evaluator::{Backend, Evaluator};
 use crate::gpu::{GpuContext, GpuError};
-use crate::grid::{FieldGrid, GridSpec};
+use crate::grid::FieldGrid;
 use crate::output::write_atomic;
-use crate::overlays::{add_basins, plan_label, scene_figure};
 use crate::render::draw_list::DrawList;
-use crate::render::figure::field_draw_list;
 use crate::render::layout::Rect;
-use crate::render::text::{HAlign, TextItem, VAlign};
 use crate::render::{render_draw_list, write_png_atomic, FigureRenderer, RenderError};
 
 /// How the window should run: interactively, or driven to a screenshot or a benchmark.
@@ -148,21 +146,6 @@ struct App {
     error: Option<ViewerError>,
 }
 
-/// Grid cells per window pixel: the heatmap is smooth at half resolution and costs a quarter;
-/// while something is being dragged a coarser grid keeps the frame rate up, and the fine one
-/// comes back on release.
-const GRID_PER_PIXEL: f64 = 0.5;
-const DRAG_GRID_PER_PIXEL: f64 = 0.25;
-/// Basin map cells along the view's longer side: one planner run each.
-const BASIN_CELLS: u32 = 160;
-
-/// A basin grid over the field grid's bounds with the same aspect and BASIN_CELLS on its longer side.
-fn basin_spec(field: GridSpec) -> Result<GridSpec, ViewerError> {
-    let longer = field.width.max(field.height) as f64;
-    let side = |n: u32| ((BASIN_CELLS as f64 * n as f64 / longer).round() as u32).max(8);
-    GridSpec::new(field.bounds, side(field.width), side(field.height))
-        .map_err(|e| ViewerError::Io(e.to_string()))
-}
 /// Mouse moves a scripted drag is split into.
 const DRAG_STEPS: usize = 8;
 
@@ -303,17 +286,13 @@ impl App {
         } else {
             GRID_PER_PIXEL
         };
-        let cells = |px: u32| ((px as f64 * per_pixel) as u32).clamp(16, 1024);
-        let spec = GridSpec::new(
-            self.state.camera.view,
-            cells(size.width),
-            cells(size.height),
-        )
-        .map_err(|e| ViewerError::Io(e.to_string()))?;
+        let spec = field_spec(self.state.camera.view, (size.width, size.height), per_pixel)
+            .map_err(|e| ViewerError::Io(e.to_string()))?;
         let scene = &self.state.scene;
         self.grid = Some(g.evaluator.field(scene, spec)?);
         self.basins = if self.state.show_basins && !self.state.is_dragging() {
-            Some(g.evaluator.basins(scene, basin_spec(spec)?)?)
+            let basin_spec = basin_spec(spec).map_err(|e| ViewerError::Io(e.to_string()))?;
+            Some(g.evaluator.basins(scene, basin_spec)?)
         } else {
             None
         };
@@ -326,58 +305,13 @@ impl App {
             .grid
             .as_ref()
             .expect("the field is computed before drawing");
-        let scene = &self.state.scene;
-        let plans = std::slice::from_ref(&self.state.plan);
-        let mut figure = scene_figure(grid, scene, plans, &self.state.style);
-        if let Some(map) = &self.basins {
-            add_basins(&mut figure, map, scene.planner.max_iterations);
-        }
-        let mut list = field_draw_list(&figure, &self.state.style, width, height)?;
-        if self.state.show_status {
-            self.add_status(&mut list);
-        }
-        if self.state.show_help {
-            add_help(&mut list);
-        }
-        Ok(list)
-    }
-
-    /// The planner's outcome and metrics, in the plot's top-left corner.
-    fn add_status(&self, list: &mut DrawList) {
-        let Some(plot) = list.plot else { return };
-        let r = &self.state.plan;
-        let clearance = r.clearance().map_or("–".into(), |c| format!("{c:.1}"));
-        let lines = [
-            format!("{} in {} steps", plan_label(r), r.iterations),
-            format!(
-                "length {:.1}   to goal {:.1}   clearance {}   turning {:.2} rad",
-                r.path_length, r.distance_to_goal, clearance, r.turning
-            ),
-            "? keys   t hide this box".to_string(),
-        ];
-        let size = 13.0;
-        let box_rect = Rect {
-            x: plot.x + 6.0,
-            y: plot.y + 6.0,
-            w: 430.0,
-            h: 3.0 * size * 1.35 + 10.0,
-        };
-        list.rect(
-            box_rect,
-            [1.0, 1.0, 1.0, 0.82],
-            1.0,
-            [0.2, 0.2, 0.2, 0.6],
-            4.0,
-        );
-        for (i, line) in lines.iter().enumerate() {
-            list.texts.push(TextItem::new(
-                line.clone(),
-                [box_rect.x + 8.0, box_rect.y + 6.0 + i as f32 * size * 1.35],
-                size,
-                HAlign::Left,
-                VAlign::Top,
-            ));
-        }
+        Ok(frame::draw_list(
+            &self.state,
+            grid,
+            self.basins.as_ref(),
+            width,
+            height,
+        )?)
     }
 
     fn frame(&mut self) -> Result<(), ViewerError> {
@@ -646,38 +580,5 @@ impl ApplicationHandler for App {
         if let Some(g) = &self.gfx {
             g.window.request_redraw();
         }
-    }
-}
-
-/// The key map, in a panel over the plot.
-fn add_help(list: &mut DrawList) {
-    let Some(plot) = list.plot else { return };
-    let size = 13.0;
-    let line = size * 1.4;
-    let panel = Rect {
-        x: plot.x + 0.5 * plot.w - 260.0,
-        y: plot.y + 0.5 * plot.h - 0.5 * line * (KEYMAP.len() as f32 + 1.0),
-        w: 520.0,
-        h: line * (KEYMAP.len() as f32 + 1.0),
-    };
-    list.rect(panel, [1.0, 1.0, 1.0, 0.92], 1.0, [0.1, 0.1, 0.1, 0.8], 6.0);
-    for (i, (keys, what)) in KEYMAP.iter().enumerate() {
-        let y = panel.y + 0.5 * line + i as f32 * line;
-        let mut key = TextItem::new(
-            *keys,
-            [panel.x + 150.0, y],
-            size,
-            HAlign::Right,
-            VAlign::Top,
-        );
-        key.bold = true;
-        list.texts.push(key);
-        list.texts.push(TextItem::new(
-            *what,
-            [panel.x + 165.0, y],
-            size,
-            HAlign::Left,
-            VAlign::Top,
-        ));
     }
 }

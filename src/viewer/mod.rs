@@ -5,6 +5,7 @@
 pub mod app;
 pub mod camera;
 pub mod edit;
+pub mod frame;
 pub mod input;
 pub mod script;
 pub mod state;
