@@ -51,7 +51,11 @@ mod start {
         size_canvas(&canvas, opened.size);
         let gfx = Rc::new(Gfx::open(&canvas).await?);
         dom::set_text("backend", gfx.path.name());
-        dom::set_text("adapter", &gfx.ctx.info.name);
+        // Browsers may keep the adapter's name to themselves.
+        let adapter = &gfx.ctx.info.name;
+        if !adapter.is_empty() {
+            dom::set_text("adapter", &format!(" · {adapter}"));
+        }
         let scenes: web_sys::HtmlSelectElement = dom::by_id("scene")?;
         let page = Rc::new(RefCell::new(Page::new(
             opened.scene,

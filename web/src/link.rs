@@ -189,8 +189,11 @@ mod tests {
             assert!(!error.contains('\n'), "{error}");
             assert_eq!(opened.scene, Scene::default_scene(), "{hash}");
         }
-        let opened = open("#size=0x4&colour=red");
-        assert!(opened.error.unwrap().contains("size= 0x4"));
+        let opened = open("#size=0x4");
+        assert!(opened.error.unwrap().starts_with("link size= 0x4"));
         assert_eq!(opened.size, None);
+        let opened = open("#scene=u-trap&colour=red");
+        assert!(opened.error.unwrap().contains("unknown key `colour=`"));
+        assert_eq!(opened.base, "u-trap");
     }
 }

@@ -198,7 +198,7 @@ async function dragFrees(context, base) {
   await page.close();
 }
 
-async function brokenToml(context, base) {
+async function brokenLinks(context, base) {
   // "not toml [" in base64url.
   const page = await open(context, base, "#toml=bm90IHRvbWwgWw&mode=conventional");
   const error = await text(page, "#error");
@@ -208,6 +208,16 @@ async function brokenToml(context, base) {
   const outcome = await text(page, "#outcome");
   expect(outcome.startsWith("reached"), `the default scene's outcome is "${outcome}"`);
   await page.close();
+  // Other parts a link may get wrong say so the same way.
+  for (const [hash, says] of [
+    ["#scene=nowhere", "link scene=: unknown scene `nowhere`"],
+    ["#scene=u-trap&size=0x4", "link size= 0x4"],
+  ]) {
+    const other = await open(context, base, hash);
+    const message = await text(other, "#error");
+    expect(message.startsWith(says), `${hash} shows "${message}"`);
+    await other.close();
+  }
 }
 
 /// The README's figures: time to ready on a cold load, frame time while dragging at 1280x800.
@@ -246,7 +256,7 @@ for (const [backend, webgpu] of [["webgpu", true], ["webgl2", false]]) {
         ["outcomes and backend", () => outcomes(context, base, backend)],
         ["canvas equals render", () => matchesRender(context, base, backend)],
         ["drag frees the robot, link holds it", () => dragFrees(context, base)],
-        ["broken toml= falls back", () => brokenToml(context, base)],
+        ["broken links fall back", () => brokenLinks(context, base)],
       ];
   for (const [name, check] of checks) {
     const began = Date.now();
