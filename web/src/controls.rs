@@ -15,6 +15,9 @@ use web_sys::{
 use crate::dom;
 use crate::page::Shared;
 
+/// The vortex directions, in the order the `d` key steps through them.
+const DIRECTIONS: [Direction; 3] = [Direction::Cw, Direction::Ccw, Direction::Auto];
+
 /// Wheel pixels per line: Chromium scrolls 100 pixels a notch.
 const WHEEL_PIXELS_PER_LINE: f64 = 100.0;
 
@@ -115,12 +118,9 @@ fn keys(page: &Shared) {
 
 /// The toolbar: scene, mode and direction lists; copy-link, save and help buttons.
 fn toolbar(page: &Shared) -> Result<(), String> {
-    let scenes: HtmlSelectElement = dom::by_id("scene")?;
-    for name in crate::link::scene_names() {
-        let option = web_sys::HtmlOptionElement::new_with_text_and_value(name, name)
-            .map_err(|_| "cannot fill the scene list")?;
-        let _ = scenes.add_with_html_option_element(&option);
-    }
+    fill_list("scene", &crate::link::scene_names())?;
+    fill_list("mode", &FieldMode::ALL.map(FieldMode::name))?;
+    fill_list("direction", &DIRECTIONS.map(Direction::name))?;
     let p = page.clone();
     on_select("scene", move |name| {
         let mut page = p.borrow_mut();
@@ -142,9 +142,7 @@ fn toolbar(page: &Shared) -> Result<(), String> {
     })?;
     let p = page.clone();
     on_select("direction", move |name| {
-        let direction = [Direction::Cw, Direction::Ccw, Direction::Auto]
-            .into_iter()
-            .find(|d| d.name() == name);
+        let direction = DIRECTIONS.into_iter().find(|d| d.name() == name);
         if let Some(direction) = direction {
             let mut page = p.borrow_mut();
             page.state.scene.field.direction = direction;
@@ -163,6 +161,17 @@ fn toolbar(page: &Shared) -> Result<(), String> {
     on_click("save-png", move || p.borrow_mut().request_png())?;
     let p = page.clone();
     on_click("help", move || p.borrow_mut().apply(Input::Key('?')))?;
+    Ok(())
+}
+
+/// The lists' options come from the library, so the page offers exactly what a scene may say.
+fn fill_list(id: &str, names: &[&str]) -> Result<(), String> {
+    let list: HtmlSelectElement = dom::by_id(id)?;
+    for name in names {
+        let option = web_sys::HtmlOptionElement::new_with_text_and_value(name, name)
+            .map_err(|_| format!("cannot fill the list #{id}"))?;
+        let _ = list.add_with_html_option_element(&option);
+    }
     Ok(())
 }
 

@@ -44,8 +44,10 @@ pub struct Page {
     /// A PNG of the next frame is wanted.
     want_png: bool,
     frames: u32,
-    /// Milliseconds of work (field and drawing) summed over every frame, for the page's figures.
+    /// Milliseconds of work (field and drawing) summed over every frame, and of it the field's
+    /// (kernel or CPU reference, with its read-back), for the page's figures.
     busy_ms: f64,
+    field_ms: f64,
 }
 
 pub type Shared = Rc<RefCell<Page>>;
@@ -74,6 +76,7 @@ impl Page {
             want_png: false,
             frames: 0,
             busy_ms: 0.0,
+            field_ms: 0.0,
         })
     }
 
@@ -172,6 +175,7 @@ pub async fn run_frames(page: Shared, gfx: Rc<Gfx>) {
             if let Err(e) = compute(&page, &gfx, job).await {
                 dom::show_error(&e);
             }
+            page.borrow_mut().field_ms += dom::now_ms() - begun;
         }
         let list = {
             let mut p = page.borrow_mut();
@@ -251,6 +255,7 @@ fn publish(page: &Page, shown_link: &mut String) {
         ),
     );
     dom::set_body_data("busyMs", &format!("{:.1}", page.busy_ms));
+    dom::set_body_data("fieldMs", &format!("{:.1}", page.field_ms));
     if page.frames == 1 {
         dom::set_body_data("readyMs", &format!("{:.0}", dom::now_ms()));
         dom::set_body_data("state", "ready");

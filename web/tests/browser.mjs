@@ -227,7 +227,11 @@ async function measure(context, base, backend) {
   const home = await pixelOf(page, [200, 200]);
   await page.mouse.move(...home);
   await page.mouse.down();
-  const start = await page.evaluate(() => [performance.now(), Number(document.body.dataset.frames), Number(document.body.dataset.busyMs)]);
+  const figures = () => {
+    const d = document.body.dataset;
+    return [performance.now(), Number(d.frames), Number(d.busyMs), Number(d.fieldMs)];
+  };
+  const start = await page.evaluate(figures);
   const seconds = 5;
   for (let k = 0; ; k++) {
     const a = 0.15 * k;
@@ -235,12 +239,13 @@ async function measure(context, base, backend) {
     await page.waitForTimeout(4);
     if ((await page.evaluate(() => performance.now())) - start[0] > seconds * 1000) break;
   }
-  const end = await page.evaluate(() => [performance.now(), Number(document.body.dataset.frames), Number(document.body.dataset.busyMs)]);
+  const end = await page.evaluate(figures);
   await page.mouse.up();
   const frames = end[1] - start[1];
   const perFrame = (end[0] - start[0]) / frames;
   const work = (end[2] - start[2]) / frames;
-  console.log(`${backend}: ready ${(ready / 1000).toFixed(2)} s after navigation; dragging at 1280x800: ${frames} frames in ${((end[0] - start[0]) / 1000).toFixed(1)} s, ${perFrame.toFixed(1)} ms a frame (${(1000 / perFrame).toFixed(1)} frames/s), ${work.toFixed(1)} ms of it the page's own work`);
+  const field = (end[3] - start[3]) / frames;
+  console.log(`${backend}: ready ${(ready / 1000).toFixed(2)} s after navigation; dragging at 1280x800: ${frames} frames in ${((end[0] - start[0]) / 1000).toFixed(1)} s, ${perFrame.toFixed(1)} ms a frame (${(1000 / perFrame).toFixed(1)} frames/s), ${work.toFixed(1)} ms of it the page's own work, ${field.toFixed(1)} ms of that the field`);
   await page.close();
 }
 
