@@ -81,9 +81,16 @@ impl Page {
     }
 
     /// Shows another scene from scratch (the scene list, a dropped file).
+    /// The page's figures (frames drawn, time spent) carry on.
     pub fn replace_scene(&mut self, scene: Scene, base: String) -> Result<(), String> {
-        let pinned = self.pinned_size;
-        *self = Page::new(scene, base, pinned)?;
+        let fresh = Page::new(scene, base, self.pinned_size)?;
+        let (frames, busy_ms, field_ms) = (self.frames, self.busy_ms, self.field_ms);
+        *self = Page {
+            frames,
+            busy_ms,
+            field_ms,
+            ..fresh
+        };
         Ok(())
     }
 

@@ -166,7 +166,7 @@ async function matchesRender(context, base, backend) {
     try {
       execFileSync(cli, ["compare", rendered, shot, "--threshold", FLIP_THRESHOLD, "--diff", diff], { stdio: "pipe" });
     } catch (e) {
-      throw new Error(`${backend}: ${what} differs from render: ${String(e.stderr).trim()} (images in ${outDir})`);
+      throw new Error(`${backend}: ${what} differs from render: ${String(e.stderr ?? e.message).trim()} (images in ${outDir})`);
     }
     rmSync(diff, { force: true });
   }
@@ -195,6 +195,30 @@ async function dragFrees(context, base) {
   const again = await open(context, base, hash);
   expect((await text(again, "#outcome")).startsWith("reached"), "the link after the drag does not reopen the freed scene");
   await again.close();
+  await page.close();
+}
+
+/// A scene file dropped on the page opens; `w` offers the scene back as TOML.
+async function dropAndSave(context, base) {
+  const page = await open(context, base, "#scene=sarog&mode=conventional");
+  // The paper's scene with obstacle 2 moved off the start-goal line: conventional APF gets through.
+  const scene = readFileSync(join(root, "assets/scenes/sarog.toml"), "utf8")
+    .replace('mode = "vortex"', 'mode = "conventional"')
+    .replace("center = [200.0, 200.0]", "center = [240.0, 250.0]")
+    .replace('name = "sarog"', 'name = "dropped"');
+  await nextFrame(page, () =>
+    page.evaluate((text) => {
+      const data = new DataTransfer();
+      data.items.add(new File([text], "dropped.toml", { type: "text/plain" }));
+      document.body.dispatchEvent(new DragEvent("drop", { dataTransfer: data, bubbles: true, cancelable: true }));
+    }, scene),
+  );
+  const outcome = await text(page, "#outcome");
+  expect(outcome.startsWith("reached"), `after dropping a freed scene #outcome is "${outcome}" (${await text(page, "#error")})`);
+  const [download] = await Promise.all([page.waitForEvent("download", { timeout: READY_MS }), page.keyboard.press("w")]);
+  expect(download.suggestedFilename() === "dropped-edited.toml", `the scene is offered as ${download.suggestedFilename()}`);
+  const saved = readFileSync(await download.path(), "utf8");
+  expect(/center = \[240\.0, 250\.0\]/.test(saved), `the saved scene lacks the dropped obstacle:\n${saved}`);
   await page.close();
 }
 
@@ -262,6 +286,7 @@ for (const [backend, webgpu] of [["webgpu", true], ["webgl2", false]]) {
         ["canvas equals render", () => matchesRender(context, base, backend)],
         ["drag frees the robot, link holds it", () => dragFrees(context, base)],
         ["broken links fall back", () => brokenLinks(context, base)],
+        ["dropped scene opens, scene saves", () => dropAndSave(context, base)],
       ];
   for (const [name, check] of checks) {
     const began = Date.now();
