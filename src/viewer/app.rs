@@ -13,7 +13,7 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 use winit::window::{Window, WindowId};
 
-use super::frame::{self, basin_spec, field_spec, DRAG_GRID_PER_PIXEL, GRID_PER_PIXEL};
+use super::frame::{self, basin_spec, field_spec};
 use super::input::Input;
 use super::script::{Action, TimedAction};
 use super::state::{Request, ViewerState};
@@ -281,12 +281,8 @@ impl App {
     fn refresh_field(&mut self) -> Result<(), ViewerError> {
         let g = self.gfx.as_ref().expect("the window is open");
         let size = g.window.inner_size();
-        let per_pixel = if self.state.is_dragging() {
-            DRAG_GRID_PER_PIXEL
-        } else {
-            GRID_PER_PIXEL
-        };
-        let spec = field_spec(self.state.camera.view, (size.width, size.height), per_pixel)
+        let dragging = self.state.is_dragging();
+        let spec = field_spec(self.state.camera.view, (size.width, size.height), dragging)
             .map_err(|e| ViewerError::Io(e.to_string()))?;
         let scene = &self.state.scene;
         self.grid = Some(g.evaluator.field(scene, spec)?);

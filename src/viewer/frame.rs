@@ -16,13 +16,18 @@ use crate::scene::Bounds;
 /// Grid cells per window pixel: the heatmap is smooth at half resolution and costs a quarter;
 /// while something is being dragged a coarser grid keeps the frame rate up, and the fine one
 /// comes back on release.
-pub const GRID_PER_PIXEL: f64 = 0.5;
-pub const DRAG_GRID_PER_PIXEL: f64 = 0.25;
+const GRID_PER_PIXEL: f64 = 0.5;
+const DRAG_GRID_PER_PIXEL: f64 = 0.25;
 /// Basin map cells along the view's longer side: one planner run each.
 const BASIN_CELLS: u32 = 160;
 
-/// The field grid over `view` for a window of `size` pixels at `per_pixel` cells a pixel.
-pub fn field_spec(view: Bounds, size: (u32, u32), per_pixel: f64) -> Result<GridSpec, GridError> {
+/// The field grid over `view` for a window of `size` pixels (coarser while `dragging`).
+pub fn field_spec(view: Bounds, size: (u32, u32), dragging: bool) -> Result<GridSpec, GridError> {
+    let per_pixel = if dragging {
+        DRAG_GRID_PER_PIXEL
+    } else {
+        GRID_PER_PIXEL
+    };
     let cells = |px: u32| ((px as f64 * per_pixel) as u32).clamp(16, 1024);
     GridSpec::new(view, cells(size.0), cells(size.1))
 }

@@ -16,9 +16,7 @@ use vortex_apf::render::draw_list::DrawList;
 use vortex_apf::render::layout::Rect;
 use vortex_apf::render::render_draw_list_async;
 use vortex_apf::render_settings::scene_style;
-use vortex_apf::viewer::frame::{
-    self, basin_spec, field_spec, DRAG_GRID_PER_PIXEL, GRID_PER_PIXEL,
-};
+use vortex_apf::viewer::frame::{self, basin_spec, field_spec};
 use vortex_apf::viewer::input::Input;
 use vortex_apf::viewer::state::{Request, ViewerState};
 use vortex_apf::Scene;
@@ -138,12 +136,7 @@ impl Page {
         }
         self.field_stale = false;
         let dragging = self.state.is_dragging();
-        let per_pixel = if dragging {
-            DRAG_GRID_PER_PIXEL
-        } else {
-            GRID_PER_PIXEL
-        };
-        let job = field_spec(self.state.camera.view, size, per_pixel).and_then(|spec| {
+        let job = field_spec(self.state.camera.view, size, dragging).and_then(|spec| {
             let basins = match self.state.show_basins && !dragging {
                 true => Some(basin_spec(spec)?),
                 false => None,
