@@ -9,7 +9,7 @@ use crate::overlays::{add_basins, plan_label, scene_figure};
 use crate::render::draw_list::DrawList;
 use crate::render::figure::field_draw_list;
 use crate::render::layout::Rect;
-use crate::render::text::{HAlign, TextItem, VAlign};
+use crate::render::text::{Fonts, HAlign, TextItem, VAlign};
 use crate::render::RenderError;
 use crate::scene::Bounds;
 
@@ -84,14 +84,16 @@ fn add_status(list: &mut DrawList, state: &ViewerState) {
     let notice = state.notice.as_ref();
     lines.extend(notice.map(|n| format!("not reloaded: {n}")));
     let size = 13.0;
-    let widest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let fonts = Fonts::get();
+    let widest = lines
+        .iter()
+        .map(|l| fonts.width(l, size, false))
+        .fold(0.0, f32::max);
     let box_rect = Rect {
         x: plot.x + 6.0,
         y: plot.y + 6.0,
         // As wide as the longest line, within the plot, and never narrower than it was.
-        w: (widest as f32 * 0.6 * size + 16.0)
-            .min(plot.w - 12.0)
-            .max(430.0),
+        w: (widest + 16.0).min(plot.w - 12.0).max(430.0),
         h: lines.len() as f32 * size * 1.35 + 10.0,
     };
     list.rect(
