@@ -26,16 +26,17 @@ struct Run {
     // 1 in a band's first round: every robot starts at its cell centre.
     first_round: u32,
     // u32s each robot saves between rounds: 2 per ring position (stall_window + 1 of them),
-    // then latch_words words of latched bits and as many of ccw bits.
+    // then, when latching, its latch count and latch_capacity entries.
     saved_stride: u32,
-    latch_words: u32,
+    // Most bodies a robot may latch, at most LATCH_CAPACITY (fewer only in tests of the overflow).
+    latch_capacity: u32,
     _pad: u32,
 }
 
 struct CellResult {
     // Where the robot stopped, relative to the local origin.
     end: vec2<f32>,
-    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit.
+    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit; or LATCH_OVERFLOW.
     outcome: u32,
     iterations: u32,
 }
@@ -51,6 +52,8 @@ const TRAPPED: u32 = 1u;
 const COLLIDED: u32 = 2u;
 const ITERATION_LIMIT: u32 = 3u;
 const UNDECIDED: u32 = 4u;
+// Stopped with its latch list full: the host plans this robot again on the CPU.
+const LATCH_OVERFLOW: u32 = 5u;
 
 // planner.rs: |F_t| this small relative to |F_a| counts as a vanished force; a stall is a net
 // displacement over the window below this many steps.
@@ -59,9 +62,14 @@ const STALL_DISPLACEMENT_IN_STEPS: f32 = 2.0;
 
 // The last stall_window + 1 positions, in a ring: src/gpu/basins.rs refuses larger windows.
 const RING: u32 = 64u;
-// One bit per body (obstacles, then map components) for the latched vortex signs of `auto`:
-// src/gpu/basins.rs refuses scenes with more bodies than LATCH_WORDS · 32 when it has to latch.
-const LATCH_WORDS: u32 = 32u;
+// `auto`'s latched vortex signs, per robot: a sorted list of the bodies (obstacles, then map
+// components) whose sign is fixed, each entry body index · 2 + 1 for ccw, unused slots
+// EMPTY_LATCH. A robot meets few bodies on its way, so a short list holds any scene's signs; a
+// robot that would latch more than run.latch_capacity (at most LATCH_CAPACITY) stops with
+// LATCH_OVERFLOW, and src/gpu/basins.rs runs it again on the CPU.
+const LATCH_CAPACITY: u32 = 64u;
+// Above every entry: a body index never reaches 2^31 - 1.
+const EMPTY_LATCH: u32 = 0xffffffffu;
 
 // `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
 // direction (or no vortex at all) has nothing to latch.
@@ -70,10 +78,65 @@ fn latching() -> bool {
 }
 
 struct Latches {
-    // Bit i: body i's sign is fixed.
-    latched: array<u32, LATCH_WORDS>,
-    // Bit i: that sign is counter-clockwise.
-    ccw: array<u32, LATCH_WORDS>,
+    entries: array<u32, LATCH_CAPACITY>,
+    count: u32,
+    // A body had to latch with the list full.
+    overflowed: bool,
+}
+
+fn empty_latches() -> Latches {
+    var latches: Latches;
+    for (var k = 0u; k < LATCH_CAPACITY; k++) {
+        latches.entries[k] = EMPTY_LATCH;
+    }
+    return latches;
+}
+
+// One step of latch_slot's search: past the `half` slots from `lo` on if the last of them holds
+// a smaller body.
+fn narrow(latches: ptr<function, Latches>, lo: u32, half: u32, index: u32) -> u32 {
+    return select(lo, lo + half, ((*latches).entries[lo + half - 1u] >> 1u) < index);
+}
+
+// The number of listed bodies below `index` (at most LATCH_CAPACITY − 1, which the caller's
+// equality test makes harmless): a binary search written out, not looped, because every loop
+// iteration counts against llvmpipe's cap (src/gpu/kernel.rs MAX_LOOP_ITERATIONS) and a robot
+// looks up every body within ρ0 at every step. Written for LATCH_CAPACITY = 64.
+fn latch_slot(latches: ptr<function, Latches>, index: u32) -> u32 {
+    var lo = narrow(latches, 0u, 32u, index);
+    lo = narrow(latches, lo, 16u, index);
+    lo = narrow(latches, lo, 8u, index);
+    lo = narrow(latches, lo, 4u, index);
+    lo = narrow(latches, lo, 2u, index);
+    return narrow(latches, lo, 1u, index);
+}
+
+// Lists body `index` at `slot`, keeping the list sorted; with the list full, marks the overflow.
+fn latch(latches: ptr<function, Latches>, slot: u32, index: u32, ccw: bool) {
+    if (*latches).count >= run.latch_capacity {
+        (*latches).overflowed = true;
+        return;
+    }
+    for (var k = (*latches).count; k > slot; k--) {
+        (*latches).entries[k] = (*latches).entries[k - 1u];
+    }
+    (*latches).entries[slot] = index * 2u + select(0u, 1u, ccw);
+    (*latches).count += 1u;
+}
+
+// Body b's sign at q: its latched one, else the direction's, which latches if b is within ρ0
+// (the planner's latch_signs()).
+fn latched_sign(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
+    let slot = latch_slot(latches, b.index);
+    let entry = (*latches).entries[slot];
+    if slot < (*latches).count && (entry >> 1u) == b.index {
+        return select(CW, CCW, (entry & 1u) != 0u);
+    }
+    let sign = direction_sign(b.centre, q);
+    if b.dn.distance <= b.rho0 {
+        latch(latches, slot, b.index, sign == CCW);
+    }
+    return sign;
 }
 
 // Scene::body_margin(): a point's body is the disc of radius ρ_min.
@@ -105,21 +168,18 @@ fn inside_a_body(q: vec2<f32>) -> bool {
 }
 
 // The planner's latch_signs() for one body, then its share of sample() with the latched sign.
+// Only a body within ρ0 latches or contributes, so no other is looked up.
 fn add_latching(s: ptr<function, Sample>, latches: ptr<function, Latches>, b: Body, q: vec2<f32>) {
-    let word = b.index / 32u;
-    let bit = 1u << (b.index % 32u);
-    if latching() && b.dn.distance <= b.rho0 && ((*latches).latched[word] & bit) == 0u {
-        (*latches).latched[word] |= bit;
-        if direction_sign(b.centre, q) == CCW {
-            (*latches).ccw[word] |= bit;
-        }
-    }
     let r = repulsion(b.dn, b.rho0);
+    let within = b.dn.distance <= b.rho0;
+    if !contributes(r) && !(latching() && within) {
+        return;
+    }
+    var sign = direction_sign(b.centre, q);
+    if latching() {
+        sign = latched_sign(latches, b, q);
+    }
     if contributes(r) {
-        var sign = direction_sign(b.centre, q);
-        if latching() && ((*latches).latched[word] & bit) != 0u {
-            sign = select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
-        }
         add_share(s, r, sign);
     }
 }
@@ -166,10 +226,12 @@ fn save(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
         saved[at + 2u * k] = bitcast<u32>((*ring)[k].x);
         saved[at + 2u * k + 1u] = bitcast<u32>((*ring)[k].y);
     }
-    let bits = at + 2u * (run.stall_window + 1u);
-    for (var w = 0u; w < run.latch_words; w++) {
-        saved[bits + w] = (*latches).latched[w];
-        saved[bits + run.latch_words + w] = (*latches).ccw[w];
+    if latching() {
+        let list = at + 2u * (run.stall_window + 1u);
+        saved[list] = (*latches).count;
+        for (var k = 0u; k < (*latches).count; k++) {
+            saved[list + 1u + k] = (*latches).entries[k];
+        }
     }
 }
 
@@ -179,10 +241,12 @@ fn restore(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) 
         let y = bitcast<f32>(saved[at + 2u * k + 1u]);
         (*ring)[k] = vec2<f32>(x, y);
     }
-    let bits = at + 2u * (run.stall_window + 1u);
-    for (var w = 0u; w < run.latch_words; w++) {
-        (*latches).latched[w] = saved[bits + w];
-        (*latches).ccw[w] = saved[bits + run.latch_words + w];
+    if latching() {
+        let list = at + 2u * (run.stall_window + 1u);
+        (*latches).count = saved[list];
+        for (var k = 0u; k < (*latches).count; k++) {
+            (*latches).entries[k] = saved[list + 1u + k];
+        }
     }
 }
 
@@ -195,7 +259,7 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     let index = row * run.width + id.x;
     let at = (id.y * run.width + id.x) * run.saved_stride;
     let window = run.stall_window;
-    var latches: Latches;
+    var latches = empty_latches();
     var ring: Ring;
     var q: vec2<f32>;
     var steps = 0u;
@@ -225,6 +289,10 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
             break;
         }
         let s = sample_latching(q, &latches);
+        if latches.overflowed {
+            outcome = LATCH_OVERFLOW;
+            break;
+        }
         let f_t = total_force(s);
         if length(f_t) <= VANISHED_FORCE * length(s.f_a) {
             outcome = TRAPPED;

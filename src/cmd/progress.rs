@@ -23,7 +23,8 @@ impl RobotBar {
 
 impl Progress for RobotBar {
     fn begin(&self, robots: u64) {
-        self.0.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        self.0
+            .set_draw_target(indicatif::ProgressDrawTarget::stderr());
         self.0.reset();
         self.0.set_length(robots);
     }

@@ -8,6 +8,12 @@
 //! allows ([`kernel::MAX_LOOP_ITERATIONS`]). Between rounds a robot's position, step count and
 //! outcome wait in the results, its recent positions and latched signs in a second buffer; the
 //! results stay on the GPU until the last round of the last band.
+//!
+//! Under `field.direction = "auto"` a robot keeps the vortex sign of each body it has come within
+//! ρ0 of in a short sorted list ([`LATCH_CAPACITY`] entries), so scenes of any number of bodies
+//! run here. A robot that would latch more stops with its own code, and the host plans exactly
+//! those robots again with the f64 planner ([`crate::planner::run_from`]): every cell of the map
+//! is either the kernel's or the reference's own result.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, Vec2};
@@ -18,16 +24,18 @@ use super::model::{self, PipelineCache, SceneData, Variant};
 use super::{GpuContext, GpuError};
 use crate::basins::BasinMap;
 use crate::grid::GridSpec;
-use crate::planner::Outcome;
+use crate::obstacle_index::ObstacleIndex;
+use crate::planner::{run_from, Outcome};
 use crate::scene::{Direction, Scene};
 
 pub const SHADER: &str = include_str!("../../shaders/basins.wgsl");
 
 /// Largest stall window the shader's ring of positions holds (`RING` − 1 in basins.wgsl).
 pub const MAX_STALL_WINDOW: usize = 63;
-/// Most bodies (geometric obstacles and map components together) whose `auto` vortex signs the
-/// shader can latch (`LATCH_WORDS` · 32).
-pub const MAX_LATCHED_OBSTACLES: usize = 1024;
+/// Most bodies (geometric obstacles and map components together) one robot may latch the
+/// `auto` vortex sign of on the GPU (`LATCH_CAPACITY` in basins.wgsl); a robot that meets more is
+/// planned on the CPU.
+pub const LATCH_CAPACITY: usize = 64;
 /// Cells per submission: a band of rows holding at most this many.
 const CELLS_PER_SUBMISSION: u32 = 1 << 16;
 
@@ -48,9 +56,10 @@ pub struct GpuRun {
     pub round_steps: u32,
     /// 1 in a band's first round.
     pub first_round: u32,
-    /// u32s each robot saves between rounds: its ring of positions, then its latch words.
+    /// u32s each robot saves between rounds: its ring of positions, then its latch list.
     pub saved_stride: u32,
-    pub latch_words: u32,
+    /// Most bodies a robot latches before it stops for the CPU; at most [`LATCH_CAPACITY`].
+    pub latch_capacity: u32,
     pub _pad: u32,
 }
 
@@ -79,7 +88,15 @@ struct Rounds {
     steps: u32,
     count: u32,
     saved_stride: u32,
-    latch_words: u32,
+    latch_capacity: u32,
+}
+
+/// A GPU basin map, and which of its robots (cell indices, ascending) latched more bodies than
+/// the kernel holds and were planned on the CPU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GpuBasins {
+    pub map: BasinMap,
+    pub planned_on_cpu: Vec<usize>,
 }
 
 /// The basin map of `scene` over `spec` on the GPU (builds the pipeline; keep a
@@ -107,7 +124,24 @@ impl BasinPipeline {
         scene: &Scene,
         spec: GridSpec,
     ) -> Result<BasinMap, GpuError> {
+        Ok(self.compute_latching(ctx, scene, spec, LATCH_CAPACITY)?.map)
+    }
+
+    /// [`BasinPipeline::compute`] with each robot latching at most `latch_capacity` bodies on the
+    /// GPU (at most [`LATCH_CAPACITY`]; fewer lets a test send robots to the CPU), saying how
+    /// many robots went there.
+    pub fn compute_latching(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        spec: GridSpec,
+        latch_capacity: usize,
+    ) -> Result<GpuBasins, GpuError> {
         check_supported(scene)?;
+        assert!(
+            latch_capacity <= LATCH_CAPACITY,
+            "the kernel latches at most {LATCH_CAPACITY} bodies per robot"
+        );
         let device = &ctx.device;
         let Some((layout, pipelines)) = &self.kernel else {
             return Err(GpuError::Unsupported(format!(
@@ -119,7 +153,7 @@ impl BasinPipeline {
         };
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
         let data = SceneData::new(scene, &spec.bounds)?;
-        let rounds = plan_rounds(scene, &data)?;
+        let rounds = plan_rounds(scene, &data, latch_capacity as u32)?;
         let saved_bytes = band_cells(spec) as u64 * rounds.saved_stride as u64 * 4;
         check_fits(spec, bytes, saved_bytes, &device.limits())?;
         let pipeline = pipelines.get(device, "basins", Variant::of(scene));
@@ -159,23 +193,26 @@ impl BasinPipeline {
         let cells = ctx.read_mapped(&staging, |bytes| {
             bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
         })?;
-        Ok(to_basin_map(spec, data.origin, &cells))
+        Ok(to_basin_map(scene, spec, data.origin, &cells))
     }
 }
 
+/// Loop iterations a round spends on the latch list, apart from the steps: emptying it, restoring
+/// and saving it, and shifting its entries on every insertion (a round inserts at most
+/// [`LATCH_CAPACITY`] bodies, each shifting at most as many entries). The lookups are not loops.
+const LATCH_LOOPS_PER_ROUND: u64 =
+    3 * LATCH_CAPACITY as u64 + (LATCH_CAPACITY * LATCH_CAPACITY) as u64;
+
 /// Rounds small enough that no invocation runs more than [`kernel::MAX_LOOP_ITERATIONS`] loop
 /// iterations: a step runs the step loop once and visits its position's bin twice (the force,
-/// then the collision test); a round may also test the start, restore the robot and save it.
-fn plan_rounds(scene: &Scene, data: &SceneData) -> Result<Rounds, GpuError> {
+/// then the collision test); a round may also test the start, restore the robot, keep its latch
+/// list and save it.
+fn plan_rounds(scene: &Scene, data: &SceneData, latch_capacity: u32) -> Result<Rounds, GpuError> {
     let window = scene.planner.stall_window as u32;
     let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
-    let latch_words = if latches {
-        scene.body_count().div_ceil(32) as u32
-    } else {
-        0
-    };
+    let latch_list = if latches { 1 + latch_capacity } else { 0 };
     let visit = data.bin_visit_cost;
-    let per_round = visit + 2 * (window as u64 + 1) + 2 * latch_words as u64 + 16;
+    let per_round = visit + 2 * (window as u64 + 1) + LATCH_LOOPS_PER_ROUND + 16;
     let per_step = 2 * visit + 1;
     let steps = kernel::MAX_LOOP_ITERATIONS.saturating_sub(per_round) / per_step;
     if steps == 0 {
@@ -189,8 +226,8 @@ fn plan_rounds(scene: &Scene, data: &SceneData) -> Result<Rounds, GpuError> {
     Ok(Rounds {
         steps,
         count: (scene.planner.max_iterations as u32).div_ceil(steps).max(1),
-        saved_stride: 2 * (window + 1) + 2 * latch_words,
-        latch_words,
+        saved_stride: 2 * (window + 1) + latch_list,
+        latch_capacity,
     })
 }
 
@@ -249,7 +286,7 @@ fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData, rounds: Rounds) ->
                 round_steps: rounds.steps,
                 first_round: 1,
                 saved_stride: rounds.saved_stride,
-                latch_words: rounds.latch_words,
+                latch_capacity: rounds.latch_capacity,
                 _pad: 0,
             };
             [
@@ -263,8 +300,8 @@ fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData, rounds: Rounds) ->
         .collect()
 }
 
-/// What the shader cannot do, said before any work: a window longer than its ring, or more
-/// bodies than its latch bits when `auto` has to latch signs.
+/// What the shader cannot do, said before any work: a window longer than its ring, or a step
+/// count beyond 32 bits.
 fn check_supported(scene: &Scene) -> Result<(), GpuError> {
     let planner = &scene.planner;
     if planner.stall_window > MAX_STALL_WINDOW {
@@ -279,22 +316,19 @@ fn check_supported(scene: &Scene) -> Result<(), GpuError> {
             planner.max_iterations
         )));
     }
-    let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
-    if latches && scene.body_count() > MAX_LATCHED_OBSTACLES {
-        return Err(GpuError::Unsupported(format!(
-            "with field.direction = \"auto\" the GPU basin map latches at most \
-             {MAX_LATCHED_OBSTACLES} obstacles' vortex signs; this scene has {} \
-             (geometric obstacles and map components; a fixed direction, cw or ccw, has no \
-             such limit)",
-            scene.body_count()
-        )));
-    }
     Ok(())
 }
 
-fn to_basin_map(spec: GridSpec, origin: DVec2, cells: &[GpuCellResult]) -> BasinMap {
+/// The map of the kernel's results, with every robot that overflowed its latch list planned
+/// again on the CPU.
+fn to_basin_map(
+    scene: &Scene,
+    spec: GridSpec,
+    origin: DVec2,
+    cells: &[GpuCellResult],
+) -> GpuBasins {
     let cells = &cells[..spec.cells()];
-    BasinMap {
+    let mut map = BasinMap {
         spec,
         // Anything but a finished outcome's code would be a shader bug, and iteration_limit is
         // the honest word for "did not finish".
@@ -307,6 +341,33 @@ fn to_basin_map(spec: GridSpec, origin: DVec2, cells: &[GpuCellResult]) -> Basin
             .iter()
             .map(|c| origin + Vec2::from(c.end).as_dvec2())
             .collect(),
+    };
+    let overflowed: Vec<usize> = (0..cells.len())
+        .filter(|&k| cells[k].outcome == mirror::LATCH_OVERFLOW)
+        .collect();
+    plan_on_cpu(scene, &mut map, &overflowed);
+    GpuBasins {
+        map,
+        planned_on_cpu: overflowed,
+    }
+}
+
+/// Plans the robots of `cells` with the f64 planner, as [`crate::basins::basins_cpu`] does, into
+/// `map`; the obstacles are indexed only when there is a robot to plan.
+fn plan_on_cpu(scene: &Scene, map: &mut BasinMap, cells: &[usize]) {
+    if cells.is_empty() {
+        return;
+    }
+    let obstacles = ObstacleIndex::new(scene);
+    let spec = map.spec;
+    let runs = crate::par::map_slice(cells, |&index| {
+        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+        run_from(&obstacles, spec.position(i, j))
+    });
+    for (&index, run) in cells.iter().zip(runs) {
+        map.outcomes[index] = run.outcome;
+        map.iterations[index] = run.iterations as u32;
+        map.ends[index] = run.end;
     }
 }
 
@@ -335,7 +396,7 @@ mod tests {
                 round_steps,
                 first_round,
                 saved_stride,
-                latch_words,
+                latch_capacity,
                 _pad
             )
         );
@@ -345,7 +406,9 @@ mod tests {
         );
         let constant = |name: &str| wgsl_constant(&module, name) as usize;
         assert_eq!(constant("RING"), MAX_STALL_WINDOW + 1);
-        assert_eq!(constant("LATCH_WORDS") * 32, MAX_LATCHED_OBSTACLES);
+        assert_eq!(constant("LATCH_CAPACITY"), LATCH_CAPACITY);
+        // latch_slot() searches in halves from LATCH_CAPACITY / 2 down to 1.
+        assert_eq!(LATCH_CAPACITY, 64);
     }
 
     #[test]
@@ -355,15 +418,17 @@ mod tests {
         scene.field.direction = Direction::Auto;
         scene.planner.max_iterations = 1_000_000;
         let data = SceneData::new(&scene, &scene.bounds).unwrap();
-        let rounds = plan_rounds(&scene, &data).unwrap();
+        let rounds = plan_rounds(&scene, &data, LATCH_CAPACITY as u32).unwrap();
         let window = scene.planner.stall_window as u64;
-        let per_round = data.bin_visit_cost + 2 * (window + 1) + 2 * rounds.latch_words as u64;
+        // Emptying, restoring and saving 64 entries, and 64 insertions shifting up to 64 each.
+        let latch_list = 3 * 64 + 64 * 64;
+        let per_round = data.bin_visit_cost + 2 * (window + 1) + latch_list;
         let per_step = 2 * data.bin_visit_cost + 1;
         assert!(per_round + rounds.steps as u64 * per_step <= kernel::MAX_LOOP_ITERATIONS);
         assert!(rounds.count > 1, "{rounds:?}");
         assert!(rounds.count as u64 * rounds.steps as u64 >= 1_000_000);
-        assert_eq!(rounds.latch_words, 1);
-        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 2);
+        assert_eq!(rounds.latch_capacity, 64);
+        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 1 + 64);
     }
 
     #[test]

@@ -35,6 +35,9 @@ pub const COLLIDED: u32 = 2;
 pub const ITERATION_LIMIT: u32 = 3;
 /// The kernel's "still running": never written to a result.
 pub const UNDECIDED: u32 = 4;
+/// A robot that stopped with its list of latched vortex signs full, for the host to plan again
+/// on the CPU: never left in a finished map.
+pub const LATCH_OVERFLOW: u32 = 5;
 
 pub fn shape_code(shape: &Shape) -> u32 {
     match shape {
@@ -119,6 +122,11 @@ mod tests {
         }
         assert_eq!(wgsl_constant(&module, "UNDECIDED"), UNDECIDED as f64);
         assert_eq!(outcome_of(UNDECIDED), None);
+        assert_eq!(
+            wgsl_constant(&module, "LATCH_OVERFLOW"),
+            LATCH_OVERFLOW as f64
+        );
+        assert_eq!(outcome_of(LATCH_OVERFLOW), None);
         assert_eq!(
             wgsl_constant(&module, "VANISHED_FORCE"),
             VANISHED_FORCE as f32 as f64
