@@ -26,10 +26,10 @@ struct Run {
     // 1 in a band's first round: every robot starts at its cell centre.
     first_round: u32,
     // u32s each robot saves between rounds: 2 per ring position (stall_window + 1 of them),
-    // then, when latching, its latch count and latch_capacity entries.
+    // then, when latching, its table of latch_slots latched signs.
     saved_stride: u32,
-    // Most bodies a robot may latch, at most LATCH_CAPACITY (fewer only in tests of the overflow).
-    latch_capacity: u32,
+    // Slots of a robot's latch table: LATCH_SLOTS, or fewer in tests of the overflow.
+    latch_slots: u32,
     _pad: u32,
 }
 
@@ -52,7 +52,7 @@ const TRAPPED: u32 = 1u;
 const COLLIDED: u32 = 2u;
 const ITERATION_LIMIT: u32 = 3u;
 const UNDECIDED: u32 = 4u;
-// Stopped with its latch list full: the host plans this robot again on the CPU.
+// Stopped with no free slot for a latch: the host plans this robot again on the CPU.
 const LATCH_OVERFLOW: u32 = 5u;
 
 // planner.rs: |F_t| this small relative to |F_a| counts as a vanished force; a stall is a net
@@ -62,14 +62,17 @@ const STALL_DISPLACEMENT_IN_STEPS: f32 = 2.0;
 
 // The last stall_window + 1 positions, in a ring: src/gpu/basins.rs refuses larger windows.
 const RING: u32 = 64u;
-// `auto`'s latched vortex signs, per robot: a sorted list of the bodies (obstacles, then map
-// components) whose sign is fixed, each entry body index · 2 + 1 for ccw, unused slots
-// EMPTY_LATCH. A robot meets few bodies on its way, so a short list holds any scene's signs; a
-// robot that would latch more than run.latch_capacity (at most LATCH_CAPACITY) stops with
-// LATCH_OVERFLOW, and src/gpu/basins.rs runs it again on the CPU.
-const LATCH_CAPACITY: u32 = 64u;
-// Above every entry: a body index never reaches 2^31 - 1.
-const EMPTY_LATCH: u32 = 0xffffffffu;
+// `auto`'s latched vortex signs, per robot: a hash table in `saved`, after the robot's ring, of
+// run.latch_slots slots (a power of two, at most LATCH_SLOTS), zeroed by the host before a band's
+// first round. A slot holds 0, or (body index + 1) · 2 + 1 for ccw, + 0 for cw; bodies are
+// obstacles, then map components. A body sits within LATCH_PROBES slots of its hash, before any
+// empty one (nothing is ever removed), so a lookup stops at its entry, an empty slot or the last
+// probe. A robot whose body finds no free slot there stops with LATCH_OVERFLOW, and
+// src/gpu/basins.rs plans it again on the CPU: a table of any scene's size is exact, and a robot
+// meets few enough bodies on its way that few overflow.
+const LATCH_SLOTS: u32 = 2048u;
+const LATCH_PROBES: u32 = 8u;
+const NO_SLOT: u32 = 0xffffffffu;
 
 // `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
 // direction (or no vortex at all) has nothing to latch.
@@ -78,63 +81,58 @@ fn latching() -> bool {
 }
 
 struct Latches {
-    entries: array<u32, LATCH_CAPACITY>,
-    count: u32,
-    // A body had to latch with the list full.
+    // Where the robot's table starts in `saved`.
+    table: u32,
+    // A body within ρ0 found no free slot.
     overflowed: bool,
 }
 
-fn empty_latches() -> Latches {
-    var latches: Latches;
-    for (var k = 0u; k < LATCH_CAPACITY; k++) {
-        latches.entries[k] = EMPTY_LATCH;
+// Probe `i` of `key`'s search from slot `first`, unless an earlier probe has found its slot.
+fn probe(table: u32, first: u32, i: u32, key: u32, found: u32) -> u32 {
+    if found != NO_SLOT {
+        return found;
     }
-    return latches;
+    let slot = (first + i) & (run.latch_slots - 1u);
+    let entry = saved[table + slot];
+    if entry == 0u || (entry >> 1u) == key {
+        return slot;
+    }
+    return NO_SLOT;
 }
 
-// One step of latch_slot's search: past the `half` slots from `lo` on if the last of them holds
-// a smaller body.
-fn narrow(latches: ptr<function, Latches>, lo: u32, half: u32, index: u32) -> u32 {
-    return select(lo, lo + half, ((*latches).entries[lo + half - 1u] >> 1u) < index);
-}
-
-// The number of listed bodies below `index` (at most LATCH_CAPACITY − 1, which the caller's
-// equality test makes harmless): a binary search written out, not looped, because every loop
-// iteration counts against llvmpipe's cap (src/gpu/kernel.rs MAX_LOOP_ITERATIONS) and a robot
-// looks up every body within ρ0 at every step. Written for LATCH_CAPACITY = 64.
-fn latch_slot(latches: ptr<function, Latches>, index: u32) -> u32 {
-    var lo = narrow(latches, 0u, 32u, index);
-    lo = narrow(latches, lo, 16u, index);
-    lo = narrow(latches, lo, 8u, index);
-    lo = narrow(latches, lo, 4u, index);
-    lo = narrow(latches, lo, 2u, index);
-    return narrow(latches, lo, 1u, index);
-}
-
-// Lists body `index` at `slot`, keeping the list sorted; with the list full, marks the overflow.
-fn latch(latches: ptr<function, Latches>, slot: u32, index: u32, ccw: bool) {
-    if (*latches).count >= run.latch_capacity {
-        (*latches).overflowed = true;
-        return;
-    }
-    for (var k = (*latches).count; k > slot; k--) {
-        (*latches).entries[k] = (*latches).entries[k - 1u];
-    }
-    (*latches).entries[slot] = index * 2u + select(0u, 1u, ccw);
-    (*latches).count += 1u;
+// The slot holding `key`, or the empty one it would take; NO_SLOT if neither is within
+// LATCH_PROBES of its hash. Written out, not looped: every loop iteration counts against
+// llvmpipe's cap (src/gpu/kernel.rs MAX_LOOP_ITERATIONS), and a robot looks up every body within
+// ρ0 at every step. Eight probes, as LATCH_PROBES says.
+fn latch_slot(table: u32, key: u32) -> u32 {
+    // Fibonacci hashing: neighbouring indices spread over the table.
+    let first = ((key * 2654435769u) >> 16u) & (run.latch_slots - 1u);
+    var slot = probe(table, first, 0u, key, NO_SLOT);
+    slot = probe(table, first, 1u, key, slot);
+    slot = probe(table, first, 2u, key, slot);
+    slot = probe(table, first, 3u, key, slot);
+    slot = probe(table, first, 4u, key, slot);
+    slot = probe(table, first, 5u, key, slot);
+    slot = probe(table, first, 6u, key, slot);
+    return probe(table, first, 7u, key, slot);
 }
 
 // Body b's sign at q: its latched one, else the direction's, which latches if b is within ρ0
 // (the planner's latch_signs()).
 fn latched_sign(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
-    let slot = latch_slot(latches, b.index);
-    let entry = (*latches).entries[slot];
-    if slot < (*latches).count && (entry >> 1u) == b.index {
-        return select(CW, CCW, (entry & 1u) != 0u);
+    let key = b.index + 1u;
+    let slot = latch_slot((*latches).table, key);
+    let at = (*latches).table + slot;
+    if slot != NO_SLOT && saved[at] != 0u {
+        return select(CW, CCW, (saved[at] & 1u) != 0u);
     }
     let sign = direction_sign(b.centre, q);
     if b.dn.distance <= b.rho0 {
-        latch(latches, slot, b.index, sign == CCW);
+        if slot == NO_SLOT {
+            (*latches).overflowed = true;
+        } else {
+            saved[at] = key * 2u + select(0u, 1u, sign == CCW);
+        }
     }
     return sign;
 }
@@ -220,33 +218,20 @@ fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
 // The ring of recent positions of one robot.
 alias Ring = array<vec2<f32>, RING>;
 
-// Keeps a robot's ring and latched signs in `saved` from u32 `at` on, for its next round.
-fn save(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
+// Keeps a robot's ring in `saved` from u32 `at` on, for its next round (its latch table lives
+// there).
+fn save(at: u32, ring: ptr<function, Ring>) {
     for (var k = 0u; k <= run.stall_window; k++) {
         saved[at + 2u * k] = bitcast<u32>((*ring)[k].x);
         saved[at + 2u * k + 1u] = bitcast<u32>((*ring)[k].y);
     }
-    if latching() {
-        let list = at + 2u * (run.stall_window + 1u);
-        saved[list] = (*latches).count;
-        for (var k = 0u; k < (*latches).count; k++) {
-            saved[list + 1u + k] = (*latches).entries[k];
-        }
-    }
 }
 
-fn restore(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
+fn restore(at: u32, ring: ptr<function, Ring>) {
     for (var k = 0u; k <= run.stall_window; k++) {
         let x = bitcast<f32>(saved[at + 2u * k]);
         let y = bitcast<f32>(saved[at + 2u * k + 1u]);
         (*ring)[k] = vec2<f32>(x, y);
-    }
-    if latching() {
-        let list = at + 2u * (run.stall_window + 1u);
-        (*latches).count = saved[list];
-        for (var k = 0u; k < (*latches).count; k++) {
-            (*latches).entries[k] = saved[list + 1u + k];
-        }
     }
 }
 
@@ -259,7 +244,7 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     let index = row * run.width + id.x;
     let at = (id.y * run.width + id.x) * run.saved_stride;
     let window = run.stall_window;
-    var latches = empty_latches();
+    var latches = Latches(at + 2u * (window + 1u), false);
     var ring: Ring;
     var q: vec2<f32>;
     var steps = 0u;
@@ -278,7 +263,7 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         q = before.end;
         steps = before.iterations;
-        restore(at, &ring, &latches);
+        restore(at, &ring);
     }
     // plan_from()'s loop, for this round's steps.
     let last = steps + min(run.round_steps, run.max_iterations - steps);
@@ -321,6 +306,6 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     results[index] = CellResult(q, outcome, steps);
     if outcome == UNDECIDED {
-        save(at, &ring, &latches);
+        save(at, &ring);
     }
 }

@@ -1,7 +1,8 @@
 //! The basin map on the GPU: `shaders/basins.wgsl` (after `shaders/model.wgsl`) starts a robot
 //! at every cell centre and steps it as [`crate::planner::plan_from`] does, in f32.
 //!
-//! The map is dispatched in bands of rows of at most [`CELLS_PER_SUBMISSION`] cells, and each
+//! The map is dispatched in bands of rows of at most [`CELLS_PER_SUBMISSION`] cells (fewer where
+//! the robots' saved state would not fit one binding), and each
 //! band in rounds of a bounded number of steps per robot, each round its own submission: no
 //! submission runs long enough to trip a desktop driver's watchdog (a robot may take
 //! `max_iterations` steps), and no invocation runs more loop iterations than Mesa's llvmpipe
@@ -10,10 +11,11 @@
 //! results stay on the GPU until the last round of the last band.
 //!
 //! Under `field.direction = "auto"` a robot keeps the vortex sign of each body it has come within
-//! ρ0 of in a short sorted list ([`LATCH_CAPACITY`] entries), so scenes of any number of bodies
-//! run here. A robot that would latch more stops with its own code, and the host plans exactly
-//! those robots again with the f64 planner ([`crate::planner::run_from`]): every cell of the map
-//! is either the kernel's or the reference's own result.
+//! ρ0 of in a hash table of its own ([`LATCH_SLOTS`] slots, a body within [`LATCH_PROBES`] of its
+//! hash), so scenes of any number of bodies run here. A robot whose body finds no free slot stops
+//! with its own code, and the host plans exactly those robots again with the f64 planner
+//! ([`crate::planner::run_from`]): every cell of the map is either the kernel's or the
+//! reference's own result.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, Vec2};
@@ -32,10 +34,12 @@ pub const SHADER: &str = include_str!("../../shaders/basins.wgsl");
 
 /// Largest stall window the shader's ring of positions holds (`RING` − 1 in basins.wgsl).
 pub const MAX_STALL_WINDOW: usize = 63;
-/// Most bodies (geometric obstacles and map components together) one robot may latch the
-/// `auto` vortex sign of on the GPU (`LATCH_CAPACITY` in basins.wgsl); a robot that meets more is
-/// planned on the CPU.
-pub const LATCH_CAPACITY: usize = 64;
+/// Slots of each robot's table of latched `auto` vortex signs (one per body, geometric obstacles
+/// and map components together): a robot latches one body every few steps in a dense scene, and a
+/// table a few times fuller than that keeps its probe runs short.
+pub const LATCH_SLOTS: usize = 2048;
+/// Slots a body's latch may sit from its hash (written out in basins.wgsl `latch_slot`).
+pub const LATCH_PROBES: usize = 8;
 /// Cells per submission: a band of rows holding at most this many.
 const CELLS_PER_SUBMISSION: u32 = 1 << 16;
 
@@ -56,10 +60,10 @@ pub struct GpuRun {
     pub round_steps: u32,
     /// 1 in a band's first round.
     pub first_round: u32,
-    /// u32s each robot saves between rounds: its ring of positions, then its latch list.
+    /// u32s each robot saves between rounds: its ring of positions, then its latch table.
     pub saved_stride: u32,
-    /// Most bodies a robot latches before it stops for the CPU; at most [`LATCH_CAPACITY`].
-    pub latch_capacity: u32,
+    /// Slots of a robot's latch table: [`LATCH_SLOTS`], or a smaller power of two in tests.
+    pub latch_slots: u32,
     pub _pad: u32,
 }
 
@@ -88,11 +92,11 @@ struct Rounds {
     steps: u32,
     count: u32,
     saved_stride: u32,
-    latch_capacity: u32,
+    latch_slots: u32,
 }
 
-/// A GPU basin map, and which of its robots (cell indices, ascending) latched more bodies than
-/// the kernel holds and were planned on the CPU.
+/// A GPU basin map, and which of its robots (cell indices, ascending) found no free slot in their
+/// latch table and were planned on the CPU.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GpuBasins {
     pub map: BasinMap,
@@ -124,23 +128,22 @@ impl BasinPipeline {
         scene: &Scene,
         spec: GridSpec,
     ) -> Result<BasinMap, GpuError> {
-        Ok(self.compute_latching(ctx, scene, spec, LATCH_CAPACITY)?.map)
+        Ok(self.compute_latching(ctx, scene, spec, LATCH_SLOTS)?.map)
     }
 
-    /// [`BasinPipeline::compute`] with each robot latching at most `latch_capacity` bodies on the
-    /// GPU (at most [`LATCH_CAPACITY`]; fewer lets a test send robots to the CPU), saying how
-    /// many robots went there.
+    /// [`BasinPipeline::compute`] with latch tables of `latch_slots` slots (a power of two up to
+    /// [`LATCH_SLOTS`]; fewer lets a test send robots to the CPU), saying which robots went there.
     pub fn compute_latching(
         &self,
         ctx: &GpuContext,
         scene: &Scene,
         spec: GridSpec,
-        latch_capacity: usize,
+        latch_slots: usize,
     ) -> Result<GpuBasins, GpuError> {
         check_supported(scene)?;
         assert!(
-            latch_capacity <= LATCH_CAPACITY,
-            "the kernel latches at most {LATCH_CAPACITY} bodies per robot"
+            latch_slots.is_power_of_two() && latch_slots <= LATCH_SLOTS,
+            "a latch table has a power of two slots, at most {LATCH_SLOTS}"
         );
         let device = &ctx.device;
         let Some((layout, pipelines)) = &self.kernel else {
@@ -153,15 +156,23 @@ impl BasinPipeline {
         };
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
         let data = SceneData::new(scene, &spec.bounds)?;
-        let rounds = plan_rounds(scene, &data, latch_capacity as u32)?;
-        let saved_bytes = band_cells(spec) as u64 * rounds.saved_stride as u64 * 4;
+        let rounds = plan_rounds(scene, &data, latch_slots as u32)?;
+        let rows = band_rows(spec, rounds.saved_stride, &device.limits());
+        let saved_bytes =
+            (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
         check_fits(spec, bytes, saved_bytes, &device.limits())?;
         let pipeline = pipelines.get(device, "basins", Variant::of(scene));
-        let runs = band_runs(scene, spec, &data, rounds);
+        let runs = band_runs(scene, spec, &data, rounds, rows);
         let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
         let scene_buffers = data.upload(device)?;
         let results = kernel::output_buffer(device, "basin results", bytes);
-        let saved = kernel::output_buffer(device, "basin robots between rounds", saved_bytes);
+        // COPY_DST: zeroed before each band, for empty latch tables.
+        let saved = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("basin robots between rounds"),
+            size: saved_bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let staging = kernel::staging_buffer(device, "basin staging", bytes);
         let bindings = KernelBindings {
             scene: &scene_buffers,
@@ -170,26 +181,16 @@ impl BasinPipeline {
             outputs: &[&results, &saved],
         };
         let bind_group = kernel::bind_group(device, layout, "basins", &bindings);
-        // Two uniforms per band: its first round, then every later one.
-        let bands = runs.len() / 2;
-        for b in 0..bands {
-            for round in 0..rounds.count {
-                let run = 2 * b + (round > 0) as usize;
-                let band = Band {
-                    label: "basin round",
-                    pipeline: &pipeline,
-                    bind_group: &bind_group,
-                    offset: run as u64 * stride,
-                    width: spec.width,
-                    rows: runs[run].rows,
-                };
-                let mut encoder = encode_band(device, &band);
-                if b + 1 == bands && round + 1 == rounds.count {
-                    encoder.copy_buffer_to_buffer(&results, 0, &staging, 0, bytes);
-                }
-                ctx.queue.submit([encoder.finish()]);
-            }
-        }
+        let dispatch = Dispatch {
+            pipeline: &pipeline,
+            bind_group: &bind_group,
+            uniform_stride: stride,
+            width: spec.width,
+            results: &results,
+            saved: &saved,
+            staging: &staging,
+        };
+        dispatch.submit(ctx, &runs, rounds.count);
         let cells = ctx.read_mapped(&staging, |bytes| {
             bytemuck::cast_slice::<u8, GpuCellResult>(bytes).to_vec()
         })?;
@@ -197,22 +198,60 @@ impl BasinPipeline {
     }
 }
 
-/// Loop iterations a round spends on the latch list, apart from the steps: emptying it, restoring
-/// and saving it, and shifting its entries on every insertion (a round inserts at most
-/// [`LATCH_CAPACITY`] bodies, each shifting at most as many entries). The lookups are not loops.
-const LATCH_LOOPS_PER_ROUND: u64 =
-    3 * LATCH_CAPACITY as u64 + (LATCH_CAPACITY * LATCH_CAPACITY) as u64;
+/// What every round's submission binds and writes.
+struct Dispatch<'a> {
+    pipeline: &'a wgpu::ComputePipeline,
+    bind_group: &'a wgpu::BindGroup,
+    /// Bytes between the dynamic offsets of two uniforms of `runs`.
+    uniform_stride: u64,
+    width: u32,
+    results: &'a wgpu::Buffer,
+    saved: &'a wgpu::Buffer,
+    staging: &'a wgpu::Buffer,
+}
+
+impl Dispatch<'_> {
+    /// Every round of every band, one submission each, then the copy of the results to staging.
+    /// A band's robots start with empty latch tables: `saved` is zeroed before its first round.
+    fn submit(&self, ctx: &GpuContext, runs: &[GpuRun], rounds: u32) {
+        let device = &ctx.device;
+        // Two uniforms per band: its first round, then every later one.
+        let bands = runs.len() / 2;
+        for b in 0..bands {
+            let mut clear = device.create_command_encoder(&Default::default());
+            clear.clear_buffer(self.saved, 0, None);
+            ctx.queue.submit([clear.finish()]);
+            for round in 0..rounds {
+                let run = 2 * b + (round > 0) as usize;
+                let band = Band {
+                    label: "basin round",
+                    pipeline: self.pipeline,
+                    bind_group: self.bind_group,
+                    offset: run as u64 * self.uniform_stride,
+                    width: self.width,
+                    rows: runs[run].rows,
+                };
+                let mut encoder = encode_band(device, &band);
+                if b + 1 == bands && round + 1 == rounds {
+                    let bytes = self.results.size();
+                    encoder.copy_buffer_to_buffer(self.results, 0, self.staging, 0, bytes);
+                }
+                ctx.queue.submit([encoder.finish()]);
+            }
+        }
+    }
+}
 
 /// Rounds small enough that no invocation runs more than [`kernel::MAX_LOOP_ITERATIONS`] loop
 /// iterations: a step runs the step loop once and visits its position's bin twice (the force,
-/// then the collision test); a round may also test the start, restore the robot, keep its latch
-/// list and save it.
-fn plan_rounds(scene: &Scene, data: &SceneData, latch_capacity: u32) -> Result<Rounds, GpuError> {
+/// then the collision test); a round may also test the start, restore the robot and save it. The
+/// latch table costs no loop: its lookups are written out, and the host empties it.
+fn plan_rounds(scene: &Scene, data: &SceneData, latch_slots: u32) -> Result<Rounds, GpuError> {
     let window = scene.planner.stall_window as u32;
     let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
-    let latch_list = if latches { 1 + latch_capacity } else { 0 };
+    let table = if latches { latch_slots } else { 0 };
     let visit = data.bin_visit_cost;
-    let per_round = visit + 2 * (window as u64 + 1) + LATCH_LOOPS_PER_ROUND + 16;
+    let per_round = visit + 2 * (window as u64 + 1) + 16;
     let per_step = 2 * visit + 1;
     let steps = kernel::MAX_LOOP_ITERATIONS.saturating_sub(per_round) / per_step;
     if steps == 0 {
@@ -226,19 +265,24 @@ fn plan_rounds(scene: &Scene, data: &SceneData, latch_capacity: u32) -> Result<R
     Ok(Rounds {
         steps,
         count: (scene.planner.max_iterations as u32).div_ceil(steps).max(1),
-        saved_stride: 2 * (window + 1) + latch_list,
-        latch_capacity,
+        saved_stride: 2 * (window + 1) + table,
+        latch_slots,
     })
 }
 
-/// Rows per band: a band holds at most [`CELLS_PER_SUBMISSION`] cells, or one row.
-fn band_rows(spec: GridSpec) -> u32 {
-    (CELLS_PER_SUBMISSION / spec.width).max(1)
+/// Rows per band: a band holds at most [`CELLS_PER_SUBMISSION`] cells, and no more robots than
+/// one binding saves `saved_stride` u32s each for; at least one row ([`check_fits`] refuses a row
+/// too wide).
+fn band_rows(spec: GridSpec, saved_stride: u32, limits: &wgpu::Limits) -> u32 {
+    let robots = largest_binding(limits) / (4 * saved_stride as u64);
+    let cells = robots.min(CELLS_PER_SUBMISSION as u64) as u32;
+    (cells / spec.width).max(1)
 }
 
-/// Cells of the largest band.
-fn band_cells(spec: GridSpec) -> u32 {
-    band_rows(spec).min(spec.height) * spec.width
+fn largest_binding(limits: &wgpu::Limits) -> u64 {
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
 }
 
 /// Refuses a map whose results, or a band's robots saved between rounds, exceed one binding, or
@@ -249,9 +293,7 @@ fn check_fits(
     saved_bytes: u64,
     limits: &wgpu::Limits,
 ) -> Result<(), GpuError> {
-    let largest = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size);
+    let largest = largest_binding(limits);
     for (what, need) in [
         ("results", bytes),
         ("robots saved between rounds", saved_bytes),
@@ -269,9 +311,15 @@ fn check_fits(
 
 /// Two uniforms per band of rows (each band at most [`CELLS_PER_SUBMISSION`] cells): its first
 /// round's and every later round's.
-fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData, rounds: Rounds) -> Vec<GpuRun> {
+fn band_runs(
+    scene: &Scene,
+    spec: GridSpec,
+    data: &SceneData,
+    rounds: Rounds,
+    rows: u32,
+) -> Vec<GpuRun> {
     let planner = &scene.planner;
-    row_bands(spec.height, band_rows(spec))
+    row_bands(spec.height, rows)
         .flat_map(|(row0, rows)| {
             let run = GpuRun {
                 grid_min: data.relative(spec.bounds.min),
@@ -286,7 +334,7 @@ fn band_runs(scene: &Scene, spec: GridSpec, data: &SceneData, rounds: Rounds) ->
                 round_steps: rounds.steps,
                 first_round: 1,
                 saved_stride: rounds.saved_stride,
-                latch_capacity: rounds.latch_capacity,
+                latch_slots: rounds.latch_slots,
                 _pad: 0,
             };
             [
@@ -319,7 +367,7 @@ fn check_supported(scene: &Scene) -> Result<(), GpuError> {
     Ok(())
 }
 
-/// The map of the kernel's results, with every robot that overflowed its latch list planned
+/// The map of the kernel's results, with every robot that overflowed its latch table planned
 /// again on the CPU.
 fn to_basin_map(
     scene: &Scene,
@@ -396,7 +444,7 @@ mod tests {
                 round_steps,
                 first_round,
                 saved_stride,
-                latch_capacity,
+                latch_slots,
                 _pad
             )
         );
@@ -406,9 +454,10 @@ mod tests {
         );
         let constant = |name: &str| wgsl_constant(&module, name) as usize;
         assert_eq!(constant("RING"), MAX_STALL_WINDOW + 1);
-        assert_eq!(constant("LATCH_CAPACITY"), LATCH_CAPACITY);
-        // latch_slot() searches in halves from LATCH_CAPACITY / 2 down to 1.
-        assert_eq!(LATCH_CAPACITY, 64);
+        assert_eq!(constant("LATCH_SLOTS"), LATCH_SLOTS);
+        assert_eq!(constant("LATCH_PROBES"), LATCH_PROBES);
+        // latch_slot() writes out eight probes.
+        assert_eq!(LATCH_PROBES, 8);
     }
 
     #[test]
@@ -418,17 +467,15 @@ mod tests {
         scene.field.direction = Direction::Auto;
         scene.planner.max_iterations = 1_000_000;
         let data = SceneData::new(&scene, &scene.bounds).unwrap();
-        let rounds = plan_rounds(&scene, &data, LATCH_CAPACITY as u32).unwrap();
+        let rounds = plan_rounds(&scene, &data, LATCH_SLOTS as u32).unwrap();
         let window = scene.planner.stall_window as u64;
-        // Emptying, restoring and saving 64 entries, and 64 insertions shifting up to 64 each.
-        let latch_list = 3 * 64 + 64 * 64;
-        let per_round = data.bin_visit_cost + 2 * (window + 1) + latch_list;
+        let per_round = data.bin_visit_cost + 2 * (window + 1);
         let per_step = 2 * data.bin_visit_cost + 1;
         assert!(per_round + rounds.steps as u64 * per_step <= kernel::MAX_LOOP_ITERATIONS);
         assert!(rounds.count > 1, "{rounds:?}");
         assert!(rounds.count as u64 * rounds.steps as u64 >= 1_000_000);
-        assert_eq!(rounds.latch_capacity, 64);
-        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 1 + 64);
+        assert_eq!(rounds.latch_slots, 2048);
+        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 2048);
     }
 
     #[test]
