@@ -1,5 +1,7 @@
 //! The GPU basin map (shaders/basins.wgsl) against the f64 planner (src/planner.rs) on a sampled
-//! subset of cells: the paper's scene and seeded random scenes, in every mode.
+//! subset of cells: the paper's scene and seeded random scenes, in every mode; and whole maps
+//! against the CPU map (`basins_cpu`) where `auto` latches thousands of bodies, or overflows
+//! its latch tables on purpose.
 //!
 //! f32 and f64 trajectories part ways where the flow splits (a saddle, a stall, the rim of a
 //! body), so outcomes may disagree there; the test counts those cells and bounds their share.
@@ -11,7 +13,9 @@ mod common;
 use std::sync::OnceLock;
 
 use common::shared_gpu;
-use vortex_apf::basins::BasinMap;
+use vortex_apf::basins::{basins_cpu, BasinMap};
+use vortex_apf::evaluator::{Backend, Evaluator};
+use vortex_apf::gpu::basins::LATCH_SLOTS;
 use vortex_apf::gpu::model::SceneData;
 use vortex_apf::gpu::BasinPipeline;
 use vortex_apf::grid::GridSpec;
@@ -176,4 +180,123 @@ fn long_runs_in_busy_bins_agree_with_the_planner() {
     for scene in in_every_mode(&base, &[Direction::Auto, Direction::Ccw]) {
         check(&scene, 24, 1);
     }
+}
+
+/// Compares a GPU map with the CPU reference map cell by cell, bounded as [`check`] bounds a
+/// sample: few outcomes differ, and most agreeing cells have close iteration counts.
+fn check_against_cpu_map(what: &str, gpu: &BasinMap, cpu: &BasinMap) {
+    assert_eq!(gpu.spec, cpu.spec);
+    assert!(gpu.ends.iter().all(|e| e.is_finite()), "{what}");
+    let cells = cpu.outcomes.len();
+    let agreeing: Vec<usize> = (0..cells)
+        .filter(|&k| gpu.outcomes[k] == cpu.outcomes[k])
+        .collect();
+    let close = agreeing
+        .iter()
+        .filter(|&&k| iterations_close(gpu.iterations[k], cpu.iterations[k]))
+        .count();
+    let disagreement = (cells - agreeing.len()) as f64 / cells as f64;
+    eprintln!(
+        "{what}: {:.2}% of {cells} cells disagree, {close} of {} agreeing have close iteration \
+         counts; shares {:?}",
+        100.0 * disagreement,
+        agreeing.len(),
+        gpu.shares()
+    );
+    assert!(
+        disagreement <= MAX_DISAGREEMENT,
+        "{what}: {:.2}% of outcomes disagree (limit {:.0}%)",
+        100.0 * disagreement,
+        100.0 * MAX_DISAGREEMENT
+    );
+    assert!(
+        close as f64 >= MIN_CLOSE_ITERATIONS * agreeing.len() as f64,
+        "{what}: only {close} of {} agreeing cells have close iteration counts",
+        agreeing.len()
+    );
+}
+
+/// 5,000 point obstacles at about the density of the README's 200,000-point scene (one within ρ0
+/// of a spot on average), in `auto`: a robot latches a body every few steps, dozens on its way,
+/// in a scene of more bodies than the kernel's old 1,024-body bitset could name. (Denser or
+/// larger scenes part f32 from f64 paths more often with or without latching: at 10,000 points
+/// on 900 × 900, a fixed ccw direction already differs in 5% of cells.)
+fn many_points() -> Scene {
+    let spec = RandomSceneSpec {
+        world: 640.0,
+        ..RandomSceneSpec::new(5_000, vec![ShapeKind::Points], false)
+    };
+    let mut scene = spec.generate(&mut Rng::new(11));
+    scene.name = "points-5000".into();
+    scene.gains.rho0 = 5.0;
+    for o in &mut scene.obstacles {
+        o.rho0 = 5.0;
+    }
+    scene.field.mode = FieldMode::Vortex;
+    scene.field.direction = Direction::Auto;
+    scene.planner.step = 1.0;
+    scene.planner.max_iterations = 3200;
+    scene.planner.goal_tolerance = 1.0;
+    scene
+}
+
+#[test]
+fn thousands_of_points_latch_on_the_gpu_and_match_the_cpu_map() {
+    let scene = many_points();
+    assert!(scene.body_count() > 1024);
+    let spec = GridSpec::new(scene.bounds, 32, 32).unwrap();
+    let evaluator = Evaluator::on(shared_gpu(), Backend::Auto);
+    let gpu = evaluator.basins(&scene, spec).unwrap();
+    assert!(
+        evaluator.on_gpu(),
+        "the basin map of {} bodies fell back to the CPU",
+        scene.body_count()
+    );
+    check_against_cpu_map(&scene.name, &gpu, &basins_cpu(&scene, spec));
+    let latched = pipeline()
+        .compute_latching(shared_gpu(), &scene, spec, LATCH_SLOTS)
+        .unwrap();
+    assert_eq!(latched.map, gpu);
+    eprintln!(
+        "{} of {} robots planned on the CPU",
+        latched.planned_on_cpu.len(),
+        spec.cells()
+    );
+    assert!(latched.planned_on_cpu.len() * 20 < spec.cells());
+}
+
+/// Latch tables of a single slot: every robot that comes within ρ0 of two bodies overflows and is
+/// planned on the CPU, and those cells are the reference's own; the rest stay the kernel's.
+#[test]
+fn robots_whose_latch_table_overflows_are_planned_on_the_cpu() {
+    let spec = RandomSceneSpec::new(15, ShapeKind::ALL.to_vec(), false);
+    let mut scene = spec.generate(&mut Rng::new(7));
+    scene.name = "random-15-seed-7".into();
+    scene.field.mode = FieldMode::Vortex;
+    scene.field.direction = Direction::Auto;
+    let spec = GridSpec::new(scene.bounds, 32, 32).unwrap();
+    let cpu = basins_cpu(&scene, spec);
+    let full = pipeline()
+        .compute_latching(shared_gpu(), &scene, spec, LATCH_SLOTS)
+        .unwrap();
+    assert!(full.planned_on_cpu.is_empty(), "{:?}", full.planned_on_cpu);
+    let tiny = pipeline()
+        .compute_latching(shared_gpu(), &scene, spec, 1)
+        .unwrap();
+    let overflowed = &tiny.planned_on_cpu;
+    assert!(
+        !overflowed.is_empty() && overflowed.len() < spec.cells(),
+        "{} of {} robots overflowed",
+        overflowed.len(),
+        spec.cells()
+    );
+    for &k in overflowed {
+        let cell = |m: &BasinMap| (m.outcomes[k], m.iterations[k], m.ends[k]);
+        assert_eq!(cell(&tiny.map), cell(&cpu), "cell {k}");
+    }
+    for k in (0..spec.cells()).filter(|k| !overflowed.contains(k)) {
+        assert_eq!(tiny.map.outcomes[k], full.map.outcomes[k], "cell {k}");
+        assert_eq!(tiny.map.iterations[k], full.map.iterations[k], "cell {k}");
+    }
+    check_against_cpu_map("one latch slot", &tiny.map, &cpu);
 }

@@ -681,8 +681,9 @@ fn long_runs_go_on_across_rounds() {
     }
 }
 
-/// A map of more isolated cells than the basin kernel has latch bits: refused with `auto`,
-/// computed with a fixed direction.
+/// A map of more isolated cells (map components) than the basin kernel's old 1,024-body latch
+/// held: with `auto` each robot latches the components it meets in its own table, on the GPU,
+/// and the map agrees with the planner as with a fixed direction.
 #[test]
 fn basin_latches_count_map_components() {
     let (width, height) = (80, 80);
@@ -706,18 +707,10 @@ fn basin_latches_count_map_components() {
     let mut scene = scene_on_map("specks", grid, &mut Rng::new(1));
     assert!(scene.body_count() > 1024, "{}", scene.body_count());
     scene.field.mode = FieldMode::Vortex;
-    scene.field.direction = Direction::Auto;
-    let spec = GridSpec::new(scene.bounds, 8, 8).unwrap();
-    let e = basin_pipeline()
-        .compute(shared_gpu(), &scene, spec)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("1024") && e.contains("map components") && e.contains("--backend cpu"),
-        "{e}"
-    );
-    scene.field.direction = Direction::Ccw;
-    check_basins(&scene, GridSpec::new(scene.bounds, 24, 24).unwrap(), 1);
+    for direction in [Direction::Auto, Direction::Ccw] {
+        scene.field.direction = direction;
+        check_basins(&scene, GridSpec::new(scene.bounds, 24, 24).unwrap(), 1);
+    }
 }
 
 /// A map whose labels do not fit one storage binding is refused before anything is uploaded,
