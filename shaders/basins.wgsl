@@ -26,11 +26,14 @@ struct Run {
     // 1 in a band's first round: every robot starts at its cell centre.
     first_round: u32,
     // u32s each robot saves between rounds: 2 per ring position (stall_window + 1 of them),
-    // then, when latching, its table of latch_slots latched signs.
+    // then, when latching, its latch bits (2 · latch_words) or its latch table (latch_slots).
     saved_stride: u32,
-    // Slots of a robot's latch table: LATCH_SLOTS, or fewer in tests of the overflow.
+    // Slots of a robot's latch table: at most LATCH_SLOTS, fewer in small scenes and in tests of
+    // the overflow.
     latch_slots: u32,
-    _pad: u32,
+    // Non-zero: latch in two bitsets of this many words instead (at most LATCH_WORDS, for scenes
+    // of at most LATCH_WORDS · 32 bodies), kept in the invocation: faster than the table.
+    latch_words: u32,
 }
 
 struct CellResult {
@@ -73,6 +76,8 @@ const RING: u32 = 64u;
 const LATCH_SLOTS: u32 = 2048u;
 const LATCH_PROBES: u32 = 8u;
 const NO_SLOT: u32 = 0xffffffffu;
+// The bitsets of a small scene: one bit per body.
+const LATCH_WORDS: u32 = 32u;
 
 // `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
 // direction (or no vortex at all) has nothing to latch.
@@ -83,6 +88,9 @@ fn latching() -> bool {
 struct Latches {
     // Where the robot's table starts in `saved`.
     table: u32,
+    // With run.latch_words > 0, bit i: body i's sign is fixed, and in `ccw`, it is ccw.
+    latched: array<u32, LATCH_WORDS>,
+    ccw: array<u32, LATCH_WORDS>,
     // A body within ρ0 found no free slot.
     overflowed: bool,
 }
@@ -117,9 +125,29 @@ fn latch_slot(table: u32, key: u32) -> u32 {
     return probe(table, first, 7u, key, slot);
 }
 
+// latched_sign() in the bitsets.
+fn latched_bit(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
+    let word = b.index / 32u;
+    let bit = 1u << (b.index % 32u);
+    if ((*latches).latched[word] & bit) != 0u {
+        return select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
+    }
+    let sign = direction_sign(b.centre, q);
+    if b.dn.distance <= b.rho0 {
+        (*latches).latched[word] |= bit;
+        if sign == CCW {
+            (*latches).ccw[word] |= bit;
+        }
+    }
+    return sign;
+}
+
 // Body b's sign at q: its latched one, else the direction's, which latches if b is within ρ0
 // (the planner's latch_signs()).
 fn latched_sign(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
+    if run.latch_words != 0u {
+        return latched_bit(latches, b, q);
+    }
     let key = b.index + 1u;
     let slot = latch_slot((*latches).table, key);
     let at = (*latches).table + slot;
@@ -218,20 +246,28 @@ fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
 // The ring of recent positions of one robot.
 alias Ring = array<vec2<f32>, RING>;
 
-// Keeps a robot's ring in `saved` from u32 `at` on, for its next round (its latch table lives
-// there).
-fn save(at: u32, ring: ptr<function, Ring>) {
+// Keeps a robot's ring and latch bits in `saved` from u32 `at` on, for its next round (a latch
+// table lives there).
+fn save(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
     for (var k = 0u; k <= run.stall_window; k++) {
         saved[at + 2u * k] = bitcast<u32>((*ring)[k].x);
         saved[at + 2u * k + 1u] = bitcast<u32>((*ring)[k].y);
     }
+    for (var w = 0u; w < run.latch_words; w++) {
+        saved[(*latches).table + w] = (*latches).latched[w];
+        saved[(*latches).table + run.latch_words + w] = (*latches).ccw[w];
+    }
 }
 
-fn restore(at: u32, ring: ptr<function, Ring>) {
+fn restore(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
     for (var k = 0u; k <= run.stall_window; k++) {
         let x = bitcast<f32>(saved[at + 2u * k]);
         let y = bitcast<f32>(saved[at + 2u * k + 1u]);
         (*ring)[k] = vec2<f32>(x, y);
+    }
+    for (var w = 0u; w < run.latch_words; w++) {
+        (*latches).latched[w] = saved[(*latches).table + w];
+        (*latches).ccw[w] = saved[(*latches).table + run.latch_words + w];
     }
 }
 
@@ -244,7 +280,8 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     let index = row * run.width + id.x;
     let at = (id.y * run.width + id.x) * run.saved_stride;
     let window = run.stall_window;
-    var latches = Latches(at + 2u * (window + 1u), false);
+    var latches: Latches;
+    latches.table = at + 2u * (window + 1u);
     var ring: Ring;
     var q: vec2<f32>;
     var steps = 0u;
@@ -263,7 +300,7 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         q = before.end;
         steps = before.iterations;
-        restore(at, &ring);
+        restore(at, &ring, &latches);
     }
     // plan_from()'s loop, for this round's steps.
     let last = steps + min(run.round_steps, run.max_iterations - steps);
@@ -306,6 +343,6 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     results[index] = CellResult(q, outcome, steps);
     if outcome == UNDECIDED {
-        save(at, &ring);
+        save(at, &ring, &latches);
     }
 }

@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 use common::shared_gpu;
 use vortex_apf::basins::{basins_cpu, BasinMap};
 use vortex_apf::evaluator::{Backend, Evaluator};
-use vortex_apf::gpu::basins::LATCH_SLOTS;
+use vortex_apf::gpu::basins::{LatchStore, LATCH_SLOTS};
 use vortex_apf::gpu::model::SceneData;
 use vortex_apf::gpu::BasinPipeline;
 use vortex_apf::grid::GridSpec;
@@ -254,7 +254,7 @@ fn thousands_of_points_latch_on_the_gpu_and_match_the_cpu_map() {
     );
     check_against_cpu_map(&scene.name, &gpu, &basins_cpu(&scene, spec));
     let latched = pipeline()
-        .compute_latching(shared_gpu(), &scene, spec, LATCH_SLOTS)
+        .compute_latching(shared_gpu(), &scene, spec, LatchStore::Table(LATCH_SLOTS))
         .unwrap();
     assert_eq!(latched.map, gpu);
     eprintln!(
@@ -277,11 +277,14 @@ fn robots_whose_latch_table_overflows_are_planned_on_the_cpu() {
     let spec = GridSpec::new(scene.bounds, 32, 32).unwrap();
     let cpu = basins_cpu(&scene, spec);
     let full = pipeline()
-        .compute_latching(shared_gpu(), &scene, spec, LATCH_SLOTS)
+        .compute_latching(shared_gpu(), &scene, spec, LatchStore::Table(LATCH_SLOTS))
         .unwrap();
     assert!(full.planned_on_cpu.is_empty(), "{:?}", full.planned_on_cpu);
+    // A scene this small latches in bitsets unless told otherwise: the same map.
+    let bits = pipeline().compute(shared_gpu(), &scene, spec).unwrap();
+    assert_eq!(bits, full.map);
     let tiny = pipeline()
-        .compute_latching(shared_gpu(), &scene, spec, 1)
+        .compute_latching(shared_gpu(), &scene, spec, LatchStore::Table(1))
         .unwrap();
     let overflowed = &tiny.planned_on_cpu;
     assert!(

@@ -40,6 +40,31 @@ pub const MAX_STALL_WINDOW: usize = 63;
 pub const LATCH_SLOTS: usize = 2048;
 /// Slots a body's latch may sit from its hash (written out in basins.wgsl `latch_slot`).
 pub const LATCH_PROBES: usize = 8;
+
+/// Most bodies whose signs the kernel latches in bitsets kept in the invocation (`LATCH_WORDS`
+/// · 32 in basins.wgsl) rather than in the table: a lookup there is a bit test, not probes of
+/// storage, and the paper's scene maps about 15% faster.
+pub const MAX_BITSET_BODIES: usize = 1024;
+
+/// Where a robot keeps its latched signs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LatchStore {
+    /// One bit per body: scenes of at most [`MAX_BITSET_BODIES`] bodies.
+    Bits,
+    /// A hash table of this many slots (a power of two, at most [`LATCH_SLOTS`]).
+    Table(usize),
+}
+
+impl LatchStore {
+    /// Bitsets for a scene that fits them, else a table.
+    pub fn for_scene(scene: &Scene) -> LatchStore {
+        if scene.body_count() <= MAX_BITSET_BODIES {
+            LatchStore::Bits
+        } else {
+            LatchStore::Table(LATCH_SLOTS)
+        }
+    }
+}
 /// Cells per submission: a band of rows holding at most this many.
 const CELLS_PER_SUBMISSION: u32 = 1 << 16;
 
@@ -62,9 +87,10 @@ pub struct GpuRun {
     pub first_round: u32,
     /// u32s each robot saves between rounds: its ring of positions, then its latch table.
     pub saved_stride: u32,
-    /// Slots of a robot's latch table: [`LATCH_SLOTS`], or a smaller power of two in tests.
+    /// Slots of a robot's latch table, or 0 without one.
     pub latch_slots: u32,
-    pub _pad: u32,
+    /// Words of each latch bitset, or 0 without them ([`LatchStore::Bits`]).
+    pub latch_words: u32,
 }
 
 /// Mirrors `CellResult` in basins.wgsl.
@@ -93,6 +119,7 @@ struct Rounds {
     count: u32,
     saved_stride: u32,
     latch_slots: u32,
+    latch_words: u32,
 }
 
 /// A GPU basin map, and which of its robots (cell indices, ascending) found no free slot in their
@@ -128,23 +155,29 @@ impl BasinPipeline {
         scene: &Scene,
         spec: GridSpec,
     ) -> Result<BasinMap, GpuError> {
-        Ok(self.compute_latching(ctx, scene, spec, LATCH_SLOTS)?.map)
+        Ok(self
+            .compute_latching(ctx, scene, spec, LatchStore::for_scene(scene))?
+            .map)
     }
 
-    /// [`BasinPipeline::compute`] with latch tables of `latch_slots` slots (a power of two up to
-    /// [`LATCH_SLOTS`]; fewer lets a test send robots to the CPU), saying which robots went there.
+    /// [`BasinPipeline::compute`] with the latched signs kept in `store` (a test may pick a table
+    /// for a small scene, or one small enough to send robots to the CPU), saying which robots
+    /// went there.
     pub fn compute_latching(
         &self,
         ctx: &GpuContext,
         scene: &Scene,
         spec: GridSpec,
-        latch_slots: usize,
+        store: LatchStore,
     ) -> Result<GpuBasins, GpuError> {
         check_supported(scene)?;
-        assert!(
-            latch_slots.is_power_of_two() && latch_slots <= LATCH_SLOTS,
-            "a latch table has a power of two slots, at most {LATCH_SLOTS}"
-        );
+        match store {
+            LatchStore::Bits => assert!(scene.body_count() <= MAX_BITSET_BODIES),
+            LatchStore::Table(slots) => assert!(
+                slots.is_power_of_two() && slots <= LATCH_SLOTS,
+                "a latch table has a power of two slots, at most {LATCH_SLOTS}"
+            ),
+        }
         let device = &ctx.device;
         let Some((layout, pipelines)) = &self.kernel else {
             return Err(GpuError::Unsupported(format!(
@@ -156,7 +189,7 @@ impl BasinPipeline {
         };
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
         let data = SceneData::new(scene, &spec.bounds)?;
-        let rounds = plan_rounds(scene, &data, latch_slots as u32)?;
+        let rounds = plan_rounds(scene, &data, store)?;
         let rows = band_rows(spec, rounds.saved_stride, &device.limits());
         let saved_bytes =
             (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
@@ -244,14 +277,19 @@ impl Dispatch<'_> {
 
 /// Rounds small enough that no invocation runs more than [`kernel::MAX_LOOP_ITERATIONS`] loop
 /// iterations: a step runs the step loop once and visits its position's bin twice (the force,
-/// then the collision test); a round may also test the start, restore the robot and save it. The
-/// latch table costs no loop: its lookups are written out, and the host empties it.
-fn plan_rounds(scene: &Scene, data: &SceneData, latch_slots: u32) -> Result<Rounds, GpuError> {
+/// then the collision test); a round may also test the start, restore the robot and save it with
+/// its latch bits. A latch table costs no loop: its lookups are written out, and the host empties
+/// it.
+fn plan_rounds(scene: &Scene, data: &SceneData, store: LatchStore) -> Result<Rounds, GpuError> {
     let window = scene.planner.stall_window as u32;
     let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
-    let table = if latches { latch_slots } else { 0 };
+    let (latch_words, latch_slots) = match store {
+        _ if !latches => (0, 0),
+        LatchStore::Bits => (scene.body_count().div_ceil(32).max(1) as u32, 0),
+        LatchStore::Table(slots) => (0, slots as u32),
+    };
     let visit = data.bin_visit_cost;
-    let per_round = visit + 2 * (window as u64 + 1) + 16;
+    let per_round = visit + 2 * (window as u64 + 1) + 2 * latch_words as u64 + 16;
     let per_step = 2 * visit + 1;
     let steps = kernel::MAX_LOOP_ITERATIONS.saturating_sub(per_round) / per_step;
     if steps == 0 {
@@ -265,8 +303,9 @@ fn plan_rounds(scene: &Scene, data: &SceneData, latch_slots: u32) -> Result<Roun
     Ok(Rounds {
         steps,
         count: (scene.planner.max_iterations as u32).div_ceil(steps).max(1),
-        saved_stride: 2 * (window + 1) + table,
+        saved_stride: 2 * (window + 1) + 2 * latch_words + latch_slots,
         latch_slots,
+        latch_words,
     })
 }
 
@@ -335,7 +374,7 @@ fn band_runs(
                 first_round: 1,
                 saved_stride: rounds.saved_stride,
                 latch_slots: rounds.latch_slots,
-                _pad: 0,
+                latch_words: rounds.latch_words,
             };
             [
                 run,
@@ -445,7 +484,7 @@ mod tests {
                 first_round,
                 saved_stride,
                 latch_slots,
-                _pad
+                latch_words
             )
         );
         assert_eq!(
@@ -456,6 +495,7 @@ mod tests {
         assert_eq!(constant("RING"), MAX_STALL_WINDOW + 1);
         assert_eq!(constant("LATCH_SLOTS"), LATCH_SLOTS);
         assert_eq!(constant("LATCH_PROBES"), LATCH_PROBES);
+        assert_eq!(constant("LATCH_WORDS") * 32, MAX_BITSET_BODIES);
         // latch_slot() writes out eight probes.
         assert_eq!(LATCH_PROBES, 8);
     }
@@ -467,15 +507,18 @@ mod tests {
         scene.field.direction = Direction::Auto;
         scene.planner.max_iterations = 1_000_000;
         let data = SceneData::new(&scene, &scene.bounds).unwrap();
-        let rounds = plan_rounds(&scene, &data, LATCH_SLOTS as u32).unwrap();
+        let rounds = plan_rounds(&scene, &data, LatchStore::for_scene(&scene)).unwrap();
         let window = scene.planner.stall_window as u64;
-        let per_round = data.bin_visit_cost + 2 * (window + 1);
+        let per_round = data.bin_visit_cost + 2 * (window + 1) + 2 * rounds.latch_words as u64;
         let per_step = 2 * data.bin_visit_cost + 1;
         assert!(per_round + rounds.steps as u64 * per_step <= kernel::MAX_LOOP_ITERATIONS);
         assert!(rounds.count > 1, "{rounds:?}");
         assert!(rounds.count as u64 * rounds.steps as u64 >= 1_000_000);
-        assert_eq!(rounds.latch_slots, 2048);
-        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 2048);
+        assert_eq!((rounds.latch_words, rounds.latch_slots), (1, 0));
+        assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 2);
+        let table = plan_rounds(&scene, &data, LatchStore::Table(LATCH_SLOTS)).unwrap();
+        assert_eq!((table.latch_words, table.latch_slots), (0, 2048));
+        assert_eq!(table.saved_stride as u64, 2 * (window + 1) + 2048);
     }
 
     #[test]

@@ -10,7 +10,7 @@ pub mod kernel;
 pub mod mirror;
 pub mod model;
 
-pub use basins::{basins_gpu, BasinPipeline, GpuBasins};
+pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
 pub use context::{AdapterSummary, GpuContext};
 pub use field::{FieldPipeline, Kernel};
 
