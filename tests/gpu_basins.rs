@@ -85,16 +85,20 @@ fn check(scene: &Scene, size: u32, stride: usize) {
         "{} ({}, {})",
         scene.name, scene.field.mode, scene.field.direction
     );
+    assert_agrees(&what, &a, map.shares());
+}
+
+/// Few outcomes differ, and most agreeing cells have close iteration counts.
+fn assert_agrees(what: &str, a: &Agreement, shares: [f64; 4]) {
     let disagreement = a.disagreeing as f64 / a.sampled as f64;
     let agreeing = a.sampled - a.disagreeing;
     eprintln!(
-        "{what}: {} of {} sampled cells disagree ({:.2}%), {} of {agreeing} agreeing have close \
-         iteration counts; shares {:?}",
+        "{what}: {} of {} compared cells disagree ({:.2}%), {} of {agreeing} agreeing have close \
+         iteration counts; shares {shares:?}",
         a.disagreeing,
         a.sampled,
         100.0 * disagreement,
         a.agreeing_close,
-        map.shares()
     );
     assert!(
         disagreement <= MAX_DISAGREEMENT,
@@ -183,37 +187,20 @@ fn long_runs_in_busy_bins_agree_with_the_planner() {
 }
 
 /// Compares a GPU map with the CPU reference map cell by cell, bounded as [`check`] bounds a
-/// sample: few outcomes differ, and most agreeing cells have close iteration counts.
+/// sample.
 fn check_against_cpu_map(what: &str, gpu: &BasinMap, cpu: &BasinMap) {
     assert_eq!(gpu.spec, cpu.spec);
     assert!(gpu.ends.iter().all(|e| e.is_finite()), "{what}");
     let cells = cpu.outcomes.len();
-    let agreeing: Vec<usize> = (0..cells)
-        .filter(|&k| gpu.outcomes[k] == cpu.outcomes[k])
-        .collect();
-    let close = agreeing
-        .iter()
-        .filter(|&&k| iterations_close(gpu.iterations[k], cpu.iterations[k]))
-        .count();
-    let disagreement = (cells - agreeing.len()) as f64 / cells as f64;
-    eprintln!(
-        "{what}: {:.2}% of {cells} cells disagree, {close} of {} agreeing have close iteration \
-         counts; shares {:?}",
-        100.0 * disagreement,
-        agreeing.len(),
-        gpu.shares()
-    );
-    assert!(
-        disagreement <= MAX_DISAGREEMENT,
-        "{what}: {:.2}% of outcomes disagree (limit {:.0}%)",
-        100.0 * disagreement,
-        100.0 * MAX_DISAGREEMENT
-    );
-    assert!(
-        close as f64 >= MIN_CLOSE_ITERATIONS * agreeing.len() as f64,
-        "{what}: only {close} of {} agreeing cells have close iteration counts",
-        agreeing.len()
-    );
+    let agreeing = (0..cells).filter(|&k| gpu.outcomes[k] == cpu.outcomes[k]);
+    let a = Agreement {
+        sampled: cells,
+        disagreeing: cells - agreeing.clone().count(),
+        agreeing_close: agreeing
+            .filter(|&k| iterations_close(gpu.iterations[k], cpu.iterations[k]))
+            .count(),
+    };
+    assert_agrees(what, &a, gpu.shares());
 }
 
 /// 5,000 point obstacles at about the density of the README's 200,000-point scene (one within ρ0
