@@ -68,11 +68,13 @@ const RING: u32 = 64u;
 // `auto`'s latched vortex signs, per robot: a hash table in `saved`, after the robot's ring, of
 // run.latch_slots slots (a power of two, at most LATCH_SLOTS), zeroed by the host before a band's
 // first round. A slot holds 0, or (body index + 1) · 2 + 1 for ccw, + 0 for cw; bodies are
-// obstacles, then map components. A body sits within LATCH_PROBES slots of its hash, before any
-// empty one (nothing is ever removed), so a lookup stops at its entry, an empty slot or the last
-// probe. A robot whose body finds no free slot there stops with LATCH_OVERFLOW, and
-// src/gpu/basins.rs plans it again on the CPU: a table of any scene's size is exact, and a robot
-// meets few enough bodies on its way that few overflow.
+// obstacles, then map components (a storage binding holds far fewer than 2^31). A body sits
+// within LATCH_PROBES slots of its hash, before any empty one (nothing is ever removed), so a
+// lookup stops at its entry, an empty slot or the last probe. A robot whose body finds no free
+// slot there stops with LATCH_OVERFLOW, and src/gpu/basins.rs plans it again on the CPU: exact
+// for any number of bodies, and a robot meets few enough on its way that few overflow. A scene
+// of at most LATCH_WORDS · 32 bodies latches in two bitsets in the invocation instead
+// (run.latch_words), saved after the ring between rounds.
 const LATCH_SLOTS: u32 = 2048u;
 const LATCH_PROBES: u32 = 8u;
 const NO_SLOT: u32 = 0xffffffffu;
@@ -86,7 +88,7 @@ fn latching() -> bool {
 }
 
 struct Latches {
-    // Where the robot's table starts in `saved`.
+    // Where the robot's table, or its saved bitsets, start in `saved`.
     table: u32,
     // With run.latch_words > 0, bit i: body i's sign is fixed, and in `ccw`, it is ccw.
     latched: array<u32, LATCH_WORDS>,

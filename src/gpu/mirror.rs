@@ -35,8 +35,8 @@ pub const COLLIDED: u32 = 2;
 pub const ITERATION_LIMIT: u32 = 3;
 /// The kernel's "still running": never written to a result.
 pub const UNDECIDED: u32 = 4;
-/// A robot that stopped with its list of latched vortex signs full, for the host to plan again
-/// on the CPU: never left in a finished map.
+/// A robot that stopped with no free slot in its table of latched vortex signs, for the host to
+/// plan again on the CPU: never left in a finished map.
 pub const LATCH_OVERFLOW: u32 = 5;
 
 pub fn shape_code(shape: &Shape) -> u32 {
