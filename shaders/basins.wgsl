@@ -26,16 +26,20 @@ struct Run {
     // 1 in a band's first round: every robot starts at its cell centre.
     first_round: u32,
     // u32s each robot saves between rounds: 2 per ring position (stall_window + 1 of them),
-    // then latch_words words of latched bits and as many of ccw bits.
+    // then, when latching, its latch bits (2 · latch_words) or its latch table (latch_slots).
     saved_stride: u32,
+    // Slots of a robot's latch table: at most LATCH_SLOTS, fewer in small scenes and in tests of
+    // the overflow.
+    latch_slots: u32,
+    // Non-zero: latch in two bitsets of this many words instead (at most LATCH_WORDS, for scenes
+    // of at most LATCH_WORDS · 32 bodies), kept in the invocation: faster than the table.
     latch_words: u32,
-    _pad: u32,
 }
 
 struct CellResult {
     // Where the robot stopped, relative to the local origin.
     end: vec2<f32>,
-    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit.
+    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit; or LATCH_OVERFLOW.
     outcome: u32,
     iterations: u32,
 }
@@ -51,6 +55,8 @@ const TRAPPED: u32 = 1u;
 const COLLIDED: u32 = 2u;
 const ITERATION_LIMIT: u32 = 3u;
 const UNDECIDED: u32 = 4u;
+// Stopped with no free slot for a latch: the host plans this robot again on the CPU.
+const LATCH_OVERFLOW: u32 = 5u;
 
 // planner.rs: |F_t| this small relative to |F_a| counts as a vanished force; a stall is a net
 // displacement over the window below this many steps.
@@ -59,8 +65,20 @@ const STALL_DISPLACEMENT_IN_STEPS: f32 = 2.0;
 
 // The last stall_window + 1 positions, in a ring: src/gpu/basins.rs refuses larger windows.
 const RING: u32 = 64u;
-// One bit per body (obstacles, then map components) for the latched vortex signs of `auto`:
-// src/gpu/basins.rs refuses scenes with more bodies than LATCH_WORDS · 32 when it has to latch.
+// `auto`'s latched vortex signs, per robot: a hash table in `saved`, after the robot's ring, of
+// run.latch_slots slots (a power of two, at most LATCH_SLOTS), zeroed by the host before a band's
+// first round. A slot holds 0, or (body index + 1) · 2 + 1 for ccw, + 0 for cw; bodies are
+// obstacles, then map components (a storage binding holds far fewer than 2^31). A body sits
+// within LATCH_PROBES slots of its hash, before any empty one (nothing is ever removed), so a
+// lookup stops at its entry, an empty slot or the last probe. A robot whose body finds no free
+// slot there stops with LATCH_OVERFLOW, and src/gpu/basins.rs plans it again on the CPU: exact
+// for any number of bodies, and a robot meets few enough on its way that few overflow. A scene
+// of at most LATCH_WORDS · 32 bodies latches in two bitsets in the invocation instead
+// (run.latch_words), saved after the ring between rounds.
+const LATCH_SLOTS: u32 = 2048u;
+const LATCH_PROBES: u32 = 8u;
+const NO_SLOT: u32 = 0xffffffffu;
+// The bitsets of a small scene: one bit per body.
 const LATCH_WORDS: u32 = 32u;
 
 // `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
@@ -70,10 +88,83 @@ fn latching() -> bool {
 }
 
 struct Latches {
-    // Bit i: body i's sign is fixed.
+    // Where the robot's table, or its saved bitsets, start in `saved`.
+    table: u32,
+    // With run.latch_words > 0, bit i: body i's sign is fixed, and in `ccw`, it is ccw.
     latched: array<u32, LATCH_WORDS>,
-    // Bit i: that sign is counter-clockwise.
     ccw: array<u32, LATCH_WORDS>,
+    // A body within ρ0 found no free slot.
+    overflowed: bool,
+}
+
+// Probe `i` of `key`'s search from slot `first`, unless an earlier probe has found its slot.
+fn probe(table: u32, first: u32, i: u32, key: u32, found: u32) -> u32 {
+    if found != NO_SLOT {
+        return found;
+    }
+    let slot = (first + i) & (run.latch_slots - 1u);
+    let entry = saved[table + slot];
+    if entry == 0u || (entry >> 1u) == key {
+        return slot;
+    }
+    return NO_SLOT;
+}
+
+// The slot holding `key`, or the empty one it would take; NO_SLOT if neither is within
+// LATCH_PROBES of its hash. Written out, not looped: every loop iteration counts against
+// llvmpipe's cap (src/gpu/kernel.rs MAX_LOOP_ITERATIONS), and a robot looks up every body within
+// ρ0 at every step. Eight probes, as LATCH_PROBES says.
+fn latch_slot(table: u32, key: u32) -> u32 {
+    // Fibonacci hashing: neighbouring indices spread over the table.
+    let first = ((key * 2654435769u) >> 16u) & (run.latch_slots - 1u);
+    var slot = probe(table, first, 0u, key, NO_SLOT);
+    slot = probe(table, first, 1u, key, slot);
+    slot = probe(table, first, 2u, key, slot);
+    slot = probe(table, first, 3u, key, slot);
+    slot = probe(table, first, 4u, key, slot);
+    slot = probe(table, first, 5u, key, slot);
+    slot = probe(table, first, 6u, key, slot);
+    return probe(table, first, 7u, key, slot);
+}
+
+// latched_sign() in the bitsets.
+fn latched_bit(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
+    let word = b.index / 32u;
+    let bit = 1u << (b.index % 32u);
+    if ((*latches).latched[word] & bit) != 0u {
+        return select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
+    }
+    let sign = direction_sign(b.centre, q);
+    if b.dn.distance <= b.rho0 {
+        (*latches).latched[word] |= bit;
+        if sign == CCW {
+            (*latches).ccw[word] |= bit;
+        }
+    }
+    return sign;
+}
+
+// Body b's sign at q: its latched one, else the direction's, which latches if b is within ρ0
+// (the planner's latch_signs()).
+fn latched_sign(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
+    if run.latch_words != 0u {
+        return latched_bit(latches, b, q);
+    }
+    let key = b.index + 1u;
+    let slot = latch_slot((*latches).table, key);
+    let at = (*latches).table + slot;
+    if slot != NO_SLOT && saved[at] != 0u {
+        return select(CW, CCW, (saved[at] & 1u) != 0u);
+    }
+    let sign = direction_sign(b.centre, q);
+    if b.dn.distance <= b.rho0 {
+        if slot == NO_SLOT {
+            (*latches).overflowed = true;
+        } else {
+            saved[at] = key * 2u + select(0u, 1u, sign == CCW);
+        }
+    }
+    return sign;
 }
 
 // Scene::body_margin(): a point's body is the disc of radius ρ_min.
@@ -105,21 +196,18 @@ fn inside_a_body(q: vec2<f32>) -> bool {
 }
 
 // The planner's latch_signs() for one body, then its share of sample() with the latched sign.
+// Only a body within ρ0 latches or contributes, so no other is looked up.
 fn add_latching(s: ptr<function, Sample>, latches: ptr<function, Latches>, b: Body, q: vec2<f32>) {
-    let word = b.index / 32u;
-    let bit = 1u << (b.index % 32u);
-    if latching() && b.dn.distance <= b.rho0 && ((*latches).latched[word] & bit) == 0u {
-        (*latches).latched[word] |= bit;
-        if direction_sign(b.centre, q) == CCW {
-            (*latches).ccw[word] |= bit;
-        }
-    }
     let r = repulsion(b.dn, b.rho0);
+    let within = b.dn.distance <= b.rho0;
+    if !contributes(r) && !(latching() && within) {
+        return;
+    }
+    var sign = direction_sign(b.centre, q);
+    if latching() {
+        sign = latched_sign(latches, b, q);
+    }
     if contributes(r) {
-        var sign = direction_sign(b.centre, q);
-        if latching() && ((*latches).latched[word] & bit) != 0u {
-            sign = select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
-        }
         add_share(s, r, sign);
     }
 }
@@ -160,16 +248,16 @@ fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
 // The ring of recent positions of one robot.
 alias Ring = array<vec2<f32>, RING>;
 
-// Keeps a robot's ring and latched signs in `saved` from u32 `at` on, for its next round.
+// Keeps a robot's ring and latch bits in `saved` from u32 `at` on, for its next round (a latch
+// table lives there).
 fn save(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) {
     for (var k = 0u; k <= run.stall_window; k++) {
         saved[at + 2u * k] = bitcast<u32>((*ring)[k].x);
         saved[at + 2u * k + 1u] = bitcast<u32>((*ring)[k].y);
     }
-    let bits = at + 2u * (run.stall_window + 1u);
     for (var w = 0u; w < run.latch_words; w++) {
-        saved[bits + w] = (*latches).latched[w];
-        saved[bits + run.latch_words + w] = (*latches).ccw[w];
+        saved[(*latches).table + w] = (*latches).latched[w];
+        saved[(*latches).table + run.latch_words + w] = (*latches).ccw[w];
     }
 }
 
@@ -179,10 +267,9 @@ fn restore(at: u32, ring: ptr<function, Ring>, latches: ptr<function, Latches>) 
         let y = bitcast<f32>(saved[at + 2u * k + 1u]);
         (*ring)[k] = vec2<f32>(x, y);
     }
-    let bits = at + 2u * (run.stall_window + 1u);
     for (var w = 0u; w < run.latch_words; w++) {
-        (*latches).latched[w] = saved[bits + w];
-        (*latches).ccw[w] = saved[bits + run.latch_words + w];
+        (*latches).latched[w] = saved[(*latches).table + w];
+        (*latches).ccw[w] = saved[(*latches).table + run.latch_words + w];
     }
 }
 
@@ -196,6 +283,7 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     let at = (id.y * run.width + id.x) * run.saved_stride;
     let window = run.stall_window;
     var latches: Latches;
+    latches.table = at + 2u * (window + 1u);
     var ring: Ring;
     var q: vec2<f32>;
     var steps = 0u;
@@ -225,6 +313,10 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
             break;
         }
         let s = sample_latching(q, &latches);
+        if latches.overflowed {
+            outcome = LATCH_OVERFLOW;
+            break;
+        }
         let f_t = total_force(s);
         if length(f_t) <= VANISHED_FORCE * length(s.f_a) {
             outcome = TRAPPED;

@@ -12,7 +12,7 @@ pub mod mapping;
 pub mod mirror;
 pub mod model;
 
-pub use basins::{basins_gpu, BasinPipeline};
+pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
 pub use context::{AdapterSummary, GpuContext, Needs};
 pub use field::{FieldPipeline, Kernel};
 
