@@ -1,5 +1,6 @@
-//! `vortex-apf bench`: the field evaluators side by side on three fixed cases, and the basin map
-//! on the GPU and with the CPU planner, after a warm-up, median of several repetitions.
+//! `vortex-apf bench`: the field evaluators side by side on five fixed cases (the paper's scene,
+//! random points, two maps), and the basin map on the GPU and with the CPU planner, after a
+//! warm-up, median of several repetitions.
 //!
 //! The slow evaluators (CPU reference, GPU all-pairs, the CPU planner's basin map) would take
 //! many minutes on the large cases on a 2-core machine, so each is timed on a centred band of
