@@ -28,9 +28,10 @@ fi
 if [ "$(wasm-bindgen --version 2>/dev/null)" != "wasm-bindgen $version" ]; then
   echo "installing wasm-bindgen-cli $version (a few minutes, once)" >&2
   # --locked builds the CLI with the dependencies it was released with; a registry that lacks
-  # one of those exact versions makes cargo pick the newest compatible ones instead.
-  cargo install wasm-bindgen-cli --version "$version" --locked \
-    || cargo install wasm-bindgen-cli --version "$version"
+  # one of those exact versions makes cargo pick the newest compatible ones instead. --force:
+  # cargo's record of what it installed may name a binary that is gone or of another version.
+  cargo install wasm-bindgen-cli --version "$version" --locked --force \
+    || cargo install wasm-bindgen-cli --version "$version" --force
 fi
 
 cargo build -p vortex-apf-web --target wasm32-unknown-unknown --profile "$profile"
