@@ -164,24 +164,37 @@ pub fn closest_approaches(obstacles: &[Obstacle], path: &[DVec2]) -> Vec<f64> {
     let mut order: Vec<usize> = (0..obstacles.len()).collect();
     let keys = z_order(&centres);
     order.sort_unstable_by_key(|&i| keys[i]);
-    let mut stack = Vec::new();
-    let mut guess = path[0];
-    for i in order {
-        let (o, centre) = (&obstacles[i], centres[i]);
-        let extent = o.extent();
-        // Below any rounding in the bound d − extent, far above none.
-        let slack = 1e-9 * (1.0 + centre.abs().max_element() + extent);
-        let (clearance, at) = tree.min_by(
-            |min, max| centre.clamp(min, max).distance(centre) - extent - slack,
-            |p| signed_distance(&o.shape, p),
-            guess,
-            &mut stack,
-        );
+    // Runs of the Z order on all cores: a run's first search starts from the path's start, and
+    // the starting point only decides how much of the tree is skipped, never the answer.
+    let runs: Vec<&[usize]> = order.chunks(OBSTACLES_PER_RUN).collect();
+    let found = crate::par::map_slice(&runs, |run| {
+        let mut stack = Vec::new();
+        let mut guess = path[0];
+        run.iter()
+            .map(|&i| {
+                let (o, centre) = (&obstacles[i], centres[i]);
+                let extent = o.extent();
+                // Below any rounding in the bound d − extent, far above none.
+                let slack = 1e-9 * (1.0 + centre.abs().max_element() + extent);
+                let (clearance, at) = tree.min_by(
+                    |min, max| centre.clamp(min, max).distance(centre) - extent - slack,
+                    |p| signed_distance(&o.shape, p),
+                    guess,
+                    &mut stack,
+                );
+                guess = at;
+                (i, clearance)
+            })
+            .collect::<Vec<_>>()
+    });
+    for (i, clearance) in found.into_iter().flatten() {
         clearances[i] = clearance;
-        guess = at;
     }
     clearances
 }
+
+/// Obstacles whose closest approaches one core finds in a row.
+const OBSTACLES_PER_RUN: usize = 512;
 
 /// Each point's position along a Z-order (Morton) curve over the points' bounding box: sorting
 /// by it keeps points that are close in the plane mostly close in the order.
@@ -319,7 +332,8 @@ mod tests {
     #[test]
     fn closest_approaches_equal_the_minimum_over_every_point() {
         let mut rng = Rng::new(7);
-        let scene = RandomSceneSpec::new(300, ShapeKind::ALL.to_vec(), false).generate(&mut rng);
+        // More obstacles than one run takes, so the runs' answers are put together too.
+        let scene = RandomSceneSpec::new(1500, ShapeKind::ALL.to_vec(), false).generate(&mut rng);
         // A wandering path, with repeated points and a few inside bodies.
         let mut path = vec![scene.start];
         for k in 0..2000 {
