@@ -4,7 +4,7 @@
 //! `--backend`. Callers ask for a grid or a map and never look at the backend themselves, so the
 //! fallback rule below holds everywhere:
 //!
-//! - `cpu`: the f64 reference ([`FieldGrid::cpu`], [`crate::basins::basins_cpu`]), always;
+//! - `cpu`: the f64 reference ([`FieldGrid::cpu`], [`basins_cpu`]), always;
 //! - `gpu`: the WGSL kernels; any GPU failure is the caller's error;
 //! - `auto`: the WGSL kernels until the first GPU failure (no adapter, a scene beyond f32's
 //!   range or the adapter's limits, a device fault). That failure is reported in one warning
@@ -16,7 +16,7 @@ use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
-use crate::basins::{basins_cpu_counted, BasinMap};
+use crate::basins::{basins_cpu, basins_cpu_counted, BasinMap};
 use crate::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use crate::grid::{FieldGrid, GridSpec};
 use crate::scene::Scene;
@@ -199,7 +199,7 @@ impl Evaluator {
 
     fn basins_on_cpu(&self, scene: &Scene, spec: GridSpec) -> BasinMap {
         let Some(progress) = &self.progress else {
-            return basins_cpu_counted(scene, spec, &|_| {});
+            return basins_cpu(scene, spec);
         };
         progress.begin(spec.cells() as u64);
         let map = basins_cpu_counted(scene, spec, &|n| progress.advance(n));
@@ -236,7 +236,6 @@ fn fallback_message(e: &GpuError) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::basins::basins_cpu;
     use std::sync::atomic::{AtomicU64, Ordering};
     use std::sync::Mutex;
 
