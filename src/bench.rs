@@ -13,15 +13,15 @@ use std::time::Instant;
 
 use glam::DVec2;
 
-use crate::basins::basins_cpu;
-use crate::evaluator::{Evaluator, GpuKernels};
-use crate::gpu::{GpuError, Kernel};
-use crate::grid::{FieldGrid, GridSpec};
-use crate::rng::Rng;
 use std::sync::Arc;
+use vortex_apf_gpu::evaluator::{Evaluator, GpuKernels};
+use vortex_apf_gpu::{GpuError, Kernel};
+use vortex_apf_model::basins::basins_cpu;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::rng::Rng;
 
-use crate::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
-use crate::scene::{Bounds, Obstacle, Scene, SceneMap, Shape};
+use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
+use vortex_apf_model::scene::{Bounds, Obstacle, Scene, SceneMap, Shape};
 
 /// Cell–obstacle pairs one timed run of a slow evaluator may cover (a fraction of a second at
 /// the ~0.1–0.2 G pairs/s of a 2-core machine).
@@ -242,7 +242,7 @@ fn gpu_record(
 }
 
 fn cpu_name() -> String {
-    format!("cpu ({} threads)", crate::par::threads())
+    format!("cpu ({} threads)", vortex_apf_model::par::threads())
 }
 
 /// The basin map of the paper's scene at 512²: the whole map on the GPU, a band of it with the
@@ -255,7 +255,8 @@ fn basin_records(gpu: Option<&GpuKernels>, repetitions: usize) -> Result<Vec<Rec
         scene,
         spec,
     };
-    let steps = |map: &crate::basins::BasinMap| map.iterations.iter().map(|&i| i as f64).sum();
+    let steps =
+        |map: &vortex_apf_model::basins::BasinMap| map.iterations.iter().map(|&i| i as f64).sum();
     let mut records = Vec::new();
     if let Some(gpu) = gpu {
         // Warm up (compile the pipeline) on a small map rather than a full extra run.

@@ -1,7 +1,7 @@
 //! The Moving AI benchmark study: every scenario of a `.scen` file planned on its map with each
 //! planner variant of the planner study ([`Variant`]), from the start cell's centre to the goal
 //! cell's centre, and measured against the file's optimal lengths, with our own grid A*
-//! ([`crate::map::astar`], the benchmark's rules) as the check that we read the file right.
+//! ([`vortex_apf_model::map::astar`], the benchmark's rules) as the check that we read the file right.
 //! Benchmarks after N. Sturtevant, "Benchmarks for Grid-Based Pathfinding", IEEE TCIAIG 4(2),
 //! 2012.
 //!
@@ -13,14 +13,14 @@ use std::fmt::Write as _;
 
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
-use crate::map::astar::shortest_path;
-use crate::map::movingai::Scenario;
-use crate::map::OccupancyGrid;
-use crate::planner::{plan, Outcome};
-use crate::render::figure::LineChart;
-use crate::scene::Scene;
 use crate::shard::Shard;
 use crate::sweep::{StudyFiles, Variant};
+use vortex_apf_model::map::astar::shortest_path;
+use vortex_apf_model::map::movingai::Scenario;
+use vortex_apf_model::map::OccupancyGrid;
+use vortex_apf_model::planner::{plan, Outcome};
+use vortex_apf_model::scene::Scene;
+use vortex_apf_render::figure::LineChart;
 
 /// How close our A* length must come to a scenario's optimal length to count as a match.
 pub const MATCH_TOLERANCE: f64 = 1e-3;
@@ -114,7 +114,7 @@ pub fn run_benchmark(
 ) -> Result<Vec<ScenarioResult>, BenchmarkError> {
     let map = &scene.map.as_ref().ok_or(BenchmarkError::NoMap)?.bodies.grid;
     let indices: Vec<usize> = shard.items(scenarios.len()).collect();
-    Ok(crate::par::map_slice(&indices, |&index| {
+    Ok(vortex_apf_model::par::map_slice(&indices, |&index| {
         let scenario = &scenarios[index];
         let astar_length = shortest_path(
             map,
@@ -561,7 +561,7 @@ pub fn summary_json(summary: &Summary) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::movingai::{parse_map, parse_scen};
+    use vortex_apf_model::map::movingai::{parse_map, parse_scen};
 
     const MAP: &str = "type octile\nheight 5\nwidth 9\nmap\n.........\n.........\n....@....\n.........\n.........\n";
 
@@ -569,7 +569,7 @@ mod tests {
         // The map scene's own text, as `Scene::load` builds it for a `.map`, with its file served
         // from memory.
         struct One(String);
-        impl crate::scene::MapFiles for One {
+        impl vortex_apf_model::scene::MapFiles for One {
             fn read(&self, path: &str) -> Result<Vec<u8>, String> {
                 (path == "t.map")
                     .then(|| self.0.clone().into_bytes())

@@ -1,22 +1,22 @@
 //! One field figure written to a PNG at any size: what `render` does, as a library call.
 //!
-//! The figure is written a band at a time ([`crate::render::streamed`]), so its size is bounded
+//! The figure is written a band at a time ([`vortex_apf_render::streamed`]), so its size is bounded
 //! by the disk, not by memory. A grid larger than [`OVERVIEW_SIDE`] a side is never held whole:
 //! its overview sets the colour limits and places the arrows, streamlines and markers, and each
 //! tile's heatmap is computed from just the cells it shows.
 
 use std::path::PathBuf;
 
-use crate::evaluator::{Backend, Evaluator};
-use crate::gpu::GpuContext;
-use crate::grid::GridSpec;
-use crate::overlays::{plan_modes, scene_figure};
-use crate::render::draw_list::CellWindow;
-use crate::render::figure::{color_range, field_draw_list_in_range};
-use crate::render::png::check_output_path;
-use crate::render::streamed::{write_png_streamed, TileCells};
-use crate::render::{check_sides, offscreen, FigureRenderer, Layer, RenderError, Style};
-use crate::scene::{FieldMode, Scene};
+use vortex_apf_gpu::evaluator::{Backend, Evaluator};
+use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::grid::GridSpec;
+use vortex_apf_model::scene::{FieldMode, Scene};
+use vortex_apf_render::draw_list::CellWindow;
+use vortex_apf_render::figure::{color_range, field_draw_list_in_range};
+use vortex_apf_render::png::check_output_path;
+use vortex_apf_render::streamed::{write_png_streamed, TileCells};
+use vortex_apf_render::{check_sides, offscreen, FigureRenderer, Layer, RenderError, Style};
+use vortex_apf_viewer::overlays::{plan_modes, scene_figure};
 
 /// Grid cells along the plot's longer side by default: about one per pixel, capped.
 const MAX_DEFAULT_GRID: u32 = 1024;

@@ -1,67 +1,51 @@
 //! vortex-apf: artificial potential field path planning with vortex fields.
 //!
-//! The model lives in [`field`] (f64, one position at a time); [`planner`] traces paths through
-//! it; scenes come from TOML through [`scene`].
+//! This is the app: what a user asks for by name — the paper's figure set and report
+//! ([`figures`], [`report`]), sweeps and the Moving AI study ([`sweep`], [`benchmark`]), exports,
+//! animations, shards and the desktop window ([`window`]). The layers below it are crates of their
+//! own, re-exported here under their old module names so that a script or test needs one
+//! dependency:
+//!
+//! - `vortex_apf_model` (the f64 model: [`scene`], [`field`], [`planner`], [`critical`], [`basins`], …),
+//! - `vortex_apf_gpu` ([`gpu`], [`evaluator`]),
+//! - `vortex_apf_render` ([`render`], [`output`]),
+//! - `vortex_apf_viewer` ([`viewer`], [`overlays`], [`render_settings`]).
 //!
 //! # Example
-//!
-//! The built-in default scene is the paper's: start, the middle obstacle and goal on one line.
-//! Plain repulsion stalls the robot in front of that obstacle, where attraction and repulsion
-//! cancel; the vortex field turns the repulsion sideways and the robot goes round to the goal.
 //!
 //! ```
 //! use vortex_apf::{plan, FieldMode, Outcome, Scene};
 //!
 //! let mut scene = Scene::default_scene();
-//!
 //! scene.field.mode = FieldMode::Conventional;
-//! let conventional = plan(&scene);
-//! assert_eq!(conventional.outcome, Outcome::Trapped);
-//! let trap = conventional.trap.expect("a trapped run says where it stopped");
-//! let middle = scene.obstacles[1].centroid();
-//! assert!(trap.position.distance(middle) < scene.obstacles[1].rho0);
-//!
+//! assert_eq!(plan(&scene).outcome, Outcome::Trapped);
 //! scene.field.mode = FieldMode::Vortex;
-//! let vortex = plan(&scene);
-//! assert_eq!(vortex.outcome, Outcome::Reached);
-//! assert!(vortex.distance_to_goal <= scene.planner.goal_tolerance);
-//! assert!(vortex.iterations < scene.planner.max_iterations);
+//! assert_eq!(plan(&scene).outcome, Outcome::Reached);
 //! ```
 
 pub mod animate;
-pub mod astar;
-pub mod basins;
 #[cfg(feature = "native")]
 pub mod bench;
 pub mod benchmark;
-pub mod bins;
-pub mod critical;
-pub mod evaluator;
 pub mod export;
-pub mod field;
 pub mod figure_file;
 pub mod figures;
-pub mod geometry;
-pub mod gpu;
-pub mod grid;
-pub mod map;
-pub mod memory;
-pub mod obstacle_index;
-pub mod output;
-pub mod overlays;
-pub mod par;
-pub mod planner;
-pub mod random_scene;
-pub mod render;
-pub mod render_settings;
 pub mod report;
-pub mod rng;
-pub mod scene;
 pub mod shard;
 pub mod shard_file;
 pub mod sweep;
-pub mod viewer;
+#[cfg(feature = "native")]
+pub mod window;
 
-pub use field::{evaluate, Sample};
-pub use planner::{plan, Outcome, PlanResult};
-pub use scene::{Direction, FieldMode, Scene, SceneError};
+pub use vortex_apf_gpu as gpu;
+pub use vortex_apf_gpu::evaluator;
+pub use vortex_apf_model::{
+    astar, basins, bins, critical, field, geometry, grid, map, memory, obstacle_index, par,
+    planner, random_scene, rng, scene,
+};
+pub use vortex_apf_model::{evaluate, plan, Direction, FieldMode, Outcome, PlanResult, Sample};
+pub use vortex_apf_model::{Scene, SceneError};
+pub use vortex_apf_render as render;
+pub use vortex_apf_render::output;
+pub use vortex_apf_viewer as viewer;
+pub use vortex_apf_viewer::{overlays, render_settings};

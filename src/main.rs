@@ -13,13 +13,13 @@ use cmd::{
     render, scenes, sweep, view, GlobalArgs, UsageError,
 };
 use vortex_apf::export::ExportError;
-use vortex_apf::map::MapError;
-use vortex_apf::output::OutputError;
-use vortex_apf::render::RenderError;
-use vortex_apf::scene::SceneError;
 use vortex_apf::shard_file::MergeError;
-use vortex_apf::viewer::app::ViewerError;
-use vortex_apf::viewer::script::ScriptError;
+use vortex_apf::window::ViewerError;
+use vortex_apf_model::map::MapError;
+use vortex_apf_model::scene::SceneError;
+use vortex_apf_render::output::OutputError;
+use vortex_apf_render::RenderError;
+use vortex_apf_viewer::script::ScriptError;
 
 #[derive(Parser)]
 #[command(

@@ -8,10 +8,10 @@ use std::path::Path;
 
 use crate::figures::study::Study;
 use crate::figures::{FigureOptions, WrittenFigure};
-use crate::output::write_atomic;
-use crate::planner::PlanResult;
-use crate::render::RenderError;
-use crate::scene::{FieldMode, Scene, Shape};
+use vortex_apf_model::planner::PlanResult;
+use vortex_apf_model::scene::{FieldMode, Scene, Shape};
+use vortex_apf_render::output::write_atomic;
+use vortex_apf_render::RenderError;
 
 pub const FILE_NAME: &str = "report.html";
 
@@ -165,7 +165,7 @@ fn scene_section(page: &mut String, scene: &Scene) {
                 "{} law, k<sub>a</sub> = {}{}",
                 g.attractive.name(),
                 g.k_a,
-                if g.attractive == crate::scene::AttractiveLaw::Hybrid {
+                if g.attractive == vortex_apf_model::scene::AttractiveLaw::Hybrid {
                     format!(", d* = {}", g.d_star)
                 } else {
                     String::new()

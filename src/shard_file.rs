@@ -15,12 +15,12 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::benchmark::{self, ScenarioResult};
-use crate::map::movingai::Scenario;
-use crate::planner::Outcome;
-use crate::random_scene::ShapeKind;
-use crate::scene::Scene;
 use crate::shard::Shard;
 use crate::sweep::{self, StudyFiles, SweepConfig, Variant};
+use vortex_apf_model::map::movingai::Scenario;
+use vortex_apf_model::planner::Outcome;
+use vortex_apf_model::random_scene::ShapeKind;
+use vortex_apf_model::scene::Scene;
 
 /// The first field of every shard file, so a file of some other kind is told apart at once.
 pub const FORMAT: &str = "vortex-apf shard 1";

@@ -3,13 +3,13 @@
 
 use std::fmt::Write as _;
 
-use crate::astar::{reference_length, AstarConfig};
-use crate::planner::{plan, Outcome};
-use crate::random_scene::{RandomSceneSpec, ShapeKind};
-use crate::render::figure::LineChart;
-use crate::rng::Rng;
-use crate::scene::{Direction, FieldMode};
 use crate::shard::Shard;
+use vortex_apf_model::astar::{reference_length, AstarConfig};
+use vortex_apf_model::planner::{plan, Outcome};
+use vortex_apf_model::random_scene::{RandomSceneSpec, ShapeKind};
+use vortex_apf_model::rng::Rng;
+use vortex_apf_model::scene::{Direction, FieldMode};
+use vortex_apf_render::figure::LineChart;
 
 /// One planner set-up the study compares.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,7 +108,7 @@ fn scene_obstacle_counts(cfg: &SweepConfig) -> Vec<usize> {
 pub fn run_sweep(cfg: &SweepConfig, shard: Shard, progress: impl Fn() + Sync) -> Vec<Run> {
     let counts = scene_obstacle_counts(cfg);
     let scenes: Vec<usize> = shard.items(counts.len()).collect();
-    crate::par::map_slice(&scenes, |&scene_index| {
+    vortex_apf_model::par::map_slice(&scenes, |&scene_index| {
         let count = counts[scene_index];
         let scene_seed = Rng::for_item(cfg.seed, scene_index as u64).next_u64();
         let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);

@@ -1,114 +1,128 @@
-//! The layers of `../shared/DESIGN.md` hold: every `crate::` path in a module of the library
-//! names a module of its own layer or of a layer below it, and no modules of one layer import
-//! each other in a circle. A new top-level module has to be given a layer here.
+//! What Cargo cannot check about the layers of `../shared/DESIGN.md`.
+//!
+//! Cargo already refuses an import that runs upward: each layer is a crate (model, gpu, render,
+//! viewer, then this app), and a crate can only name the crates it depends on. Two rules are left:
+//! the model and the page pull in no desktop or GPU crate through any dependency, and inside each
+//! crate no top-level modules import each other in a circle.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
-/// Each top-level module of `src/` and its layer, lowest first.
-const LAYERS: &[(&str, &[&str])] = &[
-    ("support", &["memory", "output", "par", "shard"]),
-    (
-        "model",
-        &[
-            "astar",
-            "bins",
-            "field",
-            "geometry",
-            "map",
-            "obstacle_index",
-            "planner",
-            "random_scene",
-            "rng",
-            "scene",
-        ],
-    ),
-    (
-        "compute",
-        &["basins", "critical", "evaluator", "gpu", "grid"],
-    ),
-    ("render", &["render"]),
-    (
-        "app",
-        &[
-            "animate",
-            "bench",
-            "benchmark",
-            "export",
-            "figure_file",
-            "figures",
-            "overlays",
-            "render_settings",
-            "report",
-            "shard_file",
-            "sweep",
-            "viewer",
-        ],
-    ),
+/// The crates below the app, each with its own `src/`.
+const CRATES: &[&str] = &[
+    "crates/vortex-apf-model",
+    "crates/vortex-apf-gpu",
+    "crates/vortex-apf-render",
+    "crates/vortex-apf-viewer",
 ];
 
-fn layer_of(module: &str) -> Option<usize> {
-    LAYERS.iter().position(|(_, mods)| mods.contains(&module))
+/// Every package in `package`'s normal (not dev, not build) dependency tree, one name a line.
+fn dependency_names(package: &str, extra: &[&str]) -> BTreeSet<String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let output = Command::new(cargo)
+        .args(["tree", "-p", package, "-e", "normal", "--prefix", "none"])
+        .args(["--format", "{p}"])
+        .args(extra)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        output.status.success(),
+        "cargo tree -p {package} failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout)
+        .lines()
+        .filter_map(|line| line.split_whitespace().next())
+        .map(str::to_string)
+        .collect()
 }
 
-/// The top-level module each `.rs` file under `src/` belongs to, with the modules it names.
-fn imports() -> BTreeMap<String, BTreeSet<String>> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    let mut stack = vec![src.clone()];
+fn assert_none_of(package: &str, extra: &[&str], forbidden: &[&str]) {
+    let names = dependency_names(package, extra);
+    assert!(
+        names.contains(package),
+        "cargo tree did not list {package} itself"
+    );
+    let found: Vec<_> = forbidden.iter().filter(|f| names.contains(**f)).collect();
+    assert!(found.is_empty(), "{package} depends on {found:?}");
+}
+
+#[test]
+fn the_model_depends_on_no_gpu_window_or_terminal_crate() {
+    let forbidden = ["wgpu", "winit", "clap", "indicatif", "vortex-apf-gpu"];
+    assert_none_of("vortex-apf-model", &[], &forbidden);
+    assert_none_of("vortex-apf-model", &["--no-default-features"], &["rayon"]);
+}
+
+#[test]
+fn the_page_depends_on_no_window_or_terminal_crate() {
+    let forbidden = [
+        "winit",
+        "clap",
+        "indicatif",
+        "vortex-apf",
+        "nv-flip",
+        "rayon",
+    ];
+    let wasm = ["--target", "wasm32-unknown-unknown"];
+    assert_none_of("vortex-apf-web", &wasm, &forbidden);
+}
+
+/// The `.rs` files under `dir`, recursively.
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();
             if path.is_dir() {
                 stack.push(path);
-                continue;
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                files.push(path);
             }
-            let rel = path.strip_prefix(&src).unwrap();
-            let top = rel.iter().next().unwrap().to_string_lossy();
-            let module = top.trim_end_matches(".rs").to_string();
-            if ["main", "lib", "cmd"].contains(&module.as_str()) {
-                continue; // the shells may use anything
-            }
-            let text = std::fs::read_to_string(&path).unwrap();
-            let named = text.split("crate::").skip(1).filter_map(|rest| {
-                let name: String = rest
-                    .chars()
-                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                    .collect();
-                (!name.is_empty() && name != module).then_some(name)
-            });
-            edges.entry(module.clone()).or_default().extend(named);
         }
+    }
+    files
+}
+
+/// The names that follow `prefix` in `text` (`crate::NAME`, `super::NAME`).
+fn names_after<'a>(text: &'a str, prefix: &'a str) -> impl Iterator<Item = String> + 'a {
+    text.split(prefix).skip(1).filter_map(|rest| {
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        (!name.is_empty() && name != "super").then_some(name)
+    })
+}
+
+/// For one crate's `src/`: each top-level module and the top-level modules it names, by
+/// `crate::` paths anywhere and by the `super::` paths that climb to the crate root.
+fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for path in rust_files(src) {
+        let rel = path.strip_prefix(src).unwrap();
+        let top = rel.iter().next().unwrap().to_string_lossy();
+        let module = top.trim_end_matches(".rs").to_string();
+        if ["main", "lib", "cmd"].contains(&module.as_str()) {
+            continue; // the root and the shell may use anything
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        // `super::` from a top-level file, `super::super::` from a file one folder down, names
+        // a sibling at the crate root (a `mod.rs` counts as its folder).
+        let depth = rel.components().count() - usize::from(rel.ends_with("mod.rs"));
+        let to_root = "super::".repeat(depth);
+        let named = names_after(&text, "crate::").chain(names_after(&text, &to_root));
+        let named: Vec<_> = named.filter(|n| *n != module).collect();
+        edges.entry(module).or_default().extend(named);
     }
     edges
 }
 
-#[test]
-fn every_module_imports_only_its_own_layer_or_lower_ones() {
-    let mut wrong = Vec::new();
-    for (module, named) in imports() {
-        let Some(own) = layer_of(&module) else {
-            wrong.push(format!("`{module}` has no layer in tests/layers.rs"));
-            continue;
-        };
-        for dep in named {
-            match layer_of(&dep) {
-                Some(layer) if layer <= own => {}
-                Some(layer) => wrong.push(format!(
-                    "{module} ({}) imports {dep} ({})",
-                    LAYERS[own].0, LAYERS[layer].0
-                )),
-                None => wrong.push(format!("{module} names crate::{dep}, which has no layer")),
-            }
-        }
-    }
-    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
-}
-
-#[test]
-fn no_modules_import_each_other_in_a_circle() {
-    let edges = imports();
-    // Peel off modules that import nothing left; whatever remains sits on a cycle.
+/// The modules left after peeling off, again and again, those that import nothing left.
+fn modules_on_cycles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<String> {
     let mut left: BTreeMap<&str, BTreeSet<&str>> = edges
         .iter()
         .map(|(m, deps)| (m.as_str(), deps.iter().map(String::as_str).collect()))
@@ -120,15 +134,26 @@ fn no_modules_import_each_other_in_a_circle() {
             .map(|(m, _)| *m)
             .collect();
         if leaves.is_empty() {
-            break;
+            return left.keys().map(|m| m.to_string()).collect();
         }
         for leaf in leaves {
             left.remove(leaf);
         }
     }
-    assert!(
-        left.is_empty(),
-        "modules on an import cycle: {:?}",
-        left.keys()
-    );
+}
+
+#[test]
+fn no_modules_of_a_crate_import_each_other_in_a_circle() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let crates = CRATES.iter().copied().chain(["."]).chain(["web"]);
+    let mut wrong = Vec::new();
+    for krate in crates {
+        let edges = imports(&root.join(krate).join("src"));
+        assert!(edges.len() > 1, "found no modules in {krate}/src");
+        let cycle = modules_on_cycles(&edges);
+        if !cycle.is_empty() {
+            wrong.push(format!("{krate}: {}", cycle.join(", ")));
+        }
+    }
+    assert!(wrong.is_empty(), "modules on an import cycle: {wrong:?}");
 }

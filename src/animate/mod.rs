@@ -10,21 +10,23 @@ pub mod tracers;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use crate::evaluator::{Backend, Evaluator};
 use crate::figure_file::default_grid_spec;
-use crate::gpu::GpuContext;
-use crate::overlays::{plan_modes, scene_figure};
-use crate::render::animation::{write_animation_atomic, AnimationFormat, AnimationSpec, MAX_FPS};
-use crate::render::figure::{field_draw_list, MarkerKind};
-use crate::render::layout::WorldToPixel;
-use crate::render::motion::{motion_draw_list, trail_color, Backdrop, Motion};
-use crate::render::png::check_output_path;
-use crate::render::{
-    check_size, offscreen, FigureRenderer, Layer, Layers, RenderError, Rgba, Style, DEFAULT_TILE,
-};
-use crate::scene::{FieldMode, Scene};
 use timeline::Timeline;
 use tracers::Tracers;
+use vortex_apf_gpu::evaluator::{Backend, Evaluator};
+use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::scene::{FieldMode, Scene};
+use vortex_apf_render::animation::{
+    write_animation_atomic, AnimationFormat, AnimationSpec, MAX_FPS,
+};
+use vortex_apf_render::figure::{field_draw_list, MarkerKind};
+use vortex_apf_render::layout::WorldToPixel;
+use vortex_apf_render::motion::{motion_draw_list, trail_color, Backdrop, Motion};
+use vortex_apf_render::png::check_output_path;
+use vortex_apf_render::{
+    check_size, offscreen, FigureRenderer, Layer, Layers, RenderError, Rgba, Style, DEFAULT_TILE,
+};
+use vortex_apf_viewer::overlays::{plan_modes, scene_figure};
 
 /// Longest animation accepted, in seconds.
 pub const MAX_SECONDS: f64 = 120.0;

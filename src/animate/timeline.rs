@@ -5,10 +5,10 @@
 
 use glam::DVec2;
 
-use crate::overlays::plan_color;
-use crate::planner::{Outcome, PlanResult};
-use crate::render::motion::Mover;
-use crate::render::Rgba;
+use vortex_apf_model::planner::{Outcome, PlanResult};
+use vortex_apf_render::motion::Mover;
+use vortex_apf_render::Rgba;
+use vortex_apf_viewer::overlays::plan_color;
 
 /// The share of the animation by which the longest ending path is done.
 pub const ARRIVAL_SHARE: f64 = 0.85;
@@ -145,8 +145,8 @@ impl Timeline {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::overlays::plan_modes;
-    use crate::scene::{FieldMode, Scene};
+    use vortex_apf_model::scene::{FieldMode, Scene};
+    use vortex_apf_viewer::overlays::plan_modes;
 
     #[test]
     fn robots_share_one_speed_and_follow_their_paths() {

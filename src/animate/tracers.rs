@@ -8,9 +8,9 @@ use std::collections::VecDeque;
 
 use glam::DVec2;
 
-use crate::obstacle_index::ObstacleIndex;
-use crate::rng::Rng;
-use crate::scene::Scene;
+use vortex_apf_model::obstacle_index::ObstacleIndex;
+use vortex_apf_model::rng::Rng;
+use vortex_apf_model::scene::Scene;
 
 /// The tracers' seed: the same animation every time.
 const SEED: u64 = 0x7ace_5eed;

@@ -6,9 +6,9 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::animate::{default_layers, write_animation, AnimationRequest};
-use vortex_apf::render::{Layers, RenderError};
-use vortex_apf::render_settings;
-use vortex_apf::scene::{parse_mode_list, FieldMode, RenderSettings};
+use vortex_apf_model::scene::{parse_mode_list, FieldMode, RenderSettings};
+use vortex_apf_render::{Layers, RenderError};
+use vortex_apf_viewer::render_settings;
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_scene, GlobalArgs};

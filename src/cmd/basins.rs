@@ -6,14 +6,14 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::evaluator::Evaluator;
 use vortex_apf::figures::basins::{basin_maps, basins_image};
-use vortex_apf::gpu::GpuContext;
-use vortex_apf::grid::GridSpec;
-use vortex_apf::planner::Outcome;
-use vortex_apf::render::png::check_output_path;
-use vortex_apf::render::{check_size, write_png_atomic, RenderError};
-use vortex_apf::scene::parse_mode_list;
+use vortex_apf_gpu::evaluator::Evaluator;
+use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::grid::GridSpec;
+use vortex_apf_model::planner::Outcome;
+use vortex_apf_model::scene::parse_mode_list;
+use vortex_apf_render::png::check_output_path;
+use vortex_apf_render::{check_size, write_png_atomic, RenderError};
 
 use super::progress::RobotBar;
 use super::size::{parse_size, Unit};
@@ -54,7 +54,7 @@ const BYTES_PER_CELL: u64 = 48;
 /// Refuses maps that would not fit in memory (all of them are held at once), before any work.
 fn check_memory(w: u32, h: u32, modes: usize) -> Result<(), UsageError> {
     let needed = w as u64 * h as u64 * BYTES_PER_CELL * modes as u64;
-    vortex_apf::memory::check_share(needed).map_err(|s| {
+    vortex_apf_model::memory::check_share(needed).map_err(|s| {
         UsageError(format!(
             "--size {w}x{h}: {modes} basin maps need about {} MiB, more than half of the {} MiB free; use a smaller --size",
             s.needed >> 20,
@@ -79,7 +79,7 @@ pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let image = basins_image(&ctx, &maps, args.panel)?;
     write_png_atomic(&image, &args.out)?;
 
-    let shares = |map: &vortex_apf::basins::BasinMap| Outcome::ALL.iter().zip(map.shares());
+    let shares = |map: &vortex_apf_model::basins::BasinMap| Outcome::ALL.iter().zip(map.shares());
     if args.json {
         let by_mode: BTreeMap<&str, BTreeMap<&str, f64>> = maps
             .iter()

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::render::png::{check_output_path, read_image};
-use vortex_apf::render::{compare_images, write_png_atomic, RenderError};
+use vortex_apf_render::png::{check_output_path, read_image};
+use vortex_apf_render::{compare_images, write_png_atomic, RenderError};
 
 #[derive(Debug, Clone, Args)]
 pub struct CompareArgs {

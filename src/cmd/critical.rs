@@ -4,7 +4,7 @@ use std::io::Write;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::critical;
+use vortex_apf_model::critical;
 
 use super::grid::{field_grid, GridArgs};
 use super::GlobalArgs;

@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
 use vortex_apf::export::{Export, ExportFormat};
-use vortex_apf::output;
+use vortex_apf_render::output;
 
 use super::grid::GridArgs;
 use super::{load_scene, open_evaluator, GlobalArgs};
@@ -50,7 +50,7 @@ pub fn run(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
         Some(gpu) => format!("{} ({})", gpu.ctx.info.name, gpu.ctx.info.backend),
         None => "the CPU".to_string(),
     };
-    let peak = vortex_apf::memory::peak_resident()
+    let peak = vortex_apf_model::memory::peak_resident()
         .map(|b| format!(", peak memory {} MiB", b >> 20))
         .unwrap_or_default();
     eprintln!(

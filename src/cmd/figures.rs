@@ -10,10 +10,10 @@ use clap::Args;
 use vortex_apf::animate::{write_animation, AnimationRequest};
 use vortex_apf::figures::study::Study;
 use vortex_apf::figures::{select, write_figure, FigureOptions, Painter};
-use vortex_apf::output::prepare_output_dir;
-use vortex_apf::render::surface::{Clip, View};
-use vortex_apf::render::{check_size, Scale};
 use vortex_apf::report;
+use vortex_apf_render::output::prepare_output_dir;
+use vortex_apf_render::surface::{Clip, View};
+use vortex_apf_render::{check_size, Scale};
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_scene, GlobalArgs, UsageError};

@@ -3,9 +3,9 @@
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::gpu::Kernel;
-use vortex_apf::grid::{FieldGrid, GridSpec};
-use vortex_apf::scene::Scene;
+use vortex_apf_gpu::Kernel;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::scene::Scene;
 
 use super::size::{parse_size, Unit};
 use super::{load_scene, open_evaluator, GlobalArgs, UsageError};

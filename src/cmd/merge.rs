@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::output::prepare_output_dir;
 use vortex_apf::shard_file;
+use vortex_apf_render::output::prepare_output_dir;
 
 #[derive(Args)]
 pub struct MergeArgs {

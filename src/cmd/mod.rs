@@ -43,14 +43,14 @@ use std::path::Path;
 use anyhow::Result;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
-use vortex_apf::evaluator::{Backend, Evaluator};
-use vortex_apf::output::write_atomic;
+use vortex_apf_gpu::evaluator::{Backend, Evaluator};
+use vortex_apf_render::output::write_atomic;
 
-use vortex_apf::render_settings;
-use vortex_apf::scene::{self, Scene};
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::StudyFiles;
+use vortex_apf_model::scene::{self, Scene};
+use vortex_apf_viewer::render_settings;
 
 #[derive(Args)]
 pub struct GlobalArgs {
@@ -116,8 +116,8 @@ pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
     write_atomic(&dir.join("runs.csv"), files.runs_csv.as_bytes())?;
     write_atomic(&dir.join("summary.md"), files.summary_md.as_bytes())?;
     // The plot needs a GPU adapter; without one the tables are still the study's result.
-    match vortex_apf::render::render_line_chart(&files.chart, 1000, 640) {
-        Ok(image) => vortex_apf::render::write_png_atomic(&image, &dir.join("success.png"))?,
+    match vortex_apf_render::render_line_chart(&files.chart, 1000, 640) {
+        Ok(image) => vortex_apf_render::write_png_atomic(&image, &dir.join("success.png"))?,
         Err(e) => eprintln!("warning: success.png not drawn: {e}"),
     }
     Ok(())

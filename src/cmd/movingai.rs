@@ -6,14 +6,14 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::benchmark::{self, Summary};
-use vortex_apf::map::movingai::{parse_map, parse_scen, Scenario};
-use vortex_apf::map::MapError;
-use vortex_apf::output::prepare_output_dir;
-use vortex_apf::scene::Scene;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::{ShardFile, Study};
 use vortex_apf::sweep::Variant;
-use vortex_apf::Outcome;
+use vortex_apf_model::map::movingai::{parse_map, parse_scen, Scenario};
+use vortex_apf_model::map::MapError;
+use vortex_apf_model::scene::Scene;
+use vortex_apf_model::Outcome;
+use vortex_apf_render::output::prepare_output_dir;
 
 use super::{GlobalArgs, UsageError};
 

@@ -4,8 +4,8 @@ use std::io::Write;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::planner::{self, PlanResult};
-use vortex_apf::scene::{Direction, FieldMode, Scene};
+use vortex_apf_model::planner::{self, PlanResult};
+use vortex_apf_model::scene::{Direction, FieldMode, Scene};
 
 use super::{load_scene, GlobalArgs};
 

@@ -1,9 +1,9 @@
 //! Progress bars on the terminal for work the library reports through
-//! [`vortex_apf::evaluator::Progress`]. indicatif draws nothing when stderr is not a terminal, so
+//! [`vortex_apf_gpu::evaluator::Progress`]. indicatif draws nothing when stderr is not a terminal, so
 //! scripts and tests see only the command's own lines.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use vortex_apf::evaluator::Progress;
+use vortex_apf_gpu::evaluator::Progress;
 
 /// A bar for the robots of a basin map traced on the CPU, with the time left.
 pub struct RobotBar(ProgressBar);

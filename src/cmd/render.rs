@@ -6,9 +6,9 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::figure_file::{write_field_figure, FigureRequest};
-use vortex_apf::render::{RenderError, DEFAULT_TILE};
-use vortex_apf::render_settings;
-use vortex_apf::scene::{parse_mode_list, RenderSettings};
+use vortex_apf_model::scene::{parse_mode_list, RenderSettings};
+use vortex_apf_render::{RenderError, DEFAULT_TILE};
+use vortex_apf_viewer::render_settings;
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_scene, GlobalArgs};
@@ -96,7 +96,7 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
         backend: global.backend,
     };
     let written = write_field_figure(&scene, &request)?;
-    let peak = vortex_apf::memory::peak_resident()
+    let peak = vortex_apf_model::memory::peak_resident()
         .map(|b| format!(", peak memory {} MiB", b >> 20))
         .unwrap_or_default();
     eprintln!(

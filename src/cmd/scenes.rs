@@ -4,7 +4,7 @@ use std::io::Write;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::scene;
+use vortex_apf_model::scene;
 
 #[derive(Args)]
 pub struct ScenesArgs {

@@ -1,14 +1,14 @@
 //! Sizes on the command line (`--size`, `--grid`), read by the library's one size parser
-//! ([`vortex_apf::grid::parse_size`]: `WxH`, `W×H` or one number for a square), with its
+//! ([`vortex_apf_model::grid::parse_size`]: `WxH`, `W×H` or one number for a square), with its
 //! message as a usage error (exit status 2).
 
 use super::UsageError;
 
-pub use vortex_apf::grid::SizeUnit as Unit;
+pub use vortex_apf_model::grid::SizeUnit as Unit;
 
 /// Parses the value of `flag` as `(width, height)`, or says in one line what is wrong with it.
 pub fn parse_size(flag: &str, text: &str, unit: Unit) -> Result<(u32, u32), UsageError> {
-    vortex_apf::grid::parse_size(flag, text, unit).map_err(UsageError)
+    vortex_apf_model::grid::parse_size(flag, text, unit).map_err(UsageError)
 }
 
 #[cfg(test)]

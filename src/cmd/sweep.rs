@@ -4,11 +4,11 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::output::prepare_output_dir;
-use vortex_apf::random_scene::ShapeKind;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::{self, SweepConfig};
+use vortex_apf_model::random_scene::ShapeKind;
+use vortex_apf_render::output::prepare_output_dir;
 
 use super::UsageError;
 

@@ -4,10 +4,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::scene::{self, Scene};
-use vortex_apf::viewer::app::ViewOptions;
-use vortex_apf::viewer::watch::SceneWatch;
+use vortex_apf::window::ViewOptions;
 use vortex_apf::{overlays, render, render_settings};
+use vortex_apf_model::scene::{self, Scene};
+use vortex_apf_viewer::watch::SceneWatch;
 
 use super::size::{parse_size, Unit};
 use super::{load_scene, GlobalArgs, UsageError};
@@ -51,7 +51,7 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 UsageError(format!("{}: cannot read the script: {e}", path.display()))
             })?;
-            vortex_apf::viewer::script::parse(&text, &path.display().to_string())?
+            vortex_apf_viewer::script::parse(&text, &path.display().to_string())?
         }
         None => Vec::new(),
     };
@@ -76,8 +76,8 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
     };
     let bench = options.bench_frames;
     let style = render_settings::scene_style(&scene)?;
-    let state = vortex_apf::viewer::state::ViewerState::new(scene, style);
-    let session = vortex_apf::viewer::app::run(state, options)?;
+    let state = vortex_apf_viewer::state::ViewerState::new(scene, style);
+    let session = vortex_apf::window::run(state, options)?;
     let times = &session.frame_times;
     if let Some(n) = bench {
         let mean = times.0.iter().sum::<f64>() / times.0.len().max(1) as f64;

@@ -4,8 +4,8 @@
 use std::io::Write;
 
 use super::{band_of, bands, BandSource, Failure};
-use crate::grid::{FieldGrid, GridSpec};
-use crate::scene::Scene;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::scene::Scene;
 
 const HEADER: &str = "x,y,potential,force_x,force_y\n";
 

@@ -6,7 +6,7 @@
 //! goes. [`Export::write`] then asks its caller for the field one band of rows at a time
 //! ([`bands`]) and writes each band straight into the file, so memory stays at a few bands
 //! whatever the grid's size. The file is written to a temporary sibling and renamed into place
-//! when complete ([`crate::output`]): a failed or interrupted export leaves nothing behind.
+//! when complete ([`vortex_apf_render::output`]): a failed or interrupted export leaves nothing behind.
 
 mod csv;
 mod npz;
@@ -14,10 +14,10 @@ mod npz;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use crate::gpu::GpuError;
-use crate::grid::{FieldGrid, GridSpec};
-use crate::output::{available_space, folder_of, write_atomic_try};
-use crate::scene::Scene;
+use vortex_apf_gpu::GpuError;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::scene::Scene;
+use vortex_apf_render::output::{available_space, folder_of, write_atomic_try};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ExportFormat {

@@ -14,7 +14,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
 use super::{band_of, bands, BandSource, Failure};
-use crate::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
 
 /// The members, in the order they are written (and listed).
 pub const MEMBERS: [&str; 5] = ["x", "y", "potential", "force_x", "force_y"];
@@ -166,7 +166,7 @@ mod tests {
     use std::io::{Cursor, Read, SeekFrom};
 
     use super::*;
-    use crate::scene::Scene;
+    use vortex_apf_model::scene::Scene;
 
     fn u16_at(b: &[u8], at: usize) -> usize {
         u16::from_le_bytes([b[at], b[at + 1]]) as usize
@@ -188,7 +188,7 @@ mod tests {
 
     fn cpu_bands(
         scene: &Scene,
-    ) -> impl FnMut(GridSpec) -> Result<FieldGrid, crate::gpu::GpuError> + '_ {
+    ) -> impl FnMut(GridSpec) -> Result<FieldGrid, vortex_apf_gpu::GpuError> + '_ {
         move |band| Ok(FieldGrid::cpu(scene, band))
     }
 

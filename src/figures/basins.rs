@@ -6,14 +6,14 @@ use image::RgbaImage;
 use super::painter::Painter;
 use super::study::Study;
 use super::FigureOptions;
-use crate::basins::BasinMap;
-use crate::evaluator::Evaluator;
-use crate::gpu::GpuContext;
-use crate::grid::{FieldGrid, GridSpec};
-use crate::overlays::basin_figure;
-use crate::render::panels::side_by_side;
-use crate::render::{render_field, Layer, Layers, RenderError, Scale, Style};
-use crate::scene::{Bounds, FieldMode, Scene};
+use vortex_apf_gpu::evaluator::Evaluator;
+use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::basins::BasinMap;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::scene::{Bounds, FieldMode, Scene};
+use vortex_apf_render::panels::side_by_side;
+use vortex_apf_render::{render_field, Layer, Layers, RenderError, Scale, Style};
+use vortex_apf_viewer::overlays::basin_figure;
 
 /// Starts along the scene's longer side: enough to show the thin failure lines, quick on a CPU.
 const BASIN_CELLS: u32 = 160;

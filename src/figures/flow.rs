@@ -9,10 +9,10 @@ use super::painter::Painter;
 use super::paper::{outcome_title, outcome_words, panel_of_two};
 use super::study::{SceneVariants, Study};
 use super::FigureOptions;
-use crate::overlays::scene_figure;
-use crate::render::panels::side_by_side;
-use crate::render::{Layer, Layers, RenderError, Style};
-use crate::scene::{Direction, FieldMode};
+use vortex_apf_model::scene::{Direction, FieldMode};
+use vortex_apf_render::panels::side_by_side;
+use vortex_apf_render::{Layer, Layers, RenderError, Style};
+use vortex_apf_viewer::overlays::scene_figure;
 
 /// The two set-ups compared, with their panel titles.
 const PANELS: [(FieldMode, Direction, &str); 2] = [

@@ -7,8 +7,8 @@ use super::painter::Painter;
 use super::paper::{comparison, comparison_caption};
 use super::study::Study;
 use super::{basins, FigureOptions};
-use crate::render::RenderError;
-use crate::scene::Scene;
+use vortex_apf_model::scene::Scene;
+use vortex_apf_render::RenderError;
 
 /// The built-in map scene the section shows, whatever scene the rest of the set is drawn for.
 pub const MAP_SCENE: &str = "tb3-world";

@@ -20,9 +20,9 @@ use image::RgbaImage;
 pub use painter::Painter;
 use study::Study;
 
-use crate::render::png::write_png_compact_atomic;
-use crate::render::surface::{Clip, View};
-use crate::render::{RenderError, Scale};
+use vortex_apf_render::png::write_png_compact_atomic;
+use vortex_apf_render::surface::{Clip, View};
+use vortex_apf_render::{RenderError, Scale};
 
 /// How the figures are drawn (the command line's settings).
 #[derive(Debug, Clone, Copy, PartialEq)]

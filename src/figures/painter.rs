@@ -3,15 +3,15 @@
 
 use image::RgbaImage;
 
-use crate::evaluator::{Backend, Evaluator};
-use crate::gpu::GpuContext;
-use crate::grid::{FieldGrid, GridSpec};
-use crate::render::surface::{SurfaceFigure, SurfaceRenderer};
-use crate::render::{
+use vortex_apf_gpu::evaluator::{Backend, Evaluator};
+use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::scene::Scene;
+use vortex_apf_render::surface::{SurfaceFigure, SurfaceRenderer};
+use vortex_apf_render::{
     field_draw_list, offscreen, DrawList, FieldFigure, FigureRenderer, RenderError, Style,
     DEFAULT_TILE,
 };
-use crate::scene::Scene;
 
 pub struct Painter {
     pub ctx: GpuContext,

@@ -7,16 +7,16 @@ use image::RgbaImage;
 use super::painter::Painter;
 use super::study::{SceneVariants, Study, COMPARED};
 use super::FigureOptions;
-use crate::field;
-use crate::overlays::{plan_color, plan_label, potential_label, scene_figure};
-use crate::planner::{Outcome, PlanResult};
-use crate::render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay};
-use crate::render::layout::{Metrics, Rect, WorldToPixel};
-use crate::render::panels::side_by_side;
-use crate::render::surface::{Clip, Heights, SurfaceFigure};
-use crate::render::text::{Fonts, HAlign, TextItem, VAlign};
-use crate::render::{DrawList, Layer, Layers, RenderError, Rgba, Scale, Style};
-use crate::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Obstacle, Scene};
+use vortex_apf_model::field;
+use vortex_apf_model::planner::{Outcome, PlanResult};
+use vortex_apf_model::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Obstacle, Scene};
+use vortex_apf_render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay};
+use vortex_apf_render::layout::{Metrics, Rect, WorldToPixel};
+use vortex_apf_render::panels::side_by_side;
+use vortex_apf_render::surface::{Clip, Heights, SurfaceFigure};
+use vortex_apf_render::text::{Fonts, HAlign, TextItem, VAlign};
+use vortex_apf_render::{DrawList, Layer, Layers, RenderError, Rgba, Scale, Style};
+use vortex_apf_viewer::overlays::{plan_color, plan_label, potential_label, scene_figure};
 
 /// The start–goal line's colour: light, to stand out on the dark end of the colormap.
 const GUIDE: Rgba = [0.96, 0.96, 0.96, 1.0];
@@ -133,7 +133,7 @@ fn bowl_clip(scene: &Scene) -> Clip {
 
 /// A surface figure of `grid` with the command line's view and height settings.
 fn surface<'a>(
-    grid: &'a crate::grid::FieldGrid,
+    grid: &'a vortex_apf_model::grid::FieldGrid,
     o: &FigureOptions,
     clip: Clip,
 ) -> SurfaceFigure<'a> {

@@ -4,8 +4,8 @@
 
 use glam::DVec2;
 
-use crate::planner::{self, PlanResult};
-use crate::scene::{Bounds, Direction, FieldMode, Scene};
+use vortex_apf_model::planner::{self, PlanResult};
+use vortex_apf_model::scene::{Bounds, Direction, FieldMode, Scene};
 
 /// Every planner set-up the report's table lists, in its order.
 pub const SETUPS: [(FieldMode, Direction); 7] = [
@@ -123,7 +123,7 @@ impl SceneVariants for Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field;
+    use vortex_apf_model::field;
 
     #[test]
     fn variants_isolate_one_term() {

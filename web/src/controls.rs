@@ -3,9 +3,9 @@
 //! changed address act on the page directly.
 
 use glam::DVec2;
-use vortex_apf::scene::{Direction, FieldMode};
-use vortex_apf::viewer::input::Input;
-use vortex_apf::Scene;
+use vortex_apf_model::scene::{Direction, FieldMode};
+use vortex_apf_model::Scene;
+use vortex_apf_viewer::input::Input;
 use wasm_bindgen::JsCast;
 use web_sys::{
     DragEvent, EventTarget, HtmlCanvasElement, HtmlSelectElement, KeyboardEvent, PointerEvent,

@@ -2,12 +2,12 @@
 //! kernels as the desktop), else WebGL2 (drawing only; the field from the f64 CPU reference
 //! compiled to wasm). Chosen once when the page opens; the page says which.
 
-use vortex_apf::basins::{basins_cpu, BasinMap};
-use vortex_apf::gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel, Needs};
-use vortex_apf::grid::{FieldGrid, GridSpec};
-use vortex_apf::render::draw_list::DrawList;
-use vortex_apf::render::{FigureRenderer, RenderError};
-use vortex_apf::Scene;
+use vortex_apf_gpu::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel, Needs};
+use vortex_apf_model::basins::{basins_cpu, BasinMap};
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::Scene;
+use vortex_apf_render::draw_list::DrawList;
+use vortex_apf_render::{FigureRenderer, RenderError};
 use web_sys::HtmlCanvasElement;
 
 /// Which path the page is on; `#backend` shows its name.

@@ -6,9 +6,9 @@
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine;
-use vortex_apf::grid::{parse_size, SizeUnit};
-use vortex_apf::scene::{builtin_text, BUILTIN_SCENES, DEFAULT_SCENE};
-use vortex_apf::Scene;
+use vortex_apf_model::grid::{parse_size, SizeUnit};
+use vortex_apf_model::scene::{builtin_text, BUILTIN_SCENES, DEFAULT_SCENE};
+use vortex_apf_model::Scene;
 
 /// What a link opened: the scene to show, the canvas size it pins (if any), and the one-line
 /// reason when part of it could not be used (the page shows it; the scene is then the default).
@@ -147,7 +147,7 @@ pub fn hash_of(scene: &Scene, base: &str, size: Option<(u32, u32)>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use vortex_apf::{Direction, FieldMode};
+    use vortex_apf_model::{Direction, FieldMode};
 
     #[test]
     fn names_and_overrides() {
@@ -165,7 +165,7 @@ mod tests {
     #[test]
     fn an_edited_scene_round_trips_through_toml() {
         let mut scene = Scene::default_scene();
-        scene.obstacles[1].shape = vortex_apf::scene::Shape::Point {
+        scene.obstacles[1].shape = vortex_apf_model::scene::Shape::Point {
             center: glam::DVec2::new(231.5, 244.25),
         };
         let hash = hash_of(&scene, "sarog", None);

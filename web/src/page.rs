@@ -10,16 +10,16 @@ use std::rc::Rc;
 
 use image::codecs::png::PngEncoder;
 use image::{ExtendedColorType, ImageEncoder};
-use vortex_apf::basins::BasinMap;
-use vortex_apf::grid::{FieldGrid, GridSpec};
-use vortex_apf::render::draw_list::DrawList;
-use vortex_apf::render::layout::Rect;
-use vortex_apf::render::render_draw_list_async;
-use vortex_apf::render_settings::scene_style;
-use vortex_apf::viewer::frame::{self, basin_spec, field_spec};
-use vortex_apf::viewer::input::Input;
-use vortex_apf::viewer::state::{Request, ViewerState};
-use vortex_apf::Scene;
+use vortex_apf_model::basins::BasinMap;
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::Scene;
+use vortex_apf_render::draw_list::DrawList;
+use vortex_apf_render::layout::Rect;
+use vortex_apf_render::render_draw_list_async;
+use vortex_apf_viewer::frame::{self, basin_spec, field_spec};
+use vortex_apf_viewer::input::Input;
+use vortex_apf_viewer::render_settings::scene_style;
+use vortex_apf_viewer::state::{Request, ViewerState};
 
 use crate::dom;
 use crate::gfx::{Gfx, Path};
@@ -107,7 +107,7 @@ impl Page {
 
     /// Replans after a change made outside the state machine (the mode and direction lists).
     pub fn scene_edited(&mut self) {
-        self.state.plan = vortex_apf::plan(&self.state.scene);
+        self.state.plan = vortex_apf_model::plan(&self.state.scene);
         self.field_stale = true;
         self.redraw = true;
     }

@@ -1,0 +1,300 @@
+//! The one switch between the GPU kernels and the f64 CPU reference.
+//!
+//! Every grid of the field and every basin map goes through an [`Evaluator`], opened once from
+//! `--backend`. Callers ask for a grid or a map and never look at the backend themselves, so the
+//! fallback rule below holds everywhere:
+//!
+//! - `cpu`: the f64 reference ([`FieldGrid::cpu`], [`basins_cpu`]), always;
+//! - `gpu`: the WGSL kernels; any GPU failure is the caller's error;
+//! - `auto`: the WGSL kernels until the first GPU failure (no adapter, a scene beyond f32's
+//!   range or the adapter's limits, a device fault). That failure is reported in one warning
+//!   line, and from then on this evaluator stays on the CPU, so the tiles of one figure or the
+//!   frames of one session never mix evaluators.
+
+use std::cell::Cell;
+use std::fmt;
+use std::str::FromStr;
+use std::sync::Arc;
+
+use crate::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
+use vortex_apf_model::basins::{basins_cpu, basins_cpu_counted, BasinMap};
+use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::scene::Scene;
+
+/// Which evaluator fills grids (`--backend`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Backend {
+    /// The GPU when it can do the work, else the CPU (with one warning line).
+    #[default]
+    Auto,
+    /// The GPU, or an error.
+    Gpu,
+    /// The f64 reference model on the CPU.
+    Cpu,
+}
+
+impl Backend {
+    pub const ALL: [Backend; 3] = [Backend::Auto, Backend::Gpu, Backend::Cpu];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Auto => "auto",
+            Backend::Gpu => "gpu",
+            Backend::Cpu => "cpu",
+        }
+    }
+}
+
+impl fmt::Display for Backend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Backend {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Backend, String> {
+        Backend::ALL
+            .into_iter()
+            .find(|b| b.name() == s)
+            .ok_or_else(|| format!("unknown backend `{s}` (expected auto, gpu or cpu)"))
+    }
+}
+
+/// What the GPU evaluators need: a device and each kernel's pipeline, built once.
+pub struct GpuKernels {
+    pub ctx: GpuContext,
+    pub field: FieldPipeline,
+    pub basins: BasinPipeline,
+}
+
+impl GpuKernels {
+    fn new(ctx: GpuContext) -> GpuKernels {
+        GpuKernels {
+            field: FieldPipeline::new(&ctx),
+            basins: BasinPipeline::new(&ctx),
+            ctx,
+        }
+    }
+}
+
+/// Where a warning line goes; the shells print it, tests may collect it.
+pub type Warn = fn(&str);
+
+/// Told how far a CPU basin map is: a shell shows it as a progress bar. The GPU's maps take
+/// seconds; the CPU's (after a fallback, say) can take minutes on a dense scene.
+pub trait Progress: Send + Sync {
+    /// A map of `robots` runs begins.
+    fn begin(&self, robots: u64);
+    /// `robots` more runs ended (called from any thread).
+    fn advance(&self, robots: u64);
+    /// The map is done.
+    fn end(&self);
+}
+
+/// Fills field grids and basin maps by the rule in the module's documentation.
+pub struct Evaluator {
+    requested: Backend,
+    /// `None` for `cpu`, or under `auto` when no device could be opened.
+    gpu: Option<GpuKernels>,
+    /// Set by the first GPU failure under `auto`: the CPU does the rest.
+    fell_back: Cell<bool>,
+    warn: Warn,
+    progress: Option<Arc<dyn Progress>>,
+}
+
+/// Prints `warning: …` on stderr: the default [`Warn`].
+pub fn warn_on_stderr(message: &str) {
+    eprintln!("warning: {message}");
+}
+
+impl Evaluator {
+    /// Opens a device of its own (headless) unless `backend` is `cpu`. Under `auto` a device
+    /// that cannot be opened is the first failure: warned about, and the CPU does the work.
+    pub fn open(backend: Backend) -> Result<Evaluator, GpuError> {
+        Evaluator::open_with(backend, warn_on_stderr)
+    }
+
+    /// [`Evaluator::open`] with warnings sent to `warn`.
+    pub fn open_with(backend: Backend, warn: Warn) -> Result<Evaluator, GpuError> {
+        let gpu = match backend {
+            Backend::Cpu => None,
+            Backend::Gpu => Some(GpuKernels::new(GpuContext::headless()?)),
+            Backend::Auto => match GpuContext::headless() {
+                Ok(ctx) => Some(GpuKernels::new(ctx)),
+                Err(e) => {
+                    warn(&fallback_message(&e));
+                    None
+                }
+            },
+        };
+        Ok(Evaluator {
+            requested: backend,
+            gpu,
+            fell_back: Cell::new(false),
+            warn,
+            progress: None,
+        })
+    }
+
+    /// An evaluator on a device already open (the one a figure or a window draws with).
+    pub fn on(ctx: &GpuContext, backend: Backend) -> Evaluator {
+        Evaluator {
+            requested: backend,
+            gpu: (backend != Backend::Cpu).then(|| GpuKernels::new(ctx.clone())),
+            fell_back: Cell::new(false),
+            warn: warn_on_stderr,
+            progress: None,
+        }
+    }
+
+    /// Sends this evaluator's warnings to `warn` instead of stderr.
+    pub fn with_warnings(mut self, warn: Warn) -> Evaluator {
+        self.warn = warn;
+        self
+    }
+
+    /// Reports the progress of every basin map computed on the CPU to `progress`.
+    pub fn with_progress(mut self, progress: Arc<dyn Progress>) -> Evaluator {
+        self.progress = Some(progress);
+        self
+    }
+
+    /// The GPU kernels while they are in use (for the bench, which times them one by one).
+    pub fn gpu(&self) -> Option<&GpuKernels> {
+        self.gpu.as_ref().filter(|_| !self.fell_back.get())
+    }
+
+    /// Whether the work runs on the GPU from here on.
+    pub fn on_gpu(&self) -> bool {
+        self.gpu().is_some()
+    }
+
+    /// U_t and F_t at every cell centre of `spec`.
+    pub fn field(&self, scene: &Scene, spec: GridSpec) -> Result<FieldGrid, GpuError> {
+        self.field_by(scene, spec, Kernel::Binned)
+    }
+
+    /// [`Evaluator::field`] with the GPU's kernel named (the CPU has one way only).
+    pub fn field_by(
+        &self,
+        scene: &Scene,
+        spec: GridSpec,
+        kernel: Kernel,
+    ) -> Result<FieldGrid, GpuError> {
+        self.either(
+            |gpu| gpu.field.compute(&gpu.ctx, scene, spec, kernel),
+            || FieldGrid::cpu(scene, spec),
+        )
+    }
+
+    /// A robot started at every cell centre of `spec`, each run to its outcome.
+    pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
+        self.either(
+            |gpu| gpu.basins.compute(&gpu.ctx, scene, spec),
+            || self.basins_on_cpu(scene, spec),
+        )
+    }
+
+    fn basins_on_cpu(&self, scene: &Scene, spec: GridSpec) -> BasinMap {
+        let Some(progress) = &self.progress else {
+            return basins_cpu(scene, spec);
+        };
+        progress.begin(spec.cells() as u64);
+        let map = basins_cpu_counted(scene, spec, &|n| progress.advance(n));
+        progress.end();
+        map
+    }
+
+    /// The one fallback rule: the GPU while it works; under `auto` its first failure moves this
+    /// evaluator to the CPU for good.
+    fn either<T>(
+        &self,
+        on_gpu: impl FnOnce(&GpuKernels) -> Result<T, GpuError>,
+        on_cpu: impl FnOnce() -> T,
+    ) -> Result<T, GpuError> {
+        let Some(gpu) = self.gpu() else {
+            return Ok(on_cpu());
+        };
+        match on_gpu(gpu) {
+            Ok(value) => Ok(value),
+            Err(e) if self.requested == Backend::Auto => {
+                (self.warn)(&fallback_message(&e));
+                self.fell_back.set(true);
+                Ok(on_cpu())
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+fn fallback_message(e: &GpuError) -> String {
+    format!("{e}; computing on the CPU instead")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::Mutex;
+
+    /// Keeps what a CPU basin map reported.
+    #[derive(Default)]
+    struct Tally {
+        begun: Mutex<Vec<u64>>,
+        done: AtomicU64,
+        ended: AtomicU64,
+    }
+
+    impl Progress for Tally {
+        fn begin(&self, robots: u64) {
+            self.begun.lock().unwrap().push(robots);
+        }
+        fn advance(&self, robots: u64) {
+            self.done.fetch_add(robots, Ordering::Relaxed);
+        }
+        fn end(&self) {
+            self.ended.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    #[test]
+    fn a_cpu_basin_map_reports_every_robot_and_the_same_map() {
+        let scene = Scene::default_scene();
+        let spec = GridSpec::new(scene.bounds, 12, 10).unwrap();
+        let tally = Arc::new(Tally::default());
+        let evaluator = Evaluator::open(Backend::Cpu)
+            .unwrap()
+            .with_progress(tally.clone());
+        let map = evaluator.basins(&scene, spec).unwrap();
+        assert_eq!(map, basins_cpu(&scene, spec));
+        assert_eq!(*tally.begun.lock().unwrap(), [120]);
+        assert_eq!(tally.done.load(Ordering::Relaxed), 120);
+        assert_eq!(tally.ended.load(Ordering::Relaxed), 1);
+    }
+
+    #[test]
+    fn backends_parse_by_name() {
+        for b in Backend::ALL {
+            assert_eq!(b.name().parse::<Backend>(), Ok(b));
+        }
+        assert!("vulkan".parse::<Backend>().is_err());
+    }
+
+    #[test]
+    fn cpu_evaluator_is_the_reference() {
+        let scene = Scene::default_scene();
+        let spec = GridSpec::new(scene.bounds, 9, 7).unwrap();
+        let evaluator = Evaluator::open(Backend::Cpu).unwrap();
+        assert!(!evaluator.on_gpu());
+        assert_eq!(
+            evaluator.field(&scene, spec).unwrap(),
+            FieldGrid::cpu(&scene, spec)
+        );
+        assert_eq!(
+            evaluator.basins(&scene, spec).unwrap(),
+            basins_cpu(&scene, spec)
+        );
+    }
+}

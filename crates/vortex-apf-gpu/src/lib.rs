@@ -1,0 +1,51 @@
+//! The GPU side of vortex-apf: one device ([`context`]), the model every kernel shares
+//! ([`model`]: the f32 twin of `vortex_apf_model::field`, prepended to every kernel), the field
+//! compute pipeline ([`field`]), the basin map ([`basins`]), the obstacle bins they read
+//! ([`bins`]) and the one switch between these kernels and the f64 CPU reference
+//! ([`evaluator`]). The WGSL sources live in the repository's top-level `shaders/`; [`mirror`]
+//! and the naga tests tie every number both sides must agree on.
+//!
+//! It depends on the model crate and on wgpu; it knows nothing of drawing or of the app.
+//! Main types: [`GpuContext`], [`FieldPipeline`], [`BasinPipeline`],
+//! [`Evaluator`](evaluator::Evaluator), [`GpuError`].
+
+pub mod basins;
+pub mod bins;
+pub mod context;
+pub mod evaluator;
+pub mod field;
+pub mod kernel;
+#[cfg(target_arch = "wasm32")]
+pub mod mapping;
+pub mod mirror;
+pub mod model;
+pub mod shader_check;
+
+pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
+pub use context::{AdapterSummary, GpuContext, Needs};
+pub use field::{FieldPipeline, Kernel};
+
+/// Where to get a software adapter on a machine without a GPU.
+const MESA_HINT: &str =
+    "install Mesa's software drivers (Debian/Ubuntu: `apt-get install mesa-vulkan-drivers` \
+     for Vulkan, `libegl-mesa0 libgl1-mesa-dri` for GL), or use `--backend cpu`";
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error("no GPU adapter found ({message}); {MESA_HINT}")]
+    NoAdapter { message: String },
+    #[error("WGPU_ADAPTER_NAME={wanted:?} matches none of the adapters found ({}); unset it or pick one of those", found.join(", "))]
+    NoMatchingAdapter { wanted: String, found: Vec<String> },
+    #[error("the adapter `{adapter}` cannot run compute shaders; {MESA_HINT}")]
+    NoComputeShaders { adapter: String },
+    #[error("cannot open a device on `{adapter}`: {message}")]
+    Device { adapter: String, message: String },
+    #[error("{0}; use `--backend cpu` for this scene")]
+    OutOfF32Range(String),
+    #[error("the grid does not fit the adapter: {0}")]
+    TooLarge(String),
+    #[error("{0}; use `--backend cpu` for this scene")]
+    Unsupported(String),
+    #[error("reading the field back from the GPU failed: {0}")]
+    Readback(String),
+}

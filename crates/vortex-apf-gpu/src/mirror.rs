@@ -1,0 +1,139 @@
+//! Every code the WGSL kernels and the host must agree on, declared once on this side. The
+//! shaders declare each under the same name (`shaders/model.wgsl`, `shaders/basins.wgsl`), and
+//! the test below reads their values through naga and compares: change one side and the test
+//! names the constant that no longer matches.
+
+use vortex_apf_model::geometry::Shape;
+use vortex_apf_model::planner::Outcome;
+use vortex_apf_model::scene::{AttractiveLaw, Direction, FieldMode};
+
+pub const SHAPE_POINT: u32 = 0;
+pub const SHAPE_CIRCLE: u32 = 1;
+pub const SHAPE_POLYGON: u32 = 2;
+/// One boundary cell of a map component: a square, not a [`Shape`] (map components are not
+/// geometric obstacles), so [`shape_code`] never returns it.
+pub const SHAPE_CELL: u32 = 3;
+/// The label of a map cell that no component holds.
+pub const NO_COMPONENT: u32 = vortex_apf_model::map::bodies::NO_COMPONENT;
+
+pub const LAW_QUADRATIC: u32 = 0;
+pub const LAW_CONIC: u32 = 1;
+pub const LAW_HYBRID: u32 = 2;
+
+pub const MODE_CONVENTIONAL: u32 = 0;
+pub const MODE_VORTEX: u32 = 1;
+pub const MODE_HYBRID: u32 = 2;
+
+pub const DIRECTION_CW: u32 = 0;
+pub const DIRECTION_CCW: u32 = 1;
+pub const DIRECTION_AUTO: u32 = 2;
+
+/// Outcome codes of the basin kernel: the index of each outcome in [`Outcome::ALL`].
+pub const REACHED: u32 = 0;
+pub const TRAPPED: u32 = 1;
+pub const COLLIDED: u32 = 2;
+pub const ITERATION_LIMIT: u32 = 3;
+/// The kernel's "still running": never written to a result.
+pub const UNDECIDED: u32 = 4;
+/// A robot that stopped with no free slot in its table of latched vortex signs, for the host to
+/// plan again on the CPU: never left in a finished map.
+pub const LATCH_OVERFLOW: u32 = 5;
+
+pub fn shape_code(shape: &Shape) -> u32 {
+    match shape {
+        Shape::Point { .. } => SHAPE_POINT,
+        Shape::Circle { .. } => SHAPE_CIRCLE,
+        Shape::Polygon { .. } => SHAPE_POLYGON,
+    }
+}
+
+pub fn law_code(law: AttractiveLaw) -> u32 {
+    match law {
+        AttractiveLaw::Quadratic => LAW_QUADRATIC,
+        AttractiveLaw::Conic => LAW_CONIC,
+        AttractiveLaw::Hybrid => LAW_HYBRID,
+    }
+}
+
+pub fn mode_code(mode: FieldMode) -> u32 {
+    match mode {
+        FieldMode::Conventional => MODE_CONVENTIONAL,
+        FieldMode::Vortex => MODE_VORTEX,
+        FieldMode::Hybrid => MODE_HYBRID,
+    }
+}
+
+pub fn direction_code(direction: Direction) -> u32 {
+    match direction {
+        Direction::Cw => DIRECTION_CW,
+        Direction::Ccw => DIRECTION_CCW,
+        Direction::Auto => DIRECTION_AUTO,
+    }
+}
+
+/// The outcome a result's code names; `None` for a code no finished robot has.
+pub fn outcome_of(code: u32) -> Option<Outcome> {
+    match code {
+        REACHED => Some(Outcome::Reached),
+        TRAPPED => Some(Outcome::Trapped),
+        COLLIDED => Some(Outcome::Collided),
+        ITERATION_LIMIT => Some(Outcome::IterationLimit),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shader_check::{validated_module, wgsl_constant};
+    use vortex_apf_model::planner::{STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE};
+
+    #[test]
+    fn the_model_shader_uses_the_hosts_codes() {
+        let module = validated_module("");
+        let codes = [
+            ("SHAPE_POINT", SHAPE_POINT),
+            ("SHAPE_CIRCLE", SHAPE_CIRCLE),
+            ("SHAPE_POLYGON", SHAPE_POLYGON),
+            ("SHAPE_CELL", SHAPE_CELL),
+            ("NO_COMPONENT", NO_COMPONENT),
+            ("LAW_QUADRATIC", LAW_QUADRATIC),
+            ("LAW_CONIC", LAW_CONIC),
+            ("LAW_HYBRID", LAW_HYBRID),
+            ("MODE_CONVENTIONAL", MODE_CONVENTIONAL),
+            ("MODE_VORTEX", MODE_VORTEX),
+            ("MODE_HYBRID", MODE_HYBRID),
+            ("DIRECTION_CW", DIRECTION_CW),
+            ("DIRECTION_CCW", DIRECTION_CCW),
+            ("DIRECTION_AUTO", DIRECTION_AUTO),
+        ];
+        for (name, code) in codes {
+            assert_eq!(wgsl_constant(&module, name), code as f64, "{name}");
+        }
+    }
+
+    #[test]
+    fn the_basin_shader_uses_the_hosts_outcomes_and_planner_thresholds() {
+        let module = validated_module(crate::basins::SHADER);
+        for (i, outcome) in Outcome::ALL.iter().enumerate() {
+            let name = outcome.name().to_uppercase();
+            assert_eq!(wgsl_constant(&module, &name), i as f64, "{name}");
+            assert_eq!(outcome_of(i as u32), Some(*outcome));
+        }
+        assert_eq!(wgsl_constant(&module, "UNDECIDED"), UNDECIDED as f64);
+        assert_eq!(outcome_of(UNDECIDED), None);
+        assert_eq!(
+            wgsl_constant(&module, "LATCH_OVERFLOW"),
+            LATCH_OVERFLOW as f64
+        );
+        assert_eq!(outcome_of(LATCH_OVERFLOW), None);
+        assert_eq!(
+            wgsl_constant(&module, "VANISHED_FORCE"),
+            VANISHED_FORCE as f32 as f64
+        );
+        assert_eq!(
+            wgsl_constant(&module, "STALL_DISPLACEMENT_IN_STEPS"),
+            STALL_DISPLACEMENT_IN_STEPS as f32 as f64
+        );
+    }
+}

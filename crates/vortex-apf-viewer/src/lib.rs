@@ -1,0 +1,18 @@
+//! The interactive viewer without its window: state, editing, camera, input and the composition
+//! of a frame, shared by the desktop window (the app's `window` module, winit) and the web page
+//! (`web/`), and testable with neither.
+//!
+//! Beside the viewer proper: [`overlays`] turns scenes, plans and basin maps into draw lists, and
+//! [`render_settings`] reads a scene's `[render]` table into the renderer's style. It depends on
+//! the model, GPU and render crates; no winit, no file dialogs, no terminal.
+//! Main types: [`state::ViewerState`], [`input::Input`], [`camera::Camera`].
+
+pub mod camera;
+pub mod edit;
+pub mod frame;
+pub mod input;
+pub mod overlays;
+pub mod render_settings;
+pub mod script;
+pub mod state;
+pub mod watch;

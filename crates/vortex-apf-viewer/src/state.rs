@@ -1,0 +1,365 @@
+//! The viewer's state and how input changes it; no window, no GPU, so all of it is testable.
+
+use glam::DVec2;
+
+use super::camera::Camera;
+use super::edit::{self, Handle};
+use super::input::Input;
+use vortex_apf_model::planner::{plan, PlanResult};
+use vortex_apf_model::scene::{Direction, FieldMode, Scene};
+use vortex_apf_render::layout::Rect;
+use vortex_apf_render::style::{Colormap, Layer, Scale, Style};
+
+/// What the window should do after an input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Response {
+    /// The picture changed and must be drawn again.
+    pub redraw: bool,
+    /// The field itself changed (scene or view): recompute the grid before drawing.
+    pub field_changed: bool,
+    pub request: Option<Request>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Request {
+    Screenshot,
+    SaveScene,
+    Quit,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Drag {
+    /// Dragging a handle; `offset` keeps the grab point under the pointer.
+    Handle {
+        handle: Handle,
+        offset: DVec2,
+    },
+    Pan {
+        last: DVec2,
+    },
+}
+
+pub struct ViewerState {
+    pub scene: Scene,
+    pub camera: Camera,
+    pub style: Style,
+    pub show_help: bool,
+    /// The box with the plan's outcome and metrics.
+    pub show_status: bool,
+    /// The basin map in place of the heatmap.
+    pub show_basins: bool,
+    /// The latest plan of the current scene, mode and direction.
+    pub plan: PlanResult,
+    /// A one-line message for the outcome box: why the watched scene file did not load.
+    pub notice: Option<String>,
+    cursor: DVec2,
+    drag: Option<Drag>,
+}
+
+/// How close, in pixels, the pointer must be to grab something.
+const GRAB_PIXELS: f64 = 8.0;
+/// Zoom per wheel line.
+const WHEEL_ZOOM: f64 = 1.15;
+
+impl ViewerState {
+    pub fn new(scene: Scene, style: Style) -> ViewerState {
+        let plan = plan(&scene);
+        ViewerState {
+            camera: Camera::fit(scene.bounds),
+            scene,
+            style,
+            show_help: false,
+            show_status: true,
+            show_basins: false,
+            plan,
+            notice: None,
+            cursor: DVec2::ZERO,
+            drag: None,
+        }
+    }
+
+    /// Applies one input, given where the plot sits in the window this frame.
+    pub fn handle(&mut self, input: Input, plot: Rect) -> Response {
+        let mut response = Response::default();
+        let scene_changed = match input {
+            Input::CursorMoved(px) => {
+                self.cursor = px;
+                self.drag_to(px, plot, &mut response)
+            }
+            Input::Button {
+                pressed: true,
+                modifier,
+            } => self.press(modifier, plot, &mut response),
+            Input::Button { pressed: false, .. } => {
+                // The drag drew a coarse field; the fine one is due now.
+                response.field_changed = self.drag.take().is_some();
+                false
+            }
+            Input::Wheel(lines) => {
+                self.camera
+                    .zoom_at(plot, self.cursor, WHEEL_ZOOM.powf(lines), self.scene.bounds);
+                response.field_changed = true;
+                false
+            }
+            Input::Delete => self.remove_under_cursor(plot),
+            Input::Escape => {
+                response.request = Some(Request::Quit);
+                false
+            }
+            Input::Key(key) => self.key(key, plot, &mut response),
+        };
+        if scene_changed {
+            self.plan = plan(&self.scene);
+            response.field_changed = true;
+        }
+        response.redraw |= response.field_changed || scene_changed;
+        response
+    }
+
+    /// Puts a scene loaded from elsewhere (the watched file) in place of the current one and
+    /// plans it; the view stays unless the scene's bounds moved, and a drag in progress ends.
+    pub fn replace_scene(&mut self, scene: Scene, style: Option<Style>) {
+        if scene.bounds != self.scene.bounds {
+            self.camera = Camera::fit(scene.bounds);
+        }
+        if let Some(style) = style {
+            self.style = style;
+        }
+        self.plan = plan(&scene);
+        self.scene = scene;
+        self.drag = None;
+        self.notice = None;
+    }
+
+    /// Whether the pointer is dragging a handle or the view.
+    pub fn is_dragging(&self) -> bool {
+        self.drag.is_some()
+    }
+
+    fn world_cursor(&self, plot: Rect) -> DVec2 {
+        self.camera.to_world(plot, self.cursor)
+    }
+
+    fn press(&mut self, modifier: bool, plot: Rect, response: &mut Response) -> bool {
+        let at = self.world_cursor(plot);
+        if modifier {
+            return edit::add_point_obstacle(&mut self.scene, at);
+        }
+        let tolerance = GRAB_PIXELS * self.camera.units_per_pixel(plot);
+        self.drag = Some(match edit::hit(&self.scene, at, tolerance) {
+            Some(handle) => Drag::Handle {
+                handle,
+                offset: edit::position(&self.scene, handle) - at,
+            },
+            None => Drag::Pan { last: self.cursor },
+        });
+        response.redraw = true;
+        false
+    }
+
+    fn drag_to(&mut self, px: DVec2, plot: Rect, response: &mut Response) -> bool {
+        match self.drag {
+            Some(Drag::Handle { handle, offset }) => {
+                let to = self.camera.to_world(plot, px) + offset;
+                edit::move_to(&mut self.scene, handle, to)
+            }
+            Some(Drag::Pan { last }) => {
+                self.camera.pan(plot, px - last);
+                self.drag = Some(Drag::Pan { last: px });
+                response.field_changed = true;
+                false
+            }
+            None => false,
+        }
+    }
+
+    fn remove_under_cursor(&mut self, plot: Rect) -> bool {
+        let tolerance = GRAB_PIXELS * self.camera.units_per_pixel(plot);
+        match edit::hit(&self.scene, self.world_cursor(plot), tolerance) {
+            Some(Handle::Obstacle(i)) => {
+                self.scene.obstacles.remove(i);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn key(&mut self, key: char, plot: Rect, response: &mut Response) -> bool {
+        let cursor = self.world_cursor(plot);
+        let field = &mut self.scene.field;
+        match key {
+            'm' => field.mode = next(&FieldMode::ALL, field.mode),
+            'd' => {
+                field.direction = next(
+                    &[Direction::Cw, Direction::Ccw, Direction::Auto],
+                    field.direction,
+                )
+            }
+            'n' => return edit::add_point_obstacle(&mut self.scene, cursor),
+            'x' => return self.remove_under_cursor(plot),
+            'c' => {
+                self.style.colormap = next(&Colormap::ALL, self.style.colormap);
+                response.redraw = true;
+                return false;
+            }
+            's' => {
+                self.style.scale = next(&Scale::ALL, self.style.scale);
+                response.redraw = true;
+                return false;
+            }
+            'h' | 'k' | 'a' | 'l' | 'o' | 'p' => {
+                let layer = match key {
+                    'h' => Layer::Heatmap,
+                    'k' => Layer::Contours,
+                    'a' => Layer::Arrows,
+                    'l' => Layer::Streamlines,
+                    'o' => Layer::Obstacles,
+                    _ => Layer::Paths,
+                };
+                let layers = self.style.layers;
+                self.style.layers = if layers.contains(layer) {
+                    layers.without(layer)
+                } else {
+                    layers.with(layer)
+                };
+                response.redraw = true;
+                return false;
+            }
+            'r' => {
+                self.camera = Camera::fit(self.scene.bounds);
+                response.field_changed = true;
+                return false;
+            }
+            'b' => {
+                self.show_basins = !self.show_basins;
+                response.field_changed = true;
+                return false;
+            }
+            't' => {
+                self.show_status = !self.show_status;
+                response.redraw = true;
+                return false;
+            }
+            '?' => {
+                self.show_help = !self.show_help;
+                response.redraw = true;
+                return false;
+            }
+            'i' => {
+                response.request = Some(Request::Screenshot);
+                return false;
+            }
+            'w' => {
+                response.request = Some(Request::SaveScene);
+                return false;
+            }
+            'q' => {
+                response.request = Some(Request::Quit);
+                return false;
+            }
+            _ => return false,
+        }
+        true
+    }
+}
+
+/// The option after `current` in `options`, wrapping round.
+fn next<T: Copy + PartialEq>(options: &[T], current: T) -> T {
+    let i = options.iter().position(|&o| o == current).unwrap_or(0);
+    options[(i + 1) % options.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vortex_apf_model::planner::Outcome;
+
+    fn plot() -> Rect {
+        Rect {
+            x: 0.0,
+            y: 0.0,
+            w: 400.0,
+            h: 400.0,
+        }
+    }
+
+    /// Pixel of a world point in the test plot (world 0..400, y up).
+    fn px(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, 400.0 - y)
+    }
+
+    #[test]
+    fn dragging_obstacle_2_off_the_line_frees_the_conventional_robot() {
+        let mut scene = Scene::default_scene();
+        scene.field.mode = FieldMode::Conventional;
+        let mut state = ViewerState::new(scene, Style::default());
+        assert_eq!(state.plan.outcome, Outcome::Trapped);
+        state.handle(Input::CursorMoved(px(200.0, 200.0)), plot());
+        state.handle(
+            Input::Button {
+                pressed: true,
+                modifier: false,
+            },
+            plot(),
+        );
+        let r = state.handle(Input::CursorMoved(px(230.0, 240.0)), plot());
+        state.handle(
+            Input::Button {
+                pressed: false,
+                modifier: false,
+            },
+            plot(),
+        );
+        assert!(r.redraw && r.field_changed);
+        assert!(
+            state.scene.obstacles[1]
+                .centroid()
+                .distance(DVec2::new(230.0, 240.0))
+                < 1e-9
+        );
+        assert_eq!(state.plan.outcome, Outcome::Reached);
+    }
+
+    #[test]
+    fn keys_switch_mode_and_layers_and_empty_drag_pans() {
+        let mut state = ViewerState::new(Scene::default_scene(), Style::default());
+        let mode = state.scene.field.mode;
+        state.handle(Input::Key('m'), plot());
+        assert_ne!(state.scene.field.mode, mode);
+        let had_heatmap = state.style.layers.contains(Layer::Heatmap);
+        state.handle(Input::Key('h'), plot());
+        assert_ne!(state.style.layers.contains(Layer::Heatmap), had_heatmap);
+        assert_eq!(
+            state.handle(Input::Key('q'), plot()).request,
+            Some(Request::Quit)
+        );
+
+        let view = state.camera.view;
+        state.handle(Input::CursorMoved(px(100.0, 100.0)), plot());
+        state.handle(
+            Input::Button {
+                pressed: true,
+                modifier: false,
+            },
+            plot(),
+        );
+        state.handle(Input::CursorMoved(px(120.0, 100.0)), plot());
+        assert!((state.camera.view.min.x - (view.min.x - 20.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn modifier_click_adds_and_delete_removes() {
+        let mut state = ViewerState::new(Scene::default_scene(), Style::default());
+        state.handle(Input::CursorMoved(px(100.0, 300.0)), plot());
+        state.handle(
+            Input::Button {
+                pressed: true,
+                modifier: true,
+            },
+            plot(),
+        );
+        assert_eq!(state.scene.obstacles.len(), 4);
+        state.handle(Input::Delete, plot());
+        assert_eq!(state.scene.obstacles.len(), 3);
+    }
+}
