@@ -3,7 +3,7 @@
 //! Cargo already refuses an import that runs upward: each layer is a crate (model, gpu, render,
 //! viewer, then this app), and a crate can only name the crates it depends on. Two rules are left:
 //! the model and the page pull in no desktop or GPU crate through any dependency, and inside each
-//! crate no top-level modules import each other in a circle.
+//! crate no top-level modules import each other in a circle (test modules aside).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -98,6 +98,17 @@ fn names_after<'a>(text: &'a str, prefix: &'a str) -> impl Iterator<Item = Strin
     })
 }
 
+/// A file's code as the build sees it: without comments (a doc link is not an import) and
+/// without its test module, which by this project's habit closes the file and may reach anywhere
+/// in its crate.
+fn code_of(text: &str) -> String {
+    let code = text.split("#[cfg(test)]").next().unwrap_or_default();
+    code.lines()
+        .filter(|line| !line.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// For one crate's `src/`: each top-level module and the top-level modules it names, by
 /// `crate::` paths anywhere and by the `super::` paths that climb to the crate root.
 fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
@@ -109,7 +120,7 @@ fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
         if ["main", "lib", "cmd"].contains(&module.as_str()) {
             continue; // the root and the shell may use anything
         }
-        let text = std::fs::read_to_string(&path).unwrap();
+        let text = code_of(&std::fs::read_to_string(&path).unwrap());
         // `super::` from a top-level file, `super::super::` from a file one folder down, names
         // a sibling at the crate root (a `mod.rs` counts as its folder).
         let depth = rel.components().count() - usize::from(rel.ends_with("mod.rs"));
