@@ -13,7 +13,7 @@
 //! ```
 //! use vortex_apf_model::grid::{FieldGrid, GridSpec};
 //! use vortex_apf_gpu::GpuContext;
-//! use crate::{render_field, FieldFigure, Style};
+//! use vortex_apf_render::{render_field, FieldFigure, Style};
 //! use vortex_apf_model::Scene;
 //!
 //! let scene = Scene::default_scene();

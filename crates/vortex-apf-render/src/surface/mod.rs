@@ -10,7 +10,7 @@
 //! ```
 //! use vortex_apf_model::grid::{FieldGrid, GridSpec};
 //! use vortex_apf_gpu::GpuContext;
-//! use crate::surface::{render_surface, SurfaceFigure};
+//! use vortex_apf_render::surface::{render_surface, SurfaceFigure};
 //! use vortex_apf_model::Scene;
 //!
 //! let scene = Scene::default_scene();
