@@ -1,0 +1,203 @@
+//! Reading and writing the scene file: `--scene` resolved to a file, a map or a built-in name,
+//! the TOML parsed with any `--set` overrides applied and then validated, and a scene written
+//! back as TOML.
+
+use std::path::Path;
+
+use super::builtin::builtin_source_name;
+use super::overrides::apply_override;
+use super::syntax::syntax_error;
+use super::{
+    builtin_text, check, is_map_file, load_grid, maps, names_builtin, raw, FieldConfig, Folder,
+    MapFiles, NoFiles, Scene, SceneError, Shape, DEFAULT_SCENE,
+};
+use crate::map::UnknownAs;
+
+impl Scene {
+    /// Reads `--scene` as the user gave it: a path when such a file exists (or the argument looks
+    /// like one), otherwise the name of a built-in scene.
+    pub fn load(arg: Option<&str>, overrides: &[String]) -> Result<Scene, SceneError> {
+        let arg = arg.unwrap_or(DEFAULT_SCENE);
+        if names_builtin(arg) {
+            let text = builtin_text(arg)?;
+            return Scene::from_toml_with(text, &builtin_source_name(arg), overrides, &NoFiles);
+        }
+        let path = Path::new(arg);
+        let folder = Folder(path.parent().map(Path::to_path_buf).unwrap_or_default());
+        let file_name = path.file_name().map_or(arg.into(), |n| n.to_string_lossy());
+        if is_map_file(arg) {
+            // Errors about the map itself name it as the user did.
+            let grid = load_grid(&file_name, &folder).map_err(|mut e| {
+                if e.file == file_name {
+                    e.file = arg.to_string();
+                }
+                SceneError::Map(e)
+            })?;
+            let text = maps::map_scene_text(&file_name, &grid);
+            return Scene::from_toml_with(&text, arg, overrides, &folder);
+        }
+        let text = std::fs::read_to_string(arg).map_err(|e| SceneError::Io {
+            source_name: arg.to_string(),
+            message: e.to_string(),
+        })?;
+        Scene::from_toml_with(&text, arg, overrides, &folder)
+    }
+
+    /// Parses and validates a scene. `source_name` is what error messages call the input;
+    /// `overrides` are `section.key=value` assignments applied before validation. A `[map]`
+    /// may name only built-in maps: there is no folder to read others from.
+    pub fn from_toml_str(
+        text: &str,
+        source_name: &str,
+        overrides: &[String],
+    ) -> Result<Scene, SceneError> {
+        Scene::from_toml_with(text, source_name, overrides, &NoFiles)
+    }
+
+    /// [`Scene::from_toml_str`] with the scene's map files read through `files`.
+    pub fn from_toml_with(
+        text: &str,
+        source_name: &str,
+        overrides: &[String],
+        files: &dyn MapFiles,
+    ) -> Result<Scene, SceneError> {
+        // Without overrides the text goes straight into the scene's types: a generic table of
+        // a dense scene costs several KiB an obstacle (600 MiB for 200,000 points).
+        let raw: raw::Scene = if overrides.is_empty() {
+            toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?
+        } else {
+            let mut table: toml::Table =
+                toml::from_str(text).map_err(|e| syntax_error(&e, text, source_name))?;
+            for assignment in overrides {
+                apply_override(&mut table, assignment)?;
+            }
+            // The text the user wrote no longer matches the table, so errors are reported from
+            // re-serialised text, which still names the key.
+            let merged = toml::to_string(&table).map_err(|e| SceneError::Override {
+                assignment: overrides.join(" "),
+                message: e.to_string(),
+            })?;
+            let name = format!("{source_name} (after --set)");
+            toml::from_str(&merged).map_err(|e| syntax_error(&e, &merged, &name))?
+        };
+        Scene::validate(raw, source_name, files)
+    }
+
+    /// Writes the scene in the file format; reading the text back gives an equal scene.
+    pub fn to_toml_string(&self) -> String {
+        let raw = self.to_raw();
+        toml::to_string(&raw).expect("a validated scene always serialises")
+    }
+
+    fn to_raw(&self) -> raw::Scene {
+        let obstacles = self
+            .obstacles
+            .iter()
+            .map(|o| {
+                let mut r = raw::Obstacle {
+                    rho0: o.rho0_overridden.then_some(o.rho0),
+                    ..Default::default()
+                };
+                match &o.shape {
+                    Shape::Point { center } => r.center = Some(center.to_array()),
+                    Shape::Circle { center, radius } => {
+                        r.center = Some(center.to_array());
+                        r.radius = Some(*radius);
+                    }
+                    Shape::Polygon { vertices } => {
+                        r.vertices = Some(vertices.iter().map(|v| v.to_array()).collect())
+                    }
+                }
+                r
+            })
+            .collect();
+        raw::Scene {
+            name: self.name.clone(),
+            bounds: Some([
+                self.bounds.min.x,
+                self.bounds.min.y,
+                self.bounds.max.x,
+                self.bounds.max.y,
+            ]),
+            start: Some(self.start.to_array()),
+            goal: Some(self.goal.to_array()),
+            gains: raw::Gains {
+                k_a: self.gains.k_a,
+                k_r: self.gains.k_r,
+                rho0: self.gains.rho0,
+                attractive: self.gains.attractive,
+                d_star: Some(self.gains.d_star),
+                rho_min: Some(self.gains.rho_min),
+            },
+            field: raw::Field {
+                mode: self.field.mode,
+                direction: self.field.direction,
+            },
+            planner: raw::Planner {
+                step: self.planner.step,
+                max_iterations: self.planner.max_iterations as i64,
+                goal_tolerance: self.planner.goal_tolerance,
+                stall_window: self.planner.stall_window as i64,
+            },
+            obstacles,
+            render: self.render.clone(),
+            map: self.map.as_ref().map(|m| raw::Map {
+                file: m.file.clone(),
+                unknown: (m.bodies.unknown != UnknownAs::default())
+                    .then(|| m.bodies.unknown.name().to_string()),
+            }),
+        }
+    }
+
+    /// Checks every section of the file as read and builds the scene, or names the first key
+    /// that breaks a rule of the model.
+    fn validate(
+        raw: raw::Scene,
+        source_name: &str,
+        files: &dyn MapFiles,
+    ) -> Result<Scene, SceneError> {
+        let check = check::Check {
+            source: source_name,
+        };
+        let map = match &raw.map {
+            Some(section) => Some(maps::load_section(section, &check, files)?),
+            None => None,
+        };
+        let bodies = map.as_ref().map(|m| m.bodies.as_ref());
+        let bounds = check.bounds(raw.bounds, bodies)?;
+        let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
+        let gains = check.gains(&raw.gains)?;
+        let planner = check.planner(&raw.planner)?;
+        let obstacles = raw
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| check.obstacle(i, o, gains.rho0))
+            .collect::<Result<Vec<_>, _>>()?;
+        let scene = Scene {
+            name: raw.name,
+            bounds,
+            start,
+            goal,
+            gains,
+            field: FieldConfig {
+                mode: raw.field.mode,
+                direction: raw.field.direction,
+            },
+            planner,
+            obstacles,
+            render: raw.render,
+            map,
+        };
+        for (key, p) in [("start", start), ("goal", goal)] {
+            if let Some(i) = scene.obstacle_containing(p) {
+                let body = match i.checked_sub(scene.obstacles.len()) {
+                    None => format!("inside the body of obstacles[{i}]"),
+                    Some(c) => format!("on a blocked cell of the map (its obstacle {c})"),
+                };
+                return Err(check.invalid(key, format!("{:?} lies {body}", p.to_array())));
+            }
+        }
+        Ok(scene)
+    }
+}

@@ -1,0 +1,135 @@
+//! The file format exactly as written: what serde reads and writes.
+
+use serde::{Deserialize, Serialize};
+
+use super::{AttractiveLaw, Direction, FieldMode, RenderSettings};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    #[serde(default = "default_name")]
+    pub name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<[f64; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<[f64; 2]>,
+    pub gains: Gains,
+    #[serde(default)]
+    pub field: Field,
+    #[serde(default)]
+    pub planner: Planner,
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub render: RenderSettings,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<Map>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Map {
+    pub file: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unknown: Option<String>,
+}
+
+fn is_default(r: &RenderSettings) -> bool {
+    *r == RenderSettings::default()
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    pub k_a: f64,
+    pub k_r: f64,
+    pub rho0: f64,
+    #[serde(default = "default_attractive")]
+    pub attractive: AttractiveLaw,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d_star: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rho_min: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Field {
+    #[serde(default = "default_mode")]
+    pub mode: FieldMode,
+    #[serde(default = "default_direction")]
+    pub direction: Direction,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Planner {
+    #[serde(default = "default_step")]
+    pub step: f64,
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: i64,
+    #[serde(default = "default_goal_tolerance")]
+    pub goal_tolerance: f64,
+    #[serde(default = "default_stall_window")]
+    pub stall_window: i64,
+}
+
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<[f64; 2]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rho0: Option<f64>,
+}
+
+impl Default for Field {
+    fn default() -> Self {
+        Field {
+            mode: default_mode(),
+            direction: default_direction(),
+        }
+    }
+}
+
+impl Default for Planner {
+    fn default() -> Self {
+        Planner {
+            step: default_step(),
+            max_iterations: default_max_iterations(),
+            goal_tolerance: default_goal_tolerance(),
+            stall_window: default_stall_window(),
+        }
+    }
+}
+
+fn default_name() -> String {
+    "unnamed".to_string()
+}
+fn default_attractive() -> AttractiveLaw {
+    AttractiveLaw::Quadratic
+}
+fn default_mode() -> FieldMode {
+    FieldMode::Vortex
+}
+fn default_direction() -> Direction {
+    Direction::Auto
+}
+fn default_step() -> f64 {
+    1.0
+}
+fn default_max_iterations() -> i64 {
+    1000
+}
+fn default_goal_tolerance() -> f64 {
+    1.0
+}
+pub fn default_stall_window() -> i64 {
+    12
+}
