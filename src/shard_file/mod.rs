@@ -8,18 +8,19 @@
 //! summary's medians are the unsharded run's to the last bit. `merge` refuses, by file name,
 //! shards that are missing, that appear twice, or that come from a different study.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::benchmark::{self, ScenarioResult};
+mod merge;
+
+pub use merge::{merge, Merged};
+
+use crate::benchmark::ScenarioResult;
 use crate::shard::Shard;
-use crate::sweep::{self, StudyFiles, SweepConfig, Variant};
-use vortex_apf_model::map::movingai::Scenario;
+use crate::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::planner::Outcome;
-use vortex_apf_model::random_scene::ShapeKind;
 use vortex_apf_model::scene::Scene;
 
 /// The first field of every shard file, so a file of some other kind is told apart at once.
@@ -268,7 +269,7 @@ impl ShardFile {
     }
 
     /// Shard `shard` of the benchmark `study`, with its results from
-    /// [`benchmark::run_benchmark`].
+    /// [`benchmark::run_benchmark`](crate::benchmark::run_benchmark).
     pub fn movingai(study: Study, shard: Shard, results: &[ScenarioResult]) -> ShardFile {
         let records = results
             .iter()
@@ -361,30 +362,6 @@ impl ShardFile {
     }
 }
 
-/// The first key (in sorted order, dotted from the top) at which two identities differ, as
-/// `KEY is A here, B there`.
-fn first_difference(here: &Value, there: &Value, key: &str) -> Option<String> {
-    match (here, there) {
-        (Value::Object(a), Value::Object(b)) => {
-            let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
-            keys.into_iter().find_map(|k| {
-                let sub = if key.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{key}.{k}")
-                };
-                first_difference(
-                    a.get(k).unwrap_or(&Value::Null),
-                    b.get(k).unwrap_or(&Value::Null),
-                    &sub,
-                )
-            })
-        }
-        (a, b) if a == b => None,
-        (a, b) => Some(format!("{key} is {a} here, {b} there")),
-    }
-}
-
 /// The shard files of `dir` (`shard-*.json`), by name, read and parsed.
 pub fn read_shards(dir: &Path) -> Result<Vec<(PathBuf, ShardFile)>, MergeError> {
     let entries = std::fs::read_dir(dir).map_err(|e| fail(dir, format!("cannot read: {e}")))?;
@@ -413,245 +390,6 @@ pub fn read_shards(dir: &Path) -> Result<Vec<(PathBuf, ShardFile)>, MergeError> 
         .collect()
 }
 
-/// A whole study put back together from its shards.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Merged {
-    Sweep {
-        cfg: SweepConfig,
-        runs: Vec<sweep::Run>,
-    },
-    Movingai {
-        summary: benchmark::Summary,
-        results: Vec<ScenarioResult>,
-    },
-}
-
-impl Merged {
-    /// The files the unsharded run writes.
-    pub fn files(&self) -> StudyFiles {
-        match self {
-            Merged::Sweep { cfg, runs } => sweep::study_files(cfg, runs),
-            Merged::Movingai { summary, results } => benchmark::study_files(summary, results),
-        }
-    }
-
-    /// "sweep" or "movingai", and how many items (scenes, scenarios) the study holds.
-    pub fn describe(&self) -> (&'static str, usize) {
-        match self {
-            Merged::Sweep { cfg, .. } => ("sweep", sweep::scene_count(cfg)),
-            Merged::Movingai { results, .. } => ("movingai", results.len()),
-        }
-    }
-}
-
-/// Checks that `shards` (as [`read_shards`] gives them, for the folder `dir`) are every shard of
-/// one study, once each, and merges them.
-pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
-    check_complete(dir, shards)?;
-    let (first_path, first) = &shards[0];
-    let variant_of = |name: &String| variant(first_path, name);
-    match &first.study {
-        Study::Sweep {
-            scenes,
-            seed,
-            obstacles,
-            aligned,
-            shapes,
-        } => {
-            let cfg = SweepConfig {
-                scenes: *scenes,
-                seed: *seed,
-                obstacle_counts: obstacles.clone(),
-                aligned: *aligned,
-                shapes: shapes
-                    .iter()
-                    .map(|s| {
-                        ShapeKind::parse(s)
-                            .ok_or_else(|| fail(first_path, format!("unknown shape `{s}`")))
-                    })
-                    .collect::<Result<_, _>>()?,
-            };
-            merge_sweep(cfg, shards)
-        }
-        Study::Movingai {
-            map,
-            scen,
-            variants,
-            ..
-        } => {
-            let variants = variants
-                .iter()
-                .map(variant_of)
-                .collect::<Result<Vec<_>, _>>()?;
-            merge_movingai(map, scen, &variants, shards)
-        }
-    }
-}
-
-/// Every shard of one study is here, once: the same identity as the first file, no shard twice,
-/// each holding its own items, none missing.
-fn check_complete(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<(), MergeError> {
-    let (first_path, first) = shards
-        .first()
-        .ok_or_else(|| fail(dir, "no shard files in this folder"))?;
-    let mut by_index: BTreeMap<usize, &PathBuf> = BTreeMap::new();
-    for (path, file) in shards {
-        if let Some(diff) = first_difference(&file.identity(), &first.identity(), "") {
-            return Err(fail(
-                path,
-                format!(
-                    "from a different study than {}: {diff}",
-                    first_path.display()
-                ),
-            ));
-        }
-        if let Some(other) = by_index.insert(file.shard, path) {
-            return Err(fail(
-                path,
-                format!(
-                    "shard {} twice: here and in {}",
-                    file.shard(),
-                    other.display()
-                ),
-            ));
-        }
-        let expected: Vec<usize> = file.shard().items(file.study.items()).collect();
-        if file.item_indices() != expected {
-            return Err(fail(
-                path,
-                format!("does not hold shard {}'s items of the study", file.shard()),
-            ));
-        }
-    }
-    let missing: Vec<String> = (0..first.shards)
-        .filter(|k| !by_index.contains_key(k))
-        .map(|k| Shard::new(k, first.shards).expect("k < N").file_name())
-        .collect();
-    if !missing.is_empty() {
-        return Err(fail(
-            dir,
-            format!(
-                "{} of {} shards missing: {}",
-                missing.len(),
-                first.shards,
-                missing.join(", ")
-            ),
-        ));
-    }
-    Ok(())
-}
-
-fn variant(path: &Path, name: &str) -> Result<Variant, MergeError> {
-    benchmark::parse_variant(name).ok_or_else(|| fail(path, format!("unknown variant `{name}`")))
-}
-
-/// Every shard's records of one kind (`pick` finds them), each with its file; a shard holding
-/// the other kind is refused as `wrong`.
-fn records<'a, T>(
-    shards: &'a [(PathBuf, ShardFile)],
-    pick: fn(&Results) -> Option<&Vec<T>>,
-    wrong: &str,
-) -> Result<Vec<(&'a Path, &'a T)>, MergeError> {
-    let mut all = Vec::new();
-    for (path, file) in shards {
-        let records = pick(&file.results).ok_or_else(|| fail(path, wrong))?;
-        all.extend(records.iter().map(|r| (path.as_path(), r)));
-    }
-    Ok(all)
-}
-
-fn merge_sweep(cfg: SweepConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
-    let mut runs = records(
-        shards,
-        Results::sweep,
-        "holds benchmark results in a sweep study",
-    )?
-    .into_iter()
-    .map(|(path, r)| {
-        Ok(sweep::Run {
-            scene: r.scene,
-            scene_seed: r.scene_seed,
-            obstacles: r.obstacles,
-            variant: variant(path, &r.plan.variant)?,
-            outcome: r.plan.outcome,
-            iterations: r.plan.iterations,
-            path_length: r.plan.path_length,
-            distance_to_goal: r.plan.distance_to_goal,
-            astar_length: r.astar_length,
-            min_clearance: r.min_clearance,
-            turning: r.turning,
-        })
-    })
-    .collect::<Result<Vec<_>, MergeError>>()?;
-    // Stable: each scene's runs keep their variant order.
-    runs.sort_by_key(|r| r.scene);
-    Ok(Merged::Sweep { cfg, runs })
-}
-
-fn merge_movingai(
-    map: &str,
-    scen: &str,
-    variants: &[Variant],
-    shards: &[(PathBuf, ShardFile)],
-) -> Result<Merged, MergeError> {
-    let mut results = records(
-        shards,
-        Results::movingai,
-        "holds sweep results in a benchmark study",
-    )?
-    .into_iter()
-    .map(|(path, r)| scenario_result(path, r, variants))
-    .collect::<Result<Vec<_>, _>>()?;
-    results.sort_by_key(|r| r.index);
-    let summary = benchmark::summarise(map, scen, &results, variants);
-    Ok(Merged::Movingai { summary, results })
-}
-
-fn scenario_result(
-    path: &Path,
-    r: &ScenarioRecord,
-    variants: &[Variant],
-) -> Result<ScenarioResult, MergeError> {
-    let runs = r
-        .runs
-        .iter()
-        .map(|run| {
-            Ok(benchmark::Run {
-                variant: variant(path, &run.plan.variant)?,
-                outcome: run.plan.outcome,
-                iterations: run.plan.iterations,
-                path_length: run.plan.path_length,
-                distance_to_goal: run.plan.distance_to_goal,
-                map_clearance: run.map_clearance,
-            })
-        })
-        .collect::<Result<Vec<_>, MergeError>>()?;
-    if runs
-        .iter()
-        .map(|run| run.variant)
-        .ne(variants.iter().copied())
-    {
-        return Err(fail(
-            path,
-            format!(
-                "scenario {}: its runs are not the study's variants",
-                r.index
-            ),
-        ));
-    }
-    Ok(ScenarioResult {
-        index: r.index,
-        scenario: Scenario {
-            bucket: r.bucket,
-            start: r.start,
-            goal: r.goal,
-            optimal_length: r.optimal_length,
-        },
-        astar_length: r.astar_length,
-        runs,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -673,16 +411,5 @@ mod tests {
         assert_eq!(back.plan.path_length.to_bits(), (0.1f64 + 0.2).to_bits());
         assert_eq!(back.plan.distance_to_goal, 1e-300);
         assert_eq!(back.astar_length, Some(std::f64::consts::PI));
-    }
-
-    #[test]
-    fn differences_name_their_key() {
-        let a = serde_json::json!({"study": {"seed": 1, "scenes": 4}, "version": "1"});
-        let b = serde_json::json!({"study": {"seed": 2, "scenes": 4}, "version": "1"});
-        assert_eq!(
-            first_difference(&a, &b, "").as_deref(),
-            Some("study.seed is 1 here, 2 there")
-        );
-        assert_eq!(first_difference(&a, &a, ""), None);
     }
 }
