@@ -551,4 +551,32 @@ mod tests {
         let e = check_supported(&scene).unwrap_err().to_string();
         assert!(e.contains("stall_window"), "{e}");
     }
+
+    #[test]
+    fn the_basin_shader_uses_the_hosts_outcomes_and_planner_thresholds() {
+        let module = validated_module(SHADER);
+        for (i, outcome) in Outcome::ALL.iter().enumerate() {
+            let name = outcome.name().to_uppercase();
+            assert_eq!(wgsl_constant(&module, &name), i as f64, "{name}");
+            assert_eq!(mirror::outcome_of(i as u32), Some(*outcome));
+        }
+        assert_eq!(
+            wgsl_constant(&module, "UNDECIDED"),
+            mirror::UNDECIDED as f64
+        );
+        assert_eq!(mirror::outcome_of(mirror::UNDECIDED), None);
+        assert_eq!(
+            wgsl_constant(&module, "LATCH_OVERFLOW"),
+            mirror::LATCH_OVERFLOW as f64
+        );
+        assert_eq!(mirror::outcome_of(mirror::LATCH_OVERFLOW), None);
+        assert_eq!(
+            wgsl_constant(&module, "VANISHED_FORCE"),
+            vortex_apf_model::planner::VANISHED_FORCE as f32 as f64
+        );
+        assert_eq!(
+            wgsl_constant(&module, "STALL_DISPLACEMENT_IN_STEPS"),
+            vortex_apf_model::planner::STALL_DISPLACEMENT_IN_STEPS as f32 as f64
+        );
+    }
 }

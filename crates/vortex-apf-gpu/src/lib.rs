@@ -20,6 +20,7 @@ pub mod mapping;
 pub mod mirror;
 pub mod model;
 pub mod shader_check;
+pub mod shaders;
 
 pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
 pub use context::{AdapterSummary, GpuContext, Needs};

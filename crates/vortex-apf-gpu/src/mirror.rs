@@ -86,7 +86,6 @@ pub fn outcome_of(code: u32) -> Option<Outcome> {
 mod tests {
     use super::*;
     use crate::shader_check::{validated_module, wgsl_constant};
-    use vortex_apf_model::planner::{STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE};
 
     #[test]
     fn the_model_shader_uses_the_hosts_codes() {
@@ -110,30 +109,5 @@ mod tests {
         for (name, code) in codes {
             assert_eq!(wgsl_constant(&module, name), code as f64, "{name}");
         }
-    }
-
-    #[test]
-    fn the_basin_shader_uses_the_hosts_outcomes_and_planner_thresholds() {
-        let module = validated_module(crate::basins::SHADER);
-        for (i, outcome) in Outcome::ALL.iter().enumerate() {
-            let name = outcome.name().to_uppercase();
-            assert_eq!(wgsl_constant(&module, &name), i as f64, "{name}");
-            assert_eq!(outcome_of(i as u32), Some(*outcome));
-        }
-        assert_eq!(wgsl_constant(&module, "UNDECIDED"), UNDECIDED as f64);
-        assert_eq!(outcome_of(UNDECIDED), None);
-        assert_eq!(
-            wgsl_constant(&module, "LATCH_OVERFLOW"),
-            LATCH_OVERFLOW as f64
-        );
-        assert_eq!(outcome_of(LATCH_OVERFLOW), None);
-        assert_eq!(
-            wgsl_constant(&module, "VANISHED_FORCE"),
-            VANISHED_FORCE as f32 as f64
-        );
-        assert_eq!(
-            wgsl_constant(&module, "STALL_DISPLACEMENT_IN_STEPS"),
-            STALL_DISPLACEMENT_IN_STEPS as f32 as f64
-        );
     }
 }

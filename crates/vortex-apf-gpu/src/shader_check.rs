@@ -4,7 +4,7 @@
 
 use wgpu::naga;
 
-use crate::model::compose;
+use crate::shaders::compose;
 
 /// Parses and validates a composed shader, panicking with naga's report on failure.
 pub fn validated_module(entry: &str) -> naga::Module {

@@ -27,12 +27,7 @@ pub use bindings::{
 };
 pub use upload::{GpuModel, GpuObstacle, SceneData};
 
-pub const MODEL_SHADER: &str = include_str!("../../../../shaders/model.wgsl");
-
-/// An entry file with the model in front of it: the WGSL that is compiled.
-pub fn compose(entry: &str) -> String {
-    format!("{MODEL_SHADER}\n{entry}")
-}
+pub use crate::shaders::{compose, MODEL_SHADER};
 
 /// The values of model.wgsl's pipeline-overridable constants for one scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
