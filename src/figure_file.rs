@@ -47,6 +47,8 @@ pub struct Written {
     pub grid: GridSpec,
     pub adapter: String,
     pub backend: String,
+    /// Where the field was computed when not on the adapter (see [`Evaluator::placement`]).
+    pub placement: Option<String>,
 }
 
 /// Draws the scene's field with the requested layers and paths into `request.out`.
@@ -113,6 +115,7 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
         grid: spec,
         adapter: ctx.info.name.clone(),
         backend: ctx.info.backend.clone(),
+        placement: evaluator.placement(),
     })
 }
 

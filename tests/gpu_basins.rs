@@ -232,7 +232,7 @@ fn thousands_of_points_latch_on_the_gpu_and_match_the_cpu_map() {
     let scene = many_points();
     assert!(scene.body_count() > 1024);
     let spec = GridSpec::new(scene.bounds, 32, 32).unwrap();
-    let evaluator = Evaluator::on(shared_gpu(), Backend::Auto);
+    let evaluator = Evaluator::on(shared_gpu(), Backend::Gpu);
     let gpu = evaluator.basins(&scene, spec).unwrap();
     assert!(
         evaluator.on_gpu(),

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use crate::figure_file::default_grid_spec;
 use timeline::Timeline;
 use tracers::Tracers;
-use vortex_apf_gpu::evaluator::{Backend, Evaluator};
+use vortex_apf_gpu::evaluator::{placement, Backend, Evaluator};
 use vortex_apf_gpu::GpuContext;
 use vortex_apf_model::scene::{FieldMode, Scene};
 use vortex_apf_render::animation::{
@@ -95,6 +95,8 @@ pub struct AnimationWritten {
     /// Quantising, compressing and writing the frames.
     pub encoding: Duration,
     pub adapter: String,
+    /// Where the backdrop's field was computed when not on the adapter.
+    pub placement: Option<String>,
 }
 
 /// The number of frames `fps` and `seconds` make, refusing values out of range.
@@ -192,6 +194,7 @@ pub fn write_animation(
         drawing,
         encoding,
         adapter: format!("{} ({})", ctx.info.name, ctx.info.backend),
+        placement: placement(&ctx.info, request.backend),
     })
 }
 

@@ -11,7 +11,7 @@ use vortex_apf_render::{Layers, RenderError};
 use vortex_apf_viewer::render_settings;
 
 use super::size::{parse_size, Unit};
-use super::{check_lic_length, load_scene, GlobalArgs};
+use super::{check_lic_length, load_scene, placement_suffix, GlobalArgs};
 
 #[derive(Debug, Clone, Args)]
 pub struct AnimateArgs {
@@ -102,12 +102,13 @@ pub fn run(global: &GlobalArgs, args: AnimateArgs) -> Result<()> {
     let total = started.elapsed().as_secs_f64();
     let frame_ms = |d: std::time::Duration| 1e3 * d.as_secs_f64() / written.frames as f64;
     eprintln!(
-        "wrote {} ({} frames, {width}x{height}, {:.2} MB) in {total:.1} s on {}: backdrop {:.2} s, \
+        "wrote {} ({} frames, {width}x{height}, {:.2} MB) in {total:.1} s on {}{}: backdrop {:.2} s, \
          {:.1} ms a frame drawing and {:.1} ms encoding ({:.0}% of the time)",
         request.out.display(),
         written.frames,
         written.bytes as f64 / 1e6,
         written.adapter,
+        placement_suffix(written.placement),
         written.backdrop.as_secs_f64(),
         frame_ms(written.drawing),
         frame_ms(written.encoding),

@@ -16,7 +16,7 @@ use vortex_apf_render::surface::{Clip, View};
 use vortex_apf_render::{check_size, Scale};
 
 use super::size::{parse_size, Unit};
-use super::{check_lic_length, load_scene, GlobalArgs, UsageError};
+use super::{check_lic_length, placement_suffix, load_scene, GlobalArgs, UsageError};
 
 #[derive(Debug, Clone, Args)]
 pub struct FiguresArgs {
@@ -149,7 +149,7 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     }
     bar.finish_and_clear();
     eprintln!(
-        "wrote {} figure{}{} to {} in {:.1} s on {} ({})",
+        "wrote {} figure{}{} to {} in {:.1} s on {} ({}){}",
         written.len(),
         if written.len() == 1 { "" } else { "s" },
         if args.report {
@@ -160,7 +160,8 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
         args.out_dir.display(),
         started.elapsed().as_secs_f64(),
         painter.ctx.info.name,
-        painter.ctx.info.backend
+        painter.ctx.info.backend,
+        placement_suffix(painter.evaluator.placement())
     );
     Ok(())
 }

@@ -102,6 +102,11 @@ pub fn open_evaluator(global: &GlobalArgs) -> Result<Evaluator> {
 }
 
 /// `--shard`'s value: `K/N`, or `auto` for the Slurm array task this process runs as.
+/// `; fields and basin maps on the CPU: software adapter` for a summary line, or nothing.
+pub fn placement_suffix(placement: Option<String>) -> String {
+    placement.map(|p| format!("; {p}")).unwrap_or_default()
+}
+
 pub fn parse_shard(text: &str) -> Result<Shard, String> {
     let shard = if text == "auto" {
         Shard::from_slurm(|name| std::env::var(name).ok())

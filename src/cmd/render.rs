@@ -11,7 +11,7 @@ use vortex_apf_render::{RenderError, DEFAULT_TILE};
 use vortex_apf_viewer::render_settings;
 
 use super::size::{parse_size, Unit};
-use super::{check_lic_length, load_scene, GlobalArgs};
+use super::{check_lic_length, load_scene, placement_suffix, GlobalArgs};
 
 #[derive(Debug, Clone, Args)]
 pub struct RenderArgs {
@@ -100,13 +100,14 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
         .map(|b| format!(", peak memory {} MiB", b >> 20))
         .unwrap_or_default();
     eprintln!(
-        "wrote {} ({width}x{height}, field {}x{}) in {:.2} s on {} ({}){peak}",
+        "wrote {} ({width}x{height}, field {}x{}) in {:.2} s on {} ({}){}{peak}",
         request.out.display(),
         written.grid.width,
         written.grid.height,
         started.elapsed().as_secs_f64(),
         written.adapter,
-        written.backend
+        written.backend,
+        placement_suffix(written.placement)
     );
     Ok(())
 }

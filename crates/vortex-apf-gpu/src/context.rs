@@ -40,6 +40,9 @@ pub struct AdapterSummary {
     pub name: String,
     pub backend: String,
     pub device_type: String,
+    /// A software rasteriser (lavapipe, llvmpipe, SwiftShader, WARP): the adapter runs shaders
+    /// on the CPU's own cores, where the f64 reference does compute work faster.
+    pub software: bool,
     pub driver: String,
     pub driver_info: String,
     pub max_storage_buffer_binding_size: u64,
@@ -250,6 +253,7 @@ impl AdapterSummary {
             name: info.name.clone(),
             backend: info.backend.to_str().to_string(),
             device_type: format!("{:?}", info.device_type),
+            software: info.device_type == wgpu::DeviceType::Cpu,
             driver: info.driver.clone(),
             driver_info: info.driver_info.clone(),
             max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,

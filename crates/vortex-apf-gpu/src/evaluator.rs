@@ -6,17 +6,22 @@
 //!
 //! - `cpu`: the f64 reference ([`FieldGrid::cpu`], [`basins_cpu`]), always;
 //! - `gpu`: the WGSL kernels; any GPU failure is the caller's error;
-//! - `auto`: the WGSL kernels until the first GPU failure (no adapter, a scene beyond f32's
-//!   range or the adapter's limits, a device fault). That failure is reported in one warning
-//!   line, and from then on this evaluator stays on the CPU, so the tiles of one figure or the
-//!   frames of one session never mix evaluators.
+//! - `auto`: the CPU reference when the adapter is a software one (lavapipe, llvmpipe,
+//!   SwiftShader, WARP: it runs the kernels on the same cores, in lock-step and without the
+//!   planner's early exits, several times slower than the f64 reference; the README's
+//!   performance section has the figures). On a hardware adapter, the WGSL kernels until the
+//!   first GPU failure (no adapter, a scene beyond f32's range or the adapter's limits, a device
+//!   fault). That failure is reported in one warning line, and from then on this evaluator stays
+//!   on the CPU, so the tiles of one figure or the frames of one session never mix evaluators.
+//!
+//! Drawing is not the evaluator's: figures are drawn on the adapter whatever it is.
 
 use std::cell::Cell;
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
-use crate::{BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
+use crate::{AdapterSummary, BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use vortex_apf_model::basins::{basins_cpu, basins_cpu_counted, BasinMap};
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::scene::Scene;
@@ -100,6 +105,8 @@ pub struct Evaluator {
     gpu: Option<GpuKernels>,
     /// Set by the first GPU failure under `auto`: the CPU does the rest.
     fell_back: Cell<bool>,
+    /// Why `auto` chose the CPU from the start, when it did (said in summary lines).
+    cpu_reason: Option<&'static str>,
     warn: Warn,
     progress: Option<Arc<dyn Progress>>,
 }
@@ -118,32 +125,47 @@ impl Evaluator {
 
     /// [`Evaluator::open`] with warnings sent to `warn`.
     pub fn open_with(backend: Backend, warn: Warn) -> Result<Evaluator, GpuError> {
-        let gpu = match backend {
+        let ctx = match backend {
             Backend::Cpu => None,
-            Backend::Gpu => Some(GpuKernels::new(GpuContext::headless()?)),
+            Backend::Gpu => Some(GpuContext::headless()?),
             Backend::Auto => match GpuContext::headless() {
-                Ok(ctx) => Some(GpuKernels::new(ctx)),
+                Ok(ctx) => Some(ctx),
                 Err(e) => {
                     warn(&fallback_message(&e));
                     None
                 }
             },
         };
-        Ok(Evaluator {
-            requested: backend,
-            gpu,
-            fell_back: Cell::new(false),
-            warn,
-            progress: None,
-        })
+        let mut evaluator = match &ctx {
+            Some(ctx) => Evaluator::on(ctx, backend),
+            None => Evaluator::on_cpu(backend),
+        };
+        evaluator.warn = warn;
+        Ok(evaluator)
     }
 
     /// An evaluator on a device already open (the one a figure or a window draws with).
     pub fn on(ctx: &GpuContext, backend: Backend) -> Evaluator {
+        let cpu_reason = cpu_reason(&ctx.info, backend);
+        if backend == Backend::Cpu || cpu_reason.is_some() {
+            return Evaluator {
+                cpu_reason,
+                ..Evaluator::on_cpu(backend)
+            };
+        }
         Evaluator {
-            requested: backend,
-            gpu: (backend != Backend::Cpu).then(|| GpuKernels::new(ctx.clone())),
+            gpu: Some(GpuKernels::new(ctx.clone())),
+            ..Evaluator::on_cpu(backend)
+        }
+    }
+
+    /// The f64 reference only, whatever was requested.
+    fn on_cpu(requested: Backend) -> Evaluator {
+        Evaluator {
+            requested,
+            gpu: None,
             fell_back: Cell::new(false),
+            cpu_reason: None,
             warn: warn_on_stderr,
             progress: None,
         }
@@ -169,6 +191,13 @@ impl Evaluator {
     /// Whether the work runs on the GPU from here on.
     pub fn on_gpu(&self) -> bool {
         self.gpu().is_some()
+    }
+
+    /// Where the compute work runs, for a summary line, when `auto` put it on the CPU from the
+    /// start: `fields and basin maps on the CPU: software adapter`. `None` otherwise (`cpu` and
+    /// `gpu` were asked for by name; a fallback has already said so in a warning).
+    pub fn placement(&self) -> Option<String> {
+        self.cpu_reason.map(placement_text)
     }
 
     /// U_t and F_t at every cell centre of `spec`.
@@ -227,6 +256,21 @@ impl Evaluator {
             Err(e) => Err(e),
         }
     }
+}
+
+/// Why `auto` computes on the CPU beside `adapter`, when it does.
+fn cpu_reason(adapter: &AdapterSummary, backend: Backend) -> Option<&'static str> {
+    (backend == Backend::Auto && adapter.software).then_some("software adapter")
+}
+
+fn placement_text(reason: &str) -> String {
+    format!("fields and basin maps on the CPU: {reason}")
+}
+
+/// [`Evaluator::placement`] for an evaluator that `backend` would open on `adapter`, for callers
+/// that draw on the adapter and leave the evaluator to a step below them.
+pub fn placement(adapter: &AdapterSummary, backend: Backend) -> Option<String> {
+    cpu_reason(adapter, backend).map(placement_text)
 }
 
 fn fallback_message(e: &GpuError) -> String {
