@@ -61,9 +61,11 @@ pub struct GlobalArgs {
     /// (repeatable; `obstacles.N.key` addresses obstacle N, counting from 0).
     #[arg(long = "set", global = true, value_name = "SECTION.KEY=VALUE")]
     pub overrides: Vec<String>,
-    /// Field grid evaluator: `auto` uses the GPU and falls back to the CPU (with a warning) when
-    /// no adapter can be had or it cannot take the scene; `gpu` fails instead; `cpu` uses the
-    /// f64 reference.
+    /// Who computes field grids and basin maps: `auto` uses the GPU kernels on a hardware
+    /// adapter and the CPU beside a software one (lavapipe, llvmpipe, SwiftShader, WARP: slower
+    /// than the CPU at this work), and falls back to the CPU (with a warning) when no adapter can
+    /// be had or it cannot take the scene; `gpu` forces the kernels and fails instead; `cpu` uses
+    /// the f64 reference. Figures are drawn on the adapter whichever it is.
     #[arg(long, global = true, default_value = "auto", value_parser = backend_parser())]
     pub backend: Backend,
 }

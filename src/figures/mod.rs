@@ -195,7 +195,7 @@ pub struct WrittenFigure {
     pub caption: String,
 }
 
-/// Draws `spec` and writes it into `dir` atomically, compressed as far as PNG goes (the
+/// Draws `spec` and writes it into `dir` atomically, compressed well (the
 /// figures are kept and embedded in the report). Errors name the file.
 pub fn write_figure(
     painter: &Painter,

@@ -43,10 +43,12 @@ pub fn write_png_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderErro
     })
 }
 
-/// [`write_png_atomic`] with the smallest file the encoder can make (several times slower):
-/// for figures that are kept and shared, whose smooth colour gradients compress poorly.
+/// [`write_png_atomic`] with zlib's default level rather than the fast encoder: for figures that
+/// are kept and shared, whose smooth colour gradients compress poorly. zlib's best level gave
+/// files 2.6% smaller for 2.6 times the encoding time (4.2 s of `figures --report`'s 13
+/// figures on this project's 2-core machine, against 1.6 s).
 pub fn write_png_compact_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    encode_png(path, image.dimensions(), png::Compression::High, |write| {
+    encode_png(path, image.dimensions(), png::Compression::Balanced, |write| {
         write(image.as_raw())
     })
 }
