@@ -120,7 +120,7 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
 }
 
 /// About one grid cell per pixel of a `width`×`height` figure's plot, capped at
-/// [`MAX_DEFAULT_GRID`] along the longer side.
+/// `MAX_DEFAULT_GRID` along the longer side.
 pub fn default_grid_spec(scene: &Scene, width: u32, height: u32) -> Result<GridSpec, RenderError> {
     // The plot is a little smaller than the figure.
     let size = scene.bounds.size();

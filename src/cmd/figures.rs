@@ -16,7 +16,7 @@ use vortex_apf_render::surface::{Clip, View};
 use vortex_apf_render::{check_size, Scale};
 
 use super::size::{parse_size, Unit};
-use super::{check_lic_length, placement_suffix, load_scene, GlobalArgs, UsageError};
+use super::{check_lic_length, load_scene, placement_suffix, GlobalArgs, UsageError};
 
 #[derive(Debug, Clone, Args)]
 pub struct FiguresArgs {

@@ -1,7 +1,7 @@
 //! The basin map on the GPU: `shaders/basins.wgsl` (after `shaders/model.wgsl`) starts a robot
 //! at every cell centre and steps it as [`vortex_apf_model::planner::plan_from`] does, in f32.
 //!
-//! The map is dispatched in bands of rows of at most [`CELLS_PER_SUBMISSION`] cells (fewer where
+//! The map is dispatched in bands of rows of at most `CELLS_PER_SUBMISSION` cells (fewer where
 //! the robots' saved state would not fit one binding), and each
 //! band in rounds of a bounded number of steps per robot, each round its own submission: no
 //! submission runs long enough to trip a desktop driver's watchdog (a robot may take
@@ -330,7 +330,7 @@ fn plan_rounds(scene: &Scene, data: &SceneData, store: LatchStore) -> Result<Rou
     })
 }
 
-/// Rows per band: a band holds at most [`CELLS_PER_SUBMISSION`] cells, and no more robots than
+/// Rows per band: a band holds at most `CELLS_PER_SUBMISSION` cells, and no more robots than
 /// one binding saves `saved_stride` u32s each for; at least one row ([`check_fits`] refuses a row
 /// too wide).
 fn band_rows(spec: GridSpec, saved_stride: u32, limits: &wgpu::Limits) -> u32 {
@@ -369,7 +369,7 @@ fn check_fits(
     kernel::check_columns(spec.width, limits)
 }
 
-/// Two uniforms per band of rows (each band at most [`CELLS_PER_SUBMISSION`] cells): its first
+/// Two uniforms per band of rows (each band at most `CELLS_PER_SUBMISSION` cells): its first
 /// round's and every later round's.
 fn band_runs(
     scene: &Scene,

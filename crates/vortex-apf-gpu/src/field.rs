@@ -3,7 +3,7 @@
 //!
 //! A tile is a band of full rows, so each tile's output is one contiguous run of the grid.
 //! Tiles are sized so that no output binding exceeds the adapter's
-//! `max_storage_buffer_binding_size` (or [`MAX_TILE_BYTES`], which bounds GPU memory) and no
+//! `max_storage_buffer_binding_size` (or `MAX_TILE_BYTES`, which bounds GPU memory) and no
 //! dispatch exceeds `max_compute_workgroups_per_dimension`. While the host copies one tile out,
 //! the GPU computes the next (two sets of buffers, used in turn).
 
@@ -236,7 +236,7 @@ fn check_loops(data: &SceneData, kernel: Kernel) -> Result<(), GpuError> {
     Ok(())
 }
 
-/// Bands of rows: as many as fit one output binding (and [`MAX_TILE_BYTES`]) and one dispatch.
+/// Bands of rows: as many as fit one output binding (and `MAX_TILE_BYTES`) and one dispatch.
 fn plan_tiles(spec: &GridSpec, limits: &wgpu::Limits) -> Result<Tiling, GpuError> {
     let row_bytes = spec.width as u64 * CELL_BYTES;
     kernel::check_columns(spec.width, limits)?;

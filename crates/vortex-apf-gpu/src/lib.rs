@@ -19,6 +19,8 @@ pub mod kernel;
 pub mod mapping;
 pub mod mirror;
 pub mod model;
+// The naga checks run in native tests only; wgpu has no naga in a WebGPU-only browser build.
+#[cfg(not(target_arch = "wasm32"))]
 pub mod shader_check;
 pub mod shaders;
 

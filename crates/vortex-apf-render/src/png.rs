@@ -48,9 +48,12 @@ pub fn write_png_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderErro
 /// files 2.6% smaller for 2.6 times the encoding time (4.2 s of `figures --report`'s 13
 /// figures on this project's 2-core machine, against 1.6 s).
 pub fn write_png_compact_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    encode_png(path, image.dimensions(), png::Compression::Balanced, |write| {
-        write(image.as_raw())
-    })
+    encode_png(
+        path,
+        image.dimensions(),
+        png::Compression::Balanced,
+        |write| write(image.as_raw()),
+    )
 }
 
 /// Writes a `width`×`height` RGBA8 PNG whose pixels `produce` hands over a band of rows at a time,

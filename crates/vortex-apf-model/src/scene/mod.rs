@@ -1,7 +1,7 @@
 //! Scenes: the world, the robot's start and goal, the obstacles and every gain.
 //!
 //! A scene is read from TOML in two steps: serde fills the `raw` structs (which reject unknown
-//! keys and wrong types), then [`Scene::validate`] checks what serde cannot (finite numbers,
+//! keys and wrong types), then `Scene::validate` checks what serde cannot (finite numbers,
 //! positive gains, convex polygons, start and goal in free space) and builds the typed model.
 
 use glam::DVec2;
