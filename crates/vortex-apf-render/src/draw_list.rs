@@ -1,5 +1,5 @@
-//! A frame as plain data, in figure pixels (y down): the heatmap, a list of anti-aliased shapes
-//! and a list of strings. Figures build one; the GPU passes draw it, to a texture or a window.
+//! A frame as plain data, in figure pixels (y down): the heatmap, images of cells, a list of
+//! anti-aliased shapes and a list of strings. Figures build one; the GPU passes draw it, to a texture or a window.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -155,8 +155,23 @@ impl HeatQuad {
     }
 }
 
+/// An RGBA8 picture laid over a pixel rectangle and drawn with nearest sampling, one texel per
+/// cell: a map's occupancy. Drawn as one quad, so the cells meet without seams at any scale,
+/// which anti-aliased rectangles side by side cannot do (their shared edges are blended twice).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImageLayer {
+    pub width: u32,
+    pub height: u32,
+    /// Straight-alpha sRGB texels, row-major with row 0 at the top (as in an image file).
+    pub texels: Vec<[u8; 4]>,
+    /// Where the whole picture lies in figure pixels; it may reach past `clip`.
+    pub rect: Rect,
+    /// The part of the figure it may cover (a plot).
+    pub clip: Rect,
+}
+
 /// Everything one frame draws, back to front: background, heatmap quads, the LIC texture,
-/// shapes, text.
+/// images, shapes, text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrawList {
     pub width: u32,
@@ -165,6 +180,7 @@ pub struct DrawList {
     pub heatmap: Option<HeatmapLayer>,
     pub heat_quads: Vec<HeatQuad>,
     pub lic: Option<LicLayer>,
+    pub images: Vec<ImageLayer>,
     pub shapes: Vec<ShapeInstance>,
     pub texts: Vec<TextItem>,
     /// Where a field figure's plot sits, so a viewer can map pointer pixels back to the world.
@@ -180,6 +196,7 @@ impl DrawList {
             heatmap: None,
             heat_quads: Vec::new(),
             lic: None,
+            images: Vec::new(),
             shapes: Vec::new(),
             texts: Vec::new(),
             plot: None,

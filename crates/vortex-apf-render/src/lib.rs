@@ -2,10 +2,11 @@
 //!
 //! It only draws. A figure is described by plain data — a [`FieldGrid`](vortex_apf_model::grid::FieldGrid),
 //! obstacle geometry, paths and markers in world coordinates (y-up), and a [`Style`] — and
-//! becomes a [`DrawList`] in figure pixels ([`figure`]), which three pipelines draw: the heatmap
-//! with contours, anti-aliased shapes, and text from a glyph atlas ([`FigureRenderer`]). The same
-//! renderer draws into an offscreen texture ([`render_field`], [`render_line_chart`]) or into any
-//! other colour target, such as a window's surface.
+//! becomes a [`DrawList`] in figure pixels ([`figure`]), which five pipelines draw: the heatmap
+//! with contours, the LIC texture, images of cells (a map's occupancy), anti-aliased shapes, and
+//! text from a glyph atlas ([`FigureRenderer`]). The same renderer draws into an offscreen
+//! texture ([`render_field`], [`render_line_chart`]) or into any other colour target, such as a
+//! window's surface.
 //!
 //! It depends on the model crate (for the grids and geometry it is handed) and the GPU crate (for
 //! the device); it knows nothing of the app. [`output`] writes result files atomically.
@@ -38,6 +39,7 @@ pub mod draw_list;
 pub mod figure;
 pub mod flow;
 mod heatmap_pass;
+mod image_pass;
 mod instances;
 pub mod layout;
 pub mod lic;

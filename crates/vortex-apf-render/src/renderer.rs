@@ -1,10 +1,11 @@
-//! The figure renderer: four pipelines (heatmap, LIC, shapes, text) drawing a [`DrawList`] into any
+//! The figure renderer: five pipelines (heatmap, LIC, images, shapes, text) drawing a [`DrawList`] into any
 //! colour target — an offscreen texture ([`super::offscreen`]) or, for a viewer, a window's
 //! surface texture. Pipelines are made once per target format; each frame is uploaded with
 //! [`FigureRenderer::prepare`] and drawn, a tile at a time, with [`FigureRenderer::draw`].
 
 use super::draw_list::{DrawList, HeatQuad, HeatmapLayer};
 use super::heatmap_pass::{HeatmapFrame, HeatmapPass};
+use super::image_pass::{ImageFrame, ImagePass};
 use super::instances::device_chunk_bytes;
 use super::lic_pass::{LicFrame, LicPass};
 use super::pipelines::{uniform_entry, Viewport};
@@ -20,6 +21,7 @@ pub struct FigureRenderer {
     viewport_group: wgpu::BindGroup,
     heatmap: HeatmapPass,
     lic: LicPass,
+    images: ImagePass,
     shapes: ShapePass,
     text: TextPass,
 }
@@ -31,6 +33,7 @@ pub struct PreparedFrame {
     background: wgpu::Color,
     heatmap: Option<HeatmapFrame>,
     lic: Option<LicFrame>,
+    images: Option<ImageFrame>,
     shapes: Option<ShapeFrame>,
     text: Option<TextFrame>,
 }
@@ -62,6 +65,7 @@ impl FigureRenderer {
             chunk_bytes: device_chunk_bytes(device),
             heatmap: HeatmapPass::new(device, &viewport_layout, format),
             lic: LicPass::new(device, &viewport_layout, format),
+            images: ImagePass::new(device, &viewport_layout, format),
             shapes: ShapePass::new(device, &viewport_layout, format),
             text: TextPass::new(device, &viewport_layout, format),
             viewport_buffer,
@@ -77,7 +81,7 @@ impl FigureRenderer {
     }
 
     /// Uploads a frame: the heatmap's values and colormap, the LIC layer's directions, the
-    /// shapes, and the glyph atlas.
+    /// images, the shapes, and the glyph atlas.
     pub fn prepare(
         &self,
         device: &wgpu::Device,
@@ -121,6 +125,9 @@ impl FigureRenderer {
                 Some(layer) => Some(self.lic.prepare(device, queue, layer, self.chunk_bytes)?),
                 None => None,
             },
+            images: self
+                .images
+                .prepare(device, queue, &list.images, self.chunk_bytes)?,
             shapes: self.shapes.prepare(device, &list.shapes, self.chunk_bytes),
             text: self
                 .text
@@ -217,6 +224,9 @@ impl FigureRenderer {
         }
         if let Some(l) = &frame.lic {
             self.lic.draw(&mut pass, l);
+        }
+        if let Some(i) = &frame.images {
+            self.images.draw(&mut pass, i);
         }
         if let Some(s) = &frame.shapes {
             self.shapes.draw(&mut pass, s);
