@@ -26,7 +26,8 @@ struct Quad {
 }
 
 @group(1) @binding(0) var<uniform> lic: Lic;
-// Per grid cell: the unit direction (world) in rg, the contrast weight in b; row 0 at world ymin.
+// Per grid cell: the unit direction (world) in rg, the contrast weight in b, the coverage in a
+// (0 inside bodies, where no texture is drawn); row 0 at world ymin.
 @group(1) @binding(1) var field: texture_2d<f32>;
 @group(1) @binding(2) var bilinear: sampler;
 
@@ -69,11 +70,13 @@ fn field_at(px: vec2<f32>) -> vec4<f32> {
     return textureSampleLevel(field, bilinear, vec2<f32>(uv.x, 1.0 - uv.y), 0.0);
 }
 
-// The unit direction in pixels at `px`, zero where the field has none.
+// The unit direction in pixels at `px`, zero where the field has none or where `px` lies
+// inside a body: a streak ends at a wall, as a streamline does.
 fn pixel_direction(px: vec2<f32>) -> vec2<f32> {
-    let d = field_at(px).xy * vec2<f32>(lic.px_per_world.x, -lic.px_per_world.y);
+    let texel = field_at(px);
+    let d = texel.xy * vec2<f32>(lic.px_per_world.x, -lic.px_per_world.y);
     let n = length(d);
-    return select(vec2<f32>(0.0), d / n, n > 1e-6);
+    return select(vec2<f32>(0.0), d / n, n > 1e-6 && texel.w >= 0.5);
 }
 
 // Noise summed along the streamline from `start` in direction `sense` (+1 or -1), each sample
@@ -109,17 +112,22 @@ fn lic_value(frag: vec4<f32>) -> f32 {
     return mix(0.5, stretched, field_at(px).z);
 }
 
+// How much of the texture the fragment shows: none inside bodies.
+fn coverage(frag: vec4<f32>) -> f32 {
+    return field_at(frag.xy + viewport.origin).w;
+}
+
 // Over the heatmap: the colours below are multiplied by this (the pipeline blends by the
-// destination colour), darkening them along the streaks.
+// destination colour), darkening them along the streaks; by 1 (no change) inside bodies.
 @fragment
 fn fs_tint(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let f = 0.42 + 0.58 * lic_value(frag);
+    let f = mix(1.0, 0.42 + 0.58 * lic_value(frag), coverage(frag));
     return output(vec4<f32>(f, f, f, 1.0));
 }
 
-// Alone: the texture in grey.
+// Alone: the texture in grey, clear inside bodies.
 @fragment
 fn fs_grey(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let g = 0.12 + 0.82 * lic_value(frag);
-    return output(vec4<f32>(g, g, g, 1.0));
+    return output(vec4<f32>(g, g, g, coverage(frag)));
 }

@@ -272,3 +272,88 @@ fn lic_tiles_match_the_whole_figure_and_the_length_matters() {
     let c = compare_images(&whole, &longer).unwrap();
     assert!(c.visible_fraction > 0.2, "{}", c.visible_fraction);
 }
+
+/// The TurtleBot3 world as `render` draws it (the scene's figure from the viewer's overlays),
+/// `width`×`height` pixels with `layers`, and the pixel rectangle of the world rectangle
+/// `lo`..`hi` inside it.
+fn tb3_world_figure(
+    scene: &Scene,
+    layers: Layers,
+    (width, height): (u32, u32),
+    (lo, hi): (DVec2, DVec2),
+) -> (image::RgbaImage, [u32; 4]) {
+    use vortex_apf::overlays::{plan_modes, scene_figure};
+    let grid = grid_of(scene, 480, 480);
+    let style = Style {
+        layers,
+        ..Style::default()
+    };
+    let plans = plan_modes(scene, &[scene.field.mode]);
+    let figure = scene_figure(&grid, scene, &plans, &style);
+    let list = vortex_apf::render::field_draw_list(&figure, &style, width, height).unwrap();
+    let plot = list.plot.unwrap();
+    let (b, to) = (scene.bounds, |v: f64| v as f32);
+    let px = |p: DVec2| {
+        let t = (p - b.min) / b.size();
+        [plot.x + to(t.x) * plot.w, plot.bottom() - to(t.y) * plot.h]
+    };
+    let ([x0, y0], [x1, y1]) = (px(DVec2::new(lo.x, hi.y)), px(DVec2::new(hi.x, lo.y)));
+    let region = [x0.ceil(), y0.ceil(), x1.floor(), y1.floor()].map(|v| v as u32);
+    (
+        render_draw_list_tiled(common::shared_gpu(), &list, 2048).unwrap(),
+        region,
+    )
+}
+
+/// The distinct colours of `image` in the pixel rectangle `[x0, y0, x1, y1)`.
+fn colours_in(image: &image::RgbaImage, [x0, y0, x1, y1]: [u32; 4]) -> Vec<[u8; 4]> {
+    let mut colours: Vec<[u8; 4]> = (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .map(|(x, y)| image.get_pixel(x, y).0)
+        .collect();
+    colours.sort_unstable();
+    colours.dedup();
+    colours
+}
+
+/// Issue #29: the map layer is one seamless image, and no flow is drawn over blocked cells. In
+/// the unknown area beyond the arena's wall every pixel has one colour, at a size whose cells
+/// are a whole number of pixels and at one whose are not, with arrows, streamlines and the LIC
+/// texture switched on; once unknown cells count as free, the flow shows there.
+#[test]
+fn the_unknown_area_of_a_map_is_one_colour_at_any_size() {
+    let scene = Scene::builtin("tb3-world").unwrap();
+    // The upper-left corner of the world, outside the arena's wall, away from the legend.
+    let corner = (DVec2::new(-2.9, 2.0), DVec2::new(-2.2, 2.9));
+    let flow = Layers::default()
+        .with(Layer::Arrows)
+        .with(Layer::Streamlines)
+        .with(Layer::Lic);
+    let mut seen = Vec::new();
+    for size in [(1200, 900), (1000, 733)] {
+        for layers in [Layers::default(), flow] {
+            let (image, region) = tb3_world_figure(&scene, layers, size, corner);
+            assert!(region[2] > region[0] + 40 && region[3] > region[1] + 40);
+            let colours = colours_in(&image, region);
+            assert_eq!(colours.len(), 1, "{size:?} {layers:?}: {colours:?}");
+            seen.push(colours[0]);
+        }
+    }
+    seen.dedup();
+    assert_eq!(
+        seen.len(),
+        1,
+        "the unknown area's colour changed with the size: {seen:?}"
+    );
+    assert!(
+        seen[0] != [255; 4],
+        "the region shows the map, not the background"
+    );
+
+    let open = Scene::load(Some("tb3-world"), &["map.unknown=\"free\"".into()]).unwrap();
+    let (image, region) = tb3_world_figure(&open, flow, (1000, 733), corner);
+    assert!(
+        colours_in(&image, region).len() > 10,
+        "flow is drawn on free unknown cells"
+    );
+}

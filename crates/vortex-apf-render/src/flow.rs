@@ -6,13 +6,17 @@ use glam::DVec2;
 use vortex_apf_model::bins::BinGrid;
 use vortex_apf_model::geometry::{signed_distance, Bounds};
 use vortex_apf_model::grid::FieldGrid;
+use vortex_apf_model::map::MapBodies;
 use vortex_apf_model::scene::Obstacle;
 
-/// Whether positions lie outside every obstacle's body, where arrows and streamlines may go.
-/// The bodies are binned, so a dense scene costs the bodies near a position, not all of them.
+/// Whether positions lie outside every obstacle's body, where arrows, streamlines and the LIC
+/// texture may go: outside the geometric bodies and off a map's blocked cells (occupied, and
+/// unknown unless the scene counts unknown as free). The bodies are binned, so a dense scene
+/// costs the bodies near a position, not all of them.
 pub struct OutsideBodies<'a> {
     obstacles: &'a [Obstacle],
     bins: BinGrid,
+    map: Option<&'a MapBodies>,
 }
 
 impl<'a> OutsideBodies<'a> {
@@ -29,15 +33,30 @@ impl<'a> OutsideBodies<'a> {
         OutsideBodies {
             obstacles,
             bins: BinGrid::over_with(bounds, &supports, 1.0),
+            map: None,
         }
     }
 
-    /// Outside every body (the same answer as testing each obstacle in turn).
+    /// The same, with a map's blocked cells as bodies too.
+    pub fn with_map(self, map: Option<&'a MapBodies>) -> Self {
+        OutsideBodies { map, ..self }
+    }
+
+    /// Whether there is any body to be inside of.
+    pub fn is_empty(&self) -> bool {
+        self.obstacles.is_empty() && self.map.is_none()
+    }
+
+    /// Outside every body (the same answer as testing each obstacle in turn) and off the map's
+    /// blocked cells.
     pub fn contains(&self, p: DVec2) -> bool {
-        self.bins
-            .near(p)
-            .iter()
-            .all(|&i| signed_distance(&self.obstacles[i as usize].shape, p) > 0.0)
+        let off_map = self.map.is_none_or(|m| m.component_at(p).is_none());
+        off_map
+            && self
+                .bins
+                .near(p)
+                .iter()
+                .all(|&i| signed_distance(&self.obstacles[i as usize].shape, p) > 0.0)
     }
 }
 

@@ -4,7 +4,8 @@
 //! directions and averages a seeded noise along it; this module makes those directions from a
 //! field grid, with a weight per cell that fades the texture to flat where the direction is not
 //! defined (the goal, the clamped cores around point obstacles, stagnation points), which would
-//! otherwise show as speckle.
+//! otherwise show as speckle, and a coverage per cell that leaves the bodies and a map's blocked
+//! cells untouched, as arrows and streamlines are kept off them.
 
 use glam::DVec2;
 
@@ -22,9 +23,10 @@ pub struct LicLayer {
     /// The field's grid size in cells.
     pub width: u32,
     pub height: u32,
-    /// Per cell, row-major with row 0 at world ymin: the unit direction (world, y up) and the
-    /// weight, 1 for full contrast down to 0 for flat grey.
-    pub texels: Vec<[f32; 3]>,
+    /// Per cell, row-major with row 0 at world ymin: the unit direction (world, y up), the
+    /// weight (1 for full contrast down to 0 for flat grey) and the coverage (1 where the
+    /// texture is drawn, 0 where nothing is: inside bodies).
+    pub texels: Vec<[f32; 4]>,
     /// The plot, where the grid's bounds lie in figure pixels.
     pub to_px: WorldToPixel,
     /// Streak length in pixels, end to end.
@@ -64,7 +66,7 @@ impl LicLayer {
         let texels = directions
             .iter()
             .zip(&weights)
-            .map(|(d, &wt)| [d[0], d[1], wt])
+            .map(|(d, &wt)| [d[0], d[1], wt, 1.0])
             .collect();
         let length_px = (length as f32 * to_px.scale_x()).max(1.0);
         // Noise about a pixel across on small figures, coarser on large ones so the streaks
@@ -80,6 +82,21 @@ impl LicLayer {
             seed: LIC_SEED,
             tint,
         }
+    }
+
+    /// The layer with no texture where `outside` refuses a cell's centre: inside a body, where
+    /// the flow means nothing to a robot.
+    pub fn kept_to(mut self, grid: &FieldGrid, outside: impl Fn(DVec2) -> bool) -> LicLayer {
+        let spec = grid.spec;
+        for (i, texel) in self.texels.iter_mut().enumerate() {
+            let (x, y) = (i as u32 % spec.width, i as u32 / spec.width);
+            texel[3] = if outside(spec.position(x, y)) {
+                1.0
+            } else {
+                0.0
+            };
+        }
+        self
     }
 
     /// The integration step (pixels) and the number of steps each way for this streak length.

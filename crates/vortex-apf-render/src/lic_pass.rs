@@ -106,8 +106,8 @@ impl LicPass {
         }
     }
 
-    /// Uploads the layer's directions and weights (half floats, which every adapter filters)
-    /// and its constants.
+    /// Uploads the layer's directions, weights and coverage (half floats, which every adapter
+    /// filters) and its constants.
     pub fn prepare(
         &self,
         device: &wgpu::Device,
@@ -127,8 +127,8 @@ impl LicPass {
         let halves: Vec<u16> = layer
             .texels
             .iter()
-            .flat_map(|&[x, y, w]| [x, y, w, 0.0])
-            .map(|v| half::f16::from_f32(v).to_bits())
+            .flatten()
+            .map(|&v| half::f16::from_f32(v).to_bits())
             .collect();
         let texture = texture_with_data(
             device,

@@ -74,6 +74,7 @@ pub fn scene_figure<'a>(
     figure.title = format!("Total potential Uₜ — scene {}", scene.name);
     figure.colorbar_label = potential_label(style.scale);
     figure.cells = scene.map.as_ref().map(|m| map_cells(&m.bodies.grid));
+    figure.map = scene.map.as_ref().map(|m| &*m.bodies);
     if style.layers.contains(Layer::Markers) {
         figure.markers.extend(critical_markers(scene, grid));
     }

@@ -1,18 +1,23 @@
 //! The force's direction over a field figure: streamlines and a lattice of arrows, kept off the
-//! obstacles' bodies.
+//! obstacles' bodies and a map's blocked cells.
 
 use super::*;
 
+/// The test every flow layer (arrows, streamlines, LIC) keeps to: outside the figure's
+/// geometric bodies and off its map's blocked cells, binned at the arrows' spacing.
+pub(super) fn outside_bodies<'a>(fig: &FieldFigure<'a>, style: &Style) -> flow::OutsideBodies<'a> {
+    let bounds = fig.grid.spec.bounds;
+    let long_side = (bounds.max - bounds.min).max_element();
+    let spacing = long_side / style.arrow_count.max(2) as f64;
+    flow::OutsideBodies::new(fig.obstacles, &bounds, spacing).with_map(fig.map)
+}
+
 /// The force's direction, as streamlines and as arrows where those layers show, both spaced
-/// by `arrow_count` along the longer side and kept outside the obstacles' bodies.
+/// by `arrow_count` along the longer side and kept outside the bodies.
 pub(super) fn draw_flow(list: &mut DrawList, fig: &FieldFigure, style: &Style, frame: &FieldFrame) {
     let bounds = fig.grid.spec.bounds;
     let long_side = (bounds.max - bounds.min).max_element();
-    let bodies = flow::OutsideBodies::new(
-        fig.obstacles,
-        &bounds,
-        long_side / style.arrow_count.max(2) as f64,
-    );
+    let bodies = outside_bodies(fig, style);
     let outside_bodies = |p: DVec2| bodies.contains(p);
     if style.layers.contains(Layer::Streamlines) {
         // Sparser than the arrows: a streamline carries more ink than an arrow.

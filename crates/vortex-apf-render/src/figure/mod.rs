@@ -23,6 +23,7 @@ use super::text::{Fonts, HAlign, TextItem, VAlign};
 use super::RenderError;
 use vortex_apf_model::geometry::influence_outline;
 use vortex_apf_model::grid::FieldGrid;
+use vortex_apf_model::map::MapBodies;
 use vortex_apf_model::scene::{Obstacle, Shape};
 
 use arrows::draw_flow;
@@ -93,6 +94,9 @@ pub struct FieldFigure<'a> {
     pub swatches: Vec<(String, Rgba)>,
     /// Categorical cells drawn over the heatmap (the `map` layer).
     pub cells: Option<CellOverlay>,
+    /// A map's bodies: arrows, streamlines and the LIC texture stay off its blocked cells as
+    /// they stay off `obstacles`' bodies.
+    pub map: Option<&'a MapBodies>,
     /// Draw each path wider than the ones after it, so paths that run together (several
     /// planners from one start) all stay visible as nested bands.
     pub stacked_paths: bool,
@@ -121,6 +125,7 @@ impl<'a> FieldFigure<'a> {
             raster: None,
             swatches: Vec::new(),
             cells: None,
+            map: None,
             stacked_paths: false,
         }
     }
@@ -436,20 +441,27 @@ fn contour_style(style: &Style, range: &ColorRange, frame: &FieldFrame) -> Optio
 }
 
 /// The LIC texture of the force over the plot: tinting the potential's colours where they show
-/// (not a raster's), grey alone otherwise.
+/// (not a raster's), grey alone otherwise; nothing inside the bodies.
 fn lic_layer(fig: &FieldFigure, style: &Style, frame: &FieldFrame) -> LicLayer {
     let bounds = fig.grid.spec.bounds;
     let length = style
         .lic_length
         .unwrap_or_else(|| default_lic_length(bounds.size()));
     let tint = frame.shows_colors && fig.raster.is_none();
-    LicLayer::new(fig.grid, fig.goal, frame.to_px, length, tint)
+    let layer = LicLayer::new(fig.grid, fig.goal, frame.to_px, length, tint);
+    let bodies = arrows::outside_bodies(fig, style);
+    if bodies.is_empty() {
+        return layer;
+    }
+    layer.kept_to(fig.grid, |p| bodies.contains(p))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::draw_list::TRIANGLE;
     use vortex_apf_model::grid::GridSpec;
+    use vortex_apf_model::map::{Occupancy, OccupancyGrid, UnknownAs};
     use vortex_apf_model::scene::Scene;
 
     #[test]
@@ -502,6 +514,89 @@ mod tests {
             },
         );
         assert!(r.high > r.low);
+    }
+
+    /// A 10×10 map of unit cells: columns 0..3 unknown, a wall of occupied cells at columns
+    /// 6..8, rows 4..6; under a uniform force along +x.
+    fn walled_map(unknown: UnknownAs) -> (MapBodies, FieldGrid) {
+        let cells = (0..100)
+            .map(|k| match (k % 10, k / 10) {
+                (0..3, _) => Occupancy::Unknown,
+                (6..8, 4..6) => Occupancy::Occupied,
+                _ => Occupancy::Free,
+            })
+            .collect();
+        let grid = OccupancyGrid {
+            width: 10,
+            height: 10,
+            resolution: 1.0,
+            origin: DVec2::ZERO,
+            cells,
+        };
+        let bounds = grid.extent();
+        let mut field = FieldGrid::zeroed(GridSpec::new(bounds, 40, 40).unwrap());
+        field.force_x.fill(1.0);
+        (MapBodies::new(grid, unknown), field)
+    }
+
+    /// The world position of every vertex the flow layers drew, and the LIC layer.
+    fn flow_of(map: &MapBodies, field: &FieldGrid) -> (Vec<DVec2>, LicLayer) {
+        let mut fig = FieldFigure::new(field);
+        fig.map = Some(map);
+        let style = Style {
+            layers: Layers::NONE
+                .with(Layer::Arrows)
+                .with(Layer::Streamlines)
+                .with(Layer::Lic),
+            arrow_count: 10,
+            ..Style::default()
+        };
+        let list = field_draw_list(&fig, &style, 400, 400).unwrap();
+        let plot = list.plot.unwrap();
+        let world = |p: [f32; 2]| {
+            let t = DVec2::new(
+                ((p[0] - plot.x) / plot.w) as f64,
+                ((plot.bottom() - p[1]) / plot.h) as f64,
+            );
+            field.spec.bounds.min + t * field.spec.bounds.size()
+        };
+        let vertices = list
+            .shapes
+            .iter()
+            .flat_map(|s| match s.kind {
+                TRIANGLE => vec![s.p0, s.p1, s.p2],
+                _ => vec![s.p0, s.p1],
+            })
+            .map(world)
+            .collect();
+        (vertices, list.lic.unwrap())
+    }
+
+    #[test]
+    fn flow_stays_off_a_maps_blocked_cells() {
+        let (map, field) = walled_map(UnknownAs::Obstacle);
+        let (vertices, lic) = flow_of(&map, &field);
+        assert!(vertices.len() > 50, "{}", vertices.len());
+        for p in &vertices {
+            assert!(
+                map.component_at(*p).is_none(),
+                "flow drawn at {p} on a blocked cell"
+            );
+        }
+        let spec = field.spec;
+        for (k, texel) in lic.texels.iter().enumerate() {
+            let p = spec.position(k as u32 % spec.width, k as u32 / spec.width);
+            let blocked = map.component_at(p).is_some();
+            assert_eq!(texel[3], if blocked { 0.0 } else { 1.0 }, "LIC at {p}");
+        }
+        // Unknown cells counted as free take the flow like any free cell.
+        let (open, field) = walled_map(UnknownAs::Free);
+        let (vertices, lic) = flow_of(&open, &field);
+        assert!(vertices.iter().any(|p| p.x < 3.0));
+        assert!(vertices.iter().all(|p| open.component_at(*p).is_none()));
+        let unknown_texels = lic.texels.iter().enumerate().filter(|(k, _)| k % 40 < 12);
+        assert!(unknown_texels.clone().count() > 0);
+        assert!(unknown_texels.into_iter().all(|(_, t)| t[3] == 1.0));
     }
 
     #[test]
