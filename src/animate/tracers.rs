@@ -95,7 +95,8 @@ impl<'a> Tracers<'a> {
     }
 
     /// `q` after `steps` steps of `h` along F_t's direction; `None` when it reaches the goal,
-    /// leaves the bounds, enters a body or meets a point with no direction.
+    /// leaves the bounds, enters a body (a map's blocked cell included) or meets a point with
+    /// no direction.
     fn carry(&self, mut q: DVec2, h: f64, steps: usize) -> Option<DVec2> {
         let scene = self.index.scene();
         let near_goal = 2.0 * scene.planner.goal_tolerance.max(h);
@@ -110,8 +111,13 @@ impl<'a> Tracers<'a> {
             if !inside || q.distance(scene.goal) < near_goal {
                 return None;
             }
+            // Every step, not only the frame's last: a tracer must not cross a thin wall
+            // between two frames and draw its tail through it.
+            if self.index.obstacle_containing(q).is_some() {
+                return None;
+            }
         }
-        self.index.obstacle_containing(q).is_none().then_some(q)
+        Some(q)
     }
 
     /// Each tracer's recent positions, oldest first.
@@ -126,6 +132,26 @@ impl<'a> Tracers<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tracers_on_a_map_stay_off_its_blocked_cells() {
+        let scene = Scene::builtin("tb3-world").unwrap();
+        let bodies = &scene.map.as_ref().unwrap().bodies;
+        let mut tracers = Tracers::new(&scene, 200);
+        let mut points = 0;
+        for _ in 0..20 {
+            tracers.advance(1.0 / 30.0, 0.1);
+            for p in tracers.tails().iter().flatten() {
+                assert!(
+                    bodies.component_at(*p).is_none(),
+                    "a tracer at {p} on a wall"
+                );
+                points += 1;
+            }
+        }
+        // Nearly half the map is blocked: tracers seeded anywhere would land there by the dozen.
+        assert!(points > 2000, "{points}");
+    }
 
     #[test]
     fn tracers_stay_in_the_free_space_and_follow_the_force() {
