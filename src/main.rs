@@ -66,6 +66,10 @@ enum Command {
     View(view::ViewArgs),
     /// Start a robot in every cell and map where each mode reaches the goal, gets trapped,
     /// orbits or collides.
+    ///
+    /// On a map, cells whose centre lies on a blocked cell (occupied, and unknown unless
+    /// `unknown = "free"`) are no start at all: they are drawn as the map draws them, and the
+    /// outcome shares are fractions of the free starts, with the blocked share given apart.
     Basins(basins::BasinsArgs),
     /// Run every planner variant on a Moving AI benchmark map's scenarios and compare the paths
     /// with the optimal lengths (checked by our own grid A*).

@@ -204,3 +204,80 @@ fn a_cpu_basin_map_of_fifty_thousand_obstacles_finishes() {
     assert!(shares["reached"].as_f64().unwrap() > 0.0, "{shares:?}");
     assert!(png.exists());
 }
+
+/// Issue #29: on a map, starts on blocked cells are a class of their own, and the outcome shares
+/// are of the free starts. Before, the TurtleBot3 world's walls and unknown space counted as
+/// about 45% "collided" for every planner.
+#[test]
+fn a_maps_blocked_starts_are_counted_apart_from_the_outcomes() {
+    let s = Scene::builtin("tb3-world").unwrap();
+    let bodies = &s.map.as_ref().unwrap().bodies;
+    let spec = GridSpec::new(s.bounds, 40, 40).unwrap();
+    let map = basins_cpu(&s, spec);
+    for k in 0..spec.cells() {
+        let p = spec.position(k as u32 % 40, k as u32 / 40);
+        assert_eq!(map.blocked[k], bodies.component_at(p).is_some(), "{p}");
+        if map.blocked[k] {
+            // The planner's verdict is kept; it is only not counted as a planner's failure.
+            assert_eq!(map.outcomes[k], Outcome::Collided);
+        }
+    }
+    let blocked = map.blocked.iter().filter(|&&b| b).count();
+    assert_eq!(map.blocked_share(), blocked as f64 / spec.cells() as f64);
+    assert!(map.blocked_share() > 0.3, "{}", map.blocked_share());
+    let shares = map.shares();
+    assert!(
+        (shares.iter().sum::<f64>() - 1.0).abs() < 1e-12,
+        "{shares:?}"
+    );
+    let collided = shares[2];
+    assert!(collided < 0.05, "collided {collided} of the free starts");
+    // A scene without a map has no blocked starts, and its shares are of every start.
+    let plain = basins_cpu(
+        &Scene::default_scene(),
+        GridSpec::new(s.bounds, 8, 8).unwrap(),
+    );
+    assert!(plain.blocked.iter().all(|&b| !b) && plain.blocked_share() == 0.0);
+}
+
+#[test]
+fn basins_json_gives_the_blocked_share_once_beside_the_modes() {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-blocked-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("basins.png");
+    let run = |json: bool| {
+        let mut args = vec!["--scene", "tb3-world", "basins", "--size", "32x32"];
+        args.extend(["--modes", "conventional,vortex", "--panel", "200"]);
+        args.extend(["--out", png.to_str().unwrap()]);
+        if json {
+            args.push("--json");
+        }
+        let out = Command::cargo_bin("vortex-apf")
+            .unwrap()
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let v: serde_json::Value = serde_json::from_str(&run(true)).unwrap();
+    let blocked = v["blocked"].as_f64().unwrap();
+    assert!(blocked > 0.3 && blocked < 0.7, "{v}");
+    for mode in ["conventional", "vortex"] {
+        let shares = v[mode].as_object().unwrap();
+        assert_eq!(shares.len(), 4, "{v}");
+        let total: f64 = shares.values().map(|x| x.as_f64().unwrap()).sum();
+        assert!((total - 1.0).abs() < 1e-9, "{mode}: {shares:?}");
+        assert!(
+            shares["collided"].as_f64().unwrap() < 0.1,
+            "{mode}: {shares:?}"
+        );
+    }
+    let text = run(false);
+    let line = text.lines().find(|l| l.starts_with("blocked")).unwrap();
+    assert!(line.contains(&format!("{:.1}%", 100.0 * blocked)), "{text}");
+}

@@ -9,9 +9,10 @@ use clap::Args;
 use vortex_apf::figures::basins::{basin_maps, basins_image};
 use vortex_apf_gpu::evaluator::Evaluator;
 use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::GridSpec;
 use vortex_apf_model::planner::Outcome;
-use vortex_apf_model::scene::parse_mode_list;
+use vortex_apf_model::scene::{parse_mode_list, Scene};
 use vortex_apf_render::png::check_output_path;
 use vortex_apf_render::{check_size, write_png_atomic, RenderError};
 
@@ -39,7 +40,9 @@ pub struct BasinsArgs {
     /// The PNG to write (replaced atomically; its folder must exist).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// Print the shares as JSON: {mode: {outcome: share}}.
+    /// Print the shares as JSON: {mode: {outcome: share}, "blocked": share}. Each mode's
+    /// outcome shares are fractions of the free starts and sum to 1; "blocked" is the fraction
+    /// of all starts that lie on a map's blocked cells (0 without a map), counted apart.
     #[arg(long)]
     pub json: bool,
     /// Side of each panel in pixels.
@@ -63,6 +66,35 @@ fn check_memory(w: u32, h: u32, modes: usize) -> Result<(), UsageError> {
     })
 }
 
+/// The maps' shares as `basins --json` prints them: each mode's outcome shares (of the free
+/// starts), and once beside them the share of all starts that are blocked.
+fn shares_json(maps: &[(Scene, BasinMap)]) -> serde_json::Value {
+    let mut by_key: serde_json::Map<String, serde_json::Value> = maps
+        .iter()
+        .map(|(s, map)| {
+            let by_outcome: BTreeMap<&str, f64> = Outcome::ALL
+                .iter()
+                .zip(map.shares())
+                .map(|(o, share)| (o.name(), share))
+                .collect();
+            (
+                s.field.mode.name().to_string(),
+                serde_json::json!(by_outcome),
+            )
+        })
+        .collect();
+    by_key.insert(
+        "blocked".into(),
+        serde_json::json!(blocked_share(maps).unwrap_or(0.0)),
+    );
+    serde_json::Value::Object(by_key)
+}
+
+/// The share of blocked starts, the same in every map of one scene and grid.
+fn blocked_share(maps: &[(Scene, BasinMap)]) -> Option<f64> {
+    maps.first().map(|(_, map)| map.blocked_share())
+}
+
 pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let (w, h) = parse_size("--size", &args.size, Unit::Cells)?;
     let scene = load_scene(global)?;
@@ -79,22 +111,23 @@ pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let image = basins_image(&ctx, &maps, args.panel)?;
     write_png_atomic(&image, &args.out)?;
 
-    let shares = |map: &vortex_apf_model::basins::BasinMap| Outcome::ALL.iter().zip(map.shares());
     if args.json {
-        let by_mode: BTreeMap<&str, BTreeMap<&str, f64>> = maps
-            .iter()
-            .map(|(s, map)| {
-                let by_outcome = shares(map).map(|(o, share)| (o.name(), share)).collect();
-                (s.field.mode.name(), by_outcome)
-            })
-            .collect();
-        outln!("{}", serde_json::to_string_pretty(&by_mode)?)?;
+        outln!("{}", serde_json::to_string_pretty(&shares_json(&maps))?)?;
     } else {
         for (s, map) in &maps {
-            let parts: Vec<String> = shares(map)
+            let parts: Vec<String> = Outcome::ALL
+                .iter()
+                .zip(map.shares())
                 .map(|(o, share)| format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share))
                 .collect();
             outln!("{:<12} {}", s.field.mode.name(), parts.join(", "))?;
+        }
+        if let Some(blocked) = blocked_share(&maps).filter(|&b| b > 0.0) {
+            outln!(
+                "{:<12} {:.1}% of the starts lie on the map's blocked cells; the shares above are of the others",
+                "blocked",
+                100.0 * blocked
+            )?;
         }
     }
     Ok(())

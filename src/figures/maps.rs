@@ -45,8 +45,10 @@ pub(super) fn map_basins(
 
 pub(super) fn map_basins_caption(_: &Study) -> String {
     format!(
-        "Basin maps of the TurtleBot3 world. {} Starts on blocked or unknown cells count as \
-         collided; the map is drawn over them.",
+        "Basin maps of the TurtleBot3 world. {} Starts on blocked cells (occupied, or unknown, \
+         which this scene counts as blocked) are no start at all: the map is drawn there, the \
+         legend gives their share of all cells apart, and the outcome shares are of the free \
+         starts.",
         basins::basins_caption(&map_study())
     )
 }

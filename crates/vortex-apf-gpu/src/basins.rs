@@ -449,6 +449,7 @@ fn to_basin_map(
             .iter()
             .map(|c| origin + Vec2::from(c.end).as_dvec2())
             .collect(),
+        blocked: vortex_apf_model::basins::blocked_starts(scene, spec),
     };
     let overflowed: Vec<usize> = (0..cells.len())
         .filter(|&k| cells[k].outcome == mirror::LATCH_OVERFLOW)

@@ -17,17 +17,49 @@ pub struct BasinMap {
     pub outcomes: Vec<Outcome>,
     pub iterations: Vec<u32>,
     pub ends: Vec<DVec2>,
+    /// Cells whose centre lies on a blocked cell of the scene's map ([`blocked_starts`]): no
+    /// robot can start there, so they are a class of their own, apart from the outcomes.
+    pub blocked: Vec<bool>,
 }
 
 impl BasinMap {
-    /// Fraction of cells ending in each outcome, in [`Outcome::ALL`] order.
+    /// Fraction of the free starts (cells not [`BasinMap::blocked`]) ending in each outcome, in
+    /// [`Outcome::ALL`] order: they sum to 1 (all 0 when no start is free).
     pub fn shares(&self) -> [f64; 4] {
         let mut counts = [0usize; 4];
-        for o in &self.outcomes {
+        for (o, _) in self.outcomes.iter().zip(self.is_blocked()).filter(|c| !c.1) {
             counts[outcome_index(*o)] += 1;
         }
-        counts.map(|c| c as f64 / self.outcomes.len().max(1) as f64)
+        let free = counts.iter().sum::<usize>();
+        counts.map(|c| c as f64 / free.max(1) as f64)
     }
+
+    /// Fraction of all cells that are blocked starts.
+    pub fn blocked_share(&self) -> f64 {
+        let blocked = self.is_blocked().filter(|&b| b).count();
+        blocked as f64 / self.outcomes.len().max(1) as f64
+    }
+
+    /// Whether each cell is blocked; a map made without the mask has none.
+    fn is_blocked(&self) -> impl Iterator<Item = bool> + '_ {
+        (0..self.outcomes.len()).map(|k| self.blocked.get(k).copied().unwrap_or(false))
+    }
+}
+
+/// Whether each cell centre of `spec` lies on a blocked cell of the scene's map (occupied, and
+/// unknown unless the scene counts it free), row-major as a [`BasinMap`]. A robot started there
+/// is inside a wall before it moves: that says where the map is, not how a planner fares, so
+/// basin maps count those starts apart. All false on a scene without a map.
+pub fn blocked_starts(scene: &Scene, spec: GridSpec) -> Vec<bool> {
+    let Some(map) = &scene.map else {
+        return vec![false; spec.cells()];
+    };
+    (0..spec.cells())
+        .map(|k| {
+            let (i, j) = (k as u32 % spec.width, k as u32 / spec.width);
+            map.bodies.component_at(spec.position(i, j)).is_some()
+        })
+        .collect()
 }
 
 pub fn outcome_index(o: Outcome) -> usize {
@@ -63,5 +95,6 @@ pub fn basins_cpu_counted(
         outcomes: runs.iter().map(|r| r.0).collect(),
         iterations: runs.iter().map(|r| r.1).collect(),
         ends: runs.iter().map(|r| r.2).collect(),
+        blocked: blocked_starts(scene, spec),
     }
 }

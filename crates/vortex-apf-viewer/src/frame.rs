@@ -54,7 +54,7 @@ pub fn draw_list(
     let plans = std::slice::from_ref(&state.plan);
     let mut figure = scene_figure(grid, scene, plans, &state.style);
     if let Some(map) = basins {
-        add_basins(&mut figure, map, scene.planner.max_iterations);
+        add_basins(&mut figure, scene, map);
     }
     let mut list = field_draw_list(&figure, &state.style, width, height)?;
     if state.show_status || state.notice.is_some() {

@@ -136,29 +136,79 @@ pub fn basin_figure<'a>(
         scene.field.mode.to_string()
     };
     figure.title = format!("Basins — {setup}");
-    add_basins(&mut figure, map, scene.planner.max_iterations);
+    add_basins(&mut figure, scene, map);
     figure
 }
 
-/// Shows `map` in place of the heatmap, with each outcome's share in the legend.
-pub fn add_basins(figure: &mut FieldFigure, map: &BasinMap, max_iterations: usize) {
+/// Shows `map` in place of the heatmap, with each outcome's share of the free starts in the
+/// legend and, listed apart, the share of starts on blocked cells. Those are drawn in the map
+/// layer's colours (over white, as the figure's background), so they read as walls, not as
+/// collisions; the raster then carries the map, and the figure's map layer is taken away rather
+/// than drawn over it a second time.
+pub fn add_basins(figure: &mut FieldFigure, scene: &Scene, map: &BasinMap) {
+    let cells = figure.cells.take();
+    let blocked_colors: Vec<[u8; 3]> = match &cells {
+        Some(cells) => cells.colors.iter().map(|&c| over_white(c)).collect(),
+        None => Vec::new(),
+    };
+    // The map's class under each blocked start, found as the start was found blocked.
+    let blocked_class = |k: usize| -> u8 {
+        let p = map
+            .spec
+            .position(k as u32 % map.spec.width, k as u32 / map.spec.width);
+        let grid = scene.map.as_ref().map(|m| &m.bodies.grid);
+        grid.and_then(|g| g.cell_of(p).map(|(i, j)| occupancy_class(g.at(i, j))))
+            .unwrap_or(0)
+    };
     figure.raster = Some(Raster {
         width: map.spec.width,
         height: map.spec.height,
-        colors: basin_colors(map, max_iterations),
+        colors: basin_colors(map, scene.planner.max_iterations, |k| {
+            let class = (blocked_class(k) as usize).checked_sub(1);
+            class
+                .and_then(|c| blocked_colors.get(c).copied())
+                .unwrap_or([255; 3])
+        }),
     });
     figure.swatches = Outcome::ALL
         .iter()
         .zip(map.shares())
         .map(|(&o, share)| {
-            let [r, g, b] = outcome_color(o);
             let label = format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share);
-            (
-                label,
-                [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0],
-            )
+            (label, opaque(outcome_color(o)))
         })
         .collect();
+    figure.swatches_apart = blocked_legend(map, &blocked_colors, blocked_class);
+}
+
+/// The legend's row for the blocked starts, in the colour of the class most of them lie on
+/// (unknown or occupied); none when no start is blocked.
+fn blocked_legend(
+    map: &BasinMap,
+    colors: &[[u8; 3]],
+    class_of: impl Fn(usize) -> u8,
+) -> Vec<(String, Rgba)> {
+    let share = map.blocked_share();
+    let mut counts = vec![0usize; colors.len() + 1];
+    for k in (0..map.blocked.len()).filter(|&k| map.blocked[k]) {
+        counts[(class_of(k) as usize).min(colors.len())] += 1;
+    }
+    match (1..counts.len()).max_by_key(|&c| counts[c]) {
+        Some(most) if share > 0.0 => {
+            let label = format!("blocked: {:.1}% of cells", 100.0 * share);
+            vec![(label, opaque(colors[most - 1]))]
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// A translucent colour as it shows over white.
+fn over_white([r, g, b, a]: Rgba) -> [u8; 3] {
+    [r, g, b].map(|c| ((c * a + 1.0 - a).clamp(0.0, 1.0) * 255.0).round() as u8)
+}
+
+fn opaque([r, g, b]: [u8; 3]) -> Rgba {
+    [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0]
 }
 
 /// Each outcome's colour in basin maps: colour-blind-safe hues, collisions nearly black.
@@ -172,30 +222,39 @@ pub fn outcome_color(o: Outcome) -> [u8; 3] {
 }
 
 /// One colour per cell of `map`: the outcome's, lighter the fewer iterations the run took, so
-/// the map also shows how far each start is from its end.
-pub fn basin_colors(map: &BasinMap, max_iterations: usize) -> Vec<[u8; 3]> {
+/// the map also shows how far each start is from its end; `blocked(k)` for a blocked cell k.
+pub fn basin_colors(
+    map: &BasinMap,
+    max_iterations: usize,
+    blocked: impl Fn(usize) -> [u8; 3],
+) -> Vec<[u8; 3]> {
     map.outcomes
         .iter()
         .zip(&map.iterations)
-        .map(|(&o, &n)| {
+        .enumerate()
+        .map(|(k, (&o, &n))| {
+            if map.blocked.get(k).copied().unwrap_or(false) {
+                return blocked(k);
+            }
             let quick = 1.0 - (n as f64 / max_iterations.max(1) as f64).min(1.0);
             outcome_color(o).map(|c| (c as f64 + 0.45 * quick * (255.0 - c as f64)).round() as u8)
         })
         .collect()
 }
 
+/// A map cell's class in [`map_cells`]: 0 free (not drawn), 1 unknown, 2 occupied.
+fn occupancy_class(o: Occupancy) -> u8 {
+    match o {
+        Occupancy::Free => 0,
+        Occupancy::Unknown => 1,
+        Occupancy::Occupied => 2,
+    }
+}
+
 /// A map's occupancy as RViz shows it: occupied cells dark, unknown grey and a little see-through,
 /// free cells clear, so the field shows through everywhere a robot may go.
 pub fn map_cells(grid: &OccupancyGrid) -> CellOverlay {
-    let classes = grid
-        .cells
-        .iter()
-        .map(|c| match c {
-            Occupancy::Free => 0,
-            Occupancy::Unknown => 1,
-            Occupancy::Occupied => 2,
-        })
-        .collect();
+    let classes = grid.cells.iter().map(|&c| occupancy_class(c)).collect();
     let extent = grid.extent();
     CellOverlay {
         min: extent.min,
@@ -204,5 +263,60 @@ pub fn map_cells(grid: &OccupancyGrid) -> CellOverlay {
         height: grid.height,
         classes,
         colors: vec![[0.55, 0.55, 0.55, 0.8], [0.08, 0.08, 0.08, 0.92]],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vortex_apf_model::basins::basins_cpu;
+    use vortex_apf_model::grid::GridSpec;
+
+    #[test]
+    fn blocked_starts_take_the_maps_colours_and_a_legend_row_of_their_own() {
+        let scene = Scene::builtin("tb3-world").unwrap();
+        let spec = GridSpec::new(scene.bounds, 30, 30).unwrap();
+        let map = basins_cpu(&scene, spec);
+        let extent = FieldGrid::zeroed(GridSpec::new(scene.bounds, 2, 2).unwrap());
+        let figure = basin_figure(&extent, &scene, &map);
+        let grid = &scene.map.as_ref().unwrap().bodies.grid;
+        let cells = map_cells(grid);
+        let raster = figure.raster.as_ref().unwrap();
+        let outcomes = basin_colors(&map, scene.planner.max_iterations, |_| [255; 3]);
+        let mut classes_seen = [false; 2];
+        for k in 0..spec.cells() {
+            if !map.blocked[k] {
+                assert_eq!(raster.colors[k], outcomes[k]);
+                continue;
+            }
+            let (i, j) = grid
+                .cell_of(spec.position(k as u32 % 30, k as u32 / 30))
+                .unwrap();
+            let class = occupancy_class(grid.at(i, j));
+            assert!(class > 0, "a blocked start on a cell the map draws clear");
+            classes_seen[class as usize - 1] = true;
+            assert_eq!(
+                raster.colors[k],
+                over_white(cells.colors[class as usize - 1])
+            );
+        }
+        assert_eq!(classes_seen, [true, true], "unknown and occupied starts");
+        // The raster carries the map; the map layer is not drawn over it again.
+        assert!(figure.cells.is_none());
+        assert_eq!(figure.swatches.len(), 4);
+        let percent = |label: &str| -> f64 {
+            let number = label.rsplit(' ').find(|w| w.ends_with('%')).unwrap();
+            number.trim_end_matches('%').parse().unwrap()
+        };
+        let total: f64 = figure.swatches.iter().map(|(l, _)| percent(l)).sum();
+        assert!((total - 100.0).abs() < 0.3, "{:?}", figure.swatches);
+        let [(label, _)] = &figure.swatches_apart[..] else {
+            panic!("{:?}", figure.swatches_apart);
+        };
+        let expected = format!("{:.1}%", 100.0 * map.blocked_share());
+        assert!(
+            label.starts_with("blocked") && label.contains(&expected),
+            "{label}"
+        );
     }
 }

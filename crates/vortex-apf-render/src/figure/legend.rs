@@ -3,7 +3,7 @@
 use super::*;
 
 /// The field legend's rows, for the layers that show: paths, start and goal, the raster's
-/// swatches, then one row per distinct marker label.
+/// swatches, those listed apart below a rule, then one row per distinct marker label.
 pub(super) fn field_legend_entries(fig: &FieldFigure, layers: Layers) -> Vec<LegendEntry> {
     let mut entries: Vec<LegendEntry> = Vec::new();
     if layers.contains(Layer::Paths) {
@@ -16,11 +16,14 @@ pub(super) fn field_legend_entries(fig: &FieldFigure, layers: Layers) -> Vec<Leg
     if layers.contains(Layer::Endpoints) {
         entries.extend(endpoint_entries(fig.start.is_some(), fig.goal.is_some()));
     }
-    entries.extend(
-        fig.swatches
-            .iter()
-            .map(|(label, color)| LegendEntry::marker(label, MarkerShape::Square, *color, INK)),
-    );
+    let swatch = |(label, color): &(String, Rgba)| {
+        LegendEntry::marker(label, MarkerShape::Square, *color, INK)
+    };
+    entries.extend(fig.swatches.iter().map(swatch));
+    if !fig.swatches_apart.is_empty() {
+        entries.push(LegendEntry::rule());
+        entries.extend(fig.swatches_apart.iter().map(swatch));
+    }
     if layers.contains(Layer::Markers) {
         for marker in &fig.markers {
             if !entries.iter().any(|e| e.label == marker.label) {
@@ -60,7 +63,7 @@ pub(crate) fn endpoint_entries(start: bool, goal: bool) -> Vec<LegendEntry> {
         .collect()
 }
 
-/// One legend row: a line sample or a marker, and its text.
+/// One legend row: a line sample or a marker, and its text; or a rule between groups of rows.
 pub(crate) struct LegendEntry {
     label: String,
     symbol: LegendSymbol,
@@ -69,6 +72,8 @@ pub(crate) struct LegendEntry {
 pub(super) enum LegendSymbol {
     Line(Rgba),
     Marker(MarkerShape, Rgba, Rgba),
+    /// A thin line across the legend, half a row high, with no text.
+    Rule,
 }
 
 impl LegendEntry {
@@ -89,6 +94,13 @@ impl LegendEntry {
         LegendEntry {
             label: label.to_string(),
             symbol: LegendSymbol::Marker(shape, color, outline),
+        }
+    }
+    /// A rule that sets the rows after it apart from those before.
+    pub(crate) fn rule() -> LegendEntry {
+        LegendEntry {
+            label: String::new(),
+            symbol: LegendSymbol::Rule,
         }
     }
 }
@@ -113,9 +125,16 @@ pub(crate) fn draw_legend(
         [0.5, 0.5, 0.5, 1.0],
         0.4 * m.pad,
     );
-    for (i, e) in entries.iter().enumerate() {
-        let cy = frame.y + 0.7 * m.pad + (i as f32 + 0.5) * look.row;
-        draw_legend_row(list, e, [frame.x + m.pad, cy], m, &look);
+    let mut top = frame.y + 0.7 * m.pad;
+    for e in entries {
+        let cy = top + 0.5 * look.height(e);
+        if let LegendSymbol::Rule = e.symbol {
+            let (a, b) = ([frame.x + m.pad, cy], [frame.right() - m.pad, cy]);
+            list.segment(a, b, 0.8 * m.line, [0.5, 0.5, 0.5, 1.0], false);
+        } else {
+            draw_legend_row(list, e, [frame.x + m.pad, cy], m, &look);
+        }
+        top += look.height(e);
     }
 }
 
@@ -137,6 +156,14 @@ impl LegendLook {
             sample: 2.2 * size,
         }
     }
+
+    /// The height of `e`'s row: a rule takes half a row.
+    fn height(&self, e: &LegendEntry) -> f32 {
+        match e.symbol {
+            LegendSymbol::Rule => 0.5 * self.row,
+            _ => self.row,
+        }
+    }
 }
 
 /// The legend's box: as wide as a sample and the widest label, as tall as its rows, in the
@@ -156,7 +183,7 @@ pub(super) fn legend_frame(
         .fold(0.0, f32::max);
     let (w, h) = (
         m.pad * 2.0 + look.sample + 0.6 * m.pad + text_w,
-        m.pad * 1.4 + look.row * entries.len() as f32,
+        m.pad * 1.4 + entries.iter().map(|e| look.height(e)).sum::<f32>(),
     );
     let inset = m.pad;
     let corners = [
@@ -207,6 +234,7 @@ pub(super) fn draw_legend_row(
             color,
             outline,
         ),
+        LegendSymbol::Rule => return,
     }
     list.texts.push(TextItem::new(
         &e.label,

@@ -92,6 +92,9 @@ pub struct FieldFigure<'a> {
     pub raster: Option<Raster>,
     /// Legend entries for the raster's colours.
     pub swatches: Vec<(String, Rgba)>,
+    /// Legend entries listed apart from `swatches`, below a rule: what the raster shows that is
+    /// not one of its classes (a basin map's blocked starts).
+    pub swatches_apart: Vec<(String, Rgba)>,
     /// Categorical cells drawn over the heatmap (the `map` layer).
     pub cells: Option<CellOverlay>,
     /// A map's bodies: arrows, streamlines and the LIC texture stay off its blocked cells as
@@ -124,6 +127,7 @@ impl<'a> FieldFigure<'a> {
             colorbar_label: "potential".into(),
             raster: None,
             swatches: Vec::new(),
+            swatches_apart: Vec::new(),
             cells: None,
             map: None,
             stacked_paths: false,
@@ -459,7 +463,7 @@ fn lic_layer(fig: &FieldFigure, style: &Style, frame: &FieldFrame) -> LicLayer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::draw_list::TRIANGLE;
+    use crate::draw_list::{ShapeInstance, SEGMENT, TRIANGLE};
     use vortex_apf_model::grid::GridSpec;
     use vortex_apf_model::map::{Occupancy, OccupancyGrid, UnknownAs};
     use vortex_apf_model::scene::Scene;
@@ -597,6 +601,30 @@ mod tests {
         let unknown_texels = lic.texels.iter().enumerate().filter(|(k, _)| k % 40 < 12);
         assert!(unknown_texels.clone().count() > 0);
         assert!(unknown_texels.into_iter().all(|(_, t)| t[3] == 1.0));
+    }
+
+    #[test]
+    fn swatches_apart_sit_below_a_rule() {
+        let grid = FieldGrid::zeroed(GridSpec::new(Scene::default_scene().bounds, 4, 4).unwrap());
+        let mut fig = FieldFigure::new(&grid);
+        fig.swatches = vec![("a".into(), [1.0; 4]), ("b".into(), [1.0; 4])];
+        fig.swatches_apart = vec![("c".into(), [0.5, 0.5, 0.5, 1.0])];
+        let style = Style {
+            layers: Layers::NONE.with(Layer::Legend),
+            ..Style::default()
+        };
+        let list = field_draw_list(&fig, &style, 400, 300).unwrap();
+        let y = |t: &str| list.texts.iter().find(|i| i.text == t).unwrap().anchor[1];
+        let row = y("b") - y("a");
+        assert!(row > 0.0);
+        // Half a row for the rule between the groups.
+        assert!((y("c") - y("b") - 1.5 * row).abs() < 1e-3, "{row}");
+        let rule = |s: &&ShapeInstance| s.kind == SEGMENT && s.p0[1] == s.p1[1];
+        let ruled = list.shapes.iter().filter(rule).any(|s| {
+            let at = s.p0[1];
+            at > y("b") && at < y("c")
+        });
+        assert!(ruled, "a rule between the swatches and those apart");
     }
 
     #[test]
