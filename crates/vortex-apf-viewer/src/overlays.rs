@@ -284,9 +284,9 @@ mod tests {
         let raster = figure.raster.as_ref().unwrap();
         let outcomes = basin_colors(&map, scene.planner.max_iterations, |_| [255; 3]);
         let mut classes_seen = [false; 2];
-        for k in 0..spec.cells() {
+        for (k, &outcome) in outcomes.iter().enumerate() {
             if !map.blocked[k] {
-                assert_eq!(raster.colors[k], outcomes[k]);
+                assert_eq!(raster.colors[k], outcome);
                 continue;
             }
             let (i, j) = grid
