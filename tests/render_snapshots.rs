@@ -274,12 +274,12 @@ fn lic_tiles_match_the_whole_figure_and_the_length_matters() {
 }
 
 /// The TurtleBot3 world as `render` draws it (the scene's figure from the viewer's overlays),
-/// `width`×`height` pixels with `layers`, and the pixel rectangle of the world rectangle
-/// `lo`..`hi` inside it.
+/// `width`×`height` pixels with `layers` in tiles of `tile` pixels, and the pixel rectangle of
+/// the world rectangle `lo`..`hi` inside it.
 fn tb3_world_figure(
     scene: &Scene,
     layers: Layers,
-    (width, height): (u32, u32),
+    (width, height, tile): (u32, u32, u32),
     (lo, hi): (DVec2, DVec2),
 ) -> (image::RgbaImage, [u32; 4]) {
     use vortex_apf::overlays::{plan_modes, scene_figure};
@@ -299,10 +299,8 @@ fn tb3_world_figure(
     };
     let ([x0, y0], [x1, y1]) = (px(DVec2::new(lo.x, hi.y)), px(DVec2::new(hi.x, lo.y)));
     let region = [x0.ceil(), y0.ceil(), x1.floor(), y1.floor()].map(|v| v as u32);
-    (
-        render_draw_list_tiled(common::shared_gpu(), &list, 2048).unwrap(),
-        region,
-    )
+    let image = render_draw_list_tiled(common::shared_gpu(), &list, tile).unwrap();
+    (image, region)
 }
 
 /// The distinct colours of `image` in the pixel rectangle `[x0, y0, x1, y1)`.
@@ -317,8 +315,8 @@ fn colours_in(image: &image::RgbaImage, [x0, y0, x1, y1]: [u32; 4]) -> Vec<[u8; 
 }
 
 /// Issue #29: the map layer is one seamless image, and no flow is drawn over blocked cells. In
-/// the unknown area beyond the arena's wall every pixel has one colour, at a size whose cells
-/// are a whole number of pixels and at one whose are not, with arrows, streamlines and the LIC
+/// the unknown area beyond the arena's wall every pixel has one colour, at two sizes (map cells
+/// 6.4 and 5.2 pixels wide), in small tiles as in one, and with arrows, streamlines and the LIC
 /// texture switched on; once unknown cells count as free, the flow shows there.
 #[test]
 fn the_unknown_area_of_a_map_is_one_colour_at_any_size() {
@@ -330,7 +328,7 @@ fn the_unknown_area_of_a_map_is_one_colour_at_any_size() {
         .with(Layer::Streamlines)
         .with(Layer::Lic);
     let mut seen = Vec::new();
-    for size in [(1200, 900), (1000, 733)] {
+    for size in [(1200, 900, 2048), (1000, 733, 2048), (1000, 733, 96)] {
         for layers in [Layers::default(), flow] {
             let (image, region) = tb3_world_figure(&scene, layers, size, corner);
             assert!(region[2] > region[0] + 40 && region[3] > region[1] + 40);
@@ -351,7 +349,7 @@ fn the_unknown_area_of_a_map_is_one_colour_at_any_size() {
     );
 
     let open = Scene::load(Some("tb3-world"), &["map.unknown=\"free\"".into()]).unwrap();
-    let (image, region) = tb3_world_figure(&open, flow, (1000, 733), corner);
+    let (image, region) = tb3_world_figure(&open, flow, (1000, 733, 2048), corner);
     assert!(
         colours_in(&image, region).len() > 10,
         "flow is drawn on free unknown cells"
