@@ -8,15 +8,20 @@ use crate::shaders::compose;
 
 /// Parses and validates a composed shader, panicking with naga's report on failure.
 pub fn validated_module(entry: &str) -> naga::Module {
-    let source = compose(entry);
-    let module = naga::front::wgsl::parse_str(&source)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+    validated(&compose(entry))
+}
+
+/// Parses and validates a whole WGSL source (any prefix already in front of it), panicking with
+/// naga's report on failure.
+pub fn validated(source: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(source)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
     naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::empty(),
     )
     .validate(&module)
-    .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+    .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
     module
 }
 

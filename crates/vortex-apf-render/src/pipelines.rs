@@ -231,15 +231,7 @@ pub(crate) mod tests {
 
     /// Parses and validates a figure shader, and returns the byte size of each named struct.
     pub(crate) fn check_shader(body: &str, structs: &[&str]) -> Vec<usize> {
-        let source = compose(body);
-        let module = naga::front::wgsl::parse_str(&source)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::empty(),
-        )
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+        let module = vortex_apf_gpu::shader_check::validated(&compose(body));
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).unwrap();
         structs
