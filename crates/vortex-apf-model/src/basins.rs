@@ -17,8 +17,9 @@ pub struct BasinMap {
     pub outcomes: Vec<Outcome>,
     pub iterations: Vec<u32>,
     pub ends: Vec<DVec2>,
-    /// Cells whose centre lies on a blocked cell of the scene's map ([`blocked_starts`]): no
-    /// robot can start there, so they are a class of their own, apart from the outcomes.
+    /// Cells whose centre lies on a blocked cell of the scene's map ([`blocked_starts`]), one
+    /// per cell as `outcomes`: no robot can start there, so they are a class of their own,
+    /// apart from the outcomes.
     pub blocked: Vec<bool>,
 }
 
@@ -27,7 +28,7 @@ impl BasinMap {
     /// [`Outcome::ALL`] order: they sum to 1 (all 0 when no start is free).
     pub fn shares(&self) -> [f64; 4] {
         let mut counts = [0usize; 4];
-        for (o, _) in self.outcomes.iter().zip(self.is_blocked()).filter(|c| !c.1) {
+        for (o, _) in self.outcomes.iter().zip(&self.blocked).filter(|c| !c.1) {
             counts[outcome_index(*o)] += 1;
         }
         let free = counts.iter().sum::<usize>();
@@ -36,13 +37,8 @@ impl BasinMap {
 
     /// Fraction of all cells that are blocked starts.
     pub fn blocked_share(&self) -> f64 {
-        let blocked = self.is_blocked().filter(|&b| b).count();
+        let blocked = self.blocked.iter().filter(|&&b| b).count();
         blocked as f64 / self.outcomes.len().max(1) as f64
-    }
-
-    /// Whether each cell is blocked; a map made without the mask has none.
-    fn is_blocked(&self) -> impl Iterator<Item = bool> + '_ {
-        (0..self.outcomes.len()).map(|k| self.blocked.get(k).copied().unwrap_or(false))
     }
 }
 

@@ -233,7 +233,7 @@ pub fn basin_colors(
         .zip(&map.iterations)
         .enumerate()
         .map(|(k, (&o, &n))| {
-            if map.blocked.get(k).copied().unwrap_or(false) {
+            if map.blocked[k] {
                 return blocked(k);
             }
             let quick = 1.0 - (n as f64 / max_iterations.max(1) as f64).min(1.0);
