@@ -9,7 +9,7 @@
 //! - `vortex_apf_model` (the f64 model: [`scene`], [`field`], [`planner`], [`critical`], [`basins`], …),
 //! - `vortex_apf_gpu` ([`gpu`], [`evaluator`]),
 //! - `vortex_apf_render` ([`render`], [`output`]),
-//! - `vortex_apf_viewer` ([`viewer`], [`overlays`], [`render_settings`]).
+//! - `vortex_apf_viewer` ([`viewer`], [`overlays`]).
 //!
 //! # Example
 //!
@@ -48,4 +48,4 @@ pub use vortex_apf_model::{Scene, SceneError};
 pub use vortex_apf_render as render;
 pub use vortex_apf_render::output;
 pub use vortex_apf_viewer as viewer;
-pub use vortex_apf_viewer::{overlays, render_settings};
+pub use vortex_apf_viewer::overlays;

@@ -6,9 +6,8 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::animate::{default_layers, write_animation, AnimationRequest};
-use vortex_apf_model::scene::{parse_mode_list, FieldMode, RenderSettings};
-use vortex_apf_render::{Layers, RenderError};
-use vortex_apf_viewer::render_settings;
+use vortex_apf_model::scene::{parse_mode_list, FieldMode};
+use vortex_apf_render::{Layers, RenderError, Style};
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_scene, placement_suffix, GlobalArgs};
@@ -74,7 +73,7 @@ pub fn run(global: &GlobalArgs, args: AnimateArgs) -> Result<()> {
     })?;
     let modes: Vec<FieldMode> = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
     let scene = load_scene(global)?;
-    let mut style = render_settings::style(&scene.render, &RenderSettings::default())?;
+    let mut style = Style::from_look(&scene.render);
     style.layers = match &args.layers {
         Some(text) => Layers::parse_over(text, default_layers())?,
         None => default_layers(),

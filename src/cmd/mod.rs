@@ -50,7 +50,6 @@ use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::StudyFiles;
 use vortex_apf_model::scene::{self, Scene};
-use vortex_apf_viewer::render_settings;
 
 #[derive(Args)]
 pub struct GlobalArgs {
@@ -90,12 +89,9 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
     }
 }
 
-/// The scene `--scene` and `--set` describe, its `[render]` section checked.
+/// The scene `--scene` and `--set` describe, checked whole (its `[render]` table included).
 pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
-    Ok(render_settings::load(
-        Some(&global.scene),
-        &global.overrides,
-    )?)
+    Ok(Scene::load(Some(&global.scene), &global.overrides)?)
 }
 
 /// The evaluator `--backend` asks for, on a device of its own.

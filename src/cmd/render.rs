@@ -6,9 +6,9 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::figure_file::{write_field_figure, FigureRequest};
-use vortex_apf_model::scene::{parse_mode_list, RenderSettings};
-use vortex_apf_render::{RenderError, DEFAULT_TILE};
-use vortex_apf_viewer::render_settings;
+use vortex_apf_model::look::{Look, LookText};
+use vortex_apf_model::scene::parse_mode_list;
+use vortex_apf_render::{RenderError, Style, DEFAULT_TILE};
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_scene, placement_suffix, GlobalArgs};
@@ -70,15 +70,14 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
     let scene = load_scene(global)?;
     // The command line wins over the scene file's [render] section, key by key.
     let lic_length = check_lic_length(args.lic_length)?;
-    let mut style = render_settings::style(
-        &scene.render,
-        &RenderSettings {
-            layers: args.layers.clone(),
-            colormap: args.colormap.clone(),
-            scale: args.scale.clone(),
-            limits: args.limits.clone(),
-        },
-    )?;
+    let flags = Look::parse(&LookText {
+        layers: args.layers.clone(),
+        colormap: args.colormap.clone(),
+        scale: args.scale.clone(),
+        limits: args.limits.clone(),
+    })
+    .map_err(|e| RenderError::from(e.error))?;
+    let mut style = Style::from_look(&flags.or(&scene.render));
     style.lic_length = lic_length;
     let modes = match &args.modes {
         None => vec![scene.field.mode],

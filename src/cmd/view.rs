@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::window::ViewOptions;
-use vortex_apf::{overlays, render, render_settings};
+use vortex_apf::{overlays, render};
 use vortex_apf_model::scene::{self, Scene};
 use vortex_apf_viewer::watch::SceneWatch;
 
@@ -75,7 +75,7 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
         watch,
     };
     let bench = options.bench_frames;
-    let style = render_settings::scene_style(&scene)?;
+    let style = render::Style::from_look(&scene.render);
     let state = vortex_apf_viewer::state::ViewerState::new(scene, style);
     let session = vortex_apf::window::run(state, options)?;
     let times = &session.frame_times;

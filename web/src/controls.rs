@@ -124,12 +124,12 @@ fn toolbar(page: &Shared) -> Result<(), String> {
     let p = page.clone();
     on_select("scene", move |name| {
         let mut page = p.borrow_mut();
-        match Scene::builtin(&name).map_err(|e| e.to_string()) {
-            Ok(scene) => match page.replace_scene(scene, name) {
-                Ok(()) => dom::show_error(""),
-                Err(e) => dom::show_error(&e),
-            },
-            Err(e) => dom::show_error(&e),
+        match Scene::builtin(&name) {
+            Ok(scene) => {
+                page.replace_scene(scene, name);
+                dom::show_error("");
+            }
+            Err(e) => dom::show_error(&e.to_string()),
         }
     })?;
     let p = page.clone();
@@ -220,18 +220,14 @@ fn dropped_files(page: &Shared) {
             let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
             let text = text.ok().and_then(|t| t.as_string()).unwrap_or_default();
             let mut page = p.borrow_mut();
-            let loaded = Scene::from_toml_str(&text, &file.name(), &[])
-                .map_err(|e| e.to_string())
-                .and_then(|scene| {
+            match Scene::from_toml_str(&text, &file.name(), &[]) {
+                Ok(scene) => {
                     let base = page.base.clone();
-                    page.replace_scene(scene, base)
-                });
-            match loaded {
-                Ok(()) => {
+                    page.replace_scene(scene, base);
                     dom::show_error("");
                     sync_lists(&page.state.scene);
                 }
-                Err(e) => dom::show_error(e.lines().next().unwrap_or_default()),
+                Err(e) => dom::show_error(e.to_string().lines().next().unwrap_or_default()),
             }
         });
     });

@@ -61,7 +61,7 @@ mod start {
             opened.scene,
             opened.base.clone(),
             opened.size,
-        )?));
+        )));
         controls::wire(&page, &canvas)?;
         scenes.set_value(&opened.base);
         controls::sync_lists(&page.borrow().state.scene);

@@ -15,10 +15,9 @@ use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::Scene;
 use vortex_apf_render::draw_list::DrawList;
 use vortex_apf_render::layout::Rect;
-use vortex_apf_render::render_draw_list_async;
+use vortex_apf_render::{render_draw_list_async, Style};
 use vortex_apf_viewer::frame::{self, basin_spec, field_spec};
 use vortex_apf_viewer::input::Input;
-use vortex_apf_viewer::render_settings::scene_style;
 use vortex_apf_viewer::state::{Request, ViewerState};
 
 use crate::dom;
@@ -51,13 +50,9 @@ pub struct Page {
 pub type Shared = Rc<RefCell<Page>>;
 
 impl Page {
-    pub fn new(
-        scene: Scene,
-        base: String,
-        pinned_size: Option<(u32, u32)>,
-    ) -> Result<Page, String> {
-        let style = scene_style(&scene).map_err(|e| e.to_string())?;
-        Ok(Page {
+    pub fn new(scene: Scene, base: String, pinned_size: Option<(u32, u32)>) -> Page {
+        let style = Style::from_look(&scene.render);
+        Page {
             state: ViewerState::new(scene, style),
             base,
             pinned_size,
@@ -75,13 +70,13 @@ impl Page {
             frames: 0,
             busy_ms: 0.0,
             field_ms: 0.0,
-        })
+        }
     }
 
     /// Shows another scene from scratch (the scene list, a dropped file).
     /// The page's figures (frames drawn, time spent) carry on.
-    pub fn replace_scene(&mut self, scene: Scene, base: String) -> Result<(), String> {
-        let fresh = Page::new(scene, base, self.pinned_size)?;
+    pub fn replace_scene(&mut self, scene: Scene, base: String) {
+        let fresh = Page::new(scene, base, self.pinned_size);
         let (frames, busy_ms, field_ms) = (self.frames, self.busy_ms, self.field_ms);
         *self = Page {
             frames,
@@ -89,7 +84,6 @@ impl Page {
             field_ms,
             ..fresh
         };
-        Ok(())
     }
 
     /// Applies one input through the viewer's state machine, as the desktop window does.

@@ -1,6 +1,6 @@
 //! The model of vortex-apf: everything that is exact and needs no GPU.
 //!
-//! Scenes ([`scene`]: TOML, built-ins, `[map]` tables) hold geometric bodies or the components of
+//! Scenes ([`scene`]: TOML, built-ins, `[map]` tables, the `[render]` table as a [`look::Look`]) hold geometric bodies or the components of
 //! an occupancy grid ([`map`]: ROS map_server and Moving AI readers). [`field`] evaluates the
 //! total potential U_t and force F_t in f64 at one position; [`planner`] traces a path through it.
 //! Around them: the obstacle index and bins that skip far obstacles ([`obstacle_index`],
@@ -43,6 +43,7 @@ pub mod critical;
 pub mod field;
 pub mod geometry;
 pub mod grid;
+pub mod look;
 pub mod map;
 pub mod memory;
 pub mod obstacle_index;

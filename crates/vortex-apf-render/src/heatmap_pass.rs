@@ -9,6 +9,7 @@ use super::instances::InstanceChunks;
 use super::pipelines::{
     linear_sampler, quad_pipelines, sampler_entry, texture_entry, texture_with_data, uniform_entry,
 };
+use super::style::ColormapColors;
 use super::RenderError;
 
 const SHADER: &str = include_str!("../../../shaders/heatmap.wgsl");

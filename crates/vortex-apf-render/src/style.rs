@@ -1,10 +1,20 @@
-//! What a figure looks like, independent of what it shows: colormaps, value scales, colour
-//! limits, and which layers are drawn.
+//! What a figure looks like, independent of what it shows: the colours behind the model's
+//! colormap names, the value scales' arithmetic, and the [`Style`] a figure is drawn with.
+//!
+//! The names themselves (colormaps, scales, limits, layers) and their parsing are the model's
+//! ([`vortex_apf_model::look`]), so a scene's `[render]` table is checked when the scene is read;
+//! they are re-exported here because a [`Style`] is made of them.
 
-use std::fmt;
-use std::str::FromStr;
+pub use vortex_apf_model::look::{Colormap, Layer, LayerList, Layers, Limits, Look, Scale};
 
 use super::RenderError;
+
+impl From<vortex_apf_model::look::LookError> for RenderError {
+    /// A name that is not in its list is bad input, with the model's message unchanged.
+    fn from(e: vortex_apf_model::look::LookError) -> RenderError {
+        RenderError::BadInput(e.0)
+    }
+}
 
 /// Straight-alpha sRGB colour, each channel in 0..=1.
 pub type Rgba = [f32; 4];
@@ -14,47 +24,25 @@ pub const fn rgb8(r: u8, g: u8, b: u8) -> Rgba {
     [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0]
 }
 
-/// Perceptually uniform maps from published tables (the `colorous` crate), plus one diverging map.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Colormap {
-    #[default]
-    Viridis,
-    Magma,
-    Inferno,
-    Plasma,
-    Cividis,
-    /// ColorBrewer RdBu reversed: blue for low values, white in the middle, red for high.
-    BlueRed,
+/// The colours behind a [`Colormap`]'s name: perceptually uniform maps from published tables
+/// (the `colorous` crate), and ColorBrewer's RdBu reversed for the diverging `bluered`.
+pub trait ColormapColors {
+    /// A diverging map is centred: its limits are made symmetric about zero when they straddle it.
+    fn is_diverging(self) -> bool;
+    /// The map at `t` in 0..=1 (clamped).
+    fn eval(self, t: f64) -> Rgba;
+    /// `n` evenly spaced samples as RGBA8, the lookup table the heatmap shader interpolates.
+    fn table(self, n: usize) -> Vec<[u8; 4]>;
+    /// Dark or light: what colour lines drawn over this map should be to stay visible.
+    fn overlay_ink(self) -> Rgba;
 }
 
-impl Colormap {
-    pub const ALL: [Colormap; 6] = [
-        Colormap::Viridis,
-        Colormap::Magma,
-        Colormap::Inferno,
-        Colormap::Plasma,
-        Colormap::Cividis,
-        Colormap::BlueRed,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Colormap::Viridis => "viridis",
-            Colormap::Magma => "magma",
-            Colormap::Inferno => "inferno",
-            Colormap::Plasma => "plasma",
-            Colormap::Cividis => "cividis",
-            Colormap::BlueRed => "bluered",
-        }
-    }
-
-    /// A diverging map is centred: its limits are made symmetric about zero when they straddle it.
-    pub fn is_diverging(self) -> bool {
+impl ColormapColors for Colormap {
+    fn is_diverging(self) -> bool {
         self == Colormap::BlueRed
     }
 
-    /// The map at `t` in 0..=1 (clamped).
-    pub fn eval(self, t: f64) -> Rgba {
+    fn eval(self, t: f64) -> Rgba {
         let t = t.clamp(0.0, 1.0);
         let c = match self {
             Colormap::Viridis => colorous::VIRIDIS.eval_continuous(t),
@@ -67,8 +55,7 @@ impl Colormap {
         rgb8(c.r, c.g, c.b)
     }
 
-    /// `n` evenly spaced samples as RGBA8, the lookup table the heatmap shader interpolates.
-    pub fn table(self, n: usize) -> Vec<[u8; 4]> {
+    fn table(self, n: usize) -> Vec<[u8; 4]> {
         (0..n)
             .map(|i| {
                 let c = self.eval(i as f64 / (n - 1).max(1) as f64);
@@ -77,8 +64,7 @@ impl Colormap {
             .collect()
     }
 
-    /// Dark or light: what colour lines drawn over this map should be to stay visible.
-    pub fn overlay_ink(self) -> Rgba {
+    fn overlay_ink(self) -> Rgba {
         if self.is_diverging() {
             [0.1, 0.1, 0.1, 1.0]
         } else {
@@ -89,29 +75,6 @@ impl Colormap {
 
 fn to_u8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
-}
-
-/// How values map to colour positions before the limits are applied.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Scale {
-    #[default]
-    Linear,
-    /// log10; values at or below zero take the lowest colour.
-    Log,
-    /// asinh(v / w): linear within ±w of zero, logarithmic beyond, defined for every sign.
-    Asinh,
-}
-
-impl Scale {
-    pub const ALL: [Scale; 3] = [Scale::Linear, Scale::Log, Scale::Asinh];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Scale::Linear => "linear",
-            Scale::Log => "log",
-            Scale::Asinh => "asinh",
-        }
-    }
 }
 
 /// A scale with the constants it needs, fixed once for a figure: `forward` maps a raw value to
@@ -141,248 +104,6 @@ impl ScaleFn {
     }
 }
 
-/// Where the colormap's ends sit, in raw (unscaled) values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Limits {
-    /// Percentiles of the finite values (0..=100): a few extreme cells, such as the potential's
-    /// spikes at obstacles, then saturate instead of squeezing everything else into one colour.
-    Percentiles {
-        low: f64,
-        high: f64,
-    },
-    Values {
-        min: f64,
-        max: f64,
-    },
-}
-
-impl Default for Limits {
-    fn default() -> Limits {
-        Limits::Percentiles {
-            low: 1.0,
-            high: 99.0,
-        }
-    }
-}
-
-impl FromStr for Limits {
-    type Err = RenderError;
-
-    /// `p1,p99` (percentiles) or `0,5000` (values).
-    fn from_str(s: &str) -> Result<Limits, RenderError> {
-        let bad = || {
-            RenderError::BadInput(format!(
-                "limits `{s}`: expected two percentiles like `p1,p99` or two values like `0,5000`"
-            ))
-        };
-        let (a, b) = s.split_once(',').ok_or_else(bad)?;
-        let (a, b) = (a.trim(), b.trim());
-        let limits = match (a.strip_prefix('p'), b.strip_prefix('p')) {
-            (Some(a), Some(b)) => {
-                let (low, high) = (
-                    a.parse::<f64>().map_err(|_| bad())?,
-                    b.parse::<f64>().map_err(|_| bad())?,
-                );
-                if !(0.0..=100.0).contains(&low) || !(0.0..=100.0).contains(&high) || low >= high {
-                    return Err(bad());
-                }
-                Limits::Percentiles { low, high }
-            }
-            (None, None) => {
-                let (min, max) = (
-                    a.parse::<f64>().map_err(|_| bad())?,
-                    b.parse::<f64>().map_err(|_| bad())?,
-                );
-                if !min.is_finite() || !max.is_finite() || min >= max {
-                    return Err(bad());
-                }
-                Limits::Values { min, max }
-            }
-            _ => return Err(bad()),
-        };
-        Ok(limits)
-    }
-}
-
-/// Everything a field figure can draw, each switchable on its own.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Layer {
-    Heatmap,
-    Contours,
-    Arrows,
-    Streamlines,
-    Obstacles,
-    Endpoints,
-    Paths,
-    Markers,
-    Axes,
-    Colorbar,
-    Title,
-    Legend,
-    /// Categorical cells over the plot (a map's occupancy), under the flow and the paths.
-    Map,
-    /// Line integral convolution: noise streaked along the force's direction, tinting the
-    /// heatmap's colours (or in grey without them).
-    Lic,
-}
-
-impl Layer {
-    pub const ALL: [Layer; 14] = [
-        Layer::Heatmap,
-        Layer::Contours,
-        Layer::Arrows,
-        Layer::Streamlines,
-        Layer::Obstacles,
-        Layer::Endpoints,
-        Layer::Paths,
-        Layer::Markers,
-        Layer::Axes,
-        Layer::Colorbar,
-        Layer::Title,
-        Layer::Legend,
-        Layer::Map,
-        Layer::Lic,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Layer::Heatmap => "heatmap",
-            Layer::Contours => "contours",
-            Layer::Arrows => "arrows",
-            Layer::Streamlines => "streamlines",
-            Layer::Obstacles => "obstacles",
-            Layer::Endpoints => "endpoints",
-            Layer::Paths => "paths",
-            Layer::Markers => "markers",
-            Layer::Axes => "axes",
-            Layer::Colorbar => "colorbar",
-            Layer::Title => "title",
-            Layer::Legend => "legend",
-            Layer::Map => "map",
-            Layer::Lic => "lic",
-        }
-    }
-
-    fn bit(self) -> u16 {
-        1 << (self as u16)
-    }
-}
-
-/// A set of layers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Layers(u16);
-
-impl Layers {
-    pub const NONE: Layers = Layers(0);
-
-    pub fn all() -> Layers {
-        Layer::ALL.iter().fold(Layers::NONE, |s, &l| s.with(l))
-    }
-
-    pub fn contains(self, layer: Layer) -> bool {
-        self.0 & layer.bit() != 0
-    }
-
-    pub fn with(self, layer: Layer) -> Layers {
-        Layers(self.0 | layer.bit())
-    }
-
-    pub fn without(self, layer: Layer) -> Layers {
-        Layers(self.0 & !layer.bit())
-    }
-
-    /// Parses `heatmap,contours,…` (exactly those) or `+streamlines,-arrows` (changes to the
-    /// defaults). `all` and `none` are accepted as well.
-    pub fn parse(text: &str) -> Result<Layers, RenderError> {
-        Layers::parse_over(text, Layers::default())
-    }
-
-    /// [`Layers::parse`] with changes (`+lic,-axes`) made to `base` instead of the defaults:
-    /// for a command whose own default set differs.
-    pub fn parse_over(text: &str, base: Layers) -> Result<Layers, RenderError> {
-        let items: Vec<&str> = text
-            .split(',')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .collect();
-        let relative = !items.is_empty() && items.iter().all(|s| s.starts_with(['+', '-']));
-        let mut set = if relative { base } else { Layers::NONE };
-        for item in items {
-            let (add, name) = match item.strip_prefix('-') {
-                Some(name) => (false, name),
-                None => (true, item.strip_prefix('+').unwrap_or(item)),
-            };
-            let parsed = match name {
-                "all" => Layers::all(),
-                "none" => Layers::NONE,
-                _ => Layers::NONE.with(parse_named(name, &Layer::ALL, Layer::name, "layer")?),
-            };
-            set = if add {
-                Layers(set.0 | parsed.0)
-            } else {
-                Layers(set.0 & !parsed.0)
-            };
-        }
-        Ok(set)
-    }
-}
-
-impl Default for Layers {
-    /// Everything except streamlines and the LIC texture: arrows already show the force's
-    /// direction.
-    fn default() -> Layers {
-        Layers::all()
-            .without(Layer::Streamlines)
-            .without(Layer::Lic)
-    }
-}
-
-impl fmt::Display for Layers {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names: Vec<&str> = Layer::ALL
-            .iter()
-            .filter(|l| self.contains(**l))
-            .map(|l| l.name())
-            .collect();
-        f.write_str(&names.join(","))
-    }
-}
-
-impl FromStr for Colormap {
-    type Err = RenderError;
-    fn from_str(s: &str) -> Result<Colormap, RenderError> {
-        parse_named(s, &Colormap::ALL, Colormap::name, "colormap")
-    }
-}
-
-impl FromStr for Scale {
-    type Err = RenderError;
-    fn from_str(s: &str) -> Result<Scale, RenderError> {
-        parse_named(s, &Scale::ALL, Scale::name, "scale")
-    }
-}
-
-/// Finds `name` among `options`, or says which names exist.
-fn parse_named<T: Copy>(
-    name: &str,
-    options: &[T],
-    name_of: fn(T) -> &'static str,
-    what: &str,
-) -> Result<T, RenderError> {
-    let wanted = name.trim().to_ascii_lowercase();
-    options
-        .iter()
-        .copied()
-        .find(|&o| name_of(o) == wanted)
-        .ok_or_else(|| {
-            let known: Vec<&str> = options.iter().map(|&o| name_of(o)).collect();
-            RenderError::BadInput(format!(
-                "unknown {what} `{name}` (expected one of: {})",
-                known.join(", ")
-            ))
-        })
-}
-
 /// How a field figure looks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Style {
@@ -397,6 +118,23 @@ pub struct Style {
     /// Length of the LIC layer's streaks in world units; `None` for a length from the bounds
     /// ([`default_lic_length`]).
     pub lic_length: Option<f64>,
+}
+
+impl Style {
+    /// The default style with the keys `look` gives: a scene's `[render]` table, the command
+    /// line's flags, or both merged ([`Look::or`]). Layer changes apply to the default layers.
+    pub fn from_look(look: &Look) -> Style {
+        let default = Style::default();
+        Style {
+            layers: look
+                .layers
+                .map_or(default.layers, |l| l.over(default.layers)),
+            colormap: look.colormap.unwrap_or(default.colormap),
+            scale: look.scale.unwrap_or(default.scale),
+            limits: look.limits.unwrap_or(default.limits),
+            ..default
+        }
+    }
 }
 
 /// The LIC streak length when none is asked for: a twelfth of the bounds' longer side, long
@@ -434,60 +172,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn layers_parse_exact_and_relative() {
-        let exact = Layers::parse("heatmap,contours").unwrap();
-        assert!(exact.contains(Layer::Heatmap) && exact.contains(Layer::Contours));
-        assert!(!exact.contains(Layer::Axes));
-        let relative = Layers::parse("+streamlines,-arrows").unwrap();
-        assert!(relative.contains(Layer::Streamlines) && relative.contains(Layer::Axes));
-        assert!(!relative.contains(Layer::Arrows));
-        let err = Layers::parse("heatmap,bogus").unwrap_err().to_string();
-        assert!(
-            err.contains("unknown layer `bogus`") && err.contains("streamlines"),
-            "{err}"
-        );
-    }
-
-    #[test]
-    fn names_round_trip_and_unknown_names_are_refused() {
-        for c in Colormap::ALL {
-            assert_eq!(c.name().parse::<Colormap>().unwrap(), c);
-        }
-        for s in Scale::ALL {
-            assert_eq!(s.name().parse::<Scale>().unwrap(), s);
-        }
-        assert!(matches!(
-            "jet".parse::<Colormap>(),
-            Err(RenderError::BadInput(_))
-        ));
-        assert!(matches!(
-            "sqrt".parse::<Scale>(),
-            Err(RenderError::BadInput(_))
-        ));
-    }
-
-    #[test]
-    fn limits_parse() {
-        assert_eq!(
-            "p2,p98".parse::<Limits>().unwrap(),
-            Limits::Percentiles {
-                low: 2.0,
-                high: 98.0
-            }
-        );
-        assert_eq!(
-            "0, 5e3".parse::<Limits>().unwrap(),
-            Limits::Values {
-                min: 0.0,
-                max: 5000.0
-            }
-        );
-        for bad in ["p2", "5,1", "p2,40", "p-1,p50", "a,b"] {
-            assert!(bad.parse::<Limits>().is_err(), "{bad}");
-        }
-    }
-
-    #[test]
     fn scales_invert() {
         for f in [
             ScaleFn {
@@ -510,6 +194,28 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_look_sets_only_the_keys_it_gives() {
+        let look = Look {
+            layers: Some("+streamlines,-arrows".parse().unwrap()),
+            scale: Some(Scale::Asinh),
+            ..Look::default()
+        };
+        let style = Style::from_look(&look);
+        assert!(style.layers.contains(Layer::Streamlines) && !style.layers.contains(Layer::Arrows));
+        assert!(style.layers.contains(Layer::Heatmap));
+        assert_eq!(style.scale, Scale::Asinh);
+        assert_eq!(
+            Style {
+                layers: Style::default().layers,
+                scale: Style::default().scale,
+                ..style
+            },
+            Style::default()
+        );
+        assert_eq!(Style::from_look(&Look::default()), Style::default());
     }
 
     #[test]

@@ -3,8 +3,8 @@
 //! (`web/`), and testable with neither.
 //!
 //! Beside the viewer proper: [`overlays`] turns scenes, plans and basin maps into draw lists, and
-//! [`render_settings`] reads a scene's `[render]` table into the renderer's style. It depends on
-//! the model, GPU and render crates; no winit, no file dialogs, no terminal.
+//! [`watch`] follows a scene file on disk. It depends on the model, GPU and render crates; no
+//! winit, no file dialogs, no terminal.
 //! Main types: [`state::ViewerState`], [`input::Input`], [`camera::Camera`].
 
 pub mod camera;
@@ -12,7 +12,6 @@ pub mod edit;
 pub mod frame;
 pub mod input;
 pub mod overlays;
-pub mod render_settings;
 pub mod script;
 pub mod state;
 pub mod watch;

@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant, SystemTime};
 
-use crate::render_settings;
-use vortex_apf_model::scene::{RenderSettings, Scene};
+use vortex_apf_model::look::Look;
+use vortex_apf_model::scene::Scene;
 use vortex_apf_render::style::Style;
 
 /// How often the file is looked at.
@@ -46,7 +46,7 @@ pub struct SceneWatch {
     /// The file as last loaded, failed or written by the window itself.
     seen: Option<Stamp>,
     /// The `[render]` section of the last scene loaded, to tell whether the file changed it.
-    render: RenderSettings,
+    render: Look,
     next_look: Instant,
 }
 
@@ -57,7 +57,7 @@ impl SceneWatch {
             path: path.to_path_buf(),
             overrides: overrides.to_vec(),
             seen: stamp(path),
-            render: scene.render.clone(),
+            render: scene.render,
             next_look: Instant::now() + POLL_EVERY,
         }
     }
@@ -89,20 +89,15 @@ impl SceneWatch {
         }
         self.seen = now;
         let arg = self.path.to_string_lossy();
-        match render_settings::load(Some(&arg), &self.overrides) {
+        match Scene::load(Some(&arg), &self.overrides) {
             Ok(scene) => Some(self.reloaded(scene)),
             Err(e) => Some(Change::Failed(e.to_string())),
         }
     }
 
     fn reloaded(&mut self, scene: Scene) -> Change {
-        let style = if scene.render != self.render {
-            // `load` checked the section, so its style cannot fail.
-            render_settings::scene_style(&scene).ok()
-        } else {
-            None
-        };
-        self.render = scene.render.clone();
+        let style = (scene.render != self.render).then(|| Style::from_look(&scene.render));
+        self.render = scene.render;
         Change::Reloaded {
             scene: Box::new(scene),
             style,
@@ -114,7 +109,7 @@ impl SceneWatch {
     pub fn wrote(&mut self, path: &Path, scene: &Scene) {
         if same_file(path, &self.path) {
             self.seen = stamp(&self.path);
-            self.render = scene.render.clone();
+            self.render = scene.render;
         }
     }
 }

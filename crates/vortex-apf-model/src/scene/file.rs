@@ -11,6 +11,7 @@ use super::{
     builtin_text, check, is_map_file, load_grid, maps, names_builtin, raw, FieldConfig, Folder,
     MapFiles, NoFiles, Scene, SceneError, Shape, DEFAULT_SCENE,
 };
+use crate::look::Look;
 use crate::map::UnknownAs;
 
 impl Scene {
@@ -140,7 +141,7 @@ impl Scene {
                 stall_window: self.planner.stall_window as i64,
             },
             obstacles,
-            render: self.render.clone(),
+            render: self.render.to_text(),
             map: self.map.as_ref().map(|m| raw::Map {
                 file: m.file.clone(),
                 unknown: (m.bodies.unknown != UnknownAs::default())
@@ -174,7 +175,7 @@ impl Scene {
             .enumerate()
             .map(|(i, o)| check.obstacle(i, o, gains.rho0))
             .collect::<Result<Vec<_>, _>>()?;
-        let scene = Scene {
+        let mut scene = Scene {
             name: raw.name,
             bounds,
             start,
@@ -186,7 +187,7 @@ impl Scene {
             },
             planner,
             obstacles,
-            render: raw.render,
+            render: Look::default(),
             map,
         };
         for (key, p) in [("start", start), ("goal", goal)] {
@@ -198,6 +199,9 @@ impl Scene {
                 return Err(check.invalid(key, format!("{:?} lies {body}", p.to_array())));
             }
         }
+        // Checked last: a file with other faults too is still refused for those first.
+        scene.render = Look::parse(&raw.render)
+            .map_err(|e| check.invalid(&format!("render.{}", e.key), e.error.to_string()))?;
         Ok(scene)
     }
 }

@@ -12,16 +12,19 @@ mod file;
 mod maps;
 mod overrides;
 mod raw;
+#[cfg(test)]
+mod render_tests;
 mod syntax;
 mod types;
 
 use crate::geometry;
 pub use crate::geometry::{Bounds, Shape};
+use crate::look::Look;
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 pub use types::{
     parse_mode_list, AttractiveLaw, Direction, FieldConfig, FieldMode, Gains, Obstacle,
-    PlannerConfig, RenderSettings, DEFAULT_RHO_MIN,
+    PlannerConfig, DEFAULT_RHO_MIN,
 };
 
 /// A validated scene: every number finite, every constraint of the model met.
@@ -35,8 +38,9 @@ pub struct Scene {
     pub field: FieldConfig,
     pub planner: PlannerConfig,
     pub obstacles: Vec<Obstacle>,
-    /// How figures of this scene look unless the command line says otherwise.
-    pub render: RenderSettings,
+    /// How figures of this scene look unless the command line says otherwise: the `[render]`
+    /// table, checked.
+    pub render: Look,
     /// An occupancy grid whose blocked components are obstacles too, after `obstacles`.
     pub map: Option<SceneMap>,
 }

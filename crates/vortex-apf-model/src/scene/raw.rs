@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AttractiveLaw, Direction, FieldMode, RenderSettings};
+use super::{AttractiveLaw, Direction, FieldMode};
+use crate::look::LookText;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -23,7 +24,7 @@ pub struct Scene {
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
     #[serde(default, skip_serializing_if = "is_default")]
-    pub render: RenderSettings,
+    pub render: LookText,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map: Option<Map>,
 }
@@ -36,8 +37,8 @@ pub struct Map {
     pub unknown: Option<String>,
 }
 
-fn is_default(r: &RenderSettings) -> bool {
-    *r == RenderSettings::default()
+fn is_default(r: &LookText) -> bool {
+    *r == LookText::default()
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

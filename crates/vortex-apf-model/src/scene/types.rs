@@ -1,5 +1,6 @@
 //! The typed parts a scene is built of: the attractive law, the field's mode and turning
-//! direction, the gains, the planner's settings, the obstacles and the `[render]` look.
+//! direction, the gains, the planner's settings and the obstacles. (The `[render]` table's names
+//! are [`crate::look`]'s.)
 
 use std::fmt;
 
@@ -183,20 +184,4 @@ pub struct PlannerConfig {
     pub goal_tolerance: f64,
     /// Steps over which the planner looks for net progress before it calls the robot stalled.
     pub stall_window: usize,
-}
-
-/// The scene file's `[render]` section: text in the command line's own syntax. The model keeps it
-/// as written; the app layer (`render_settings.rs`) checks it when the scene is loaded, so `render`, `figures`
-/// and `view` start from the same look.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RenderSettings {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub layers: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub colormap: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub scale: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub limits: Option<String>,
 }

@@ -18,7 +18,9 @@ use super::layout::{
     linear_ticks, nice_step, scale_ticks, Frame, Metrics, PlotLayout, Rect, Tick, WorldToPixel,
 };
 use super::lic::LicLayer;
-use super::style::{default_lic_length, rgb8, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style};
+use super::style::{
+    default_lic_length, rgb8, ColormapColors, Layer, Layers, Limits, Rgba, Scale, ScaleFn, Style,
+};
 use super::text::{Fonts, HAlign, TextItem, VAlign};
 use super::RenderError;
 use vortex_apf_model::geometry::influence_outline;

@@ -3,7 +3,7 @@
 
 use glam::{DVec2, Vec3};
 
-use super::super::style::{Colormap, Rgba};
+use super::super::style::{Colormap, ColormapColors, Rgba};
 use super::pass::{LineInstance, MeshVertex};
 use super::SurfaceBox;
 use vortex_apf_model::grid::GridSpec;
