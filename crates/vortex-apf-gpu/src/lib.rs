@@ -1,28 +1,28 @@
 //! The GPU side of vortex-apf: one device ([`context`]), the model every kernel shares
 //! ([`model`]: the f32 twin of `vortex_apf_model::field`, prepended to every kernel), the field
 //! compute pipeline ([`field`]), the basin map ([`basins`]), the obstacle bins they read
-//! ([`bins`]) and the one switch between these kernels and the f64 CPU reference
-//! ([`evaluator`]). The WGSL sources live in the repository's top-level `shaders/`; [`mirror`]
-//! and the naga tests tie every number both sides must agree on.
+//! (`bins`, inside the crate) and the one switch between these kernels and the f64 CPU reference
+//! ([`evaluator`]). The WGSL sources live in the repository's top-level `shaders/`; the crate's
+//! `mirror` module and the naga tests ([`shader_check`]) tie every number both sides must agree on.
 //!
 //! It depends on the model crate and on wgpu; it knows nothing of drawing or of the app.
 //! Main types: [`GpuContext`], [`FieldPipeline`], [`BasinPipeline`],
 //! [`Evaluator`](evaluator::Evaluator), [`GpuError`].
 
 pub mod basins;
-pub mod bins;
+pub(crate) mod bins;
 pub mod context;
 pub mod evaluator;
 pub mod field;
-pub mod kernel;
+pub(crate) mod kernel;
 #[cfg(target_arch = "wasm32")]
-pub mod mapping;
-pub mod mirror;
+pub(crate) mod mapping;
+pub(crate) mod mirror;
 pub mod model;
 // The naga checks run in native tests only; wgpu has no naga in a WebGPU-only browser build.
 #[cfg(not(target_arch = "wasm32"))]
 pub mod shader_check;
-pub mod shaders;
+pub(crate) mod shaders;
 
 pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
 pub use context::{AdapterSummary, GpuContext, Needs};

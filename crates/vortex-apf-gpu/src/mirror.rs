@@ -13,7 +13,9 @@ pub const SHAPE_POLYGON: u32 = 2;
 /// One boundary cell of a map component: a square, not a [`Shape`] (map components are not
 /// geometric obstacles), so [`shape_code`] never returns it.
 pub const SHAPE_CELL: u32 = 3;
-/// The label of a map cell that no component holds.
+/// The label of a map cell that no component holds. The host never reads it (it uploads the
+/// model's labels as they are), so only the naga test that ties it to the shader needs it.
+#[cfg(test)]
 pub const NO_COMPONENT: u32 = vortex_apf_model::map::bodies::NO_COMPONENT;
 
 pub const LAW_QUADRATIC: u32 = 0;
@@ -33,7 +35,8 @@ pub const REACHED: u32 = 0;
 pub const TRAPPED: u32 = 1;
 pub const COLLIDED: u32 = 2;
 pub const ITERATION_LIMIT: u32 = 3;
-/// The kernel's "still running": never written to a result.
+/// The kernel's "still running": never written to a result, so only the tests need it here.
+#[cfg(test)]
 pub const UNDECIDED: u32 = 4;
 /// A robot that stopped with no free slot in its table of latched vortex signs, for the host to
 /// plan again on the CPU: never left in a finished map.

@@ -17,7 +17,7 @@ use crate::scene::{Bounds, Obstacle};
 /// Bins per obstacle support radius along each axis for the GPU kernels: smaller bins hug the
 /// support discs more tightly (fewer wasted visits per cell) at the price of registering each
 /// obstacle in more bins.
-pub const BINS_PER_SUPPORT: f64 = 16.0;
+pub(crate) const BINS_PER_SUPPORT: f64 = 16.0;
 /// Caps that keep the table small whatever the scene: the bins are coarsened until both hold.
 const MAX_BINS: usize = 1 << 20;
 const MAX_ENTRIES: usize = 1 << 24;
@@ -62,7 +62,7 @@ impl BinGrid {
     /// Bins over `bounds` for support discs `(centre, radius)`, one per obstacle in index order,
     /// with bins about `bins_per_support` to a typical radius (coarser where the caps on bins and
     /// registrations demand). Bin b lists every disc that meets it, in ascending order.
-    pub fn from_supports(
+    pub(crate) fn from_supports(
         bounds: &Bounds,
         supports: &[(DVec2, f64)],
         bins_per_support: f64,
@@ -123,7 +123,7 @@ impl BinGrid {
     }
 
     /// The bin holding `q`, or `None` outside the grid (or for a NaN position).
-    pub fn locate(&self, q: DVec2) -> Option<(u32, u32)> {
+    pub(crate) fn locate(&self, q: DVec2) -> Option<(u32, u32)> {
         let cell = ((q - self.min) / self.bin_size).floor();
         let inside = |c: f64, n: u32| c >= 0.0 && c < n as f64;
         (inside(cell.x, self.count[0]) && inside(cell.y, self.count[1]))

@@ -32,8 +32,8 @@ pub struct Sample {
 }
 
 /// Sign of the vortex turn: +1 counter-clockwise (eq. 10's "+"), −1 clockwise.
-pub const CCW: f64 = 1.0;
-pub const CW: f64 = -1.0;
+pub(crate) const CCW: f64 = 1.0;
+pub(crate) const CW: f64 = -1.0;
 
 /// U_a and F_a at `q`: for the quadratic law, eq. 1 (U_a = ½ k_a |q − q_g|²) and eq. 2
 /// (F_a = −∇U_a) of "Vortex Artificial Potential Field for Mobile Robot Path Planning". The
@@ -91,7 +91,7 @@ pub fn vortex(f_r: DVec2, sign: f64) -> DVec2 {
 
 /// The static side rule of `auto`: turn toward the side of the obstacle–goal line the robot is
 /// on, so it goes round by the shorter way. Exactly on the line (the SAROG case), clockwise.
-pub fn side_sign(centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
+pub(crate) fn side_sign(centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
     let o = centre;
     let to_robot = q - o;
     let to_goal = goal - o;
@@ -107,7 +107,7 @@ pub fn side_sign(centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
 
 /// The fixed sign of a direction, or the side rule for `auto` about a body's `centre` (a
 /// geometric obstacle's centroid, a map component's mean cell centre).
-pub fn direction_sign(direction: Direction, centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
+pub(crate) fn direction_sign(direction: Direction, centre: DVec2, goal: DVec2, q: DVec2) -> f64 {
     match direction {
         Direction::Cw => CW,
         Direction::Ccw => CCW,
@@ -134,7 +134,7 @@ pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {
 /// U_t = U_a + Σ U_r (eq. 7) in every mode; F_t = F_a + Σ F_r (eq. 9, equal to −∇U_t as in
 /// eq. 8) in conventional mode, F_a + Σ F_v (eq. 10's field in place of the repulsion) in
 /// vortex mode, and F_a + Σ (F_r + F_v) in hybrid mode.
-pub fn evaluate_with_signs(
+pub(crate) fn evaluate_with_signs(
     scene: &Scene,
     q: DVec2,
     sign: impl FnMut(usize, DVec2) -> f64,
@@ -147,7 +147,7 @@ pub fn evaluate_with_signs(
 /// add nothing — their terms are skipped, not added as zeros — so when `candidates` is ascending
 /// and holds every obstacle within its ρ0 of `q`, the sample is the one over all obstacles, bit
 /// for bit. The spatial index, `obstacle_index::ObstacleIndex`, supplies such candidates.
-pub fn evaluate_among(
+pub(crate) fn evaluate_among(
     scene: &Scene,
     candidates: impl IntoIterator<Item = usize>,
     q: DVec2,

@@ -43,7 +43,7 @@ pub enum Shape {
 /// Signed distance from `q` to the body's boundary (negative inside) and the unit vector along
 /// which that distance grows fastest. At a point obstacle's exact centre the direction is zero:
 /// the repulsion has no defined direction there, and a zero keeps every force finite.
-pub fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
+pub(crate) fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
     match shape {
         Shape::Point { center } => radial(q, *center, 0.0),
         Shape::Circle { center, radius } => radial(q, *center, *radius),
@@ -144,7 +144,7 @@ pub fn influence_outline(shape: &Shape, rho0: f64) -> Vec<DVec2> {
 
 /// Checks that the vertices form a convex polygon with positive area and returns them in
 /// counter-clockwise order. The error is a sentence for the scene validator.
-pub fn convex_ccw(vertices: &[DVec2]) -> Result<Vec<DVec2>, String> {
+pub(crate) fn convex_ccw(vertices: &[DVec2]) -> Result<Vec<DVec2>, String> {
     if vertices.len() < 3 {
         return Err(format!(
             "a polygon needs at least 3 vertices, got {}",

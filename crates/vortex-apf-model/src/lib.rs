@@ -10,6 +10,8 @@
 //! It may depend on plain-data crates only (glam, serde, toml, image's map codecs, pathfinding):
 //! no wgpu, winit, clap or indicatif, so it builds for `wasm32-unknown-unknown`. Threads (rayon)
 //! come with the default `native` feature; without it [`par`] runs the same work in order.
+//! Main types: [`Scene`], [`look::Look`], [`Sample`], [`PlanResult`], [`grid::FieldGrid`],
+//! [`basins::BasinMap`], [`critical::CriticalPoint`].
 //!
 //! # Example
 //!

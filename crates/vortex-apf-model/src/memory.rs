@@ -8,7 +8,7 @@ pub fn available() -> Option<u64> {
 
 /// Share of the free memory one piece of work may take: the GPU's staging copies, the images
 /// drawn from it and everything else need the rest.
-pub const SHARE: f64 = 0.5;
+pub(crate) const SHARE: f64 = 0.5;
 
 /// Work that would need more than [`SHARE`] of the free memory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

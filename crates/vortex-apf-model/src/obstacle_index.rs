@@ -120,7 +120,11 @@ impl<'a> ObstacleIndex<'a> {
     }
 
     /// [`field::evaluate_with_signs`] through the index: the same sample, bit for bit.
-    pub fn evaluate_with_signs(&self, q: DVec2, sign: impl FnMut(usize, DVec2) -> f64) -> Sample {
+    pub(crate) fn evaluate_with_signs(
+        &self,
+        q: DVec2,
+        sign: impl FnMut(usize, DVec2) -> f64,
+    ) -> Sample {
         field::evaluate_among(self.scene, self.near(q), q, sign)
     }
 
@@ -154,7 +158,7 @@ fn reach(scene: &Scene, o: &Obstacle) -> f64 {
 /// centroid is in the body): points that cannot beat the best so far are skipped, never a point
 /// that could. Obstacles are taken in Z order of their centroids, each search starting from the
 /// path point nearest the one before, so most of the tree is skipped from the first step.
-pub fn closest_approaches(obstacles: &[Obstacle], path: &[DVec2]) -> Vec<f64> {
+pub(crate) fn closest_approaches(obstacles: &[Obstacle], path: &[DVec2]) -> Vec<f64> {
     let mut clearances = vec![f64::INFINITY; obstacles.len()];
     if path.is_empty() {
         return clearances;

@@ -6,7 +6,7 @@
 use rayon::prelude::*;
 
 /// `f(i)` for every `i` in `0..n`, in order.
-pub fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+pub(crate) fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     #[cfg(feature = "native")]
     return (0..n).into_par_iter().map(f).collect();
     #[cfg(not(feature = "native"))]
@@ -22,7 +22,7 @@ pub fn map_slice<S: Sync, T: Send>(items: &[S], f: impl Fn(&S) -> T + Sync + Sen
 }
 
 /// `f(j, a_row, b_row, c_row)` for each row `j` of three equal row-major planes of `width`.
-pub fn for_each_row3<T: Send>(
+pub(crate) fn for_each_row3<T: Send>(
     width: usize,
     planes: [&mut [T]; 3],
     f: impl Fn(usize, &mut [T], &mut [T], &mut [T]) + Sync + Send,

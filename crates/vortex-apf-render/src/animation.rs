@@ -151,7 +151,7 @@ fn check_spec(spec: &AnimationSpec) -> Result<(), RenderError> {
 
 /// The smallest rectangle holding every pixel that differs between the two frames; `None` when
 /// none does.
-pub fn changed_region(before: &RgbaImage, after: &RgbaImage) -> Option<Region> {
+pub(crate) fn changed_region(before: &RgbaImage, after: &RgbaImage) -> Option<Region> {
     let w = after.width() as usize;
     let (a, b): (&[u8], &[u8]) = (before, after);
     let rows = a.chunks_exact(w * 4).zip(b.chunks_exact(w * 4));

@@ -59,7 +59,7 @@ pub struct Tick {
 }
 
 /// 1, 2 or 5 times a power of ten, about `span / target` wide.
-pub fn nice_step(span: f64, target: usize) -> f64 {
+pub(crate) fn nice_step(span: f64, target: usize) -> f64 {
     let raw = span / target.max(1) as f64;
     let magnitude = 10f64.powf(raw.log10().floor());
     let fraction = raw / magnitude;
@@ -77,7 +77,7 @@ pub fn nice_step(span: f64, target: usize) -> f64 {
 
 /// Ticks on a linear axis from `lo` to `hi`, about `target` of them, labelled with as many
 /// decimals as the step needs.
-pub fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<Tick> {
+pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<Tick> {
     if hi <= lo || !lo.is_finite() || !hi.is_finite() {
         return Vec::new();
     }
@@ -99,7 +99,7 @@ pub fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<Tick> {
 /// Ticks for a colorbar on `scale`, between scaled limits `lo..hi`, at most `max_count`.
 /// Log and asinh take round raw values (1, 5, 2 × 10ⁿ, and 0), preferring 1 × 10ⁿ, as long as they
 /// stay `min_gap` (in scaled units) apart.
-pub fn scale_ticks(scale: &ScaleFn, lo: f64, hi: f64, max_count: usize) -> Vec<Tick> {
+pub(crate) fn scale_ticks(scale: &ScaleFn, lo: f64, hi: f64, max_count: usize) -> Vec<Tick> {
     if scale.scale == Scale::Linear {
         let (a, b) = (scale.inverse(lo), scale.inverse(hi));
         return linear_ticks(a, b, max_count.saturating_sub(1).max(2));
@@ -142,7 +142,7 @@ pub fn scale_ticks(scale: &ScaleFn, lo: f64, hi: f64, max_count: usize) -> Vec<T
 
 /// A tick label: plain with the decimals `step` needs, or `m×10ⁿ` when the axis' largest value
 /// is too big or too small to read comfortably in plain digits.
-pub fn format_number(v: f64, step: f64, largest: f64) -> String {
+pub(crate) fn format_number(v: f64, step: f64, largest: f64) -> String {
     if v == 0.0 {
         return "0".to_string();
     }

@@ -8,8 +8,10 @@
 //! texture ([`render_field`], [`render_line_chart`]) or into any other colour target, such as a
 //! window's surface.
 //!
-//! It depends on the model crate (for the grids and geometry it is handed) and the GPU crate (for
-//! the device); it knows nothing of the app. [`output`] writes result files atomically.
+//! It depends on the model crate (for the grids and geometry it is handed, and the names of a
+//! look, [`vortex_apf_model::look`], which [`Style::from_look`] turns into a style) and the GPU
+//! crate (for the device); it knows nothing of the app. [`output`] writes result files atomically.
+//! Main types: [`FigureRenderer`], [`FieldFigure`], [`DrawList`], [`Style`], [`RenderError`].
 //!
 //! ```
 //! use vortex_apf_model::grid::{FieldGrid, GridSpec};

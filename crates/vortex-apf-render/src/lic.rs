@@ -13,9 +13,9 @@ use super::layout::WorldToPixel;
 use vortex_apf_model::grid::FieldGrid;
 
 /// The noise's seed: fixed, so the same figure is the same picture every time.
-pub const LIC_SEED: u32 = 0x5eed_1c0d;
+pub(crate) const LIC_SEED: u32 = 0x5eed_1c0d;
 /// Most integration steps each way from a pixel; longer streaks take longer steps.
-pub const MAX_STEPS: u32 = 32;
+pub(crate) const MAX_STEPS: u32 = 32;
 
 /// What the LIC pass draws over a field figure's plot.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +86,7 @@ impl LicLayer {
 
     /// The layer with no texture where `outside` refuses a cell's centre: inside a body, where
     /// the flow means nothing to a robot.
-    pub fn kept_to(mut self, grid: &FieldGrid, outside: impl Fn(DVec2) -> bool) -> LicLayer {
+    pub(crate) fn kept_to(mut self, grid: &FieldGrid, outside: impl Fn(DVec2) -> bool) -> LicLayer {
         let spec = grid.spec;
         for (i, texel) in self.texels.iter_mut().enumerate() {
             let (x, y) = (i as u32 % spec.width, i as u32 / spec.width);

@@ -110,7 +110,7 @@ pub fn motion_draw_list(backdrop: &Backdrop, motion: &Motion) -> DrawList {
 }
 
 /// The robot's size: a little larger than a figure's start and goal markers.
-pub fn mover_size(m: &Metrics) -> f32 {
+pub(crate) fn mover_size(m: &Metrics) -> f32 {
     1.25 * m.font
 }
 

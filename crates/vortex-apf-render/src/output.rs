@@ -122,7 +122,7 @@ pub fn prepare_output_dir(dir: &Path) -> Result<(), OutputError> {
 }
 
 /// Checks that the folder exists and accepts new files (without creating it).
-pub fn check_writable_dir(dir: &Path) -> Result<(), OutputError> {
+pub(crate) fn check_writable_dir(dir: &Path) -> Result<(), OutputError> {
     let fail = |message: String| OutputError {
         path: dir.to_path_buf(),
         message,

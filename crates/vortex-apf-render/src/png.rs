@@ -59,7 +59,7 @@ pub fn write_png_compact_atomic(image: &RgbaImage, path: &Path) -> Result<(), Re
 /// Writes a `width`×`height` RGBA8 PNG whose pixels `produce` hands over a band of rows at a time,
 /// top to bottom, through the callback it is given: the image is never held whole. Atomic like
 /// [`write_png_atomic`]; if `produce` fails, its error is returned and no file is left.
-pub fn write_png_streamed_atomic(
+pub(crate) fn write_png_streamed_atomic(
     path: &Path,
     width: u32,
     height: u32,

@@ -137,7 +137,7 @@ impl FigureRenderer {
 
     /// Swaps the frame's heatmap values for `layer`'s (same figure, another window of cells), so
     /// a tile can be drawn from just the cells it shows.
-    pub fn replace_heatmap(
+    pub(crate) fn replace_heatmap(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -171,7 +171,7 @@ impl FigureRenderer {
 
     /// [`FigureRenderer::draw`] over what the target already holds (its background is not
     /// drawn): for labels and overlays on a picture another pass drew, such as a 3-D surface.
-    pub fn draw_over(
+    pub(crate) fn draw_over(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,

@@ -102,7 +102,12 @@ fn tile_limit(plot: Rect, grid: [u32; 2]) -> u32 {
 
 /// The cells of a `grid` heatmap filling `plot` that the tile of `size` pixels at `origin` samples,
 /// never empty (a tile beside the plot gets one cell it does not show).
-pub fn tile_window(plot: Rect, grid: [u32; 2], origin: [u32; 2], size: [u32; 2]) -> CellWindow {
+pub(crate) fn tile_window(
+    plot: Rect,
+    grid: [u32; 2],
+    origin: [u32; 2],
+    size: [u32; 2],
+) -> CellWindow {
     let m = margin(cells_per_pixel(plot, grid)) as f32;
     // Along one axis: the grid coordinates (cell centres at integers) of the tile's two pixel
     // edges, then the cells between them and the margin, inside the grid.

@@ -32,7 +32,7 @@ impl Camera {
     }
 
     /// The world position under pixel `px` (y down) of the plot rectangle.
-    pub fn to_world(&self, plot: Rect, px: DVec2) -> DVec2 {
+    pub(crate) fn to_world(&self, plot: Rect, px: DVec2) -> DVec2 {
         let t = DVec2::new(
             (px.x - plot.x as f64) / plot.w as f64,
             (plot.bottom() as f64 - px.y) / plot.h as f64,
@@ -41,12 +41,12 @@ impl Camera {
     }
 
     /// World units per pixel (the plot keeps equal axes, so one number serves both).
-    pub fn units_per_pixel(&self, plot: Rect) -> f64 {
+    pub(crate) fn units_per_pixel(&self, plot: Rect) -> f64 {
         self.view.size().x / plot.w as f64
     }
 
     /// Moves the view so the world follows a pointer dragged by `delta` pixels.
-    pub fn pan(&mut self, plot: Rect, delta: DVec2) {
+    pub(crate) fn pan(&mut self, plot: Rect, delta: DVec2) {
         let scale = self.view.size() / DVec2::new(plot.w as f64, plot.h as f64);
         let shift = DVec2::new(-delta.x * scale.x, delta.y * scale.y);
         self.view.min += shift;
@@ -54,7 +54,7 @@ impl Camera {
     }
 
     /// Zooms by `factor` (> 1 zooms in) keeping the world point under `cursor` in place.
-    pub fn zoom_at(&mut self, plot: Rect, cursor: DVec2, factor: f64, scene_bounds: Bounds) {
+    pub(crate) fn zoom_at(&mut self, plot: Rect, cursor: DVec2, factor: f64, scene_bounds: Bounds) {
         let anchor = self.to_world(plot, cursor);
         let scene_span = scene_bounds.size().max_element();
         let span = self.view.size().max_element() / factor;

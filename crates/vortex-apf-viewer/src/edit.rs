@@ -41,7 +41,7 @@ pub fn position(scene: &Scene, handle: Handle) -> DVec2 {
 
 /// Moves a handle to `to` (an obstacle by its centroid). Refuses, returning false, a move that
 /// would make the scene invalid; the pointer then simply does not take the handle there.
-pub fn move_to(scene: &mut Scene, handle: Handle, to: DVec2) -> bool {
+pub(crate) fn move_to(scene: &mut Scene, handle: Handle, to: DVec2) -> bool {
     let mut moved = scene.clone();
     match handle {
         Handle::Start => moved.start = to,
@@ -70,7 +70,7 @@ fn translate(obstacle: &mut Obstacle, shift: DVec2) {
 }
 
 /// Adds a point obstacle at `at` (the paper's kind) unless that would cover start or goal.
-pub fn add_point_obstacle(scene: &mut Scene, at: DVec2) -> bool {
+pub(crate) fn add_point_obstacle(scene: &mut Scene, at: DVec2) -> bool {
     let obstacle = Obstacle {
         shape: Shape::Point { center: at },
         rho0: scene.gains.rho0,

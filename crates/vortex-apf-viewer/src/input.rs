@@ -21,7 +21,7 @@ pub enum Input {
 }
 
 /// What each key does, as the on-screen help shows it.
-pub const KEYMAP: &[(&str, &str)] = &[
+pub(crate) const KEYMAP: &[(&str, &str)] = &[
     ("drag", "move start, goal or an obstacle; empty space pans"),
     ("wheel", "zoom about the cursor"),
     ("ctrl/shift+click, n", "add a point obstacle"),

@@ -145,7 +145,7 @@ pub fn basin_figure<'a>(
 /// layer's colours (over white, as the figure's background), so they read as walls, not as
 /// collisions; the raster then carries the map, and the figure's map layer is taken away rather
 /// than drawn over it a second time.
-pub fn add_basins(figure: &mut FieldFigure, scene: &Scene, map: &BasinMap) {
+pub(crate) fn add_basins(figure: &mut FieldFigure, scene: &Scene, map: &BasinMap) {
     let cells = figure.cells.take();
     let blocked_colors: Vec<[u8; 3]> = match &cells {
         Some(cells) => cells.colors.iter().map(|&c| over_white(c)).collect(),
@@ -212,7 +212,7 @@ fn opaque([r, g, b]: [u8; 3]) -> Rgba {
 }
 
 /// Each outcome's colour in basin maps: colour-blind-safe hues, collisions nearly black.
-pub fn outcome_color(o: Outcome) -> [u8; 3] {
+pub(crate) fn outcome_color(o: Outcome) -> [u8; 3] {
     match o {
         Outcome::Reached => [0x1b, 0x9e, 0x77],
         Outcome::Trapped => [0xd9, 0x5f, 0x02],
@@ -223,7 +223,7 @@ pub fn outcome_color(o: Outcome) -> [u8; 3] {
 
 /// One colour per cell of `map`: the outcome's, lighter the fewer iterations the run took, so
 /// the map also shows how far each start is from its end; `blocked(k)` for a blocked cell k.
-pub fn basin_colors(
+pub(crate) fn basin_colors(
     map: &BasinMap,
     max_iterations: usize,
     blocked: impl Fn(usize) -> [u8; 3],

@@ -10,7 +10,7 @@ use vortex_apf_model::scene::Scene;
 use vortex_apf_render::style::Style;
 
 /// How often the file is looked at.
-pub const POLL_EVERY: Duration = Duration::from_millis(200);
+pub(crate) const POLL_EVERY: Duration = Duration::from_millis(200);
 
 /// What a look at the file found.
 pub enum Change {

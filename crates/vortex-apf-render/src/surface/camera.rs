@@ -44,7 +44,7 @@ impl View {
     }
 
     /// Unit vector from the box's centre towards the camera.
-    pub fn towards_camera(&self) -> Vec3 {
+    pub(crate) fn towards_camera(&self) -> Vec3 {
         let (az, el) = (
             self.azimuth.to_radians() as f32,
             self.elevation.to_radians() as f32,

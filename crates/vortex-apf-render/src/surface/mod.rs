@@ -248,7 +248,7 @@ fn surface_box(fig: &SurfaceFigure) -> Result<SurfaceBox, RenderError> {
 }
 
 /// Lays out a surface figure: the 3-D pass' geometry and the labels drawn over it.
-pub fn surface_layers(
+pub(crate) fn surface_layers(
     fig: &SurfaceFigure,
     width: u32,
     height: u32,
