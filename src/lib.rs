@@ -34,6 +34,7 @@ pub mod report;
 pub mod shard;
 pub mod shard_file;
 pub mod sweep;
+pub mod traps;
 #[cfg(feature = "native")]
 pub mod window;
 

@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand};
 
 use cmd::{
     animate, basins, bench, compare, critical, export, figures, info, merge, movingai, plan,
-    render, scenes, sweep, view, GlobalArgs, UsageError,
+    render, scenes, sweep, traps, view, GlobalArgs, UsageError,
 };
 use vortex_apf::export::ExportError;
 use vortex_apf::shard_file::MergeError;
@@ -77,6 +77,13 @@ enum Command {
     /// Put the shards of a `sweep` or `movingai` study (run with `--shard K/N`) back together
     /// into what the unsharded run writes.
     Merge(merge::MergeArgs),
+    /// Count the stationary points that attract a robot, and the share of starts trapped, for
+    /// each mode over seeded random convex scenes (apart and overlapping) and the non-convex
+    /// built-ins: the paper's claim that the vortex field leaves no trap, checked.
+    ///
+    /// Always on the CPU's f64 model, over its own scenes: `--scene`, `--set` and `--backend`
+    /// do not apply.
+    Traps(traps::TrapsArgs),
 }
 
 fn main() -> ExitCode {
@@ -183,5 +190,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare::run(args),
         Command::Movingai(args) => movingai::run(global, args),
         Command::Merge(args) => merge::run(args),
+        Command::Traps(args) => traps::run(args),
     }
 }

@@ -36,6 +36,7 @@ pub mod render;
 pub mod scenes;
 pub mod size;
 pub mod sweep;
+pub mod traps;
 pub mod view;
 
 use std::path::Path;
