@@ -51,8 +51,18 @@ pub struct Written {
     pub placement: Option<String>,
 }
 
-/// Draws the scene's field with the requested layers and paths into `request.out`.
+/// Draws the scene's field with the requested layers and paths into `request.out`, on a
+/// device of its own.
 pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Written, RenderError> {
+    write_field_figure_on(&GpuContext::headless()?, scene, request)
+}
+
+/// [`write_field_figure`] on a device already open (the Python module keeps one per process).
+pub fn write_field_figure_on(
+    ctx: &GpuContext,
+    scene: &Scene,
+    request: &FigureRequest,
+) -> Result<Written, RenderError> {
     check_sides(request.width, request.height)?;
     check_output_path(&request.out)?;
     if request.tile == 0 {
@@ -60,7 +70,6 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
             "--tile must be at least 1 pixel".into(),
         ));
     }
-    let ctx = GpuContext::headless()?;
     let spec = match request.grid {
         Some((w, h)) => {
             GridSpec::new(scene.bounds, w, h).map_err(|e| RenderError::BadInput(e.to_string()))?
@@ -72,7 +81,7 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
         .check_memory()
         .map_err(|e| RenderError::BadInput(e.to_string()))?;
     // The overview settles where the field is computed: every tile after it agrees.
-    let evaluator = Evaluator::on(&ctx, request.backend);
+    let evaluator = Evaluator::on(ctx, request.backend);
     let overview = evaluator.field(scene, overview_spec)?;
 
     let shows_paths = [Layer::Paths, Layer::Markers]
@@ -104,7 +113,7 @@ pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Writ
         }),
     });
     write_png_streamed(
-        &ctx,
+        ctx,
         &renderer,
         &list,
         request.tile,
