@@ -2,8 +2,9 @@
 //!
 //! Cargo already refuses an import that runs upward: each layer is a crate (model, gpu, render,
 //! viewer, then this app), and a crate can only name the crates it depends on. Two rules are left:
-//! the model and the page pull in no desktop or GPU crate through any dependency, and inside each
-//! crate no top-level modules import each other in a circle (test modules aside).
+//! the model, the page and the Python module pull in no desktop (or, for the model, GPU) crate
+//! through any dependency, and inside each crate no top-level modules import each other in a
+//! circle (test modules aside).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -152,11 +153,17 @@ fn modules_on_cycles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<String> 
         }
     }
 }
+#[test]
+fn the_python_module_depends_on_no_window_or_terminal_crate() {
+    // It builds on the app's library without the CLI's `native` feature.
+    let forbidden = ["winit", "clap", "indicatif", "ctrlc"];
+    assert_none_of("vortex-apf-python", &[], &forbidden);
+}
 
 #[test]
 fn no_modules_of_a_crate_import_each_other_in_a_circle() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let crates = CRATES.iter().copied().chain(["."]).chain(["web"]);
+    let crates = CRATES.iter().copied().chain([".", "web", "python"]);
     let mut wrong = Vec::new();
     for krate in crates {
         let edges = imports(&root.join(krate).join("src"));
