@@ -11,7 +11,7 @@ use vortex_apf_model::scene::{parse_mode_list, Scene};
 use vortex_apf_model::Outcome;
 use vortex_apf_render::check_size;
 
-use crate::device::{drawing_device, evaluator, parse_backend};
+use crate::device::{drawing_device, parse_backend, with_evaluator};
 use crate::errors::{bad_input, detached, render_error, runtime};
 use crate::figure::encode_png;
 use crate::grid::grid_spec;
@@ -35,7 +35,9 @@ pub fn compute(
     let modes = parse_mode_list(modes).map_err(bad_input)?;
     let spec = grid_spec(scene, width, height)?;
     let maps = detached(py, || {
-        basin_maps(&evaluator(backend)?, scene, spec, &modes).map_err(render_error)
+        with_evaluator(backend, |e| {
+            basin_maps(e, scene, spec, &modes).map_err(render_error)
+        })
     })?;
     Ok(BasinSet { maps })
 }

@@ -3,7 +3,7 @@
 
 use pyo3::prelude::*;
 
-use crate::device::{evaluator, parse_backend};
+use crate::device::{parse_backend, with_evaluator};
 use crate::errors::{detached, gpu_error};
 use crate::grid::grid_spec;
 
@@ -22,15 +22,16 @@ pub fn time_library_field(
     let backend = parse_backend(backend)?;
     let spec = grid_spec(&scene.scene, width, height)?;
     detached(py, || {
-        let evaluator = evaluator(backend)?;
-        let run = || evaluator.field(&scene.scene, spec).map_err(gpu_error);
-        run()?;
-        (0..repetitions)
-            .map(|_| {
-                let started = std::time::Instant::now();
-                run()?;
-                Ok(started.elapsed().as_secs_f64())
-            })
-            .collect()
+        with_evaluator(backend, |evaluator| {
+            let run = || evaluator.field(&scene.scene, spec).map_err(gpu_error);
+            run()?;
+            (0..repetitions)
+                .map(|_| {
+                    let started = std::time::Instant::now();
+                    run()?;
+                    Ok(started.elapsed().as_secs_f64())
+                })
+                .collect()
+        })
     })
 }

@@ -1,7 +1,7 @@
 //! The one GPU device of the process, opened on first use and shared by every call after it
 //! (opening one costs tens of milliseconds to seconds), and the evaluator `backend=` asks for.
 
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 use pyo3::prelude::*;
 use vortex_apf_gpu::evaluator::{Backend, Evaluator};
@@ -32,7 +32,7 @@ pub fn parse_backend(name: &str) -> PyResult<Backend> {
 /// The evaluator for `backend` by the CLI's rule: `cpu` the f64 reference; `gpu` the kernels on
 /// the shared device or a `RuntimeError`; `auto` the kernels on a hardware adapter, the CPU
 /// beside a software one or without a device (warned about). Call it with the GIL released.
-pub fn evaluator(backend: Backend) -> PyResult<Evaluator> {
+fn open_evaluator(backend: Backend) -> PyResult<Evaluator> {
     let cpu = || Evaluator::open_with(Backend::Cpu, collect_warning).map_err(runtime);
     match (backend, device()) {
         (Backend::Cpu, _) => cpu(),
@@ -43,6 +43,34 @@ pub fn evaluator(backend: Backend) -> PyResult<Evaluator> {
         }
         (Backend::Gpu, Err(e)) => Err(runtime(e)),
     }
+}
+
+/// The evaluators of `gpu` and `auto`, made once: their kernels' pipelines are built with them,
+/// and `auto`'s fallback after a GPU failure holds for the rest of the process, as it does for
+/// the rest of a CLI command. One call uses them at a time (the device has one queue anyway).
+static SHARED: Mutex<Vec<(Backend, Evaluator)>> = Mutex::new(Vec::new());
+
+/// Runs `work` with the evaluator for `backend` (see [`open_evaluator`]). Call it with the GIL
+/// released.
+pub fn with_evaluator<T>(
+    backend: Backend,
+    work: impl FnOnce(&Evaluator) -> PyResult<T>,
+) -> PyResult<T> {
+    if backend == Backend::Cpu {
+        return work(&open_evaluator(backend)?);
+    }
+    // A panic in an earlier call leaves the evaluators as they were: nothing is half-updated.
+    let mut shared = SHARED
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let index = match shared.iter().position(|(b, _)| *b == backend) {
+        Some(i) => i,
+        None => {
+            shared.push((backend, open_evaluator(backend)?));
+            shared.len() - 1
+        }
+    };
+    work(&shared[index].1)
 }
 
 /// Who computes with `evaluator`, in words: `the CPU` or the adapter's name and backend.

@@ -11,7 +11,7 @@ use vortex_apf_model::grid::GridSpec;
 use vortex_apf_model::par;
 use vortex_apf_model::scene::Scene;
 
-use crate::device::{evaluated_on, evaluator, parse_backend};
+use crate::device::{evaluated_on, parse_backend, with_evaluator};
 use crate::errors::{detached, gpu_error, runtime};
 use crate::grid::grid_spec;
 
@@ -44,11 +44,12 @@ pub fn compute<'py>(
     let backend = parse_backend(backend)?;
     let spec = grid_spec(&scene, width, height)?;
     let (grid, on) = detached(py, || {
-        let evaluator = evaluator(backend)?;
-        let grid = evaluator
-            .field_by(&scene, spec, Kernel::Binned)
-            .map_err(gpu_error)?;
-        Ok((grid, evaluated_on(&evaluator)))
+        with_evaluator(backend, |evaluator| {
+            let grid = evaluator
+                .field_by(&scene, spec, Kernel::Binned)
+                .map_err(gpu_error)?;
+            Ok((grid, evaluated_on(evaluator)))
+        })
     })?;
     let xs: Vec<f64> = (0..spec.width).map(|i| spec.x(i)).collect();
     let ys: Vec<f64> = (0..spec.height).map(|j| spec.y(j)).collect();

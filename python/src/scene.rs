@@ -7,7 +7,7 @@ use vortex_apf_model::scene::{source_name, Scene as ModelScene};
 use vortex_apf_model::{critical, planner};
 use vortex_apf_viewer::render_settings;
 
-use crate::device::{evaluator, parse_backend};
+use crate::device::{parse_backend, with_evaluator};
 use crate::errors::{bad_input, detached, scene_error};
 use crate::grid::grid_spec;
 use crate::names::{parse_direction, parse_mode};
@@ -111,9 +111,10 @@ impl Scene {
         let backend = parse_backend(backend)?;
         let spec = grid_spec(&scene, width, height)?;
         detached(py, || {
-            let grid = evaluator(backend)?
-                .field_by(&scene, spec, Kernel::Binned)
-                .map_err(crate::errors::gpu_error)?;
+            let grid = with_evaluator(backend, |e| {
+                e.field_by(&scene, spec, Kernel::Binned)
+                    .map_err(crate::errors::gpu_error)
+            })?;
             serde_json::to_string(&critical::find(&scene, &grid)).map_err(crate::errors::runtime)
         })
     }
