@@ -89,3 +89,10 @@ fn emit_warnings(py: Python<'_>) -> PyResult<()> {
     }
     Ok(())
 }
+
+/// Panics inside [`detached`] on purpose, so the tests can check that a panic in the library
+/// reaches Python as `RuntimeError`, never as `pyo3_runtime.PanicException`.
+#[pyfunction]
+pub fn panic_inside(py: Python<'_>, message: String) -> PyResult<()> {
+    detached(py, move || -> PyResult<()> { panic!("{message}") })
+}

@@ -36,5 +36,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(figure::decode_png, m)?)?;
     m.add_function(wrap_pyfunction!(study::movingai, m)?)?;
     m.add_function(wrap_pyfunction!(bench::time_library_field, m)?)?;
+    m.add_function(wrap_pyfunction!(errors::panic_inside, m)?)?;
     Ok(())
 }

@@ -105,3 +105,14 @@ def test_a_gpu_failure_raises_runtime_error():
     done = subprocess.run([sys.executable, "-c", code_auto], capture_output=True, text=True, env=env)
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("the CPU |") and "no-such-adapter-anywhere" in done.stdout
+
+
+def test_a_panic_inside_reaches_python_as_runtime_error():
+    # The guard every heavy call runs under: a panic is caught and named, so `except Exception`
+    # sees it (PyO3's own PanicException derives from BaseException and would slip past).
+    from vortex_apf import _core
+
+    with pytest.raises(RuntimeError, match="internal error in vortex_apf: on purpose"):
+        _core.panic_inside("on purpose")
+    # The module still works afterwards.
+    assert va.Scene.builtin("sarog").plan().outcome == "reached"
