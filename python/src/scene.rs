@@ -49,12 +49,20 @@ impl Scene {
         })
     }
 
-    /// A scene from TOML text; `source_name` is what error messages call it.
+    /// A scene from TOML text; `source_name` is what error messages call it. (A large scene
+    /// or a built-in map takes a while to read: the GIL is released meanwhile.)
     #[staticmethod]
-    fn from_toml(text: &str, source_name: &str, overrides: Vec<String>) -> PyResult<Scene> {
-        let scene =
-            ModelScene::from_toml_str(text, source_name, &overrides).map_err(scene_error)?;
-        checked(scene, source_name)
+    fn from_toml(
+        py: Python<'_>,
+        text: &str,
+        source_name: &str,
+        overrides: Vec<String>,
+    ) -> PyResult<Scene> {
+        detached(py, || {
+            let scene =
+                ModelScene::from_toml_str(text, source_name, &overrides).map_err(scene_error)?;
+            checked(scene, source_name)
+        })
     }
 
     /// The scene as a scene file; reading it back gives an equal scene.
