@@ -4,7 +4,7 @@
 
 1. `Scene.field` at SIZE² on the paper's scene against the library's own `Evaluator::field`
    call on the same grid in the same process (`_core.time_library_field`: no arrays handed to
-   Python): the wrapper's overhead, which should be at most 1.2×.
+   Python), the two alternated: the wrapper's overhead, which should be at most 1.2×.
 2. PythonRobotics' `calc_potential_field`, run as it is, on its own example's area at a
    resolution that makes SIZE cells across, against `Scene.field` on the same cells with the
    same gains (see `vortex_apf.robotics`). FILE is PythonRobotics'
@@ -40,10 +40,17 @@ def median_seconds(call, repetitions):
 
 def overhead(size, backend, repetitions):
     scene = va.Scene.builtin("sarog")
-    wrapped = median_seconds(lambda: scene.field(size=(size, size), backend=backend), repetitions)
-    library = statistics.median(
-        _core.time_library_field(scene._core, size, size, backend, repetitions)
-    )
+    wrapped_call = lambda: scene.field(size=(size, size), backend=backend)
+    library_call = lambda: _core.time_library_field(scene._core, size, size, backend, 1)[0]
+    wrapped_call(), library_call()  # warm-up: the device, the pipelines, the caches
+    # Alternated, so a change in the machine's load falls on both alike.
+    wrapped, library = [], []
+    for _ in range(repetitions):
+        started = time.perf_counter()
+        wrapped_call()
+        wrapped.append(time.perf_counter() - started)
+        library.append(library_call())
+    wrapped, library = statistics.median(wrapped), statistics.median(library)
     on = scene.field(size=(8, 8), backend=backend).evaluated_on
     print(f"Scene.field {size}x{size} ({backend}, on {on}): {wrapped * 1e3:.1f} ms; "
           f"the library's call {library * 1e3:.1f} ms; ratio {wrapped / library:.3f}")

@@ -8,7 +8,9 @@ use crate::errors::{detached, gpu_error};
 use crate::grid::grid_spec;
 
 /// The library's own call, timed: `repetitions` runs of the evaluator's `field` on a
-/// `width`×`height` grid after one warm-up, with nothing handed to Python, in seconds each.
+/// `width`×`height` grid, with nothing handed to Python, in seconds each. No warm-up: the
+/// benchmark warms up once and then alternates this with `Scene.field`, so both see the same
+/// load.
 /// What `benchmarks/field_speed.py` compares `Scene.field` with.
 #[pyfunction]
 pub fn time_library_field(
@@ -24,7 +26,6 @@ pub fn time_library_field(
     detached(py, || {
         with_evaluator(backend, |evaluator| {
             let run = || evaluator.field(&scene.scene, spec).map_err(gpu_error);
-            run()?;
             (0..repetitions)
                 .map(|_| {
                     let started = std::time::Instant::now();
