@@ -40,6 +40,7 @@ struct CellResult {
     // Where the robot stopped, relative to the local origin.
     end: vec2<f32>,
     // Index into Outcome::ALL: reached, trapped, collided, iteration_limit; or LATCH_OVERFLOW.
+    // (unreachable, index 4, only comes from a solved field, which this kernel never runs.)
     outcome: u32,
     iterations: u32,
 }
@@ -54,9 +55,11 @@ const REACHED: u32 = 0u;
 const TRAPPED: u32 = 1u;
 const COLLIDED: u32 = 2u;
 const ITERATION_LIMIT: u32 = 3u;
-const UNDECIDED: u32 = 4u;
+// Only a solved (harmonic) field knows it; this kernel never runs one.
+const UNREACHABLE: u32 = 4u;
+const UNDECIDED: u32 = 5u;
 // Stopped with no free slot for a latch: the host plans this robot again on the CPU.
-const LATCH_OVERFLOW: u32 = 5u;
+const LATCH_OVERFLOW: u32 = 6u;
 
 // planner.rs: |F_t| this small relative to |F_a| counts as a vanished force; a stall is a net
 // displacement over the window below this many steps.

@@ -82,7 +82,12 @@ enum Command {
 fn main() -> ExitCode {
     quiet_mesa_runtime_dir_warning();
     let cli = Cli::parse();
-    match run(cli) {
+    let result = run(cli);
+    // A harmonic solve that ran out of sweeps was still used; say so once per solve.
+    for warning in vortex_apf::harmonic::take_warnings() {
+        eprintln!("{warning}");
+    }
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         // The reader of our output went away (`vortex-apf plan | head -2`): nothing is wrong,
         // there is only no one left to tell, as ripgrep and cargo behave.

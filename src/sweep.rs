@@ -19,7 +19,7 @@ pub struct Variant {
 }
 
 impl Variant {
-    pub const ALL: [Variant; 5] = [
+    pub const ALL: [Variant; 6] = [
         Variant {
             mode: FieldMode::Conventional,
             direction: Direction::Auto,
@@ -40,12 +40,17 @@ impl Variant {
             mode: FieldMode::Hybrid,
             direction: Direction::Auto,
         },
+        Variant {
+            mode: FieldMode::Harmonic,
+            direction: Direction::Auto,
+        },
     ];
 
-    /// "conventional" (its direction is irrelevant), otherwise "mode-direction".
+    /// "conventional" and "harmonic" (their direction is irrelevant), otherwise
+    /// "mode-direction".
     pub fn label(self) -> String {
         match self.mode {
-            FieldMode::Conventional => "conventional".into(),
+            FieldMode::Conventional | FieldMode::Harmonic => self.mode.name().into(),
             mode => format!("{}-{}", mode.name(), self.direction.name()),
         }
     }
@@ -213,6 +218,7 @@ pub struct Cell {
     pub trapped: usize,
     pub collided: usize,
     pub iteration_limit: usize,
+    pub unreachable: usize,
     pub median_ratio: Option<f64>,
     pub median_clearance: Option<f64>,
 }
@@ -281,6 +287,7 @@ pub fn summarise(cfg: &SweepConfig, runs: &[Run]) -> Vec<Cell> {
                 trapped: count(Outcome::Trapped),
                 collided: count(Outcome::Collided),
                 iteration_limit: count(Outcome::IterationLimit),
+                unreachable: count(Outcome::Unreachable),
                 median_ratio: median(solvable.iter().filter_map(|r| r.length_ratio()).collect()),
                 median_clearance: median(solvable.iter().map(|r| r.min_clearance).collect()),
             });
@@ -308,14 +315,14 @@ pub fn summary_markdown(cfg: &SweepConfig, cells: &[Cell]) -> String {
         let _ = write!(
             out,
             "\n## {obstacles} obstacles\n\n{unsolvable} unsolvable scene(s) left out.\n\n\
-             | variant | success | 95% interval | trapped | collided | iteration limit | median length ratio | median clearance |\n\
-             |---|---|---|---|---|---|---|---|\n"
+             | variant | success | 95% interval | trapped | collided | iteration limit | unreachable | median length ratio | median clearance |\n\
+             |---|---|---|---|---|---|---|---|---|\n"
         );
         for c in rows {
             let (lo, hi) = c.interval();
             let _ = writeln!(
                 out,
-                "| {} | {:.1}% ({}/{}) | {:.1}–{:.1}% | {} | {} | {} | {} | {} |",
+                "| {} | {:.1}% ({}/{}) | {:.1}–{:.1}% | {} | {} | {} | {} | {} | {} |",
                 c.variant.label(),
                 100.0 * c.success_rate(),
                 c.reached,
@@ -325,6 +332,7 @@ pub fn summary_markdown(cfg: &SweepConfig, cells: &[Cell]) -> String {
                 c.trapped,
                 c.collided,
                 c.iteration_limit,
+                c.unreachable,
                 fmt(c.median_ratio),
                 fmt(c.median_clearance),
             );

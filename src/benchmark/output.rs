@@ -50,15 +50,15 @@ fn ratio_text(v: Option<f64>) -> String {
 /// The per-variant table, in Markdown: reached and each outcome's share, and the median ratio.
 pub fn variant_table(summary: &Summary) -> String {
     let mut out = String::from(
-        "| variant | reached | trapped | collided | iteration limit | median length ratio |\n\
-         |---|---|---|---|---|---|\n",
+        "| variant | reached | trapped | collided | iteration limit | unreachable | median length ratio |\n\
+         |---|---|---|---|---|---|---|\n",
     );
     for v in &summary.variants {
         let t = &v.all;
         let pct = |o: Outcome| format!("{:.1}%", 100.0 * t.share(o));
         let _ = writeln!(
             out,
-            "| {} | {} ({}/{}) | {} | {} | {} | {} |",
+            "| {} | {} ({}/{}) | {} | {} | {} | {} | {} |",
             v.variant.label(),
             pct(Outcome::Reached),
             t.count(Outcome::Reached),
@@ -66,13 +66,14 @@ pub fn variant_table(summary: &Summary) -> String {
             pct(Outcome::Trapped),
             pct(Outcome::Collided),
             pct(Outcome::IterationLimit),
+            pct(Outcome::Unreachable),
             ratio_text(t.median_length_ratio),
         );
     }
     let a = &summary.astar;
     let _ = writeln!(
         out,
-        "| A* (octile, no corner cutting) | {:.1}% ({}/{}) | – | – | – | {} |",
+        "| A* (octile, no corner cutting) | {:.1}% ({}/{}) | – | – | – | – | {} |",
         100.0 * share(a.found, summary.scenarios),
         a.found,
         summary.scenarios,

@@ -10,14 +10,14 @@ use vortex_apf_model::planner::Outcome;
 pub struct Tally {
     pub scenarios: usize,
     /// Runs per outcome, in [`Outcome::ALL`] order.
-    pub counts: [usize; 4],
+    pub counts: [usize; Outcome::ALL.len()],
     /// Median length ratio over the reached runs, `None` when none reached.
     pub median_length_ratio: Option<f64>,
 }
 
 impl Tally {
     fn of<'a>(results: impl Iterator<Item = (&'a ScenarioResult, &'a Run)>) -> Tally {
-        let mut counts = [0; 4];
+        let mut counts = [0; Outcome::ALL.len()];
         let mut ratios = Vec::new();
         let mut scenarios = 0;
         for (result, run) in results {

@@ -179,24 +179,26 @@ fn print_tables(summary: &Summary, variants: usize, seconds: f64) -> std::io::Re
         summary.scenarios
     )?;
     outln!(
-        "{:<14} {:>8} {:>8} {:>9} {:>10} {:>13}",
+        "{:<14} {:>8} {:>8} {:>9} {:>10} {:>11} {:>13}",
         "variant",
         "reached",
         "trapped",
         "collided",
         "iter limit",
+        "unreachable",
         "median ratio"
     )?;
     let ratio = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.3}"));
     for v in &summary.variants {
         let pct = |o: Outcome| format!("{:.1}%", 100.0 * v.all.share(o));
         outln!(
-            "{:<14} {:>8} {:>8} {:>9} {:>10} {:>13}",
+            "{:<14} {:>8} {:>8} {:>9} {:>10} {:>11} {:>13}",
             v.variant.label(),
             pct(Outcome::Reached),
             pct(Outcome::Trapped),
             pct(Outcome::Collided),
             pct(Outcome::IterationLimit),
+            pct(Outcome::Unreachable),
             ratio(v.all.median_length_ratio)
         )?;
     }

@@ -23,8 +23,9 @@ pub struct PlanArgs {
 }
 
 fn parse_mode(s: &str) -> Result<FieldMode, String> {
+    let known: Vec<&str> = FieldMode::ALL.iter().map(|m| m.name()).collect();
     FieldMode::parse(s)
-        .ok_or_else(|| format!("unknown mode `{s}` (expected conventional, vortex or hybrid)"))
+        .ok_or_else(|| format!("unknown mode `{s}` (expected one of {})", known.join(", ")))
 }
 
 fn parse_direction(s: &str) -> Result<Direction, String> {

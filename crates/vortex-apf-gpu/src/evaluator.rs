@@ -14,6 +14,11 @@
 //!   fault). That failure is reported in one warning line, and from then on this evaluator stays
 //!   on the CPU, so the tiles of one figure or the frames of one session never mix evaluators.
 //!
+//! A solved field (`harmonic`) is solved by the same rule — the WGSL kernel
+//! ([`crate::harmonic`]) or the f64 reference — once per scene into the model's solve cache; its
+//! grids and basin maps then sample that solve on the CPU (bilinear interpolation, far cheaper
+//! than the solve).
+//!
 //! Drawing is not the evaluator's: figures are drawn on the adapter whatever it is.
 
 use std::cell::Cell;
@@ -21,9 +26,11 @@ use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
+use crate::harmonic::HarmonicPipeline;
 use crate::{AdapterSummary, BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use vortex_apf_model::basins::{basins_cpu, basins_cpu_counted, BasinMap};
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
+use vortex_apf_model::harmonic::{self, HarmonicField};
 use vortex_apf_model::scene::Scene;
 
 /// Which evaluator fills grids (`--backend`).
@@ -72,6 +79,7 @@ pub struct GpuKernels {
     pub ctx: GpuContext,
     pub field: FieldPipeline,
     pub basins: BasinPipeline,
+    pub harmonic: HarmonicPipeline,
 }
 
 impl GpuKernels {
@@ -79,6 +87,7 @@ impl GpuKernels {
         GpuKernels {
             field: FieldPipeline::new(&ctx),
             basins: BasinPipeline::new(&ctx),
+            harmonic: HarmonicPipeline::new(&ctx),
             ctx,
         }
     }
@@ -212,14 +221,49 @@ impl Evaluator {
         spec: GridSpec,
         kernel: Kernel,
     ) -> Result<FieldGrid, GpuError> {
+        if scene.field.mode.is_solved() {
+            self.solved(scene)?;
+            return Ok(FieldGrid::cpu(scene, spec));
+        }
         self.either(
             |gpu| gpu.field.compute(&gpu.ctx, scene, spec, kernel),
             || FieldGrid::cpu(scene, spec),
         )
     }
 
+    /// The solved field of a `harmonic` scene, from the model's cache or solved now: by the
+    /// WGSL kernel on the GPU, by the f64 reference on the CPU (the fallback rule as for grids).
+    pub fn solved(&self, scene: &Scene) -> Result<Arc<HarmonicField>, GpuError> {
+        let mut failure = None;
+        let field = harmonic::field_with(scene, |grid, settings| {
+            match self.either(
+                |gpu| gpu.harmonic.solve(&gpu.ctx, grid, settings),
+                || harmonic::solve(grid, settings),
+            ) {
+                Ok(solution) => solution,
+                Err(e) => {
+                    failure = Some(e);
+                    harmonic::solve(grid, settings)
+                }
+            }
+        });
+        match failure {
+            // `gpu` asked for by name: its failure is the caller's error, and the f64 solve made
+            // meanwhile leaves the cache; nothing of it is shown.
+            Some(e) => {
+                harmonic::forget(scene);
+                Err(e)
+            }
+            None => Ok(field),
+        }
+    }
+
     /// A robot started at every cell centre of `spec`, each run to its outcome.
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
+        if scene.field.mode.is_solved() {
+            self.solved(scene)?;
+            return Ok(self.basins_on_cpu(scene, spec));
+        }
         self.either(
             |gpu| gpu.basins.compute(&gpu.ctx, scene, spec),
             || self.basins_on_cpu(scene, spec),

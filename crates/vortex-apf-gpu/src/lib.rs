@@ -14,6 +14,7 @@ pub mod bins;
 pub mod context;
 pub mod evaluator;
 pub mod field;
+pub mod harmonic;
 pub mod kernel;
 #[cfg(target_arch = "wasm32")]
 pub mod mapping;

@@ -4,6 +4,7 @@
 //! names the constant that no longer matches.
 
 use vortex_apf_model::geometry::Shape;
+use vortex_apf_model::harmonic::Cell;
 use vortex_apf_model::planner::Outcome;
 use vortex_apf_model::scene::{AttractiveLaw, Direction, FieldMode};
 
@@ -33,11 +34,19 @@ pub const REACHED: u32 = 0;
 pub const TRAPPED: u32 = 1;
 pub const COLLIDED: u32 = 2;
 pub const ITERATION_LIMIT: u32 = 3;
+/// Declared for the index rule only: the basin kernel never runs a solved (`harmonic`) field,
+/// the one kind that knows a start cannot reach the goal.
+pub const UNREACHABLE: u32 = 4;
 /// The kernel's "still running": never written to a result.
-pub const UNDECIDED: u32 = 4;
+pub const UNDECIDED: u32 = 5;
 /// A robot that stopped with no free slot in its table of latched vortex signs, for the host to
 /// plan again on the CPU: never left in a finished map.
-pub const LATCH_OVERFLOW: u32 = 5;
+pub const LATCH_OVERFLOW: u32 = 6;
+
+/// Cell codes of the harmonic kernel: [`vortex_apf_model::harmonic::Cell`] as numbers.
+pub const CELL_FREE: u32 = Cell::Free as u32;
+pub const CELL_OBSTACLE: u32 = Cell::Obstacle as u32;
+pub const CELL_GOAL: u32 = Cell::Goal as u32;
 
 pub fn shape_code(shape: &Shape) -> u32 {
     match shape {
@@ -60,6 +69,9 @@ pub fn mode_code(mode: FieldMode) -> u32 {
         FieldMode::Conventional => MODE_CONVENTIONAL,
         FieldMode::Vortex => MODE_VORTEX,
         FieldMode::Hybrid => MODE_HYBRID,
+        FieldMode::Harmonic => {
+            unreachable!("SceneData::new refuses solved modes before any pipeline is chosen")
+        }
     }
 }
 
@@ -78,6 +90,7 @@ pub fn outcome_of(code: u32) -> Option<Outcome> {
         TRAPPED => Some(Outcome::Trapped),
         COLLIDED => Some(Outcome::Collided),
         ITERATION_LIMIT => Some(Outcome::IterationLimit),
+        UNREACHABLE => Some(Outcome::Unreachable),
         _ => None,
     }
 }
@@ -109,5 +122,43 @@ mod tests {
         for (name, code) in codes {
             assert_eq!(wgsl_constant(&module, name), code as f64, "{name}");
         }
+    }
+
+    #[test]
+    fn the_harmonic_shader_uses_the_hosts_codes_and_layout() {
+        use crate::harmonic::{SweepParams, HARMONIC_SHADER, HARMONIC_WORKGROUP};
+        use crate::shader_check::{shader_layout, validated};
+        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG};
+        let module = validated(HARMONIC_SHADER);
+        for (name, code) in [
+            ("CELL_FREE", CELL_FREE),
+            ("CELL_OBSTACLE", CELL_OBSTACLE),
+            ("CELL_GOAL", CELL_GOAL),
+            ("HARMONIC_WORKGROUP", HARMONIC_WORKGROUP),
+        ] {
+            assert_eq!(wgsl_constant(&module, name), code as f64, "{name}");
+        }
+        assert_eq!(
+            wgsl_constant(&module, "OBSTACLE_LOG"),
+            OBSTACLE_LOG as f32 as f64
+        );
+        assert_eq!(wgsl_constant(&module, "LN_4"), LN_4 as f32 as f64);
+        let (members, size) = shader_layout(&module, "SweepParams");
+        assert_eq!(size as usize, size_of::<SweepParams>());
+        let names: Vec<&str> = members.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "width",
+                "height",
+                "parity",
+                "sweep",
+                "tolerance",
+                "_pad0",
+                "_pad1",
+                "_pad2"
+            ]
+        );
+        assert_eq!(members[4].1, 16, "tolerance after four u32s");
     }
 }

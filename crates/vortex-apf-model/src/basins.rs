@@ -26,8 +26,8 @@ pub struct BasinMap {
 impl BasinMap {
     /// Fraction of the free starts (cells not [`BasinMap::blocked`]) ending in each outcome, in
     /// [`Outcome::ALL`] order: they sum to 1 (all 0 when no start is free).
-    pub fn shares(&self) -> [f64; 4] {
-        let mut counts = [0usize; 4];
+    pub fn shares(&self) -> [f64; Outcome::ALL.len()] {
+        let mut counts = [0usize; Outcome::ALL.len()];
         for (o, _) in self.outcomes.iter().zip(&self.blocked).filter(|c| !c.1) {
             counts[outcome_index(*o)] += 1;
         }

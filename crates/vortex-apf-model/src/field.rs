@@ -154,6 +154,9 @@ pub fn evaluate_among(
     mut sign: impl FnMut(usize, DVec2) -> f64,
 ) -> Sample {
     let mode = scene.field.mode;
+    if mode.is_solved() {
+        return crate::harmonic::field_for(scene).sample(q);
+    }
     let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
     let mut s = Sample {
         u_a,
@@ -192,6 +195,7 @@ pub fn evaluate_among(
             FieldMode::Conventional => s.f_r,
             FieldMode::Vortex => s.f_v,
             FieldMode::Hybrid => s.f_r + s.f_v,
+            FieldMode::Harmonic => unreachable!("a solved field is sampled above"),
         };
     s
 }

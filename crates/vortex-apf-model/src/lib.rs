@@ -43,6 +43,7 @@ pub mod critical;
 pub mod field;
 pub mod geometry;
 pub mod grid;
+pub mod harmonic;
 pub mod map;
 pub mod memory;
 pub mod obstacle_index;

@@ -17,11 +17,14 @@
 //! path came to each obstacle — with a 2-d tree over the path instead of every obstacle at
 //! every step.
 
+use std::sync::Arc;
+
 use glam::DVec2;
 
 use crate::bins::BinGrid;
 use crate::field::{self, Sample};
 use crate::geometry::{signed_distance, Bounds};
+use crate::harmonic::{self, HarmonicField};
 use crate::scene::{Obstacle, Scene};
 
 /// Bins per typical support radius along each axis. The CPU visits a bin's list once per
@@ -38,6 +41,9 @@ pub struct ObstacleIndex<'a> {
     bins: Option<BinGrid>,
     /// Every obstacle index, ascending: the candidates of an exhaustive index.
     all: Vec<u32>,
+    /// The solved field of a `harmonic` scene (from the solve cache), which every evaluation
+    /// samples instead of summing obstacles.
+    harmonic: Option<Arc<HarmonicField>>,
 }
 
 impl<'a> ObstacleIndex<'a> {
@@ -76,6 +82,7 @@ impl<'a> ObstacleIndex<'a> {
             scene,
             bins: Some(bins),
             all: Vec::new(),
+            harmonic: solved(scene),
         }
     }
 
@@ -87,12 +94,18 @@ impl<'a> ObstacleIndex<'a> {
             scene,
             bins: None,
             all: (0..scene.obstacles.len() as u32).collect(),
+            harmonic: solved(scene),
         }
     }
 
     /// The scene this index was built from.
     pub fn scene(&self) -> &'a Scene {
         self.scene
+    }
+
+    /// The solved field of a `harmonic` scene, `None` in the closed-form modes.
+    pub fn harmonic(&self) -> Option<&Arc<HarmonicField>> {
+        self.harmonic.as_ref()
     }
 
     /// The bins, for tests and statistics (`None` for an exhaustive index).
@@ -121,6 +134,9 @@ impl<'a> ObstacleIndex<'a> {
 
     /// [`field::evaluate_with_signs`] through the index: the same sample, bit for bit.
     pub fn evaluate_with_signs(&self, q: DVec2, sign: impl FnMut(usize, DVec2) -> f64) -> Sample {
+        if let Some(solved) = &self.harmonic {
+            return solved.sample(q);
+        }
         field::evaluate_among(self.scene, self.near(q), q, sign)
     }
 
@@ -137,6 +153,15 @@ impl<'a> ObstacleIndex<'a> {
                 Some(scene.obstacles.len() + map.bodies.component_at(q)?)
             })
     }
+}
+
+/// The scene's solved field when its mode needs one (solved now unless cached).
+fn solved(scene: &Scene) -> Option<Arc<HarmonicField>> {
+    scene
+        .field
+        .mode
+        .is_solved()
+        .then(|| harmonic::field_for(scene))
 }
 
 /// How far from its centroid an obstacle can matter: it repels within ρ0 of its body, holds a

@@ -42,6 +42,27 @@ pub fn for_each_row3<T: Send>(
         .for_each(|(j, ((a, b), c))| f(j, a, b, c));
 }
 
+/// `f(j, row)` for each row `j` of a row-major `plane` of `width`, which may change the row;
+/// returns the largest of the values `f` returns (0 for an empty plane).
+pub fn max_over_rows<T: Send>(
+    width: usize,
+    plane: &mut [T],
+    f: impl Fn(usize, &mut [T]) -> f64 + Sync + Send,
+) -> f64 {
+    #[cfg(feature = "native")]
+    return plane
+        .par_chunks_mut(width)
+        .enumerate()
+        .map(|(j, row)| f(j, row))
+        .reduce(|| 0.0, f64::max);
+    #[cfg(not(feature = "native"))]
+    return plane
+        .chunks_mut(width)
+        .enumerate()
+        .map(|(j, row)| f(j, row))
+        .fold(0.0, f64::max);
+}
+
 /// How many threads [`map_indices`] and friends spread over.
 pub fn threads() -> usize {
     #[cfg(feature = "native")]

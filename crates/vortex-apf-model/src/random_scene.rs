@@ -110,6 +110,7 @@ impl RandomSceneSpec {
             goal,
             gains,
             field: FieldConfig {
+                harmonic: Default::default(),
                 mode: FieldMode::Vortex,
                 direction: Direction::Auto,
             },

@@ -24,6 +24,7 @@ pub fn plan_color(mode: FieldMode, direction: Direction) -> Rgba {
         (FieldMode::Vortex, Direction::Ccw) => 3,
         (FieldMode::Vortex, Direction::Auto) => 4,
         (FieldMode::Hybrid, _) => 2,
+        (FieldMode::Harmonic, _) => 5,
     };
     SERIES_COLORS[index]
 }
@@ -218,6 +219,8 @@ pub fn outcome_color(o: Outcome) -> [u8; 3] {
         Outcome::Trapped => [0xd9, 0x5f, 0x02],
         Outcome::Collided => [0x26, 0x26, 0x26],
         Outcome::IterationLimit => [0x75, 0x70, 0xb3],
+        // The next hue of the same colour-blind-safe set (ColorBrewer Dark2).
+        Outcome::Unreachable => [0xe7, 0x29, 0x8a],
     }
 }
 

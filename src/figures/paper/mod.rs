@@ -127,6 +127,7 @@ pub(super) fn outcome_words(r: &PlanResult) -> String {
         Outcome::Trapped => format!("is trapped after {} steps, {far}", r.iterations),
         Outcome::Collided => format!("collides after {} steps, {far}", r.iterations),
         Outcome::IterationLimit => format!("runs out of its {} steps, {far}", r.iterations),
+        Outcome::Unreachable => format!("cannot reach the goal from its start, {far}"),
     }
 }
 

@@ -7,7 +7,9 @@
 //!   fixed-step robot at a saddle does not stand still: it hops back and forth across it, so
 //!   "no progress over a short window" is what catches it before round-off slides it off;
 //! - `collided`: a step ended inside an obstacle's body;
-//! - `iteration_limit`: none of these within max_iterations (endless orbits end here).
+//! - `iteration_limit`: none of these within max_iterations (endless orbits end here);
+//! - `unreachable`: (`harmonic` mode) the start's region is not connected to the goal, which the
+//!   solve itself shows, so no step is taken.
 //!
 //! Every step asks only the obstacles near the robot ([`ObstacleIndex`]): the field, the body
 //! test and the `auto` latch give what asking every obstacle would give, so a step costs the
@@ -32,14 +34,16 @@ pub enum Outcome {
     Trapped,
     Collided,
     IterationLimit,
+    Unreachable,
 }
 
 impl Outcome {
-    pub const ALL: [Outcome; 4] = [
+    pub const ALL: [Outcome; 5] = [
         Outcome::Reached,
         Outcome::Trapped,
         Outcome::Collided,
         Outcome::IterationLimit,
+        Outcome::Unreachable,
     ];
 
     pub fn name(self) -> &'static str {
@@ -48,6 +52,7 @@ impl Outcome {
             Outcome::Trapped => "trapped",
             Outcome::Collided => "collided",
             Outcome::IterationLimit => "iteration_limit",
+            Outcome::Unreachable => "unreachable",
         }
     }
 }

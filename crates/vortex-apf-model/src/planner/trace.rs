@@ -24,6 +24,13 @@ pub(super) fn trace<'a>(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: b
         tracer.outcome = Some(Outcome::Collided);
         return tracer;
     }
+    if index
+        .harmonic()
+        .is_some_and(|solved| !solved.reaches(start))
+    {
+        tracer.outcome = Some(Outcome::Unreachable);
+        return tracer;
+    }
     for _ in 0..cfg.max_iterations {
         if q.distance(scene.goal) <= cfg.goal_tolerance {
             outcome = Some(Outcome::Reached);

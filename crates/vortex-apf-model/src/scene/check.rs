@@ -7,7 +7,9 @@ use super::{
     D_STAR_PER_RHO0,
 };
 use crate::geometry;
+use crate::harmonic::{HarmonicSettings, MAX_CELLS};
 use crate::map::MapBodies;
+use crate::scene::FieldConfig;
 
 /// The rules a scene file must meet, section by section; each error names the file and the key.
 pub(super) struct Check<'a> {
@@ -165,6 +167,36 @@ impl Check<'_> {
         })
     }
 
+    /// The `[field]` keys of the harmonic solve: at least 2 cells (at most [`MAX_CELLS`]), a
+    /// positive tolerance and sweep budget.
+    pub fn harmonic(&self, f: &raw::Field) -> Result<HarmonicSettings, SceneError> {
+        let defaults = HarmonicSettings::default();
+        let cells = f.harmonic_cells.unwrap_or(defaults.cells as i64);
+        if !(2..=MAX_CELLS as i64).contains(&cells) {
+            return Err(self.invalid(
+                "field.harmonic_cells",
+                format!("must be from 2 to {MAX_CELLS}, got {cells}"),
+            ));
+        }
+        let tolerance = f.harmonic_tolerance.unwrap_or(defaults.tolerance);
+        self.positive("field.harmonic_tolerance", tolerance)?;
+        let max_sweeps = f.harmonic_max_sweeps.unwrap_or(defaults.max_sweeps as i64);
+        if !(1..=u32::MAX as i64).contains(&max_sweeps) {
+            return Err(self.invalid(
+                "field.harmonic_max_sweeps",
+                format!(
+                    "must be a whole number from 1 to {}, got {max_sweeps}",
+                    u32::MAX
+                ),
+            ));
+        }
+        Ok(HarmonicSettings {
+            cells: cells as u32,
+            tolerance,
+            max_sweeps: max_sweeps as u32,
+        })
+    }
+
     /// `[[obstacles]]` entry `i`: a point, a disc or a convex polygon, and its influence distance
     /// (the scene's `rho0` unless it sets its own).
     pub fn obstacle(&self, i: usize, o: &raw::Obstacle, rho0: f64) -> Result<Obstacle, SceneError> {
@@ -224,5 +256,18 @@ impl Check<'_> {
                 ))
             }
         })
+    }
+}
+
+/// The `[field]` section as written back: the harmonic keys only where they differ from their
+/// defaults, so a scene that never set them writes none.
+pub(super) fn raw_field(field: &FieldConfig) -> raw::Field {
+    let (h, defaults) = (field.harmonic, HarmonicSettings::default());
+    raw::Field {
+        mode: field.mode,
+        direction: field.direction,
+        harmonic_cells: (h.cells != defaults.cells).then_some(h.cells as i64),
+        harmonic_tolerance: (h.tolerance != defaults.tolerance).then_some(h.tolerance),
+        harmonic_max_sweeps: (h.max_sweeps != defaults.max_sweeps).then_some(h.max_sweeps as i64),
     }
 }

@@ -129,10 +129,7 @@ impl Scene {
                 d_star: Some(self.gains.d_star),
                 rho_min: Some(self.gains.rho_min),
             },
-            field: raw::Field {
-                mode: self.field.mode,
-                direction: self.field.direction,
-            },
+            field: check::raw_field(&self.field),
             planner: raw::Planner {
                 step: self.planner.step,
                 max_iterations: self.planner.max_iterations as i64,
@@ -168,6 +165,7 @@ impl Scene {
         let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
         let gains = check.gains(&raw.gains)?;
         let planner = check.planner(&raw.planner)?;
+        let harmonic = check.harmonic(&raw.field)?;
         let obstacles = raw
             .obstacles
             .iter()
@@ -183,6 +181,7 @@ impl Scene {
             field: FieldConfig {
                 mode: raw.field.mode,
                 direction: raw.field.direction,
+                harmonic,
             },
             planner,
             obstacles,

@@ -61,6 +61,12 @@ pub struct Field {
     pub mode: FieldMode,
     #[serde(default = "default_direction")]
     pub direction: Direction,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonic_cells: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonic_tolerance: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonic_max_sweeps: Option<i64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -94,6 +100,9 @@ impl Default for Field {
         Field {
             mode: default_mode(),
             direction: default_direction(),
+            harmonic_cells: None,
+            harmonic_tolerance: None,
+            harmonic_max_sweeps: None,
         }
     }
 }

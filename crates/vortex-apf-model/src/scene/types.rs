@@ -33,6 +33,9 @@ pub enum FieldMode {
     Vortex,
     /// F_t = F_a + Σ (F_r + F_v).
     Hybrid,
+    /// U = −ln(1 − φ), φ the harmonic potential solved over a grid of the free space
+    /// (`crate::harmonic`); F = −∇U by bilinear interpolation.
+    Harmonic,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,10 +50,11 @@ pub enum Direction {
 }
 
 impl FieldMode {
-    pub const ALL: [FieldMode; 3] = [
+    pub const ALL: [FieldMode; 4] = [
         FieldMode::Conventional,
         FieldMode::Vortex,
         FieldMode::Hybrid,
+        FieldMode::Harmonic,
     ];
 
     pub fn parse(name: &str) -> Option<FieldMode> {
@@ -62,17 +66,23 @@ impl FieldMode {
             FieldMode::Conventional => "conventional",
             FieldMode::Vortex => "vortex",
             FieldMode::Hybrid => "hybrid",
+            FieldMode::Harmonic => "harmonic",
         }
     }
 
     /// Whether the mode uses the rotated (vortex) part of the repulsion.
     pub fn has_vortex(self) -> bool {
-        self != FieldMode::Conventional
+        matches!(self, FieldMode::Vortex | FieldMode::Hybrid)
     }
 
     /// Whether the mode uses the plain repulsive part.
     pub fn has_repulsion(self) -> bool {
-        self != FieldMode::Vortex
+        matches!(self, FieldMode::Conventional | FieldMode::Hybrid)
+    }
+
+    /// Whether the field is a solved grid rather than a closed form per position.
+    pub fn is_solved(self) -> bool {
+        self == FieldMode::Harmonic
     }
 }
 
@@ -84,7 +94,11 @@ pub fn parse_mode_list(list: &str) -> Result<Vec<FieldMode>, String> {
         .filter(|s| !s.is_empty())
         .map(|name| {
             FieldMode::parse(name).ok_or_else(|| {
-                format!("unknown mode `{name}` (expected conventional, vortex or hybrid)")
+                let known: Vec<&str> = FieldMode::ALL.iter().map(|m| m.name()).collect();
+                format!(
+                    "unknown mode `{name}` (expected one of {})",
+                    known.join(", ")
+                )
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -174,6 +188,8 @@ pub struct Gains {
 pub struct FieldConfig {
     pub mode: FieldMode,
     pub direction: Direction,
+    /// The grid and stopping rule of the `harmonic` mode's solve.
+    pub harmonic: crate::harmonic::HarmonicSettings,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

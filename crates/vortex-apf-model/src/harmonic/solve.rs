@@ -1,0 +1,205 @@
+//! The f64 reference solve: red-black Gauss–Seidel on v = ln(1 − φ), coarse to fine.
+//!
+//! Each free cell's v becomes the log of the mean of its four neighbours' 1 − φ, computed without
+//! leaving log space: v ← m + ln Σₙ exp(vₙ − m) − ln 4, m the largest neighbour (the log-sum-exp
+//! form of Wray, Ruiken, Grupen & Zilberstein, IROS 2016, whose CUDA solver is red-black
+//! Gauss–Seidel too). A sweep updates the red cells ((i + j) even) from the black ones, then the
+//! black from the red; since no cell of one colour reads another of its colour, the order within a
+//! colour does not matter, which is what lets the GPU update a colour in one pass and still
+//! solve exactly these equations.
+//!
+//! Far from the goal the update behaves like a max, so news of the goal travels about a cell per
+//! half-sweep: a solve from scratch needs sweeps in proportion to the longest path. So the grid is
+//! solved first at the coarsest of a pyramid of 2 × 2 coarsenings ([`HarmonicGrid::coarser`]), each
+//! solution (v is nearly resolution-independent: it is ln(1 − φ) at the same place) starting the
+//! next finer level. Every level stops when the largest change of a sweep falls below the
+//! tolerance, or after the sweep budget; the finest level's outcome is the solve's.
+
+use super::grid::{Cell, HarmonicGrid};
+use super::{HarmonicSettings, LN_4, OBSTACLE_LOG};
+
+/// A level's shorter side below which the pyramid stops coarsening.
+pub const COARSEST_SIDE: u32 = 8;
+
+/// A solved grid and how the solve went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// v = ln(1 − φ) per cell, row-major from the bottom: 0 at the goal, [`OBSTACLE_LOG`] on
+    /// blocked cells, below [`super::UNREACHED_LOG`] on free cells the goal never reached.
+    pub v: Vec<f64>,
+    /// Sweeps on the finest level.
+    pub sweeps: u32,
+    /// Sweeps over every level, coarse ones included.
+    pub total_sweeps: u32,
+    /// Largest change of v in the finest level's last sweep.
+    pub last_change: f64,
+    /// Whether the finest level stopped on the tolerance rather than on the budget.
+    pub converged: bool,
+    /// Levels solved, the finest included.
+    pub levels: u32,
+}
+
+/// The pyramid of grids a solve visits, finest first.
+pub fn pyramid(grid: &HarmonicGrid) -> Vec<HarmonicGrid> {
+    let mut levels = vec![grid.clone()];
+    loop {
+        let last = levels.last().expect("the pyramid holds the grid itself");
+        if last.width.min(last.height) < 2 * COARSEST_SIDE {
+            return levels;
+        }
+        let next = last.coarser();
+        levels.push(next);
+    }
+}
+
+/// Solves `grid` under `settings`' stopping rule, coarse to fine, in f64.
+pub fn solve(grid: &HarmonicGrid, settings: &HarmonicSettings) -> Solution {
+    let relax_f64 = |level: &HarmonicGrid, v: &mut [f64], s: &HarmonicSettings| {
+        Ok::<_, std::convert::Infallible>(relax(level, v, s))
+    };
+    match solve_levels(grid, settings, relax_f64) {
+        Ok(solution) => solution,
+        Err(never) => match never {},
+    }
+}
+
+/// The coarse-to-fine solve with each level relaxed by `relax_level` (given the level's grid and
+/// its padded starting v, which it relaxes in place): [`relax`] here, the WGSL kernel on the GPU.
+/// The pyramid, the starting values and the prolongation are this one function's, so both
+/// solvers start every level from the same values.
+pub fn solve_levels<E>(
+    grid: &HarmonicGrid,
+    settings: &HarmonicSettings,
+    mut relax_level: impl FnMut(&HarmonicGrid, &mut [f64], &HarmonicSettings) -> Result<Relaxed, E>,
+) -> Result<Solution, E> {
+    let levels = pyramid(grid);
+    let mut v = initial(levels.last().expect("at least one level"));
+    let mut total_sweeps = 0;
+    for k in (1..levels.len()).rev() {
+        total_sweeps += relax_level(&levels[k], &mut v, settings)?.sweeps;
+        v = prolong(&levels[k], &v, &levels[k - 1]);
+    }
+    let finest = relax_level(grid, &mut v, settings)?;
+    Ok(Solution {
+        v: unpad(grid, &v),
+        sweeps: finest.sweeps,
+        total_sweeps: total_sweeps + finest.sweeps,
+        last_change: finest.change,
+        converged: finest.converged,
+        levels: levels.len() as u32,
+    })
+}
+
+/// How one level's relaxation ended.
+pub struct Relaxed {
+    pub sweeps: u32,
+    pub change: f64,
+    pub converged: bool,
+}
+
+/// Red-black sweeps over a padded `v` until the stopping rule holds.
+pub fn relax(grid: &HarmonicGrid, v: &mut [f64], settings: &HarmonicSettings) -> Relaxed {
+    let kinds = padded_kinds(grid);
+    let width = grid.width as usize + 2;
+    let mut next = v.to_vec();
+    let mut relaxed = Relaxed {
+        sweeps: 0,
+        change: f64::INFINITY,
+        converged: false,
+    };
+    while relaxed.sweeps < settings.max_sweeps {
+        let red = half_sweep(width, &kinds, v, &mut next, 0);
+        v.copy_from_slice(&next);
+        let black = half_sweep(width, &kinds, v, &mut next, 1);
+        v.copy_from_slice(&next);
+        relaxed.sweeps += 1;
+        relaxed.change = red.max(black);
+        if relaxed.change < settings.tolerance {
+            relaxed.converged = true;
+            break;
+        }
+    }
+    relaxed
+}
+
+/// Updates the free cells of one colour (`parity` = (i + j) mod 2, in padded coordinates) into
+/// `next` from `v`; returns the largest change.
+fn half_sweep(width: usize, kinds: &[Cell], v: &[f64], next: &mut [f64], parity: usize) -> f64 {
+    crate::par::max_over_rows(width, next, |j, row| {
+        if j == 0 || (j + 1) * width >= v.len() {
+            return 0.0;
+        }
+        let mut change: f64 = 0.0;
+        let first = 1 + (j + 1 + parity) % 2;
+        for i in (first..width - 1).step_by(2) {
+            let k = j * width + i;
+            if kinds[k] != Cell::Free {
+                continue;
+            }
+            let updated = log_mean(v[k - 1], v[k + 1], v[k - width], v[k + width]);
+            change = change.max((updated - v[k]).abs());
+            row[i] = updated;
+        }
+        change
+    })
+}
+
+/// ln of the mean of exp(a), exp(b), exp(c), exp(d), without overflow or underflow: the largest
+/// is factored out, so the sum is at least 1 and its log finite.
+pub fn log_mean(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let m = a.max(b).max(c).max(d);
+    let sum = (a - m).exp() + (b - m).exp() + (c - m).exp() + (d - m).exp();
+    m + sum.ln() - LN_4
+}
+
+/// Cell kinds with the blocked ring around them, (width + 2) × (height + 2).
+pub fn padded_kinds(grid: &HarmonicGrid) -> Vec<Cell> {
+    let (w, h) = (grid.width as usize, grid.height as usize);
+    let mut kinds = vec![Cell::Obstacle; (w + 2) * (h + 2)];
+    for j in 0..h {
+        kinds[(j + 1) * (w + 2) + 1..(j + 1) * (w + 2) + 1 + w]
+            .copy_from_slice(&grid.cells[j * w..(j + 1) * w]);
+    }
+    kinds
+}
+
+/// The starting v of a level solved from nothing: 0 at the goal, φ = 1 everywhere else.
+fn initial(grid: &HarmonicGrid) -> Vec<f64> {
+    padded_kinds(grid)
+        .into_iter()
+        .map(|c| if c == Cell::Goal { 0.0 } else { OBSTACLE_LOG })
+        .collect()
+}
+
+/// A fine level's starting v from the coarser level's solution (both padded): each free cell
+/// takes its coarse parent's value where the parent is open, φ = 1 where it is blocked.
+fn prolong(coarse: &HarmonicGrid, coarse_v: &[f64], fine: &HarmonicGrid) -> Vec<f64> {
+    let cw = coarse.width as usize + 2;
+    padded_kinds(fine)
+        .into_iter()
+        .enumerate()
+        .map(|(k, kind)| {
+            let (i, j) = (k % (fine.width as usize + 2), k / (fine.width as usize + 2));
+            match kind {
+                Cell::Goal => 0.0,
+                Cell::Obstacle => OBSTACLE_LOG,
+                Cell::Free => {
+                    let parent = ((j - 1) / 2 + 1) * cw + (i - 1) / 2 + 1;
+                    coarse_v[parent]
+                }
+            }
+        })
+        .collect()
+}
+
+/// The grid's own cells of a padded plane.
+fn unpad(grid: &HarmonicGrid, padded: &[f64]) -> Vec<f64> {
+    let (w, h) = (grid.width as usize, grid.height as usize);
+    (0..h)
+        .flat_map(|j| {
+            padded[(j + 1) * (w + 2) + 1..(j + 1) * (w + 2) + 1 + w]
+                .iter()
+                .copied()
+        })
+        .collect()
+}

@@ -1,0 +1,95 @@
+// The harmonic potential's solve on the GPU: one half-sweep of red-black Gauss–Seidel on
+// v = ln(1 − φ), the f32 twin of vortex_apf_model::harmonic::solve (same update, same colours,
+// same stopping rule). It reads nothing of model.wgsl: the solve knows cells, not obstacles.
+//
+// A dispatch updates the free cells of one colour, (i + j) mod 2 = parity in the padded grid (the
+// blocked ring included); no cell of a colour reads another of its colour, so updating them all
+// at once in place is exactly the sequential sweep. Each workgroup reduces its largest change and
+// folds it into `changes[sweep]` with an atomic max on the f32's bits (non-negative floats order
+// like their bit patterns). A half-sweep whose previous sweep already changed nothing by
+// `tolerance` or more does no work: the host dispatches sweeps in batches and reads the changes
+// back once per batch, and the result is still that of stopping at the first quiet sweep.
+//
+// Update (Wray, Ruiken, Grupen & Zilberstein, IROS 2016): v ← m + ln Σₙ exp(vₙ − m) − ln 4, m the
+// largest neighbour, so the sum is at least 1 and nothing overflows or is ever NaN.
+
+// Cell codes: vortex_apf_model::harmonic::Cell (tied by the naga test in mirror.rs).
+const CELL_FREE: u32 = 0u;
+const CELL_OBSTACLE: u32 = 1u;
+const CELL_GOAL: u32 = 2u;
+// v of a blocked cell: vortex_apf_model::harmonic::OBSTACLE_LOG.
+const OBSTACLE_LOG: f32 = -1.0e30;
+const LN_4: f32 = 1.3862944;
+// Threads of a workgroup along x and y (mirrored as HARMONIC_WORKGROUP).
+const HARMONIC_WORKGROUP: u32 = 16u;
+
+struct SweepParams {
+    // Padded width and height (the grid and its blocked ring).
+    width: u32,
+    height: u32,
+    parity: u32,
+    // Index of this sweep within the batch.
+    sweep: u32,
+    tolerance: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: SweepParams;
+@group(0) @binding(1) var<storage, read> kinds: array<u32>;
+@group(0) @binding(2) var<storage, read_write> v: array<f32>;
+@group(0) @binding(3) var<storage, read_write> changes: array<atomic<u32>>;
+
+var<workgroup> largest: array<f32, 256>;
+
+fn log_mean(a: f32, b: f32, c: f32, d: f32) -> f32 {
+    let m = max(max(a, b), max(c, d));
+    let sum = exp(a - m) + exp(b - m) + exp(c - m) + exp(d - m);
+    return m + log(sum) - LN_4;
+}
+
+// The change of the cell this invocation owns, after updating it (0 where nothing is updated).
+fn update(gid: vec3<u32>) -> f32 {
+    let j = gid.y;
+    let i = 2u * gid.x + ((j + params.parity) & 1u);
+    if (i == 0u || j == 0u || i + 1u >= params.width || j + 1u >= params.height) {
+        return 0.0;
+    }
+    let k = j * params.width + i;
+    if (kinds[k] != CELL_FREE) {
+        return 0.0;
+    }
+    let w = params.width;
+    let updated = log_mean(v[k - 1u], v[k + 1u], v[k - w], v[k + w]);
+    let change = abs(updated - v[k]);
+    v[k] = updated;
+    return change;
+}
+
+@compute @workgroup_size(16, 16)
+fn half_sweep(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+) {
+    // Uniform across the dispatch: every invocation reads the same finished slot.
+    var quiet = false;
+    if (params.sweep > 0u) {
+        quiet = bitcast<f32>(atomicLoad(&changes[params.sweep - 1u])) < params.tolerance;
+    }
+    var change = 0.0;
+    if (!quiet) {
+        change = update(gid);
+    }
+    largest[lid] = change;
+    workgroupBarrier();
+    for (var stride = 128u; stride > 0u; stride = stride / 2u) {
+        if (lid < stride) {
+            largest[lid] = max(largest[lid], largest[lid + stride]);
+        }
+        workgroupBarrier();
+    }
+    if (lid == 0u && !quiet) {
+        atomicMax(&changes[params.sweep], bitcast<u32>(largest[0]));
+    }
+}
