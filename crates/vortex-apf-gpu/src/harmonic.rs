@@ -193,7 +193,9 @@ impl HarmonicPipeline {
 pub fn check_limits(grid: &HarmonicGrid, limits: &wgpu::Limits) -> Result<(), GpuError> {
     let (pw, ph) = (grid.width as u64 + 2, grid.height as u64 + 2);
     let bytes = pw * ph * 4;
-    let binding = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+    let binding = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
     if bytes > binding {
         return Err(GpuError::TooLarge(format!(
             "a harmonic grid of {}x{} cells needs {} MiB in one storage buffer, above the \
@@ -216,6 +218,58 @@ pub fn check_limits(grid: &HarmonicGrid, limits: &wgpu::Limits) -> Result<(), Gp
         )));
     }
     Ok(())
+}
+
+/// Every half-sweep's uniform of a batch, [`PARAMS_STRIDE`] bytes apart: red then black of
+/// sweep 0, then of sweep 1, …
+fn sweep_uniforms(width: u32, height: u32, settings: &HarmonicSettings) -> Vec<u8> {
+    (0..2 * BATCH)
+        .flat_map(|half| {
+            let p = SweepParams {
+                width,
+                height,
+                parity: half % 2,
+                sweep: half / 2,
+                tolerance: settings.tolerance as f32,
+                _pad: [0; 3],
+            };
+            let mut bytes = bytemuck::bytes_of(&p).to_vec();
+            bytes.resize(PARAMS_STRIDE as usize, 0);
+            bytes
+        })
+        .collect()
+}
+
+/// The kernel's bind group: one uniform window (moved by the dynamic offset), the kinds, v and
+/// the changes.
+fn bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    [params, kinds, v, changes]: [&wgpu::Buffer; 4],
+) -> wgpu::BindGroup {
+    fn whole(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+        wgpu::BindGroupEntry {
+            binding,
+            resource: buffer.as_entire_binding(),
+        }
+    }
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("harmonic"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: params,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size_of::<SweepParams>() as u64),
+                }),
+            },
+            whole(1, kinds),
+            whole(2, v),
+            whole(3, changes),
+        ],
+    })
 }
 
 /// One level's buffers and bind group.
@@ -248,23 +302,12 @@ impl LevelBuffers {
         };
         let kinds: Vec<u32> = padded_kinds(level).iter().map(|&c| c as u32).collect();
         let values: Vec<f32> = v.iter().map(|&x| x as f32).collect();
-        let params: Vec<u8> = (0..2 * BATCH)
-            .flat_map(|half| {
-                let p = SweepParams {
-                    width: pw,
-                    height: ph,
-                    parity: half % 2,
-                    sweep: half / 2,
-                    tolerance: settings.tolerance as f32,
-                    _pad: [0; 3],
-                };
-                let mut bytes = bytemuck::bytes_of(&p).to_vec();
-                bytes.resize(PARAMS_STRIDE as usize, 0);
-                bytes
-            })
-            .collect();
         use wgpu::BufferUsages as U;
-        let params = init("harmonic params", &params, U::UNIFORM);
+        let params = init(
+            "harmonic params",
+            &sweep_uniforms(pw, ph, settings),
+            U::UNIFORM,
+        );
         let kinds = init("harmonic kinds", bytemuck::cast_slice(&kinds), U::STORAGE);
         let v = init(
             "harmonic v",
@@ -281,32 +324,7 @@ impl LevelBuffers {
         });
         let changes_read =
             crate::kernel::staging_buffer(device, "harmonic changes read", changes_bytes);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("harmonic"),
-            layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: &params,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(size_of::<SweepParams>() as u64),
-                    }),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: kinds.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: v.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: changes.as_entire_binding(),
-                },
-            ],
-        });
+        let bind_group = bind_group(device, layout, [&params, &kinds, &v, &changes]);
         LevelBuffers {
             groups: (
                 pw.div_ceil(2).div_ceil(HARMONIC_WORKGROUP),

@@ -155,7 +155,7 @@ pub fn evaluate_among(
 ) -> Sample {
     let mode = scene.field.mode;
     if mode.is_solved() {
-        return crate::harmonic::field_for(scene).sample(q);
+        return solved_sample(&crate::harmonic::field_for(scene), q);
     }
     let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
     let mut s = Sample {
@@ -198,6 +198,20 @@ pub fn evaluate_among(
             FieldMode::Harmonic => unreachable!("a solved field is sampled above"),
         };
     s
+}
+
+/// A solved field's U and F at `q` as a sample: the whole field is the attraction to the goal,
+/// with the obstacles inside it, so U_a = U_t and F_a = F_t, and the repulsive and vortex parts
+/// are zero.
+pub fn solved_sample(field: &crate::harmonic::HarmonicField, q: DVec2) -> Sample {
+    let (u, f) = field.sample(q);
+    Sample {
+        u_a: u,
+        u_t: u,
+        f_a: f,
+        f_t: f,
+        ..Sample::default()
+    }
 }
 
 /// How a stationary point of F_t behaves, from the real parts of the Jacobian's eigenvalues.

@@ -135,7 +135,7 @@ impl<'a> ObstacleIndex<'a> {
     /// [`field::evaluate_with_signs`] through the index: the same sample, bit for bit.
     pub fn evaluate_with_signs(&self, q: DVec2, sign: impl FnMut(usize, DVec2) -> f64) -> Sample {
         if let Some(solved) = &self.harmonic {
-            return solved.sample(q);
+            return field::solved_sample(solved, q);
         }
         field::evaluate_among(self.scene, self.near(q), q, sign)
     }

@@ -20,7 +20,6 @@ use glam::DVec2;
 use super::grid::{Cell, HarmonicGrid};
 use super::solve::{padded_kinds, Solution};
 use super::{LN_4, UNREACHED_LOG};
-use crate::field::Sample;
 
 /// A solved grid, ready to be evaluated anywhere.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,10 +95,9 @@ impl HarmonicField {
         (k, k + w, t)
     }
 
-    /// U = −v at `q` and F = −∇U (bilinear between cell centres), as a [`Sample`]: the whole
-    /// field is the attraction to the goal, with the obstacles inside it, so U_a = U_t and
-    /// F_a = F_t and the repulsive and vortex parts are zero.
-    pub fn sample(&self, q: DVec2) -> Sample {
+    /// U = −v at `q` and F = −∇U (bilinear between cell centres). `field::evaluate` reports them
+    /// as the attraction to the goal, with the obstacles inside it.
+    pub fn sample(&self, q: DVec2) -> (f64, DVec2) {
         let (k, above, t) = self.corners(q);
         let d = &self.descent;
         let (d00, d10, d01, d11) = (d[k], d[k + 1], d[above], d[above + 1]);
@@ -114,13 +112,7 @@ impl HarmonicField {
         } else {
             DVec2::new(dx, dy) / h
         };
-        Sample {
-            u_a: -v,
-            u_t: -v,
-            f_a: f,
-            f_t: f,
-            ..Sample::default()
-        }
+        (-v, f)
     }
 
     /// Whether a robot at `q` can reach the goal: one of the cells it interpolates between is a

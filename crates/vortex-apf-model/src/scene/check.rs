@@ -2,12 +2,12 @@
 
 use glam::DVec2;
 
+use super::harmonic_settings::{HarmonicSettings, MAX_CELLS};
 use super::{
     raw, Bounds, Gains, Obstacle, PlannerConfig, SceneError, Shape, DEFAULT_RHO_MIN,
     D_STAR_PER_RHO0,
 };
 use crate::geometry;
-use crate::harmonic::{HarmonicSettings, MAX_CELLS};
 use crate::map::MapBodies;
 use crate::scene::FieldConfig;
 

@@ -9,6 +9,7 @@ use glam::DVec2;
 mod builtin;
 mod check;
 mod file;
+pub mod harmonic_settings;
 mod maps;
 mod overrides;
 mod raw;

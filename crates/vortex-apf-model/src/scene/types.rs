@@ -34,7 +34,7 @@ pub enum FieldMode {
     /// F_t = F_a + Σ (F_r + F_v).
     Hybrid,
     /// U = −ln(1 − φ), φ the harmonic potential solved over a grid of the free space
-    /// (`crate::harmonic`); F = −∇U by bilinear interpolation.
+    /// (the `harmonic` module); F = −∇U by bilinear interpolation.
     Harmonic,
 }
 
@@ -189,7 +189,7 @@ pub struct FieldConfig {
     pub mode: FieldMode,
     pub direction: Direction,
     /// The grid and stopping rule of the `harmonic` mode's solve.
-    pub harmonic: crate::harmonic::HarmonicSettings,
+    pub harmonic: super::harmonic_settings::HarmonicSettings,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

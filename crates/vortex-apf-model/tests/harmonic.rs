@@ -6,14 +6,13 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
-use super::grid::{Cell, HarmonicGrid};
-use super::solve::log_mean;
-use super::*;
-use crate::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
-use crate::planner::{plan, plan_from, Outcome};
-use crate::random_scene::{RandomSceneSpec, ShapeKind};
-use crate::rng::Rng;
-use crate::scene::{FieldMode, Scene, SceneMap};
+use vortex_apf_model::harmonic::solve::log_mean;
+use vortex_apf_model::harmonic::*;
+use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
+use vortex_apf_model::planner::{plan, plan_from, Outcome};
+use vortex_apf_model::random_scene::{RandomSceneSpec, ShapeKind};
+use vortex_apf_model::rng::Rng;
+use vortex_apf_model::scene::{FieldMode, Scene, SceneMap};
 
 /// A map scene from rows of text ('#' blocked, '.' free), the first row at the top, with unit
 /// cells, harmonic mode and unit planner steps.
@@ -255,8 +254,8 @@ fn a_walled_in_goal_leaves_every_start_unreachable_and_every_value_finite() {
     assert_eq!(r.iterations, 0);
     for j in 0..7 {
         for i in 0..7 {
-            let s = field.sample(DVec2::new(i as f64 + 0.3, j as f64 + 0.6));
-            assert!(s.u_t.is_finite() && s.f_t.is_finite(), "({i}, {j}): {s:?}");
+            let (u, f) = field.sample(DVec2::new(i as f64 + 0.3, j as f64 + 0.6));
+            assert!(u.is_finite() && f.is_finite(), "({i}, {j}): {u} {f}");
         }
     }
     // Starting at the goal itself is already there.
@@ -280,8 +279,8 @@ fn a_single_free_cell_and_a_map_of_only_the_goal_stay_finite() {
     assert!(field.solution.v.iter().all(|v| v.is_finite()));
     assert!(field.solution.converged);
     assert_eq!(field.solution.v[field.grid.index(1, 1)], 0.0);
-    let s = field.sample(DVec2::new(0.2, 2.9));
-    assert!(s.u_t.is_finite() && s.f_t.is_finite());
+    let (u, f) = field.sample(DVec2::new(0.2, 2.9));
+    assert!(u.is_finite() && f.is_finite());
 }
 
 #[test]
