@@ -26,6 +26,7 @@
 pub mod animate;
 #[cfg(feature = "native")]
 pub mod bench;
+pub mod bench_harmonic;
 pub mod benchmark;
 pub mod export;
 pub mod figure_file;

@@ -9,14 +9,21 @@ use vortex_apf::benchmark::grid_cell;
 use vortex_apf::map::astar::shortest_path;
 use vortex_apf::map::movingai::{parse_map, parse_scen};
 
-const VARIANTS: [&str; 5] = [
+const VARIANTS: [&str; 6] = [
     "conventional",
     "vortex-cw",
     "vortex-ccw",
     "vortex-auto",
     "hybrid-auto",
+    "harmonic",
 ];
-const OUTCOMES: [&str; 4] = ["reached", "trapped", "collided", "iteration_limit"];
+const OUTCOMES: [&str; 5] = [
+    "reached",
+    "trapped",
+    "collided",
+    "iteration_limit",
+    "unreachable",
+];
 
 fn arena() -> (PathBuf, PathBuf) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_arena");
@@ -254,4 +261,18 @@ fn bad_input_is_one_line_and_exit_2_with_nothing_written() {
     assert_eq!(unknown.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown variant `vortex`"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The harmonic field has no minimum but the goal: every one of the arena's 160 scenarios is
+/// reached, by a path close to the octile optimum.
+#[test]
+fn harmonic_reaches_every_arena_scenario() {
+    let (map, scen) = arena();
+    let json = json_of(&movingai(&map, &scen, &["--modes", "harmonic", "--json"]));
+    let harmonic = &json["modes"]["harmonic"];
+    assert_eq!(json["scenarios"], 160);
+    assert_eq!(harmonic["reached"], 1.0, "{harmonic}");
+    assert_eq!(harmonic["outcomes"]["unreachable"], 0.0);
+    let ratio = harmonic["median_length_ratio"].as_f64().unwrap();
+    assert!(ratio > 0.92 && ratio < 1.2, "median length ratio {ratio}");
 }

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
+use vortex_apf_model::field::StationaryKind;
 use vortex_apf_model::harmonic::solve::log_mean;
 use vortex_apf_model::harmonic::*;
 use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
@@ -352,4 +353,102 @@ fn the_turtlebot3_world_is_descended_to_the_goal() {
         r.trap,
         r.iterations
     );
+}
+
+/// A basin map of `scene` on a `side`² grid: every free start the solve does not connect to the
+/// goal is `unreachable`, and at least `share` of the others reach it. Any other start is trapped
+/// at a saddle of U, never at a minimum: the fixed step zigzags across a valley whose floor
+/// falls too slowly for the stall window (see the README's harmonic section).
+fn assert_basins_reach(scene: &Scene, side: u32, share: f64) {
+    use vortex_apf_model::basins::basins_cpu;
+    use vortex_apf_model::grid::GridSpec;
+    let spec = GridSpec::new(scene.bounds, side, side).unwrap();
+    let map = basins_cpu(scene, spec);
+    let field = field_for(scene);
+    let (mut reached, mut connected) = (0, 0);
+    for (k, (&outcome, &blocked)) in map.outcomes.iter().zip(&map.blocked).enumerate() {
+        let q = spec.position(k as u32 % side, k as u32 / side);
+        if blocked || scene.obstacle_containing(q).is_some() {
+            continue;
+        }
+        if !field.reaches(q) {
+            assert_eq!(outcome, Outcome::Unreachable, "{}: start {q}", scene.name);
+            continue;
+        }
+        connected += 1;
+        match outcome {
+            Outcome::Reached => reached += 1,
+            Outcome::Trapped => {
+                let trap = plan_from(scene, q).trap.expect("a trapped run says where");
+                assert_ne!(trap.kind, StationaryKind::Minimum, "{}: {q}", scene.name);
+            }
+            other => panic!("{}: start {q} ended {other:?}", scene.name),
+        }
+    }
+    let got = reached as f64 / connected.max(1) as f64;
+    assert!(
+        got >= share,
+        "{}: {reached} of {connected} reached",
+        scene.name
+    );
+}
+
+#[test]
+fn basin_maps_reach_the_goal_from_every_connected_start() {
+    for seed in 0..2 {
+        let spec = RandomSceneSpec::new(20, ShapeKind::ALL.to_vec(), true);
+        let mut scene = spec.generate(&mut Rng::new(40 + seed));
+        scene.name = format!("basins-random-{seed}");
+        scene.field.mode = FieldMode::Harmonic;
+        scene.field.harmonic.cells = 128;
+        assert_basins_reach(&scene, 32, 0.95);
+    }
+    let rows = [
+        "##########",
+        "#....#...#",
+        "#.##.#.#.#",
+        "#.#..#.#.#",
+        "#.#.##.#.#",
+        "#...#..#.#",
+        "###.#.##.#",
+        "#...#....#",
+        "##########",
+    ];
+    let mut maze = map_scene("basins-maze", &rows, (1, 1), (8, 1));
+    maze.planner.max_iterations = 400;
+    assert_basins_reach(&maze, 30, 1.0);
+    let mut tb3 = Scene::builtin("tb3-world").unwrap();
+    tb3.field.mode = FieldMode::Harmonic;
+    tb3.bounds = vortex_apf_model::scene::Bounds {
+        min: glam::DVec2::new(-2.2, -2.2),
+        max: glam::DVec2::new(2.2, 2.2),
+    };
+    assert_basins_reach(&tb3, 24, 1.0);
+}
+
+#[test]
+fn the_critical_points_hold_no_minimum_but_the_goal() {
+    use vortex_apf_model::critical::find;
+    use vortex_apf_model::grid::{FieldGrid, GridSpec};
+    let spec = RandomSceneSpec::new(15, ShapeKind::ALL.to_vec(), true);
+    let mut scene = spec.generate(&mut Rng::new(7));
+    scene.field.mode = FieldMode::Harmonic;
+    scene.field.harmonic.cells = 128;
+    let grid = FieldGrid::cpu(&scene, GridSpec::new(scene.bounds, 200, 200).unwrap());
+    let cell = field_for(&scene).grid.cell;
+    let points = find(&scene, &grid);
+    let minima: Vec<_> = points
+        .iter()
+        .filter(|p| p.kind == StationaryKind::Minimum)
+        .filter(|p| {
+            scene
+                .obstacle_containing(DVec2::from_array(p.position))
+                .is_none()
+        })
+        .collect();
+    assert!(!minima.is_empty(), "the goal is a minimum of U");
+    for m in minima {
+        let d = DVec2::from_array(m.position).distance(scene.goal);
+        assert!(d < cell, "a minimum {d} from the goal: {m:?}");
+    }
 }
