@@ -89,7 +89,7 @@ fn check(scene: &Scene, size: u32, stride: usize) {
 }
 
 /// Few outcomes differ, and most agreeing cells have close iteration counts.
-fn assert_agrees(what: &str, a: &Agreement, shares: [f64; 4]) {
+fn assert_agrees(what: &str, a: &Agreement, shares: [f64; Outcome::ALL.len()]) {
     let disagreement = a.disagreeing as f64 / a.sampled as f64;
     let agreeing = a.sampled - a.disagreeing;
     eprintln!(

@@ -81,6 +81,7 @@ proptest! {
                 prop_assert!(signed_distance(&scene.obstacles[i].shape, end) < scene.body_margin(&scene.obstacles[i]) + 1e-12);
             }
             Outcome::IterationLimit => prop_assert_eq!(r.iterations, scene.planner.max_iterations),
+            Outcome::Unreachable => prop_assert_eq!(r.iterations, 0),
         }
     }
 
