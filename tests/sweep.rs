@@ -71,7 +71,7 @@ fn vortex_auto_beats_conventional_on_aligned_scenes() {
     // Each run ends in exactly one outcome, and the table accounts for every solvable run.
     for c in &cells {
         assert_eq!(
-            c.reached + c.trapped + c.collided + c.iteration_limit,
+            c.reached + c.trapped + c.collided + c.iteration_limit + c.unreachable,
             c.solvable
         );
     }
