@@ -24,7 +24,7 @@ pub struct MovingaiArgs {
     /// Its scenarios (`.scen`), planned in file order.
     scen: PathBuf,
     /// Planner variants to run, comma-separated: conventional, vortex-cw, vortex-ccw,
-    /// vortex-auto, hybrid-auto (all by default).
+    /// vortex-auto, hybrid-auto, harmonic (all by default).
     #[arg(long, value_delimiter = ',', value_parser = parse_variant)]
     modes: Vec<Variant>,
     /// Run only the first N scenarios of the file.

@@ -11,7 +11,7 @@ use super::{load_scene, GlobalArgs};
 
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Field mode (default: the scene's `field.mode`).
+    /// Field mode: conventional, vortex, hybrid or harmonic (default: the scene's `field.mode`).
     #[arg(long, value_parser = parse_mode)]
     mode: Option<FieldMode>,
     /// Vortex direction (default: the scene's `field.direction`).
