@@ -26,6 +26,7 @@
 pub mod animate;
 #[cfg(feature = "native")]
 pub mod bench;
+pub mod bench_harmonic;
 pub mod benchmark;
 pub mod export;
 pub mod figure_file;
@@ -41,8 +42,8 @@ pub mod window;
 pub use vortex_apf_gpu as gpu;
 pub use vortex_apf_gpu::evaluator;
 pub use vortex_apf_model::{
-    astar, basins, bins, critical, field, geometry, grid, map, memory, obstacle_index, par,
-    planner, random_scene, rng, scene,
+    astar, basins, bins, critical, field, geometry, grid, harmonic, map, memory, obstacle_index,
+    par, planner, random_scene, rng, scene,
 };
 pub use vortex_apf_model::{evaluate, plan, Direction, FieldMode, Outcome, PlanResult, Sample};
 pub use vortex_apf_model::{Scene, SceneError};

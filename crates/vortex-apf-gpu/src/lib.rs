@@ -14,6 +14,7 @@ pub(crate) mod bins;
 pub mod context;
 pub mod evaluator;
 pub mod field;
+pub mod harmonic;
 pub(crate) mod kernel;
 #[cfg(target_arch = "wasm32")]
 pub(crate) mod mapping;

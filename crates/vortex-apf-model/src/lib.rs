@@ -45,6 +45,7 @@ pub mod critical;
 pub mod field;
 pub mod geometry;
 pub mod grid;
+pub mod harmonic;
 pub mod look;
 pub mod map;
 pub mod memory;
