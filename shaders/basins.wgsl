@@ -84,7 +84,7 @@ const LATCH_WORDS: u32 = 32u;
 // `auto` latches each obstacle's turn the first time the robot comes within its ρ0; a fixed
 // direction (or no vortex at all) has nothing to latch.
 fn latching() -> bool {
-    return MODE != MODE_CONVENTIONAL && DIRECTION == DIRECTION_AUTO;
+    return has_vortex() && DIRECTION == DIRECTION_AUTO;
 }
 
 struct Latches {
@@ -198,7 +198,7 @@ fn inside_a_body(q: vec2<f32>) -> bool {
 // The planner's latch_signs() for one body, then its share of sample() with the latched sign.
 // Only a body within ρ0 latches or contributes, so no other is looked up.
 fn add_latching(s: ptr<function, Sample>, latches: ptr<function, Latches>, b: Body, q: vec2<f32>) {
-    let r = repulsion(b.dn, b.rho0);
+    let r = repulsion(b.dn, b.rho0, q);
     let within = b.dn.distance <= b.rho0;
     if !contributes(r) && !(latching() && within) {
         return;
@@ -216,6 +216,9 @@ fn add_latching(s: ptr<function, Sample>, latches: ptr<function, Latches>, b: Bo
 // field.wgsl's sample_at): a body not listed in q's bin is farther than its ρ0, so it neither
 // latches nor contributes.
 fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
+    if MODE == MODE_NAVIGATION {
+        return navigation_sample(q);
+    }
     var s = start_sample(q);
     let own = body_at(q);
     var walk = no_nearest();

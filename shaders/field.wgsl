@@ -25,7 +25,7 @@ fn cell_position(id: vec2<u32>) -> vec2<f32> {
 }
 
 fn add_body(s: ptr<function, Sample>, b: Body, q: vec2<f32>) {
-    let r = repulsion(b.dn, b.rho0);
+    let r = repulsion(b.dn, b.rho0, q);
     if contributes(r) {
         add_share(s, r, direction_sign(b.centre, q));
     }
@@ -34,6 +34,9 @@ fn add_body(s: ptr<function, Sample>, b: Body, q: vec2<f32>) {
 // evaluate_with_signs() at q over the records `v` lists, `auto` by the static side rule: each
 // geometric obstacle, then each map component once, at its nearest listed cell.
 fn sample_at(q: vec2<f32>, v: Visit) -> Sample {
+    if MODE == MODE_NAVIGATION {
+        return navigation_sample(q);
+    }
     var s = start_sample(q);
     let own = body_at(q);
     var walk = no_nearest();

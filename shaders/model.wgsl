@@ -15,7 +15,7 @@
 // of a branch it cannot prove uniform, so a uniform switch costs all of its cases; a constant
 // lets the driver's compiler drop the unused ones.
 
-// 0 conventional, 1 vortex, 2 hybrid.
+// 0 conventional, 1 vortex, 2 hybrid, 4 ge-cui, 5 navigation (mirror.rs mode_code).
 override MODE: u32;
 // 0 quadratic, 1 conic, 2 hybrid.
 override LAW: u32;
@@ -48,8 +48,13 @@ struct Model {
     labels_first: u32,
     first_component: u32,
     centroids_first: u32,
+    // Ge & Cui's exponent n; the navigation function's exponent k and its world disc (centre
+    // relative to the local origin, radius).
+    ge_cui_n: f32,
+    nav_k: f32,
+    world: vec2<f32>,
+    world_radius: f32,
     _pad0: u32,
-    _pad1: u32,
 }
 
 // A geometric obstacle, or one boundary cell of a map component (`center` its centre, `radius`
@@ -94,6 +99,8 @@ const LAW_HYBRID: u32 = 2u;
 const MODE_CONVENTIONAL: u32 = 0u;
 const MODE_VORTEX: u32 = 1u;
 const MODE_HYBRID: u32 = 2u;
+const MODE_GE_CUI: u32 = 4u;
+const MODE_NAVIGATION: u32 = 5u;
 
 const DIRECTION_CW: u32 = 0u;
 const DIRECTION_CCW: u32 = 1u;
@@ -199,8 +206,16 @@ fn conic(offset: vec2<f32>, d: f32, d_star: f32) -> Term {
     return Term(model.k_a * d_star * d, -model.k_a * d_star * direction);
 }
 
+// The mode's repulsion of one body at q (field.rs evaluate_among's `law`).
+fn repulsion(dn: DistanceNormal, rho0: f32, q: vec2<f32>) -> Term {
+    if MODE == MODE_GE_CUI {
+        return ge_cui_repulsion(dn, rho0, q);
+    }
+    return conventional_repulsion(dn, rho0);
+}
+
 // field.rs repulsion(): eq. 3 and 6 from a body's distance, normal and ρ0, whatever the body.
-fn repulsion(dn: DistanceNormal, rho0: f32) -> Term {
+fn conventional_repulsion(dn: DistanceNormal, rho0: f32) -> Term {
     let rho = max(dn.distance, model.rho_min);
     if rho > rho0 {
         return Term(0.0, vec2<f32>(0.0));
@@ -209,6 +224,29 @@ fn repulsion(dn: DistanceNormal, rho0: f32) -> Term {
     let u = 0.5 * model.k_r * excess * excess;
     let f = model.k_r * excess / (rho * rho) * dn.normal;
     return Term(u, f);
+}
+
+// remedies.rs ge_cui_repulsion(): the conventional repulsion times dⁿ, plus the pull toward
+// the goal that dⁿ's gradient adds (Ge & Cui 2000).
+fn ge_cui_repulsion(dn: DistanceNormal, rho0: f32, q: vec2<f32>) -> Term {
+    let rho = max(dn.distance, model.rho_min);
+    if rho > rho0 {
+        return Term(0.0, vec2<f32>(0.0));
+    }
+    let n = model.ge_cui_n;
+    let to_goal = model.goal - q;
+    let d = length(to_goal);
+    let excess = 1.0 / rho - 1.0 / rho0;
+    let dn_factor = pow(d, n);
+    let u = 0.5 * model.k_r * excess * excess * dn_factor;
+    let f1 = model.k_r * excess * dn_factor / (rho * rho);
+    var f2 = 0.0;
+    var toward_goal = vec2<f32>(0.0);
+    if d > 0.0 {
+        f2 = 0.5 * n * model.k_r * excess * excess * pow(d, n - 1.0);
+        toward_goal = to_goal / d;
+    }
+    return Term(u, f1 * dn.normal + f2 * toward_goal);
 }
 
 // glam's perp(): the vector turned by +90°.
@@ -257,10 +295,15 @@ fn contributes(r: Term) -> bool {
     return !(r.u == 0.0 && all(r.f == vec2<f32>(0.0)));
 }
 
+// FieldMode::has_vortex().
+fn has_vortex() -> bool {
+    return MODE == MODE_VORTEX || MODE == MODE_HYBRID;
+}
+
 fn add_share(s: ptr<function, Sample>, r: Term, sign: f32) {
     (*s).u_r += r.u;
     (*s).f_r += r.f;
-    if MODE != MODE_CONVENTIONAL {
+    if has_vortex() {
         (*s).f_v += vortex(r.f, sign);
     }
 }
@@ -270,13 +313,63 @@ fn total_potential(s: Sample) -> f32 {
 }
 
 fn total_force(s: Sample) -> vec2<f32> {
-    if MODE == MODE_CONVENTIONAL {
-        return s.f_a + s.f_r;
-    }
     if MODE == MODE_VORTEX {
         return s.f_a + s.f_v;
     }
-    return s.f_a + (s.f_r + s.f_v);
+    if MODE == MODE_HYBRID {
+        return s.f_a + (s.f_r + s.f_v);
+    }
+    return s.f_a + s.f_r;
+}
+
+// ---- remedies.rs navigation(): Rimon & Koditschek's navigation function, in log form ----
+
+// ln(eᵃ + eᵇ) without overflow.
+fn log_add_exp(a: f32, b: f32) -> f32 {
+    let m = max(a, b);
+    return m + log(1.0 + exp(-abs(a - b)));
+}
+
+// ln β and ∇β/β over the world disc and every obstacle as a disc (a point's radius ρ_min).
+struct LogBeta {
+    ln_beta: f32,
+    grad: vec2<f32>,
+}
+
+fn log_beta(q: vec2<f32>) -> LogBeta {
+    let rho_w = max(model.world_radius - distance(q, model.world), model.rho_min);
+    let beta_w = rho_w * (2.0 * model.world_radius - rho_w);
+    var b = LogBeta(log(beta_w), -2.0 * (q - model.world) / beta_w);
+    for (var i = 0u; i < model.obstacle_count; i++) {
+        let o = obstacles[i];
+        var radius = o.radius;
+        if o.shape == SHAPE_POINT {
+            radius = model.rho_min;
+        }
+        let rho = max(distance(q, o.center) - radius, model.rho_min);
+        let beta = rho * (rho + 2.0 * radius);
+        b.ln_beta += log(beta);
+        b.grad += 2.0 * (q - o.center) / beta;
+    }
+    return b;
+}
+
+// φ as U_a, the goal's share of −∇φ as F_a and the obstacles' as F_r.
+fn navigation_sample(q: vec2<f32>) -> Sample {
+    let k = model.nav_k;
+    let offset = q - model.goal;
+    let gamma = dot(offset, offset);
+    if gamma == 0.0 {
+        return Sample(0.0, 0.0, vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0));
+    }
+    let ln_gamma = log(gamma);
+    let b = log_beta(q);
+    let l = log_add_exp(k * ln_gamma, b.ln_beta);
+    let phi = exp(ln_gamma - l / k);
+    let one_minus_w = exp(b.ln_beta - l);
+    let f_a = -one_minus_w * exp(-l / k) * 2.0 * offset;
+    let f_r = one_minus_w * phi / k * b.grad;
+    return Sample(phi, 0.0, f_a, f_r, vec2<f32>(0.0));
 }
 
 // ---- bodies: what one obstacle or map component adds ----

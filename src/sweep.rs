@@ -8,48 +8,10 @@ use vortex_apf_model::astar::{reference_length, AstarConfig};
 use vortex_apf_model::planner::{plan, Outcome};
 use vortex_apf_model::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf_model::rng::Rng;
-use vortex_apf_model::scene::{Direction, FieldMode};
 use vortex_apf_render::figure::LineChart;
 
-/// One planner set-up the study compares.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Variant {
-    pub mode: FieldMode,
-    pub direction: Direction,
-}
-
-impl Variant {
-    pub const ALL: [Variant; 5] = [
-        Variant {
-            mode: FieldMode::Conventional,
-            direction: Direction::Auto,
-        },
-        Variant {
-            mode: FieldMode::Vortex,
-            direction: Direction::Cw,
-        },
-        Variant {
-            mode: FieldMode::Vortex,
-            direction: Direction::Ccw,
-        },
-        Variant {
-            mode: FieldMode::Vortex,
-            direction: Direction::Auto,
-        },
-        Variant {
-            mode: FieldMode::Hybrid,
-            direction: Direction::Auto,
-        },
-    ];
-
-    /// "conventional" (its direction is irrelevant), otherwise "mode-direction".
-    pub fn label(self) -> String {
-        match self.mode {
-            FieldMode::Conventional => "conventional".into(),
-            mode => format!("{}-{}", mode.name(), self.direction.name()),
-        }
-    }
-}
+/// One planner set-up the study compares: the model's `MODE[-DIRECTION][+ESCAPE]`.
+pub use vortex_apf_model::scene::Variant;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepConfig {
@@ -59,6 +21,8 @@ pub struct SweepConfig {
     pub obstacle_counts: Vec<usize>,
     pub aligned: bool,
     pub shapes: Vec<ShapeKind>,
+    /// The set-ups planned on every scene, in this order ([`Variant::STUDY`] by default).
+    pub variants: Vec<Variant>,
 }
 
 /// One scene planned with one variant.
@@ -114,11 +78,18 @@ pub fn run_sweep(cfg: &SweepConfig, shard: Shard, progress: impl Fn() + Sync) ->
         let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);
         let mut scene = spec.generate(&mut Rng::new(scene_seed));
         let astar_length = reference_length(&scene, AstarConfig::default());
-        let runs: Vec<Run> = Variant::ALL
+        // The navigation function takes sphere worlds only: a scene with a polygon has no
+        // navigation run, and its summary counts the scenes it could plan.
+        let applicable: Vec<Variant> = cfg
+            .variants
             .iter()
-            .map(|&variant| {
-                scene.field.mode = variant.mode;
-                scene.field.direction = variant.direction;
+            .copied()
+            .filter(|v| scene.check_mode(v.mode, &scene.name).is_ok())
+            .collect();
+        let runs: Vec<Run> = applicable
+            .into_iter()
+            .map(|variant| {
+                variant.apply_to(&mut scene);
                 let r = plan(&scene);
                 Run {
                     scene: scene_index,
@@ -261,11 +232,11 @@ fn median(mut values: Vec<f64>) -> Option<f64> {
     })
 }
 
-/// The summary table's cells, obstacle count major, variants in [`Variant::ALL`] order.
+/// The summary table's cells, obstacle count major, variants in the study's order.
 pub fn summarise(cfg: &SweepConfig, runs: &[Run]) -> Vec<Cell> {
     let mut cells = Vec::new();
     for &obstacles in &cfg.obstacle_counts {
-        for variant in Variant::ALL {
+        for &variant in &cfg.variants {
             let group: Vec<&Run> = runs
                 .iter()
                 .filter(|r| r.obstacles == obstacles && r.variant == variant)
@@ -335,7 +306,8 @@ pub fn summary_markdown(cfg: &SweepConfig, cells: &[Cell]) -> String {
 
 /// Success rate (%) against obstacle count, one series per variant.
 pub fn success_chart(cfg: &SweepConfig, cells: &[Cell]) -> LineChart {
-    let series = Variant::ALL
+    let series = cfg
+        .variants
         .iter()
         .map(|&variant| {
             let points = cells

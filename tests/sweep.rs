@@ -13,6 +13,7 @@ fn config(scenes: usize, aligned: bool) -> SweepConfig {
         obstacle_counts: vec![5, 10],
         aligned,
         shapes: ShapeKind::ALL.to_vec(),
+        variants: Variant::STUDY.to_vec(),
     }
 }
 
@@ -30,7 +31,7 @@ fn same_seed_same_csv_whatever_the_thread_count() {
     let one = csv_with_threads(&cfg, 1);
     let three = csv_with_threads(&cfg, 3);
     assert_eq!(one, three);
-    assert_eq!(one.lines().count(), 1 + 2 * 12 * Variant::ALL.len());
+    assert_eq!(one.lines().count(), 1 + 2 * 12 * Variant::STUDY.len());
     let other_seed = SweepConfig {
         seed: 2025,
         ..cfg.clone()

@@ -37,16 +37,6 @@ pub enum BenchmarkError {
     NoMap,
 }
 
-/// The variant called `name` (as [`Variant::label`] writes it), if there is one.
-pub fn parse_variant(name: &str) -> Option<Variant> {
-    Variant::ALL.into_iter().find(|v| v.label() == name)
-}
-
-/// The names [`parse_variant`] accepts, in [`Variant::ALL`] order.
-pub fn variant_names() -> Vec<String> {
-    Variant::ALL.iter().map(|v| v.label()).collect()
-}
-
 /// A scenario cell (x, y from the top, as `.scen` files give it) as a grid cell (i, j from the
 /// bottom).
 pub fn grid_cell(map: &OccupancyGrid, cell: (u32, u32)) -> (u32, u32) {
@@ -133,8 +123,7 @@ pub fn run_benchmark(
         let runs = variants
             .iter()
             .map(|&variant| {
-                scene.field.mode = variant.mode;
-                scene.field.direction = variant.direction;
+                variant.apply_to(&mut scene);
                 let r = plan(&scene);
                 Run {
                     variant,
@@ -193,7 +182,7 @@ mod tests {
             "version 1\n0\tt.map\t9\t5\t0\t2\t8\t2\t8.82843\n1\tt.map\t9\t5\t0\t0\t8\t4\t9.65685\n";
         let scenarios = parse_scen(scen, "t.scen", &grid).unwrap();
         let scene = scene(MAP, &scenarios[0]);
-        let variants = Variant::ALL.to_vec();
+        let variants = Variant::STUDY.to_vec();
         let results = run_benchmark(&scene, &scenarios, &variants, Shard::WHOLE, || {}).unwrap();
         assert_eq!(results.len(), 2);
         assert!(results.iter().all(ScenarioResult::astar_matches));
@@ -206,19 +195,11 @@ mod tests {
         }
         assert_eq!(
             runs_csv(&results).lines().count(),
-            1 + 2 * Variant::ALL.len()
+            1 + 2 * Variant::STUDY.len()
         );
         let json: serde_json::Value = serde_json::from_str(&summary_json(&summary)).unwrap();
         assert_eq!(json["astar_matched"], 2);
         assert!(json["modes"]["vortex-auto"]["outcomes"]["reached"].is_number());
         assert!(summary_markdown(&summary).contains("| hybrid-auto |"));
-    }
-
-    #[test]
-    fn variant_names_round_trip() {
-        for name in variant_names() {
-            assert_eq!(parse_variant(&name).unwrap().label(), name);
-        }
-        assert_eq!(parse_variant("vortex"), None);
     }
 }

@@ -74,6 +74,7 @@ pub fn run(global: &GlobalArgs, args: AnimateArgs) -> Result<()> {
     })?;
     let modes: Vec<FieldMode> = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
     let scene = load_scene(global)?;
+    super::check_modes(global, &scene, &modes)?;
     let mut style = render_settings::style(&scene.render, &RenderSettings::default())?;
     style.layers = match &args.layers {
         Some(text) => Layers::parse_over(text, default_layers())?,

@@ -100,6 +100,7 @@ pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let scene = load_scene(global)?;
     let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| UsageError(e.to_string()))?;
     let modes = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
+    super::check_modes(global, &scene, &modes)?;
     check_output_path(&args.out)?;
     check_size(args.panel * modes.len() as u32, args.panel)?;
     check_memory(w, h, modes.len())?;

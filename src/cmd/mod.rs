@@ -49,7 +49,7 @@ use vortex_apf_render::output::write_atomic;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::StudyFiles;
-use vortex_apf_model::scene::{self, Scene};
+use vortex_apf_model::scene::{self, FieldMode, Scene};
 use vortex_apf_viewer::render_settings;
 
 #[derive(Args)]
@@ -96,6 +96,15 @@ pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
         Some(&global.scene),
         &global.overrides,
     )?)
+}
+
+/// Every mode of `modes` can be evaluated on `scene`, or the scene error (exit 2) naming the
+/// first obstacle one of them cannot take (the navigation function's discs and points).
+pub fn check_modes(global: &GlobalArgs, scene: &Scene, modes: &[FieldMode]) -> Result<()> {
+    for &mode in modes {
+        scene.check_mode(mode, &global.scene)?;
+    }
+    Ok(())
 }
 
 /// The evaluator `--backend` asks for, on a device of its own.

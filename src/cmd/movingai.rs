@@ -23,10 +23,14 @@ pub struct MovingaiArgs {
     map: PathBuf,
     /// Its scenarios (`.scen`), planned in file order.
     scen: PathBuf,
-    /// Planner variants to run, comma-separated: conventional, vortex-cw, vortex-ccw,
-    /// vortex-auto, hybrid-auto (all by default).
-    #[arg(long, value_delimiter = ',', value_parser = parse_variant)]
-    modes: Vec<Variant>,
+    /// Planner variants to run, comma-separated, each MODE[-DIRECTION][+ESCAPE]: MODE one of
+    /// conventional, vortex, hybrid, ge-cui, navigation; DIRECTION cw, ccw or auto, which vortex
+    /// and hybrid need and the others refuse; ESCAPE random-walk or guided. E.g.
+    /// conventional,vortex-cw,ge-cui,conventional+random-walk,vortex-auto+guided. Default: the
+    /// paper's modes, conventional, vortex-cw, vortex-ccw, vortex-auto, hybrid-auto.
+    /// `navigation` is refused: it is defined on sphere worlds, not maps.
+    #[arg(long, value_parser = parse_variant_list)]
+    modes: Option<Vec<Variant>>,
     /// Run only the first N scenarios of the file.
     #[arg(long, value_name = "N")]
     limit: Option<usize>,
@@ -44,13 +48,8 @@ pub struct MovingaiArgs {
     shard: Option<Shard>,
 }
 
-fn parse_variant(name: &str) -> Result<Variant, String> {
-    benchmark::parse_variant(name).ok_or_else(|| {
-        format!(
-            "unknown variant `{name}` (expected {})",
-            benchmark::variant_names().join(", ")
-        )
-    })
+fn parse_variant_list(list: &str) -> Result<Vec<Variant>, String> {
+    vortex_apf_model::scene::parse_variant_list(list)
 }
 
 fn read(path: &PathBuf) -> Result<String, MapError> {
@@ -109,15 +108,14 @@ fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<Inputs> {
 
 pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     let inputs = inputs(global, &args)?;
-    let mut variants: Vec<Variant> = Vec::new();
-    for v in if args.modes.is_empty() {
-        Variant::ALL.to_vec()
-    } else {
-        args.modes.clone()
-    } {
-        if !variants.contains(&v) {
-            variants.push(v);
-        }
+    let variants = args
+        .modes
+        .clone()
+        .unwrap_or_else(|| Variant::STUDY.to_vec());
+    for v in &variants {
+        inputs
+            .scene
+            .check_mode(v.mode, &args.map.display().to_string())?;
     }
     if let Some(dir) = &args.out_dir {
         prepare_output_dir(dir)?;

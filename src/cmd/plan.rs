@@ -5,7 +5,7 @@ use std::io::Write;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf_model::planner::{self, PlanResult};
-use vortex_apf_model::scene::{Direction, FieldMode, Scene};
+use vortex_apf_model::scene::{listed, Direction, Escape, FieldMode, Scene};
 
 use super::{load_scene, GlobalArgs};
 
@@ -17,27 +17,45 @@ pub struct PlanArgs {
     /// Vortex direction (default: the scene's `field.direction`).
     #[arg(long, value_parser = parse_direction)]
     direction: Option<Direction>,
+    /// What the planner does on a trap: none, random-walk (walks of `planner.walk_steps`
+    /// steps, at most `planner.walk_tries`, seeded by `planner.seed`) or guided (the attraction
+    /// pulls `planner.lookahead` ahead along an A* path). Default: the scene's `planner.escape`.
+    #[arg(long, value_parser = parse_escape)]
+    escape: Option<Escape>,
     /// Print one JSON object instead of the readable summary.
     #[arg(long)]
     json: bool,
 }
 
 fn parse_mode(s: &str) -> Result<FieldMode, String> {
-    FieldMode::parse(s)
-        .ok_or_else(|| format!("unknown mode `{s}` (expected conventional, vortex or hybrid)"))
+    FieldMode::parse(s).ok_or_else(|| {
+        format!(
+            "unknown mode `{s}` (expected {})",
+            FieldMode::names_listed()
+        )
+    })
 }
 
 fn parse_direction(s: &str) -> Result<Direction, String> {
-    [Direction::Cw, Direction::Ccw, Direction::Auto]
-        .into_iter()
-        .find(|d| d.name() == s)
-        .ok_or_else(|| format!("unknown direction `{s}` (expected cw, ccw or auto)"))
+    Direction::parse(s).ok_or_else(|| {
+        let names = listed(&Direction::ALL.map(Direction::name));
+        format!("unknown direction `{s}` (expected {names})")
+    })
+}
+
+fn parse_escape(s: &str) -> Result<Escape, String> {
+    Escape::parse(s)
+        .ok_or_else(|| format!("unknown escape `{s}` (expected {})", Escape::names_listed()))
 }
 
 pub fn run(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
     let mut scene = load_scene(global)?;
     if let Some(mode) = args.mode {
+        super::check_modes(global, &scene, &[mode])?;
         scene.field.mode = mode;
+    }
+    if let Some(escape) = args.escape {
+        scene.planner.escape = escape;
     }
     if let Some(direction) = args.direction {
         scene.field.direction = direction;
@@ -61,8 +79,8 @@ const CLOSEST_LISTED: usize = 5;
 fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io::Result<()> {
     writeln!(
         out,
-        "scene {}: mode {}, direction {}",
-        scene.name, r.mode, r.direction
+        "scene {}: mode {}, direction {}, escape {}",
+        scene.name, r.mode, r.direction, r.escape
     )?;
     write!(
         out,
@@ -84,6 +102,15 @@ fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io
         write!(out, " (hit obstacle {i})")?;
     }
     writeln!(out)?;
+    match r.escape {
+        Escape::None => {}
+        Escape::RandomWalk => writeln!(out, "random walks taken: {}", r.escapes)?,
+        Escape::Guided if r.escapes == 0 => writeln!(
+            out,
+            "no A* guide (the goal's cell is blocked): plain attraction"
+        )?,
+        Escape::Guided => writeln!(out, "guided along the A* path")?,
+    }
     writeln!(
         out,
         "path length {:.2}, distance to goal {:.2}, turning {:.2} rad",

@@ -84,6 +84,7 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
         None => vec![scene.field.mode],
         Some(list) => parse_mode_list(list).map_err(RenderError::BadInput)?,
     };
+    super::check_modes(global, &scene, &modes)?;
     let request = FigureRequest {
         out: args.out,
         width,

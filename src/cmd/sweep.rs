@@ -6,7 +6,7 @@ use anyhow::Result;
 use clap::Args;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
-use vortex_apf::sweep::{self, SweepConfig};
+use vortex_apf::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::random_scene::ShapeKind;
 use vortex_apf_render::output::prepare_output_dir;
 
@@ -38,6 +38,15 @@ pub struct SweepArgs {
     /// (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT).
     #[arg(long, value_name = "K/N|auto", value_parser = super::parse_shard)]
     shard: Option<Shard>,
+    /// Planner variants, comma-separated, each MODE[-DIRECTION][+ESCAPE] (see `vortex-apf
+    /// movingai --help`), e.g. conventional,ge-cui,navigation,vortex-auto+guided. Default: the
+    /// paper's modes, conventional, vortex-cw, vortex-ccw, vortex-auto, hybrid-auto.
+    #[arg(long, value_parser = parse_variant_list)]
+    modes: Option<Vec<Variant>>,
+}
+
+fn parse_variant_list(list: &str) -> Result<Vec<Variant>, String> {
+    vortex_apf_model::scene::parse_variant_list(list)
 }
 
 fn parse_shape(s: &str) -> Result<ShapeKind, String> {
@@ -61,6 +70,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         obstacle_counts: args.obstacles,
         aligned: args.aligned,
         shapes: args.shapes,
+        variants: args.modes.unwrap_or_else(|| Variant::STUDY.to_vec()),
     };
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let total = shard.items(sweep::scene_count(&cfg)).count() as u64;
@@ -83,7 +93,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             shard,
             &file,
             items,
-            sweep::Variant::ALL.len(),
+            cfg.variants.len(),
             seconds,
         );
     }
@@ -91,7 +101,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     outln!(
         "{} scenes x {} variants in {seconds:.1} s; wrote {}",
         total,
-        sweep::Variant::ALL.len(),
+        cfg.variants.len(),
         args.out_dir.display()
     )?;
     let cells = sweep::summarise(&cfg, &runs);

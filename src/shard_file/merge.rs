@@ -81,8 +81,10 @@ pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, Merg
             obstacles,
             aligned,
             shapes,
+            variants,
         } => {
             let cfg = SweepConfig {
+                variants: variants.iter().map(variant_of).collect::<Result<_, _>>()?,
                 scenes: *scenes,
                 seed: *seed,
                 obstacle_counts: obstacles.clone(),
@@ -166,7 +168,7 @@ fn check_complete(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<(), Mer
 }
 
 fn variant(path: &Path, name: &str) -> Result<Variant, MergeError> {
-    benchmark::parse_variant(name).ok_or_else(|| fail(path, format!("unknown variant `{name}`")))
+    Variant::parse(name).map_err(|e| fail(path, e))
 }
 
 /// Every shard's records of one kind (`pick` finds them), each with its file; a shard holding

@@ -51,6 +51,9 @@ pub enum Study {
         obstacles: Vec<usize>,
         aligned: bool,
         shapes: Vec<String>,
+        /// The variants' labels; a shard from before `--modes` planned the default study's.
+        #[serde(default = "study_variant_labels")]
+        variants: Vec<String>,
     },
     Movingai {
         /// The files as the user named them (the summary prints these names).
@@ -75,6 +78,7 @@ impl Study {
             obstacles: cfg.obstacle_counts.clone(),
             aligned: cfg.aligned,
             shapes: cfg.shapes.iter().map(|s| s.name().to_string()).collect(),
+            variants: cfg.variants.iter().map(|v| v.label()).collect(),
         }
     }
 
@@ -400,7 +404,7 @@ mod tests {
             scene: 0,
             scene_seed: 1,
             obstacles: 0,
-            plan: PlanRecord::new(Variant::ALL[0], Outcome::Reached, 3, (0.1 + 0.2, 1e-300)),
+            plan: PlanRecord::new(Variant::STUDY[0], Outcome::Reached, 3, (0.1 + 0.2, 1e-300)),
             astar_length: Some(std::f64::consts::PI),
             min_clearance: f64::INFINITY,
             turning: -0.0,
@@ -412,4 +416,8 @@ mod tests {
         assert_eq!(back.plan.distance_to_goal, 1e-300);
         assert_eq!(back.astar_length, Some(std::f64::consts::PI));
     }
+}
+
+fn study_variant_labels() -> Vec<String> {
+    Variant::STUDY.iter().map(|v| v.label()).collect()
 }

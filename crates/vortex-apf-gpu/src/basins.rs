@@ -26,8 +26,8 @@ use super::model::{self, PipelineCache, SceneData, Variant};
 use super::{GpuContext, GpuError};
 use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::GridSpec;
-use vortex_apf_model::obstacle_index::ObstacleIndex;
-use vortex_apf_model::planner::{run_from, Outcome};
+
+use vortex_apf_model::planner::{run_from, Outcome, Prepared};
 use vortex_apf_model::scene::{Direction, Scene};
 
 pub const SHADER: &str = include_str!("../../../shaders/basins.wgsl");
@@ -467,11 +467,11 @@ fn plan_on_cpu(scene: &Scene, map: &mut BasinMap, cells: &[usize]) {
     if cells.is_empty() {
         return;
     }
-    let obstacles = ObstacleIndex::new(scene);
+    let prepared = Prepared::new(scene);
     let spec = map.spec;
     let runs = vortex_apf_model::par::map_slice(cells, |&index| {
         let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
-        run_from(&obstacles, spec.position(i, j))
+        run_from(&prepared, spec.position(i, j))
     });
     for (&index, run) in cells.iter().zip(runs) {
         map.outcomes[index] = run.outcome;

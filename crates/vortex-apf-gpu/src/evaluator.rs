@@ -14,6 +14,9 @@
 //!   fault). That failure is reported in one warning line, and from then on this evaluator stays
 //!   on the CPU, so the tiles of one figure or the frames of one session never mix evaluators.
 //!
+//! A basin map with a planner escape is the exception: always the CPU's (see
+//! [`Evaluator::basins`]).
+//!
 //! Drawing is not the evaluator's: figures are drawn on the adapter whatever it is.
 
 use std::cell::Cell;
@@ -24,7 +27,7 @@ use std::sync::Arc;
 use crate::{AdapterSummary, BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use vortex_apf_model::basins::{basins_cpu, basins_cpu_counted, BasinMap};
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
-use vortex_apf_model::scene::Scene;
+use vortex_apf_model::scene::{Escape, Scene};
 
 /// Which evaluator fills grids (`--backend`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -218,8 +221,13 @@ impl Evaluator {
         )
     }
 
-    /// A robot started at every cell centre of `spec`, each run to its outcome.
+    /// A robot started at every cell centre of `spec`, each run to its outcome. A planner
+    /// escape (`planner.escape`) runs on the CPU whatever the backend: the basin kernel has no
+    /// random walks and no guide, and a map without them would not be the planner's.
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
+        if scene.planner.escape != Escape::None {
+            return Ok(self.basins_on_cpu(scene, spec));
+        }
         self.either(
             |gpu| gpu.basins.compute(&gpu.ctx, scene, spec),
             || self.basins_on_cpu(scene, spec),

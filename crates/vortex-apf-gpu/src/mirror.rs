@@ -23,6 +23,8 @@ pub const LAW_HYBRID: u32 = 2;
 pub const MODE_CONVENTIONAL: u32 = 0;
 pub const MODE_VORTEX: u32 = 1;
 pub const MODE_HYBRID: u32 = 2;
+pub const MODE_GE_CUI: u32 = 4;
+pub const MODE_NAVIGATION: u32 = 5;
 
 pub const DIRECTION_CW: u32 = 0;
 pub const DIRECTION_CCW: u32 = 1;
@@ -60,6 +62,8 @@ pub fn mode_code(mode: FieldMode) -> u32 {
         FieldMode::Conventional => MODE_CONVENTIONAL,
         FieldMode::Vortex => MODE_VORTEX,
         FieldMode::Hybrid => MODE_HYBRID,
+        FieldMode::GeCui => MODE_GE_CUI,
+        FieldMode::Navigation => MODE_NAVIGATION,
     }
 }
 
@@ -102,6 +106,8 @@ mod tests {
             ("MODE_CONVENTIONAL", MODE_CONVENTIONAL),
             ("MODE_VORTEX", MODE_VORTEX),
             ("MODE_HYBRID", MODE_HYBRID),
+            ("MODE_GE_CUI", MODE_GE_CUI),
+            ("MODE_NAVIGATION", MODE_NAVIGATION),
             ("DIRECTION_CW", DIRECTION_CW),
             ("DIRECTION_CCW", DIRECTION_CCW),
             ("DIRECTION_AUTO", DIRECTION_AUTO),

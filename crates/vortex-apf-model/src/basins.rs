@@ -6,7 +6,6 @@
 use glam::DVec2;
 
 use crate::grid::GridSpec;
-use crate::obstacle_index::ObstacleIndex;
 use crate::planner::{run_from, Outcome};
 use crate::scene::Scene;
 
@@ -79,10 +78,10 @@ pub fn basins_cpu_counted(
     spec: GridSpec,
     robots_done: &(dyn Fn(u64) + Sync),
 ) -> BasinMap {
-    let obstacles = ObstacleIndex::new(scene);
+    let prepared = crate::planner::Prepared::new(scene);
     let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices(spec.cells(), |index| {
         let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
-        let r = run_from(&obstacles, spec.position(i, j));
+        let r = run_from(&prepared, spec.position(i, j));
         robots_done(1);
         (r.outcome, r.iterations as u32, r.end)
     });

@@ -17,6 +17,7 @@
 use glam::DVec2;
 
 use crate::geometry::distance_and_normal;
+use crate::remedies;
 use crate::scene::{AttractiveLaw, Direction, FieldMode, Gains, Obstacle, Scene};
 
 /// Every term of the model at one position.
@@ -154,6 +155,18 @@ pub fn evaluate_among(
     mut sign: impl FnMut(usize, DVec2) -> f64,
 ) -> Sample {
     let mode = scene.field.mode;
+    if mode == FieldMode::Navigation {
+        // A product over every body, not a sum of local terms: no candidate list applies.
+        return remedies::navigation(scene, q);
+    }
+    let gains = &scene.gains;
+    // The mode's repulsion law for one body, from its distance and the unit vector away from it.
+    let law = |distance: f64, away: DVec2, rho0: f64| match mode {
+        FieldMode::GeCui => {
+            remedies::ge_cui_repulsion(gains, scene.goal, q, (distance, away), rho0)
+        }
+        _ => repulsion(gains, distance, away, rho0),
+    };
     let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
     let mut s = Sample {
         u_a,
@@ -172,26 +185,23 @@ pub fn evaluate_among(
     };
     for i in candidates {
         let obstacle = &scene.obstacles[i];
-        add(i, obstacle.centroid(), repulsive(&scene.gains, obstacle, q));
+        let (distance, away) = distance_and_normal(&obstacle.shape, q);
+        add(i, obstacle.centroid(), law(distance, away, obstacle.rho0));
     }
     if let Some(map) = &scene.map {
         let first = scene.obstacles.len();
         let rho0 = scene.gains.rho0;
         map.bodies.near(q, rho0, |c, distance, away| {
             let centre = map.bodies.components[c].centroid;
-            add(
-                first + c,
-                centre,
-                repulsion(&scene.gains, distance, away, rho0),
-            );
+            add(first + c, centre, law(distance, away, rho0));
         });
     }
     s.u_t = s.u_a + s.u_r;
     s.f_t = s.f_a
         + match mode {
-            FieldMode::Conventional => s.f_r,
             FieldMode::Vortex => s.f_v,
             FieldMode::Hybrid => s.f_r + s.f_v,
+            FieldMode::Conventional | FieldMode::GeCui | FieldMode::Navigation => s.f_r,
         };
     s
 }

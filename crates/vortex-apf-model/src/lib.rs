@@ -49,6 +49,7 @@ pub mod obstacle_index;
 pub mod par;
 pub mod planner;
 pub mod random_scene;
+pub mod remedies;
 pub mod rng;
 pub mod scene;
 

@@ -7,7 +7,7 @@ use crate::geometry::{convex_ccw, signed_distance};
 use crate::rng::Rng;
 use crate::scene::{
     AttractiveLaw, Bounds, Direction, FieldConfig, FieldMode, Gains, Obstacle, PlannerConfig,
-    Scene, Shape, DEFAULT_RHO_MIN,
+    Scene, Shape, DEFAULT_GE_CUI_N, DEFAULT_NAV_K, DEFAULT_RHO_MIN,
 };
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,6 +79,8 @@ impl RandomSceneSpec {
             attractive: AttractiveLaw::Quadratic,
             d_star: 50.0,
             rho_min: DEFAULT_RHO_MIN,
+            ge_cui_n: DEFAULT_GE_CUI_N,
+            nav_k: DEFAULT_NAV_K,
         };
         let mut obstacles = Vec::with_capacity(self.obstacles);
         while obstacles.len() < self.obstacles {
@@ -112,13 +114,9 @@ impl RandomSceneSpec {
             field: FieldConfig {
                 mode: FieldMode::Vortex,
                 direction: Direction::Auto,
+                world: None,
             },
-            planner: PlannerConfig {
-                step: 1.0,
-                max_iterations: (5.0 * w) as usize,
-                goal_tolerance: 1.0,
-                stall_window: 12,
-            },
+            planner: PlannerConfig::plain(1.0, (5.0 * w) as usize, 1.0, gains.rho0),
             obstacles,
             render: Default::default(),
             map: None,

@@ -26,7 +26,8 @@ pub const KEYMAP: &[(&str, &str)] = &[
     ("wheel", "zoom about the cursor"),
     ("ctrl/shift+click, n", "add a point obstacle"),
     ("x, delete", "remove the obstacle under the cursor"),
-    ("m", "next mode (conventional, vortex, hybrid)"),
+    ("m", "next field mode (each the scene allows)"),
+    ("e", "next planner escape (none, random walk, guided)"),
     ("d", "next direction (cw, ccw, auto)"),
     ("c / s", "next colormap / scale"),
     (

@@ -24,6 +24,9 @@ pub fn plan_color(mode: FieldMode, direction: Direction) -> Rgba {
         (FieldMode::Vortex, Direction::Ccw) => 3,
         (FieldMode::Vortex, Direction::Auto) => 4,
         (FieldMode::Hybrid, _) => 2,
+        (FieldMode::GeCui, _) => 5,
+        // Navigation is never drawn beside the vortex's auto direction in one figure.
+        (FieldMode::Navigation, _) => 4,
     };
     SERIES_COLORS[index]
 }

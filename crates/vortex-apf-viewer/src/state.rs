@@ -6,7 +6,7 @@ use super::camera::Camera;
 use super::edit::{self, Handle};
 use super::input::Input;
 use vortex_apf_model::planner::{plan, PlanResult};
-use vortex_apf_model::scene::{Direction, FieldMode, Scene};
+use vortex_apf_model::scene::{Direction, Escape, FieldMode, Scene};
 use vortex_apf_render::layout::Rect;
 use vortex_apf_render::style::{Colormap, Layer, Scale, Style};
 
@@ -186,14 +186,23 @@ impl ViewerState {
 
     fn key(&mut self, key: char, plot: Rect, response: &mut Response) -> bool {
         let cursor = self.world_cursor(plot);
-        let field = &mut self.scene.field;
         match key {
-            'm' => field.mode = next(&FieldMode::ALL, field.mode),
+            'm' => {
+                // Navigation takes sphere worlds only: the cycle skips what the scene refuses.
+                let scene = &self.scene;
+                let modes: Vec<FieldMode> = FieldMode::ALL
+                    .into_iter()
+                    .filter(|&m| scene.check_mode(m, "").is_ok())
+                    .collect();
+                self.scene.field.mode = next(&modes, self.scene.field.mode);
+            }
+            'e' => {
+                let planner = &mut self.scene.planner;
+                planner.escape = next(&Escape::ALL, planner.escape);
+            }
             'd' => {
-                field.direction = next(
-                    &[Direction::Cw, Direction::Ccw, Direction::Auto],
-                    field.direction,
-                )
+                let field = &mut self.scene.field;
+                field.direction = next(&Direction::ALL, field.direction)
             }
             'n' => return edit::add_point_obstacle(&mut self.scene, cursor),
             'x' => return self.remove_under_cursor(plot),

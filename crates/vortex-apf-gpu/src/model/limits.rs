@@ -3,7 +3,7 @@
 
 use super::SceneData;
 use crate::GpuError;
-use vortex_apf_model::scene::Scene;
+use vortex_apf_model::scene::{FieldMode, Scene};
 
 impl SceneData {
     /// Refuses, before any upload, a scene whose obstacle, vertex or bin table is larger than
@@ -57,14 +57,20 @@ fn mib(bytes: u64) -> f64 {
 /// The largest force and potential the gains allow must be finite in f32 (the f64 model has
 /// room for far more): 1 / ρ_min³, the repulsion of every body at once (|F_r| ≤ k_r / ρ_min³
 /// each, a map component being one body) and the attraction's k_a·D·max(D, d_star), D the
-/// bounds' diagonal.
+/// bounds' diagonal; in `ge-cui` mode the repulsion times Dⁿ.
 pub(super) fn check_f32_range(scene: &Scene) -> Result<(), GpuError> {
     const LIMIT: f64 = 1e36;
     let g = &scene.gains;
     let n = scene.body_count().max(1) as f64;
     let inv = 1.0 / g.rho_min;
-    let force = g.k_r * n * inv.powi(3);
     let diagonal = scene.bounds.size().length();
+    // Ge & Cui's repulsion is the conventional one times dⁿ, d at most the diagonal.
+    let ge_cui = if scene.field.mode == FieldMode::GeCui {
+        diagonal.max(1.0).powf(g.ge_cui_n)
+    } else {
+        1.0
+    };
+    let force = g.k_r * n * inv.powi(3) * ge_cui;
     let pull = g.k_a * diagonal * diagonal.max(g.d_star);
     if inv.powi(3) > LIMIT || force > LIMIT || pull > LIMIT {
         return Err(GpuError::OutOfF32Range(format!(

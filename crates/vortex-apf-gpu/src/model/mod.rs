@@ -165,8 +165,11 @@ pub(crate) mod tests {
                 labels_first,
                 first_component,
                 centroids_first,
-                _pad0,
-                _pad1
+                ge_cui_n,
+                nav_k,
+                world,
+                world_radius,
+                _pad0
             )
         );
         assert_eq!(

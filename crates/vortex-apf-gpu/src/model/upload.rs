@@ -12,7 +12,7 @@ use crate::bins::{self, BinGrid};
 use crate::mirror;
 use crate::GpuError;
 use vortex_apf_model::map::MapBodies;
-use vortex_apf_model::scene::{Bounds, Scene, Shape};
+use vortex_apf_model::scene::{Bounds, FieldMode, Scene, Shape};
 
 /// Mirrors `Model` in model.wgsl (checked by a test against naga's layout).
 #[repr(C)]
@@ -41,8 +41,14 @@ pub struct GpuModel {
     pub first_component: u32,
     /// Where the components' centroids start in binding 2, after the polygon vertices.
     pub centroids_first: u32,
+    /// Ge & Cui's exponent n (`ge-cui`).
+    pub ge_cui_n: f32,
+    /// The navigation function's exponent k (`navigation`).
+    pub nav_k: f32,
+    /// The navigation function's world disc: its centre, relative to the local origin, and radius.
+    pub world: [f32; 2],
+    pub world_radius: f32,
     pub _pad0: u32,
-    pub _pad1: u32,
 }
 
 /// Mirrors `Obstacle` in model.wgsl: a geometric obstacle, or one boundary cell of a map
@@ -130,6 +136,7 @@ impl SceneData {
         let margin = 1e-5 * bounds.size().max_element() + scene.gains.rho_min;
         let mut supports = bins::obstacle_supports(&scene.obstacles, margin);
         let g = &scene.gains;
+        let (world_centre, world_radius) = scene.navigation_world();
         let mut model = GpuModel {
             goal: rel(scene.goal),
             k_a: g.k_a as f32,
@@ -138,6 +145,10 @@ impl SceneData {
             rho_min: g.rho_min as f32,
             first_component: scene.obstacles.len() as u32,
             centroids_first: vertices.len() as u32,
+            ge_cui_n: g.ge_cui_n as f32,
+            nav_k: g.nav_k as f32,
+            world: rel(world_centre),
+            world_radius: world_radius as f32,
             ..GpuModel::zeroed()
         };
         let map = scene.map.as_ref().map(|m| Arc::clone(&m.bodies));
@@ -161,7 +172,11 @@ impl SceneData {
         model.bin_count = bins.count;
         model.obstacle_count = obstacles.len() as u32;
         model.labels_first = bins.table.len() as u32;
-        let (bin_visit_cost, all_visit_cost) = visit_costs(&obstacles, &bins);
+        let (mut bin_visit_cost, all_visit_cost) = visit_costs(&obstacles, &bins);
+        if scene.field.mode == FieldMode::Navigation {
+            // navigation_sample() visits every record, whatever the bins say.
+            bin_visit_cost = all_visit_cost;
+        }
         Ok(SceneData {
             origin,
             model,

@@ -18,11 +18,13 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+mod guide;
 mod trace;
 
 use crate::field::StationaryKind;
 use crate::obstacle_index::ObstacleIndex;
-use crate::scene::{Direction, FieldMode, Scene};
+use crate::scene::{Direction, Escape, FieldMode, Scene};
+pub use guide::Guide;
 use trace::trace;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -66,7 +68,12 @@ pub struct PlanResult {
     pub outcome: Outcome,
     pub mode: FieldMode,
     pub direction: Direction,
-    /// Steps taken.
+    /// The planner's escape (`planner.escape`).
+    pub escape: Escape,
+    /// How often the escape acted: random walks taken (`random-walk`); 1 when the robot
+    /// followed an A* guide, 0 when there was none to follow (`guided`); 0 without an escape.
+    pub escapes: usize,
+    /// Steps taken (a random walk's steps included).
     pub iterations: usize,
     pub path_length: f64,
     pub distance_to_goal: f64,
@@ -128,27 +135,48 @@ pub struct RunEnd {
     pub end: DVec2,
 }
 
+/// What every plan of one scene shares: the obstacle index and, for the `guided` escape, the
+/// shortest-path tree toward the goal. Built once, used for any number of starts.
+#[derive(Debug, Clone)]
+pub struct Prepared<'a> {
+    pub index: ObstacleIndex<'a>,
+    /// The guide of a `guided` scene; `None` otherwise, or when the goal's cell is blocked.
+    pub guide: Option<Guide>,
+}
+
+impl<'a> Prepared<'a> {
+    pub fn new(scene: &'a Scene) -> Prepared<'a> {
+        let index = ObstacleIndex::new(scene);
+        let guide = match scene.planner.escape {
+            Escape::Guided => Guide::new(&index),
+            Escape::None | Escape::RandomWalk => None,
+        };
+        Prepared { index, guide }
+    }
+}
+
 /// Traces the path for the scene's mode and direction.
 pub fn plan(scene: &Scene) -> PlanResult {
     plan_from(scene, scene.start)
 }
 
 /// Traces the path from `start` instead of the scene's start. A start inside a body is a
-/// collision before the first step. Builds the scene's [`ObstacleIndex`] (one pass over the
-/// obstacles); to plan from many starts, build it once and call [`plan_with`] or [`run_from`].
+/// collision before the first step. Builds the scene's [`Prepared`] state (one pass over the
+/// obstacles, and the guide); to plan from many starts, build it once and call [`plan_with`] or
+/// [`run_from`].
 pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
-    plan_with(&ObstacleIndex::new(scene), start)
+    plan_with(&Prepared::new(scene), start)
 }
 
-/// [`plan_from`] on an indexed scene.
-pub fn plan_with(index: &ObstacleIndex, start: DVec2) -> PlanResult {
-    trace(index, start, true).finish()
+/// [`plan_from`] on a prepared scene.
+pub fn plan_with(prepared: &Prepared, start: DVec2) -> PlanResult {
+    trace(prepared, start, true).finish()
 }
 
 /// The outcome, step count and end of [`plan_with`]'s run, without its clearances (the basin map
 /// starts a robot in every cell and keeps only these).
-pub fn run_from(index: &ObstacleIndex, start: DVec2) -> RunEnd {
-    let tracer = trace(index, start, false);
+pub fn run_from(prepared: &Prepared, start: DVec2) -> RunEnd {
+    let tracer = trace(prepared, start, false);
     RunEnd {
         outcome: tracer.outcome.expect("a finished trace has an outcome"),
         iterations: tracer.path.len() - 1,
@@ -483,3 +511,6 @@ mod tests {
         );
     }
 }
+
+#[cfg(test)]
+mod escape_tests;

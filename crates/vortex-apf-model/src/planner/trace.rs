@@ -1,22 +1,26 @@
 //! One run of the robot: the step loop, and the state it carries from step to step (the path,
-//! its metrics, the latched vortex signs) with the checks that end it.
+//! its metrics, the latched vortex signs, the escape's walks) with the checks that end it.
 
 use std::collections::HashMap;
 
 use glam::DVec2;
 
-use super::{Outcome, PlanResult, Trap, STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE};
+use super::{
+    Guide, Outcome, PlanResult, Prepared, Trap, STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE,
+};
 use crate::field;
 use crate::geometry::signed_distance;
 use crate::obstacle_index::{closest_approaches, ObstacleIndex};
-use crate::scene::{Direction, Scene};
+use crate::rng::Rng;
+use crate::scene::{Direction, Escape, Scene};
 
 /// Runs the robot from `start` to its outcome; `clearance` says whether to follow the map
 /// clearance on the way (the per-obstacle clearances come from the path in `finish`).
-pub(super) fn trace<'a>(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: bool) -> Tracer<'a> {
+pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, clearance: bool) -> Tracer<'a> {
+    let index = &prepared.index;
     let scene = index.scene();
     let cfg = &scene.planner;
-    let mut tracer = Tracer::new(index, start, clearance);
+    let mut tracer = Tracer::new(prepared, start, clearance);
     let mut q = start;
     let mut outcome = None;
     if let Some(i) = index.obstacle_containing(start) {
@@ -24,26 +28,30 @@ pub(super) fn trace<'a>(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: b
         tracer.outcome = Some(Outcome::Collided);
         return tracer;
     }
-    for _ in 0..cfg.max_iterations {
+    while tracer.steps() < cfg.max_iterations {
         if q.distance(scene.goal) <= cfg.goal_tolerance {
             outcome = Some(Outcome::Reached);
             break;
         }
         tracer.latch_signs(q);
-        let sample = tracer.sample(q);
-        if sample.f_t.length() <= VANISHED_FORCE * sample.f_a.length() {
-            tracer.trap_at(q);
-            outcome = Some(Outcome::Trapped);
-            break;
-        }
-        q += cfg.step * sample.f_t.normalize();
-        tracer.advance(q);
-        if let Some(i) = index.obstacle_containing(q) {
-            tracer.collided_with = Some(i);
-            outcome = Some(Outcome::Collided);
-            break;
-        }
-        if let Some(centre) = tracer.stalled() {
+        let (f_t, pull) = tracer.force(q);
+        let stuck = if f_t.length() <= VANISHED_FORCE * pull {
+            Some(q)
+        } else {
+            q += cfg.step * f_t.normalize();
+            tracer.advance(q);
+            if let Some(i) = index.obstacle_containing(q) {
+                tracer.collided_with = Some(i);
+                outcome = Some(Outcome::Collided);
+                break;
+            }
+            tracer.stalled()
+        };
+        if let Some(centre) = stuck {
+            if tracer.walks_left() {
+                q = tracer.random_walk(q);
+                continue;
+            }
             tracer.trap_at(centre);
             outcome = Some(Outcome::Trapped);
             break;
@@ -62,6 +70,7 @@ pub(super) fn trace<'a>(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: b
 /// The state of one run: the path so far, its metrics, and the latched vortex signs.
 pub(super) struct Tracer<'a> {
     index: &'a ObstacleIndex<'a>,
+    guide: Option<&'a Guide>,
     scene: &'a Scene,
     pub(super) path: Vec<DVec2>,
     path_length: f64,
@@ -77,13 +86,31 @@ pub(super) struct Tracer<'a> {
     trap: Option<Trap>,
     collided_with: Option<usize>,
     pub(super) outcome: Option<Outcome>,
+    /// The random walks' draws, seeded by `planner.seed` and the start, so a plan is the same
+    /// on every run and whatever thread runs it.
+    rng: Rng,
+    /// Random walks taken.
+    walks: usize,
+    /// The path index the stall window may reach back to: the end of the last walk.
+    stall_from: usize,
+}
+
+/// The start's coordinates as one number, to tell robots' random streams apart.
+fn start_key(start: DVec2) -> u64 {
+    start.x.to_bits() ^ start.y.to_bits().rotate_left(32)
 }
 
 impl<'a> Tracer<'a> {
-    fn new(index: &'a ObstacleIndex<'a>, start: DVec2, clearance: bool) -> Self {
+    fn new(prepared: &'a Prepared<'a>, start: DVec2, clearance: bool) -> Self {
+        let index = &prepared.index;
+        let scene = index.scene();
         let mut tracer = Tracer {
             index,
-            scene: index.scene(),
+            guide: prepared.guide.as_ref(),
+            scene,
+            rng: Rng::for_item(scene.planner.seed, start_key(start)),
+            walks: 0,
+            stall_from: 0,
             path: vec![start],
             path_length: 0.0,
             turning: 0.0,
@@ -135,6 +162,59 @@ impl<'a> Tracer<'a> {
         })
     }
 
+    /// F_t at `q` and the size of the attraction it holds. A `guided` robot's attraction pulls
+    /// toward its guide's aim instead of the goal, with the goal's strength: the aim is never
+    /// more than `lookahead` away, and a pull that shrank with it would lose to the repulsion the
+    /// gains were set against. The rest of the field is the mode's own.
+    fn force(&self, q: DVec2) -> (DVec2, f64) {
+        let sample = self.sample(q);
+        let pull = sample.f_a.length();
+        let aim = self
+            .guide
+            .and_then(|g| g.aim(q, self.scene.planner.lookahead));
+        match aim {
+            Some(aim) if aim != self.scene.goal && aim != q => {
+                let toward = (aim - q).normalize();
+                (sample.f_t - sample.f_a + pull * toward, pull)
+            }
+            _ => (sample.f_t, pull),
+        }
+    }
+
+    /// Steps taken so far.
+    fn steps(&self) -> usize {
+        self.path.len() - 1
+    }
+
+    fn walks_left(&self) -> bool {
+        let cfg = &self.scene.planner;
+        cfg.escape == Escape::RandomWalk && self.walks < cfg.walk_tries
+    }
+
+    /// Barraquand & Latombe's way out of a trap: `walk_steps` steps of the step length in
+    /// uniformly random directions, each one that would end inside a body or outside the bounds
+    /// left out; then descent resumes, and the stall window starts afresh.
+    fn random_walk(&mut self, mut q: DVec2) -> DVec2 {
+        let cfg = &self.scene.planner;
+        self.walks += 1;
+        for _ in 0..cfg.walk_steps {
+            if self.steps() >= cfg.max_iterations
+                || q.distance(self.scene.goal) <= cfg.goal_tolerance
+            {
+                break;
+            }
+            let angle = self.rng.range(0.0, std::f64::consts::TAU);
+            let next = q + cfg.step * DVec2::from_angle(angle);
+            if !self.scene.bounds.contains(next) || self.index.obstacle_containing(next).is_some() {
+                continue;
+            }
+            q = next;
+            self.advance(q);
+        }
+        self.stall_from = self.steps();
+        q
+    }
+
     fn advance(&mut self, q: DVec2) {
         let n = self.path.len();
         let previous = self.path[n - 1];
@@ -164,7 +244,7 @@ impl<'a> Tracer<'a> {
     fn stalled(&self) -> Option<DVec2> {
         let window = self.scene.planner.stall_window;
         let n = self.path.len();
-        if n <= window {
+        if n <= window + self.stall_from {
             return None;
         }
         let recent = &self.path[n - 1 - window..];
@@ -176,7 +256,7 @@ impl<'a> Tracer<'a> {
     /// Records where the robot stopped and what kind of stationary point holds it there.
     fn trap_at(&mut self, position: DVec2) {
         let h = 1e-4 * self.scene.planner.step;
-        let j = field::jacobian(|p| self.sample(p).f_t, position, h);
+        let j = field::jacobian(|p| self.force(p).0, position, h);
         let stationary = field::classify(j);
         self.trap = Some(Trap {
             position,
@@ -191,6 +271,12 @@ impl<'a> Tracer<'a> {
             outcome: self.outcome.expect("a finished trace has an outcome"),
             mode: self.scene.field.mode,
             direction: self.scene.field.direction,
+            escape: self.scene.planner.escape,
+            escapes: match self.scene.planner.escape {
+                Escape::None => 0,
+                Escape::RandomWalk => self.walks,
+                Escape::Guided => self.guide.is_some() as usize,
+            },
             iterations: self.path.len() - 1,
             path_length: self.path_length,
             distance_to_goal: end.distance(self.scene.goal),

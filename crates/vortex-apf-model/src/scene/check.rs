@@ -3,8 +3,8 @@
 use glam::DVec2;
 
 use super::{
-    raw, Bounds, Gains, Obstacle, PlannerConfig, SceneError, Shape, DEFAULT_RHO_MIN,
-    D_STAR_PER_RHO0,
+    raw, Bounds, Gains, Obstacle, PlannerConfig, SceneError, Shape, DEFAULT_GE_CUI_N,
+    DEFAULT_NAV_K, DEFAULT_RHO_MIN, D_STAR_PER_RHO0,
 };
 use crate::geometry;
 use crate::map::MapBodies;
@@ -131,6 +131,13 @@ impl Check<'_> {
                 format!("must be smaller than rho0 ({}), got {rho_min}", g.rho0),
             ));
         }
+        let ge_cui_n = g.ge_cui_n.unwrap_or(DEFAULT_GE_CUI_N);
+        self.positive("gains.ge_cui_n", ge_cui_n)?;
+        let nav_k = g.nav_k.unwrap_or(DEFAULT_NAV_K);
+        self.finite("gains.nav_k", &[nav_k])?;
+        if nav_k < 1.0 {
+            return Err(self.invalid("gains.nav_k", format!("must be at least 1, got {nav_k}")));
+        }
         Ok(Gains {
             k_a: g.k_a,
             k_r: g.k_r,
@@ -138,11 +145,13 @@ impl Check<'_> {
             attractive: g.attractive,
             d_star,
             rho_min,
+            ge_cui_n,
+            nav_k,
         })
     }
 
     /// `[planner]`: positive step and tolerance, at least one iteration, a window of two.
-    pub fn planner(&self, p: &raw::Planner) -> Result<PlannerConfig, SceneError> {
+    pub fn planner(&self, p: &raw::Planner, rho0: f64) -> Result<PlannerConfig, SceneError> {
         self.positive("planner.step", p.step)?;
         self.positive("planner.goal_tolerance", p.goal_tolerance)?;
         if p.max_iterations < 1 {
@@ -157,12 +166,43 @@ impl Check<'_> {
                 format!("must be at least 2, got {}", p.stall_window),
             ));
         }
+        for (key, value) in [
+            ("planner.walk_steps", p.walk_steps),
+            ("planner.walk_tries", p.walk_tries),
+        ] {
+            if value < 1 {
+                return Err(self.invalid(key, format!("must be at least 1, got {value}")));
+            }
+        }
+        // By default the guided robot aims one influence distance ahead: beyond the obstacles
+        // that push it, not so far that the aim cuts a corner of the reference path.
+        let lookahead = p.lookahead.unwrap_or(rho0);
+        self.positive("planner.lookahead", lookahead)?;
         Ok(PlannerConfig {
             step: p.step,
             max_iterations: p.max_iterations as usize,
             goal_tolerance: p.goal_tolerance,
             stall_window: p.stall_window as usize,
+            escape: p.escape,
+            walk_steps: p.walk_steps as usize,
+            walk_tries: p.walk_tries as usize,
+            seed: p.seed,
+            lookahead,
         })
+    }
+
+    /// `field.world`: the navigation function's world disc [cx, cy, r], r > 0.
+    pub fn world(&self, world: Option<[f64; 3]>) -> Result<Option<[f64; 3]>, SceneError> {
+        if let Some(w) = world {
+            self.finite("field.world", &w)?;
+            self.positive("field.world", w[2]).map_err(|_| {
+                self.invalid(
+                    "field.world",
+                    format!("must be [cx, cy, r] with r > 0, got {w:?}"),
+                )
+            })?;
+        }
+        Ok(world)
     }
 
     /// `[[obstacles]]` entry `i`: a point, a disc or a convex polygon, and its influence distance

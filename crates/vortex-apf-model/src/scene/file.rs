@@ -128,16 +128,24 @@ impl Scene {
                 attractive: self.gains.attractive,
                 d_star: Some(self.gains.d_star),
                 rho_min: Some(self.gains.rho_min),
+                ge_cui_n: Some(self.gains.ge_cui_n),
+                nav_k: Some(self.gains.nav_k),
             },
             field: raw::Field {
                 mode: self.field.mode,
                 direction: self.field.direction,
+                world: self.field.world,
             },
             planner: raw::Planner {
                 step: self.planner.step,
                 max_iterations: self.planner.max_iterations as i64,
                 goal_tolerance: self.planner.goal_tolerance,
                 stall_window: self.planner.stall_window as i64,
+                escape: self.planner.escape,
+                walk_steps: self.planner.walk_steps as i64,
+                walk_tries: self.planner.walk_tries as i64,
+                seed: self.planner.seed,
+                lookahead: Some(self.planner.lookahead),
             },
             obstacles,
             render: self.render.clone(),
@@ -167,7 +175,8 @@ impl Scene {
         let bounds = check.bounds(raw.bounds, bodies)?;
         let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
         let gains = check.gains(&raw.gains)?;
-        let planner = check.planner(&raw.planner)?;
+        let planner = check.planner(&raw.planner, gains.rho0)?;
+        let world = check.world(raw.field.world)?;
         let obstacles = raw
             .obstacles
             .iter()
@@ -183,6 +192,7 @@ impl Scene {
             field: FieldConfig {
                 mode: raw.field.mode,
                 direction: raw.field.direction,
+                world,
             },
             planner,
             obstacles,
@@ -198,6 +208,7 @@ impl Scene {
                 return Err(check.invalid(key, format!("{:?} lies {body}", p.to_array())));
             }
         }
+        scene.check_mode(scene.field.mode, source_name)?;
         Ok(scene)
     }
 }

@@ -12,17 +12,20 @@ mod file;
 mod maps;
 mod overrides;
 mod raw;
+mod remedies;
 mod syntax;
 mod types;
+mod variant;
 
 use crate::geometry;
 pub use crate::geometry::{Bounds, Shape};
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 pub use types::{
-    parse_mode_list, AttractiveLaw, Direction, FieldConfig, FieldMode, Gains, Obstacle,
-    PlannerConfig, RenderSettings, DEFAULT_RHO_MIN,
+    listed, parse_mode_list, AttractiveLaw, Direction, Escape, FieldConfig, FieldMode, Gains,
+    Obstacle, PlannerConfig, RenderSettings, DEFAULT_RHO_MIN,
 };
+pub use variant::{parse_variant_list, Variant};
 
 /// A validated scene: every number finite, every constraint of the model met.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,6 +76,10 @@ pub enum SceneError {
 
 /// Default switch distance of the hybrid attractive law, as a multiple of ρ0.
 const D_STAR_PER_RHO0: f64 = 2.0;
+/// Ge & Cui's exponent of the goal-distance factor when `gains.ge_cui_n` is not given: their
+/// paper's examples use n = 2.
+pub const DEFAULT_GE_CUI_N: f64 = 2.0;
+pub use remedies::DEFAULT_NAV_K;
 
 impl Scene {
     /// The index of the first obstacle whose body holds `p` (a point obstacle's body being the

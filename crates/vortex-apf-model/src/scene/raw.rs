@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AttractiveLaw, Direction, FieldMode, RenderSettings};
+use super::{AttractiveLaw, Direction, Escape, FieldMode, RenderSettings};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,6 +52,10 @@ pub struct Gains {
     pub d_star: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rho_min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ge_cui_n: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nav_k: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -61,6 +65,8 @@ pub struct Field {
     pub mode: FieldMode,
     #[serde(default = "default_direction")]
     pub direction: Direction,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub world: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -74,6 +80,20 @@ pub struct Planner {
     pub goal_tolerance: f64,
     #[serde(default = "default_stall_window")]
     pub stall_window: i64,
+    #[serde(default, skip_serializing_if = "is_no_escape")]
+    pub escape: Escape,
+    #[serde(default = "default_walk_steps")]
+    pub walk_steps: i64,
+    #[serde(default = "default_walk_tries")]
+    pub walk_tries: i64,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lookahead: Option<f64>,
+}
+
+fn is_no_escape(e: &Escape) -> bool {
+    *e == Escape::None
 }
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -94,6 +114,7 @@ impl Default for Field {
         Field {
             mode: default_mode(),
             direction: default_direction(),
+            world: None,
         }
     }
 }
@@ -105,6 +126,11 @@ impl Default for Planner {
             max_iterations: default_max_iterations(),
             goal_tolerance: default_goal_tolerance(),
             stall_window: default_stall_window(),
+            escape: Escape::None,
+            walk_steps: default_walk_steps(),
+            walk_tries: default_walk_tries(),
+            seed: 0,
+            lookahead: None,
         }
     }
 }
@@ -132,4 +158,10 @@ fn default_goal_tolerance() -> f64 {
 }
 pub fn default_stall_window() -> i64 {
     12
+}
+fn default_walk_steps() -> i64 {
+    super::types::DEFAULT_WALK_STEPS as i64
+}
+fn default_walk_tries() -> i64 {
+    super::types::DEFAULT_WALK_TRIES as i64
 }

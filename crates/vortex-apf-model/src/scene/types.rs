@@ -33,6 +33,12 @@ pub enum FieldMode {
     Vortex,
     /// F_t = F_a + Σ (F_r + F_v).
     Hybrid,
+    /// Ge & Cui's repulsion, scaled by the goal distance so the goal is the minimum even
+    /// inside an obstacle's influence (`remedies::ge_cui_repulsion`).
+    #[serde(rename = "ge-cui")]
+    GeCui,
+    /// Rimon & Koditschek's navigation function on a sphere world (`remedies::navigation`).
+    Navigation,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,10 +53,12 @@ pub enum Direction {
 }
 
 impl FieldMode {
-    pub const ALL: [FieldMode; 3] = [
+    pub const ALL: [FieldMode; 5] = [
         FieldMode::Conventional,
         FieldMode::Vortex,
         FieldMode::Hybrid,
+        FieldMode::GeCui,
+        FieldMode::Navigation,
     ];
 
     pub fn parse(name: &str) -> Option<FieldMode> {
@@ -62,17 +70,73 @@ impl FieldMode {
             FieldMode::Conventional => "conventional",
             FieldMode::Vortex => "vortex",
             FieldMode::Hybrid => "hybrid",
+            FieldMode::GeCui => "ge-cui",
+            FieldMode::Navigation => "navigation",
         }
+    }
+
+    /// Every mode's name, as an error message lists them: "a, b or c".
+    pub fn names_listed() -> String {
+        listed(&FieldMode::ALL.map(FieldMode::name))
     }
 
     /// Whether the mode uses the rotated (vortex) part of the repulsion.
     pub fn has_vortex(self) -> bool {
-        self != FieldMode::Conventional
+        matches!(self, FieldMode::Vortex | FieldMode::Hybrid)
     }
 
     /// Whether the mode uses the plain repulsive part.
     pub fn has_repulsion(self) -> bool {
         self != FieldMode::Vortex
+    }
+}
+
+/// "a", "a or b", "a, b or c": how messages list the names a value may take.
+pub fn listed(names: &[&str]) -> String {
+    match names {
+        [] => String::new(),
+        [one] => one.to_string(),
+        [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
+    }
+}
+
+/// What the planner does when the robot is trapped, or how it steers throughout (`guided`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Escape {
+    /// Stop where the field traps the robot.
+    #[default]
+    None,
+    /// Barraquand & Latombe's random walk out of the trap, then descent again.
+    RandomWalk,
+    /// The attraction pulls toward a point `lookahead` ahead along an A* path.
+    Guided,
+}
+
+impl Escape {
+    pub const ALL: [Escape; 3] = [Escape::None, Escape::RandomWalk, Escape::Guided];
+
+    pub fn parse(name: &str) -> Option<Escape> {
+        Escape::ALL.into_iter().find(|e| e.name() == name)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Escape::None => "none",
+            Escape::RandomWalk => "random-walk",
+            Escape::Guided => "guided",
+        }
+    }
+
+    /// Every escape's name, as an error message lists them.
+    pub fn names_listed() -> String {
+        listed(&Escape::ALL.map(Escape::name))
+    }
+}
+
+impl fmt::Display for Escape {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -84,7 +148,10 @@ pub fn parse_mode_list(list: &str) -> Result<Vec<FieldMode>, String> {
         .filter(|s| !s.is_empty())
         .map(|name| {
             FieldMode::parse(name).ok_or_else(|| {
-                format!("unknown mode `{name}` (expected conventional, vortex or hybrid)")
+                format!(
+                    "unknown mode `{name}` (expected {})",
+                    FieldMode::names_listed()
+                )
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -95,6 +162,12 @@ pub fn parse_mode_list(list: &str) -> Result<Vec<FieldMode>, String> {
 }
 
 impl Direction {
+    pub const ALL: [Direction; 3] = [Direction::Cw, Direction::Ccw, Direction::Auto];
+
+    pub fn parse(name: &str) -> Option<Direction> {
+        Direction::ALL.into_iter().find(|d| d.name() == name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Direction::Cw => "cw",
@@ -168,12 +241,19 @@ pub struct Gains {
     /// Where the hybrid attractive law switches from quadratic to conic.
     pub d_star: f64,
     pub rho_min: f64,
+    /// Ge & Cui's exponent n of the goal-distance factor dⁿ (`ge-cui` mode), > 0.
+    pub ge_cui_n: f64,
+    /// The navigation function's exponent k (`navigation` mode), ≥ 1.
+    pub nav_k: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FieldConfig {
     pub mode: FieldMode,
     pub direction: Direction,
+    /// The navigation function's world disc [cx, cy, r], as the scene gave it; `None` means the
+    /// bounds' circumscribed circle (`Scene::navigation_world`).
+    pub world: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -183,6 +263,39 @@ pub struct PlannerConfig {
     pub goal_tolerance: f64,
     /// Steps over which the planner looks for net progress before it calls the robot stalled.
     pub stall_window: usize,
+    /// What to do on a trap, or how to steer (`guided`).
+    pub escape: Escape,
+    /// Steps of one random walk (`random-walk`).
+    pub walk_steps: usize,
+    /// Random walks allowed in one plan before a trap is final (`random-walk`).
+    pub walk_tries: usize,
+    /// Seed of the random walks: a plan from a given start is the same on every run.
+    pub seed: u64,
+    /// How far ahead along the A* path the guided attraction pulls (`guided`).
+    pub lookahead: f64,
+}
+
+/// Steps of one random walk when `planner.walk_steps` is not given.
+pub const DEFAULT_WALK_STEPS: usize = 100;
+/// Random walks per plan when `planner.walk_tries` is not given.
+pub const DEFAULT_WALK_TRIES: usize = 10;
+
+impl PlannerConfig {
+    /// The step settings given, no escape (the escape keys at their defaults; the lookahead,
+    /// unused without `guided`, one influence distance `rho0`).
+    pub fn plain(step: f64, max_iterations: usize, goal_tolerance: f64, rho0: f64) -> Self {
+        PlannerConfig {
+            step,
+            max_iterations,
+            goal_tolerance,
+            stall_window: 12,
+            escape: Escape::None,
+            walk_steps: DEFAULT_WALK_STEPS,
+            walk_tries: DEFAULT_WALK_TRIES,
+            seed: 0,
+            lookahead: rho0,
+        }
+    }
 }
 
 /// The scene file's `[render]` section: text in the command line's own syntax. The model keeps it

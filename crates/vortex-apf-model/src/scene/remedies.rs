@@ -1,0 +1,54 @@
+//! What a scene must be for the remedy modes: the navigation function is defined on sphere
+//! worlds only (discs and points inside one world disc), so a scene with a polygon or a map is
+//! refused for it, naming the first obstacle that is not a disc or a point.
+
+use glam::DVec2;
+
+use super::{FieldMode, Scene, SceneError, Shape};
+
+/// The navigation function's exponent k when `gains.nav_k` is not given: the smallest whole k
+/// for which `critical` finds the goal's minimum and no other on the built-in sphere scenes
+/// (`sarog`, `near-goal`, `narrow-gap`), as the test `default_nav_k_leaves_one_minimum` checks.
+pub const DEFAULT_NAV_K: f64 = 4.0;
+
+impl Scene {
+    /// Whether the scene can be evaluated in `mode`; the error names `source_name`, the first
+    /// obstacle the mode cannot take and why. Every mode but `navigation` takes every scene.
+    pub fn check_mode(&self, mode: FieldMode, source_name: &str) -> Result<(), SceneError> {
+        if mode != FieldMode::Navigation {
+            return Ok(());
+        }
+        let invalid = |key: String, message: &str| SceneError::Invalid {
+            source_name: source_name.to_string(),
+            key,
+            message: format!("{message}: mode `navigation` is defined for discs and points only"),
+        };
+        if let Some(i) = self
+            .obstacles
+            .iter()
+            .position(|o| matches!(o.shape, Shape::Polygon { .. }))
+        {
+            return Err(invalid(format!("obstacles[{i}]"), "is a polygon"));
+        }
+        if self.map.is_some() {
+            let first = self.obstacles.len();
+            return Err(invalid(
+                "map".into(),
+                &format!("its blocked cells (obstacle {first} on) are not discs or points"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The navigation function's world disc (centre, radius): `field.world`, or else the circle
+    /// through the bounds' corners, the smallest disc that holds the whole scene.
+    pub fn navigation_world(&self) -> (DVec2, f64) {
+        match self.field.world {
+            Some([cx, cy, r]) => (DVec2::new(cx, cy), r),
+            None => {
+                let centre = (self.bounds.min + self.bounds.max) * 0.5;
+                (centre, self.bounds.max.distance(centre))
+            }
+        }
+    }
+}
