@@ -41,7 +41,7 @@ pub use vortex_apf_gpu as gpu;
 pub use vortex_apf_gpu::evaluator;
 pub use vortex_apf_model::{
     astar, basins, bins, critical, field, geometry, grid, map, memory, obstacle_index, par,
-    planner, random_scene, rng, scene,
+    planner, random_scene, remedies, rng, scene,
 };
 pub use vortex_apf_model::{evaluate, plan, Direction, FieldMode, Outcome, PlanResult, Sample};
 pub use vortex_apf_model::{Scene, SceneError};

@@ -113,9 +113,14 @@ fn assert_agrees(what: &str, a: &Agreement, shares: [f64; 4]) {
     );
 }
 
+/// `base` in every mode it allows (navigation takes discs and points only: the paper's scene
+/// has it, the random scenes with polygons do not) and each of `directions` where they matter.
 fn in_every_mode(base: &Scene, directions: &[Direction]) -> Vec<Scene> {
     let mut out = Vec::new();
     for mode in FieldMode::ALL {
+        if base.check_mode(mode, &base.name).is_err() {
+            continue;
+        }
         let directions = if mode.has_vortex() {
             directions
         } else {
@@ -141,8 +146,14 @@ fn paper_scene_agrees_with_the_planner_in_every_mode() {
 
 #[test]
 fn random_scenes_agree_with_the_planner_in_every_mode() {
-    for (seed, obstacles) in [(3, 8), (7, 15)] {
-        let spec = RandomSceneSpec::new(obstacles, ShapeKind::ALL.to_vec(), seed == 3);
+    // The third, of discs and points only, is a sphere world: navigation's too.
+    let spheres = vec![ShapeKind::Points, ShapeKind::Discs];
+    for (seed, obstacles, shapes) in [
+        (3, 8, ShapeKind::ALL.to_vec()),
+        (7, 15, ShapeKind::ALL.to_vec()),
+        (5, 6, spheres),
+    ] {
+        let spec = RandomSceneSpec::new(obstacles, shapes, seed == 3);
         let mut base = spec.generate(&mut Rng::new(seed));
         base.name = format!("random-{obstacles}-seed-{seed}");
         for scene in in_every_mode(&base, &[Direction::Auto, Direction::Ccw]) {

@@ -12,10 +12,11 @@ use std::sync::OnceLock;
 use common::{setup_variants, shared_gpu};
 use glam::DVec2;
 use vortex_apf::field;
-use vortex_apf::geometry::signed_distance;
+use vortex_apf::geometry::{distance_and_normal, signed_distance};
 use vortex_apf::gpu::{FieldPipeline, Kernel};
 use vortex_apf::grid::{FieldGrid, GridSpec};
 use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
+use vortex_apf::remedies;
 use vortex_apf::rng::Rng;
 use vortex_apf::scene::{AttractiveLaw, Bounds, Direction, FieldMode, Scene, Shape};
 
@@ -27,6 +28,17 @@ const EVERY_LAW: [AttractiveLaw; 3] = [
 
 /// Largest relative error allowed, away from the clamped singularities.
 const TOLERANCE: f64 = 1e-4;
+/// The same for Ge & Cui's repulsion: its dⁿ makes U_r the largest term by far, so the f32
+/// error of ρ (a few ulps of the world's coordinates, through 1/ρ − 1/ρ0) is no longer diluted
+/// by the attraction, as it is in the other modes. Measured: up to 1.3e-4 on lavapipe.
+const GE_CUI_TOLERANCE: f64 = 3e-4;
+
+fn tolerance(mode: FieldMode) -> f64 {
+    match mode {
+        FieldMode::GeCui => GE_CUI_TOLERANCE,
+        _ => TOLERANCE,
+    }
+}
 
 /// The field pipeline on the shared device, built once (panics, as the device does, without an
 /// adapter).
@@ -47,10 +59,15 @@ fn gpu_grid(scene: &Scene, spec: GridSpec, kernel: Kernel) -> FieldGrid {
 /// some obstacles with their own ρ0, and for odd seeds the whole scene shifted far from the
 /// origin.
 fn random_scene(seed: u64) -> Scene {
+    random_scene_of(seed, &ShapeKind::ALL)
+}
+
+/// [`random_scene`] with obstacles of the given kinds only.
+fn random_scene_of(seed: u64, shapes: &[ShapeKind]) -> Scene {
     let mut rng = Rng::new(seed);
     let size = rng.range(50.0, 500.0);
     let count = 3 + rng.below(6);
-    let mut spec = RandomSceneSpec::new(count, ShapeKind::ALL.to_vec(), false);
+    let mut spec = RandomSceneSpec::new(count, shapes.to_vec(), false);
     let rim = 0.1 * size;
     spec.world = size + 2.0 * rim;
     let mut scene = spec.generate(&mut rng);
@@ -100,7 +117,14 @@ fn near_a_singularity(scene: &Scene, q: DVec2, slack: f64) -> bool {
     scene.obstacles.iter().any(|o| {
         let d = signed_distance(&o.shape, q);
         let near_body = d < scene.gains.rho_min + 50.0 * slack;
-        let near_ring = (d - o.rho0).abs() < slack;
+        // Ge & Cui's dⁿ makes U_r the largest term, so the digits f32 loses in 1/ρ − 1/ρ0 close
+        // to the ring show where the attraction hides them in the other modes: ten times the
+        // margin there.
+        let ring_slack = match scene.field.mode {
+            FieldMode::GeCui => 10.0 * slack,
+            _ => slack,
+        };
+        let near_ring = (d - o.rho0).abs() < ring_slack;
         // Distance from q to the line through the obstacle's centroid and the goal.
         let c = o.centroid();
         let to_goal = scene.goal - c;
@@ -114,6 +138,25 @@ fn near_a_singularity(scene: &Scene, q: DVec2, slack: f64) -> bool {
 /// rounding of the terms, which the cancellation between them (near a stall point, say) would
 /// otherwise magnify without bound.
 fn term_scales(scene: &Scene, q: DVec2) -> (f64, f64) {
+    match scene.field.mode {
+        FieldMode::Navigation => {
+            let s = remedies::navigation(scene, q);
+            return (s.u_t, s.f_a.length() + s.f_r.length());
+        }
+        FieldMode::GeCui => {
+            let (u_a, f_a) = field::attractive(&scene.gains, scene.goal, q);
+            return scene
+                .obstacles
+                .iter()
+                .fold((u_a, f_a.length()), |(u, f), o| {
+                    let body = distance_and_normal(&o.shape, q);
+                    let (u_r, f_r) =
+                        remedies::ge_cui_repulsion(&scene.gains, scene.goal, q, body, o.rho0);
+                    (u + u_r, f + f_r.length())
+                });
+        }
+        _ => {}
+    }
     let (u_a, f_a) = field::attractive(&scene.gains, scene.goal, q);
     let shares = match scene.field.mode {
         FieldMode::Hybrid => 2.0,
@@ -197,9 +240,10 @@ fn check(scene: &Scene, spec: GridSpec, kernel: Kernel) -> Comparison {
         c.compared,
         spec.cells()
     );
+    let limit = tolerance(scene.field.mode);
     assert!(
-        c.max_potential_error <= TOLERANCE && c.max_force_error <= TOLERANCE,
-        "{what}: relative error U {:.2e}, F {:.2e} (limit {TOLERANCE:.0e}); worst {}",
+        c.max_potential_error <= limit && c.max_force_error <= limit,
+        "{what}: relative error U {:.2e}, F {:.2e} (limit {limit:.0e}); worst {}",
         c.max_potential_error,
         c.max_force_error,
         c.worst
@@ -269,6 +313,31 @@ fn gpu_matches_cpu_on_random_scenes() {
         coverage.complete(),
         "the random scenes miss a case: {coverage:?}"
     );
+}
+
+/// The navigation function (which takes discs and points only, so the scenes above never show
+/// it) and Ge & Cui's repulsion on sphere worlds, with both kernels: the log form keeps f32 as
+/// close to the f64 model as the sums of the other modes.
+#[test]
+fn gpu_matches_cpu_for_the_remedy_modes_on_random_sphere_worlds() {
+    let mut compared = 0;
+    for seed in 11..=16 {
+        let mut scene = random_scene_of(seed, &[ShapeKind::Points, ShapeKind::Discs]);
+        let spec = GridSpec::new(scene.bounds, 97, 83).unwrap();
+        for (mode, k) in [
+            (FieldMode::Navigation, 4.0),
+            (FieldMode::Navigation, 2.0),
+            (FieldMode::GeCui, 4.0),
+        ] {
+            scene.field.mode = mode;
+            scene.gains.nav_k = k;
+            scene.gains.ge_cui_n = 1.0 + seed as f64 % 3.0;
+            for kernel in [Kernel::Binned, Kernel::AllPairs] {
+                compared += check(&scene, spec, kernel).compared;
+            }
+        }
+    }
+    assert!(compared > 0);
 }
 
 #[test]

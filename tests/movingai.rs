@@ -252,6 +252,10 @@ fn bad_input_is_one_line_and_exit_2_with_nothing_written() {
     }
     let unknown = movingai(&map, &scen, &["--modes", "vortex"]);
     assert_eq!(unknown.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown variant `vortex`"));
+    let stderr = String::from_utf8_lossy(&unknown.stderr);
+    assert!(
+        stderr.contains("variant `vortex`: mode vortex needs a direction"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

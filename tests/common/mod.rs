@@ -137,8 +137,9 @@ pub fn check_refusal_corpus(dir: &std::path::Path) -> usize {
     checked
 }
 
-/// `scene` in every attractive law of `laws` × every mode × every direction that matters for
-/// the mode (conventional has none), for checks that must hold in each set-up.
+/// `scene` in every attractive law of `laws` × every mode the scene allows (navigation takes
+/// discs and points only) × every direction that matters for the mode (conventional has none),
+/// for checks that must hold in each set-up.
 pub fn setup_variants(
     scene: &vortex_apf::Scene,
     laws: &[vortex_apf::scene::AttractiveLaw],
@@ -147,6 +148,9 @@ pub fn setup_variants(
     let mut out = Vec::new();
     for &law in laws {
         for mode in FieldMode::ALL {
+            if scene.check_mode(mode, &scene.name).is_err() {
+                continue;
+            }
             let directions: &[Direction] = if mode.has_vortex() {
                 &[Direction::Cw, Direction::Ccw, Direction::Auto]
             } else {
