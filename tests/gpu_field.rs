@@ -140,8 +140,8 @@ fn near_a_singularity(scene: &Scene, q: DVec2, slack: f64) -> bool {
 fn term_scales(scene: &Scene, q: DVec2) -> (f64, f64) {
     match scene.field.mode {
         FieldMode::Navigation => {
-            let s = remedies::navigation(scene, q);
-            return (s.u_t, s.f_a.length() + s.f_r.length());
+            let n = remedies::navigation(scene, q);
+            return (n.phi, n.f_a.length() + n.f_r.length());
         }
         FieldMode::GeCui => {
             let (u_a, f_a) = field::attractive(&scene.gains, scene.goal, q);

@@ -127,8 +127,8 @@ fn json_has_every_variant_and_shares_that_sum_to_one() {
     );
 
     // `--modes` changes which variants run, not what they do.
-    let five = json_of(&movingai(&map, &scen, &["--limit", "5", "--json"]));
-    let some = json_of(&movingai(
+    let mut five = json_of(&movingai(&map, &scen, &["--limit", "5", "--json"]));
+    let mut some = json_of(&movingai(
         &map,
         &scen,
         &[
@@ -139,11 +139,21 @@ fn json_has_every_variant_and_shares_that_sum_to_one() {
             "--json",
         ],
     ));
-    let mut names: Vec<&String> = some["modes"].as_object().unwrap().keys().collect();
+    let mut names: Vec<String> = some["modes"].as_object().unwrap().keys().cloned().collect();
     names.sort();
     assert_eq!(names, ["conventional", "vortex-auto"]);
-    for name in names {
-        assert_eq!(some["modes"][name], five["modes"][name], "{name}");
+    for name in &names {
+        // Times are the machine's, not the variant's: each is there, and left out of the match.
+        for json in [&mut some, &mut five] {
+            let mode = json["modes"][name.as_str()].as_object_mut().unwrap();
+            let ms = mode.remove("mean_plan_ms").unwrap();
+            assert!(ms.as_f64().unwrap() >= 0.0, "{name}");
+        }
+        assert_eq!(
+            some["modes"][name.as_str()],
+            five["modes"][name.as_str()],
+            "{name}"
+        );
     }
 }
 

@@ -37,6 +37,19 @@ fn refused(args: &[&str], says: &str) {
     assert!(out.stdout.is_empty(), "{args:?}");
 }
 
+/// A value clap's parser refuses: exit 2 and the reason on its first line (clap adds its usage
+/// hint below).
+fn refused_flag(args: &[&str], says: &str) {
+    let out = cli().args(args).output().unwrap();
+    let (code, stderr) = exit_and_stderr(&out);
+    assert_eq!(code, 2, "{args:?}: {stderr}");
+    assert!(
+        stderr.lines().next().unwrap_or("").contains(says),
+        "{args:?}: {stderr}"
+    );
+    assert!(out.stdout.is_empty(), "{args:?}");
+}
+
 #[test]
 fn plan_json_counts_the_escapes() {
     let plain = plan_json(&["--set", "field.mode=conventional"]);
@@ -84,7 +97,7 @@ fn the_plan_flags_take_every_registered_mode_and_escape() {
         text.contains("mode ge-cui") && text.contains("escape guided"),
         "{text}"
     );
-    refused(
+    refused_flag(
         &["plan", "--escape", "teleport"],
         "expected none, random-walk or guided",
     );
@@ -231,14 +244,10 @@ fn sweep_takes_variants_and_names_a_bad_one() {
         assert!(summary.contains(label), "{label}: {summary}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
-    refused(
-        &[
-            "sweep",
-            "--modes",
-            "conventional-cw",
-            "--out-dir",
-            "/tmp/never-written",
-        ],
+    let never = dir.join("never-written").display().to_string();
+    refused_flag(
+        &["sweep", "--modes", "conventional-cw", "--out-dir", &never],
         "takes no direction",
     );
+    assert!(!Path::new(&never).exists());
 }

@@ -54,7 +54,7 @@ fn vortex_auto_beats_conventional_on_aligned_scenes() {
     let rate = |mode, direction| {
         let c = cells
             .iter()
-            .find(|c| c.variant == Variant { mode, direction })
+            .find(|c| c.variant == Variant::plain(mode, direction))
             .unwrap();
         assert!(
             c.solvable >= 200,

@@ -46,6 +46,9 @@ impl From<&Tally> for TallyJson {
 struct ModeJson {
     #[serde(flatten)]
     all: TallyJson,
+    /// Mean wall-clock time per plan, when the runs were timed (not for merged shards).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mean_plan_ms: Option<f64>,
     buckets: Ordered<u32, TallyJson>,
 }
 
@@ -68,8 +71,9 @@ struct SummaryJson<'a> {
 
 /// The summary as one JSON object: `map`, `scen`, `scenarios`, `astar_matched`, `astar`, and
 /// `modes`, each variant by name with `reached`, `outcomes` (each outcome's share),
-/// `median_length_ratio` (null when none reached) and the same per bucket under `buckets`.
-pub fn summary_json(summary: &Summary) -> String {
+/// `median_length_ratio` (null when none reached), `mean_plan_ms` when `times` gives each
+/// variant's (in the summary's order), and the same per bucket under `buckets`.
+pub fn summary_json(summary: &Summary, times: Option<&[f64]>) -> String {
     let json = SummaryJson {
         map: &summary.map,
         scen: &summary.scen,
@@ -84,9 +88,11 @@ pub fn summary_json(summary: &Summary) -> String {
             summary
                 .variants
                 .iter()
-                .map(|v| {
+                .enumerate()
+                .map(|(k, v)| {
                     let mode = ModeJson {
                         all: (&v.all).into(),
+                        mean_plan_ms: times.map(|t| t[k]),
                         buckets: Ordered(v.buckets.iter().map(|(b, t)| (*b, t.into())).collect()),
                     };
                     (v.variant.label(), mode)

@@ -63,6 +63,10 @@ pub struct Run {
     pub distance_to_goal: f64,
     /// Smallest distance from the path to a blocked cell, when it came within ρ0 of one.
     pub map_clearance: Option<f64>,
+    /// Wall-clock seconds the plan took (a guided plan's search for its guide included); 0 for
+    /// a run merged from shards, whose files keep no times. Never written to the study's files,
+    /// which stay the same from run to run.
+    pub seconds: f64,
 }
 
 /// One scenario: what the file says, what our A* found, and each variant's run.
@@ -124,7 +128,9 @@ pub fn run_benchmark(
             .iter()
             .map(|&variant| {
                 variant.apply_to(&mut scene);
+                let started = std::time::Instant::now();
                 let r = plan(&scene);
+                let seconds = started.elapsed().as_secs_f64();
                 Run {
                     variant,
                     outcome: r.outcome,
@@ -132,6 +138,7 @@ pub fn run_benchmark(
                     path_length: r.path_length,
                     distance_to_goal: r.distance_to_goal,
                     map_clearance: r.map_clearance,
+                    seconds,
                 }
             })
             .collect();
@@ -143,6 +150,17 @@ pub fn run_benchmark(
             runs,
         }
     }))
+}
+
+/// Each variant's mean wall-clock time per plan, in milliseconds, in the order of `variants`
+/// (the runs' own order in every scenario).
+pub fn mean_plan_ms(results: &[ScenarioResult], variants: usize) -> Vec<f64> {
+    (0..variants)
+        .map(|k| {
+            let total: f64 = results.iter().map(|r| r.runs[k].seconds).sum();
+            1e3 * total / results.len().max(1) as f64
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -197,7 +215,7 @@ mod tests {
             runs_csv(&results).lines().count(),
             1 + 2 * Variant::STUDY.len()
         );
-        let json: serde_json::Value = serde_json::from_str(&summary_json(&summary)).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&summary_json(&summary, None)).unwrap();
         assert_eq!(json["astar_matched"], 2);
         assert!(json["modes"]["vortex-auto"]["outcomes"]["reached"].is_number());
         assert!(summary_markdown(&summary).contains("| hybrid-auto |"));

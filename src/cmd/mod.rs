@@ -98,6 +98,11 @@ pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
     )?)
 }
 
+/// `--modes` of `sweep` and `movingai`: variants in the grammar `MODE[-DIRECTION][+ESCAPE]`,
+/// one value (clap would read a bare `Vec` as a list of values of its own).
+#[derive(Debug, Clone)]
+pub struct VariantList(pub Vec<vortex_apf_model::scene::Variant>);
+
 /// Every mode of `modes` can be evaluated on `scene`, or the scene error (exit 2) naming the
 /// first obstacle one of them cannot take (the navigation function's discs and points).
 pub fn check_modes(global: &GlobalArgs, scene: &Scene, modes: &[FieldMode]) -> Result<()> {

@@ -30,7 +30,7 @@ pub struct MovingaiArgs {
     /// paper's modes, conventional, vortex-cw, vortex-ccw, vortex-auto, hybrid-auto.
     /// `navigation` is refused: it is defined on sphere worlds, not maps.
     #[arg(long, value_parser = parse_variant_list)]
-    modes: Option<Vec<Variant>>,
+    modes: Option<super::VariantList>,
     /// Run only the first N scenarios of the file.
     #[arg(long, value_name = "N")]
     limit: Option<usize>,
@@ -48,8 +48,8 @@ pub struct MovingaiArgs {
     shard: Option<Shard>,
 }
 
-fn parse_variant_list(list: &str) -> Result<Vec<Variant>, String> {
-    vortex_apf_model::scene::parse_variant_list(list)
+fn parse_variant_list(list: &str) -> Result<super::VariantList, String> {
+    vortex_apf_model::scene::parse_variant_list(list).map(super::VariantList)
 }
 
 fn read(path: &PathBuf) -> Result<String, MapError> {
@@ -111,7 +111,7 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     let variants = args
         .modes
         .clone()
-        .unwrap_or_else(|| Variant::STUDY.to_vec());
+        .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0);
     for v in &variants {
         inputs
             .scene
@@ -156,10 +156,17 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     if let Some(dir) = &args.out_dir {
         super::write_study(dir, &benchmark::study_files(&summary, &results))?;
     }
+    let times = benchmark::mean_plan_ms(&results, variants.len());
     if args.json {
-        outln!("{}", benchmark::summary_json(&summary))?;
+        outln!("{}", benchmark::summary_json(&summary, Some(&times)))?;
     } else {
         print_tables(&summary, variants.len(), seconds)?;
+        let listed: Vec<String> = variants
+            .iter()
+            .zip(&times)
+            .map(|(v, ms)| format!("{} {ms:.2}", v.label()))
+            .collect();
+        outln!("mean time per plan (ms): {}", listed.join(", "))?;
         if let Some(dir) = &args.out_dir {
             outln!("wrote {}", dir.display())?;
         }

@@ -42,11 +42,11 @@ pub struct SweepArgs {
     /// movingai --help`), e.g. conventional,ge-cui,navigation,vortex-auto+guided. Default: the
     /// paper's modes, conventional, vortex-cw, vortex-ccw, vortex-auto, hybrid-auto.
     #[arg(long, value_parser = parse_variant_list)]
-    modes: Option<Vec<Variant>>,
+    modes: Option<super::VariantList>,
 }
 
-fn parse_variant_list(list: &str) -> Result<Vec<Variant>, String> {
-    vortex_apf_model::scene::parse_variant_list(list)
+fn parse_variant_list(list: &str) -> Result<super::VariantList, String> {
+    vortex_apf_model::scene::parse_variant_list(list).map(super::VariantList)
 }
 
 fn parse_shape(s: &str) -> Result<ShapeKind, String> {
@@ -70,7 +70,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
         obstacle_counts: args.obstacles,
         aligned: args.aligned,
         shapes: args.shapes,
-        variants: args.modes.unwrap_or_else(|| Variant::STUDY.to_vec()),
+        variants: args
+            .modes
+            .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0),
     };
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let total = shard.items(sweep::scene_count(&cfg)).count() as u64;

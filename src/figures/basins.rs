@@ -76,10 +76,18 @@ pub fn basin_spec(bounds: Bounds, longer: u32) -> Result<GridSpec, RenderError> 
         .map_err(|e| RenderError::BadInput(e.to_string()))
 }
 
-/// The report's basin figure: every mode of the scene.
+/// The paper's modes, which the report's basin figure compares (the remedies have figures of
+/// their own).
+const PAPER_MODES: [FieldMode; 3] = [
+    FieldMode::Conventional,
+    FieldMode::Vortex,
+    FieldMode::Hybrid,
+];
+
+/// The report's basin figure: every mode of the paper on the scene.
 pub(super) fn basins(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let spec = basin_spec(s.scene.bounds, BASIN_CELLS)?;
-    let maps = basin_maps(&p.evaluator, &s.scene, spec, &FieldMode::ALL)?;
+    let maps = basin_maps(&p.evaluator, &s.scene, spec, &PAPER_MODES)?;
     basins_image(&p.ctx, &maps, o.size.1 * 2 / 3)
 }
 

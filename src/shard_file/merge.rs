@@ -249,6 +249,7 @@ fn scenario_result(
                 path_length: run.plan.path_length,
                 distance_to_goal: run.plan.distance_to_goal,
                 map_clearance: run.map_clearance,
+                seconds: 0.0,
             })
         })
         .collect::<Result<Vec<_>, MergeError>>()?;

@@ -157,7 +157,15 @@ pub fn evaluate_among(
     let mode = scene.field.mode;
     if mode == FieldMode::Navigation {
         // A product over every body, not a sum of local terms: no candidate list applies.
-        return remedies::navigation(scene, q);
+        let n = remedies::navigation(scene, q);
+        return Sample {
+            u_a: n.phi,
+            u_t: n.phi,
+            f_a: n.f_a,
+            f_r: n.f_r,
+            f_t: n.f_a + n.f_r,
+            ..Sample::default()
+        };
     }
     let gains = &scene.gains;
     // The mode's repulsion law for one body, from its distance and the unit vector away from it.

@@ -50,6 +50,8 @@ pub mod par;
 pub mod planner;
 pub mod random_scene;
 pub mod remedies;
+#[cfg(test)]
+mod remedies_tests;
 pub mod rng;
 pub mod scene;
 

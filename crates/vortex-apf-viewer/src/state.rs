@@ -184,22 +184,22 @@ impl ViewerState {
         }
     }
 
+    /// The next field mode the scene allows: navigation takes sphere worlds only, so the cycle
+    /// skips it where the scene has a polygon or a map.
+    fn next_mode(&mut self) {
+        let scene = &self.scene;
+        let modes: Vec<FieldMode> = FieldMode::ALL
+            .into_iter()
+            .filter(|&m| scene.check_mode(m, "").is_ok())
+            .collect();
+        self.scene.field.mode = next(&modes, self.scene.field.mode);
+    }
+
     fn key(&mut self, key: char, plot: Rect, response: &mut Response) -> bool {
         let cursor = self.world_cursor(plot);
         match key {
-            'm' => {
-                // Navigation takes sphere worlds only: the cycle skips what the scene refuses.
-                let scene = &self.scene;
-                let modes: Vec<FieldMode> = FieldMode::ALL
-                    .into_iter()
-                    .filter(|&m| scene.check_mode(m, "").is_ok())
-                    .collect();
-                self.scene.field.mode = next(&modes, self.scene.field.mode);
-            }
-            'e' => {
-                let planner = &mut self.scene.planner;
-                planner.escape = next(&Escape::ALL, planner.escape);
-            }
+            'm' => self.next_mode(),
+            'e' => self.scene.planner.escape = next(&Escape::ALL, self.scene.planner.escape),
             'd' => {
                 let field = &mut self.scene.field;
                 field.direction = next(&Direction::ALL, field.direction)

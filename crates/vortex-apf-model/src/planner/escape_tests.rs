@@ -2,7 +2,6 @@
 //! same for a seed whatever runs it.
 
 use super::*;
-use crate::basins::basins_cpu;
 use crate::grid::GridSpec;
 
 fn with_escape(name: &str, mode: FieldMode, escape: Escape) -> Scene {
@@ -53,14 +52,17 @@ fn a_basin_map_with_walks_does_not_depend_on_the_thread_count() {
     let mut scene = with_escape("sarog", FieldMode::Conventional, Escape::RandomWalk);
     scene.planner.walk_steps = 40;
     let spec = GridSpec::new(scene.bounds, 24, 24).unwrap();
-    let parallel = basins_cpu(&scene, spec);
     let prepared = Prepared::new(&scene);
-    for index in 0..spec.cells() {
-        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
-        let alone = run_from(&prepared, spec.position(i, j));
-        assert_eq!(parallel.outcomes[index], alone.outcome, "cell {index}");
-        assert_eq!(parallel.ends[index], alone.end, "cell {index}");
+    let start = |index: usize| spec.position(index as u32 % spec.width, index as u32 / spec.width);
+    // As the CPU basin map runs its robots: spread over the thread pool.
+    let parallel = crate::par::map_indices(spec.cells(), |index| run_from(&prepared, start(index)));
+    let mut walked = 0;
+    for (index, run) in parallel.iter().enumerate() {
+        let alone = run_from(&prepared, start(index));
+        assert_eq!(*run, alone, "cell {index}");
+        walked += (alone.iterations > 0) as usize;
     }
+    assert!(walked > 0);
 }
 
 #[test]
