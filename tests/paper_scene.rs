@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 use vortex_apf::field::StationaryKind;
-use vortex_apf::planner::{plan, Outcome, PlanResult};
+use vortex_apf::planner::{plan, Outcome, PlanResult, Prepared};
 use vortex_apf::scene::{Direction, FieldMode, Scene};
 
 const OBSTACLE_1: usize = 0;
@@ -149,7 +149,13 @@ fn every_builtin_scene_plans_the_same_with_and_without_the_index() {
                 scene.field.mode = mode;
                 scene.field.direction = direction;
                 let fast = plan(&scene);
-                let slow = plan_with(&ObstacleIndex::exhaustive(&scene), scene.start);
+                let slow = plan_with(
+                    &Prepared {
+                        index: ObstacleIndex::exhaustive(&scene),
+                        guide: None,
+                    },
+                    scene.start,
+                );
                 let what = format!("{name}, {mode} {direction}");
                 assert_eq!(fast.outcome, slow.outcome, "{what}");
                 assert_eq!(fast.iterations, slow.iterations, "{what}");

@@ -9,7 +9,7 @@ use vortex_apf::field::evaluate;
 use vortex_apf::geometry::signed_distance;
 use vortex_apf::grid::{FieldGrid, GridSpec};
 use vortex_apf::obstacle_index::ObstacleIndex;
-use vortex_apf::planner::{plan, plan_with, Outcome};
+use vortex_apf::planner::{plan, plan_with, Outcome, Prepared};
 use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf::rng::Rng;
 use vortex_apf::scene::{Direction, FieldMode, Scene, Shape, BUILTIN_SCENES};
@@ -194,7 +194,13 @@ fn indexed_plans_equal_exhaustive_ones_on_crowded_scenes() {
             scene.field.mode = mode;
             scene.field.direction = direction;
             let fast = plan(&scene);
-            let slow = plan_with(&ObstacleIndex::exhaustive(&scene), scene.start);
+            let slow = plan_with(
+                &Prepared {
+                    index: ObstacleIndex::exhaustive(&scene),
+                    guide: None,
+                },
+                scene.start,
+            );
             let what = format!("{count} obstacles, {mode} {direction}");
             assert_eq!(fast.outcome, slow.outcome, "{what}");
             assert_eq!(fast.iterations, slow.iterations, "{what}");

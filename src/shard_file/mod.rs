@@ -394,6 +394,11 @@ pub fn read_shards(dir: &Path) -> Result<Vec<(PathBuf, ShardFile)>, MergeError> 
         .collect()
 }
 
+/// The labels of the default study's variants: what a sweep shard from before `--modes` ran.
+fn study_variant_labels() -> Vec<String> {
+    Variant::STUDY.iter().map(|v| v.label()).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -416,8 +421,4 @@ mod tests {
         assert_eq!(back.plan.distance_to_goal, 1e-300);
         assert_eq!(back.astar_length, Some(std::f64::consts::PI));
     }
-}
-
-fn study_variant_labels() -> Vec<String> {
-    Variant::STUDY.iter().map(|v| v.label()).collect()
 }
