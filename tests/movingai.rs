@@ -134,8 +134,8 @@ fn json_has_every_variant_and_shares_that_sum_to_one() {
     );
 
     // `--modes` changes which variants run, not what they do.
-    let five = json_of(&movingai(&map, &scen, &["--limit", "5", "--json"]));
-    let some = json_of(&movingai(
+    let mut five = json_of(&movingai(&map, &scen, &["--limit", "5", "--json"]));
+    let mut some = json_of(&movingai(
         &map,
         &scen,
         &[
@@ -146,11 +146,21 @@ fn json_has_every_variant_and_shares_that_sum_to_one() {
             "--json",
         ],
     ));
-    let mut names: Vec<&String> = some["modes"].as_object().unwrap().keys().collect();
+    let mut names: Vec<String> = some["modes"].as_object().unwrap().keys().cloned().collect();
     names.sort();
     assert_eq!(names, ["conventional", "vortex-auto"]);
-    for name in names {
-        assert_eq!(some["modes"][name], five["modes"][name], "{name}");
+    for name in &names {
+        // Times are the machine's, not the variant's: each is there, and left out of the match.
+        for json in [&mut some, &mut five] {
+            let mode = json["modes"][name.as_str()].as_object_mut().unwrap();
+            let ms = mode.remove("mean_plan_ms").unwrap();
+            assert!(ms.as_f64().unwrap() >= 0.0, "{name}");
+        }
+        assert_eq!(
+            some["modes"][name.as_str()],
+            five["modes"][name.as_str()],
+            "{name}"
+        );
     }
 }
 
@@ -259,7 +269,11 @@ fn bad_input_is_one_line_and_exit_2_with_nothing_written() {
     }
     let unknown = movingai(&map, &scen, &["--modes", "vortex"]);
     assert_eq!(unknown.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown variant `vortex`"));
+    let stderr = String::from_utf8_lossy(&unknown.stderr);
+    assert!(
+        stderr.contains("variant `vortex`: mode vortex needs a direction"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -37,16 +37,6 @@ pub enum BenchmarkError {
     NoMap,
 }
 
-/// The variant called `name` (as [`Variant::label`] writes it), if there is one.
-pub fn parse_variant(name: &str) -> Option<Variant> {
-    Variant::ALL.into_iter().find(|v| v.label() == name)
-}
-
-/// The names [`parse_variant`] accepts, in [`Variant::ALL`] order.
-pub fn variant_names() -> Vec<String> {
-    Variant::ALL.iter().map(|v| v.label()).collect()
-}
-
 /// A scenario cell (x, y from the top, as `.scen` files give it) as a grid cell (i, j from the
 /// bottom).
 pub fn grid_cell(map: &OccupancyGrid, cell: (u32, u32)) -> (u32, u32) {
@@ -73,6 +63,10 @@ pub struct Run {
     pub distance_to_goal: f64,
     /// Smallest distance from the path to a blocked cell, when it came within ρ0 of one.
     pub map_clearance: Option<f64>,
+    /// Wall-clock seconds the plan took (a guided plan's search for its guide included); 0 for
+    /// a run merged from shards, whose files keep no times. Never written to the study's files,
+    /// which stay the same from run to run.
+    pub seconds: f64,
 }
 
 /// One scenario: what the file says, what our A* found, and each variant's run.
@@ -133,9 +127,10 @@ pub fn run_benchmark(
         let runs = variants
             .iter()
             .map(|&variant| {
-                scene.field.mode = variant.mode;
-                scene.field.direction = variant.direction;
+                variant.apply_to(&mut scene);
+                let started = std::time::Instant::now();
                 let r = plan(&scene);
+                let seconds = started.elapsed().as_secs_f64();
                 Run {
                     variant,
                     outcome: r.outcome,
@@ -143,6 +138,7 @@ pub fn run_benchmark(
                     path_length: r.path_length,
                     distance_to_goal: r.distance_to_goal,
                     map_clearance: r.map_clearance,
+                    seconds,
                 }
             })
             .collect();
@@ -154,6 +150,17 @@ pub fn run_benchmark(
             runs,
         }
     }))
+}
+
+/// Each variant's mean wall-clock time per plan, in milliseconds, in the order of `variants`
+/// (the runs' own order in every scenario).
+pub fn mean_plan_ms(results: &[ScenarioResult], variants: usize) -> Vec<f64> {
+    (0..variants)
+        .map(|k| {
+            let total: f64 = results.iter().map(|r| r.runs[k].seconds).sum();
+            1e3 * total / results.len().max(1) as f64
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -193,7 +200,7 @@ mod tests {
             "version 1\n0\tt.map\t9\t5\t0\t2\t8\t2\t8.82843\n1\tt.map\t9\t5\t0\t0\t8\t4\t9.65685\n";
         let scenarios = parse_scen(scen, "t.scen", &grid).unwrap();
         let scene = scene(MAP, &scenarios[0]);
-        let variants = Variant::ALL.to_vec();
+        let variants = Variant::STUDY.to_vec();
         let results = run_benchmark(&scene, &scenarios, &variants, Shard::WHOLE, || {}).unwrap();
         assert_eq!(results.len(), 2);
         assert!(results.iter().all(ScenarioResult::astar_matches));
@@ -206,19 +213,11 @@ mod tests {
         }
         assert_eq!(
             runs_csv(&results).lines().count(),
-            1 + 2 * Variant::ALL.len()
+            1 + 2 * Variant::STUDY.len()
         );
-        let json: serde_json::Value = serde_json::from_str(&summary_json(&summary)).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&summary_json(&summary, None)).unwrap();
         assert_eq!(json["astar_matched"], 2);
         assert!(json["modes"]["vortex-auto"]["outcomes"]["reached"].is_number());
         assert!(summary_markdown(&summary).contains("| hybrid-auto |"));
-    }
-
-    #[test]
-    fn variant_names_round_trip() {
-        for name in variant_names() {
-            assert_eq!(parse_variant(&name).unwrap().label(), name);
-        }
-        assert_eq!(parse_variant("vortex"), None);
     }
 }

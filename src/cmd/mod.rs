@@ -50,7 +50,7 @@ use vortex_apf_render::output::write_atomic;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::StudyFiles;
-use vortex_apf_model::scene::{self, Scene};
+use vortex_apf_model::scene::{self, FieldMode, Scene};
 
 #[derive(Args)]
 pub struct GlobalArgs {
@@ -93,6 +93,20 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
 /// The scene `--scene` and `--set` describe, checked whole (its `[render]` table included).
 pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
     Ok(Scene::load(Some(&global.scene), &global.overrides)?)
+}
+
+/// `--modes` of `sweep` and `movingai`: variants in the grammar `MODE[-DIRECTION][+ESCAPE]`,
+/// one value (clap would read a bare `Vec` as a list of values of its own).
+#[derive(Debug, Clone)]
+pub struct VariantList(pub Vec<vortex_apf_model::scene::Variant>);
+
+/// Every mode of `modes` can be evaluated on `scene`, or the scene error (exit 2) naming the
+/// first obstacle one of them cannot take (the navigation function's discs and points).
+pub fn check_modes(global: &GlobalArgs, scene: &Scene, modes: &[FieldMode]) -> Result<()> {
+    for &mode in modes {
+        scene.check_mode(mode, &global.scene)?;
+    }
+    Ok(())
 }
 
 /// The evaluator `--backend` asks for, on a device of its own.

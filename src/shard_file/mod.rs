@@ -51,6 +51,9 @@ pub enum Study {
         obstacles: Vec<usize>,
         aligned: bool,
         shapes: Vec<String>,
+        /// The variants' labels; a shard from before `--modes` planned the default study's.
+        #[serde(default = "study_variant_labels")]
+        variants: Vec<String>,
     },
     Movingai {
         /// The files as the user named them (the summary prints these names).
@@ -75,6 +78,7 @@ impl Study {
             obstacles: cfg.obstacle_counts.clone(),
             aligned: cfg.aligned,
             shapes: cfg.shapes.iter().map(|s| s.name().to_string()).collect(),
+            variants: cfg.variants.iter().map(|v| v.label()).collect(),
         }
     }
 
@@ -390,6 +394,11 @@ pub fn read_shards(dir: &Path) -> Result<Vec<(PathBuf, ShardFile)>, MergeError> 
         .collect()
 }
 
+/// The labels of the default study's variants: what a sweep shard from before `--modes` ran.
+fn study_variant_labels() -> Vec<String> {
+    Variant::STUDY.iter().map(|v| v.label()).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -400,7 +409,7 @@ mod tests {
             scene: 0,
             scene_seed: 1,
             obstacles: 0,
-            plan: PlanRecord::new(Variant::ALL[0], Outcome::Reached, 3, (0.1 + 0.2, 1e-300)),
+            plan: PlanRecord::new(Variant::STUDY[0], Outcome::Reached, 3, (0.1 + 0.2, 1e-300)),
             astar_length: Some(std::f64::consts::PI),
             min_clearance: f64::INFINITY,
             turning: -0.0,

@@ -19,6 +19,9 @@
 //! grids and basin maps then sample that solve on the CPU (bilinear interpolation, far cheaper
 //! than the solve).
 //!
+//! A basin map with a planner escape is the exception: always the CPU's (see
+//! [`Evaluator::basins`]).
+//!
 //! Drawing is not the evaluator's: figures are drawn on the adapter whatever it is.
 
 use std::cell::Cell;
@@ -31,7 +34,7 @@ use crate::{AdapterSummary, BasinPipeline, FieldPipeline, GpuContext, GpuError, 
 use vortex_apf_model::basins::{basins_cpu, basins_cpu_counted, BasinMap};
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::harmonic::{self, HarmonicField};
-use vortex_apf_model::scene::Scene;
+use vortex_apf_model::scene::{Escape, Scene};
 
 /// Which evaluator fills grids (`--backend`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -258,10 +261,16 @@ impl Evaluator {
         }
     }
 
-    /// A robot started at every cell centre of `spec`, each run to its outcome.
+    /// A robot started at every cell centre of `spec`, each run to its outcome. A solved field
+    /// is solved by the rule above, then descended on the CPU; a planner escape
+    /// (`planner.escape`) runs on the CPU whatever the backend: the basin kernel has no random
+    /// walks and no guide, and a map without them would not be the planner's.
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
         if scene.field.mode.is_solved() {
             self.solved(scene)?;
+            return Ok(self.basins_on_cpu(scene, spec));
+        }
+        if scene.planner.escape != Escape::None {
             return Ok(self.basins_on_cpu(scene, spec));
         }
         self.either(

@@ -129,6 +129,8 @@ impl Scene {
                 attractive: self.gains.attractive,
                 d_star: Some(self.gains.d_star),
                 rho_min: Some(self.gains.rho_min),
+                ge_cui_n: Some(self.gains.ge_cui_n),
+                nav_k: Some(self.gains.nav_k),
             },
             field: check::raw_field(&self.field),
             planner: raw::Planner {
@@ -136,6 +138,11 @@ impl Scene {
                 max_iterations: self.planner.max_iterations as i64,
                 goal_tolerance: self.planner.goal_tolerance,
                 stall_window: self.planner.stall_window as i64,
+                escape: self.planner.escape,
+                walk_steps: self.planner.walk_steps as i64,
+                walk_tries: self.planner.walk_tries as i64,
+                seed: self.planner.seed,
+                lookahead: Some(self.planner.lookahead),
             },
             obstacles,
             render: self.render.to_text(),
@@ -165,8 +172,9 @@ impl Scene {
         let bounds = check.bounds(raw.bounds, bodies)?;
         let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
         let gains = check.gains(&raw.gains)?;
-        let planner = check.planner(&raw.planner)?;
         let harmonic = check.harmonic(&raw.field)?;
+        let planner = check.planner(&raw.planner, gains.rho0)?;
+        let world = check.world(raw.field.world)?;
         let obstacles = raw
             .obstacles
             .iter()
@@ -183,6 +191,7 @@ impl Scene {
                 mode: raw.field.mode,
                 direction: raw.field.direction,
                 harmonic,
+                world,
             },
             planner,
             obstacles,
@@ -201,6 +210,7 @@ impl Scene {
         // Checked last: a file with other faults too is still refused for those first.
         scene.render = Look::parse(&raw.render)
             .map_err(|e| check.invalid(&format!("render.{}", e.key), e.error.to_string()))?;
+        scene.check_mode(scene.field.mode, source_name)?;
         Ok(scene)
     }
 }

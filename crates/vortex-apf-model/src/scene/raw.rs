@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AttractiveLaw, Direction, FieldMode};
+use super::{AttractiveLaw, Direction, Escape, FieldMode};
 use crate::look::LookText;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -53,6 +53,10 @@ pub struct Gains {
     pub d_star: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rho_min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ge_cui_n: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nav_k: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -68,6 +72,7 @@ pub struct Field {
     pub harmonic_tolerance: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub harmonic_max_sweeps: Option<i64>,
+    pub world: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -81,6 +86,20 @@ pub struct Planner {
     pub goal_tolerance: f64,
     #[serde(default = "default_stall_window")]
     pub stall_window: i64,
+    #[serde(default, skip_serializing_if = "is_no_escape")]
+    pub escape: Escape,
+    #[serde(default = "default_walk_steps")]
+    pub walk_steps: i64,
+    #[serde(default = "default_walk_tries")]
+    pub walk_tries: i64,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lookahead: Option<f64>,
+}
+
+fn is_no_escape(e: &Escape) -> bool {
+    *e == Escape::None
 }
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -104,6 +123,7 @@ impl Default for Field {
             harmonic_cells: None,
             harmonic_tolerance: None,
             harmonic_max_sweeps: None,
+            world: None,
         }
     }
 }
@@ -115,6 +135,11 @@ impl Default for Planner {
             max_iterations: default_max_iterations(),
             goal_tolerance: default_goal_tolerance(),
             stall_window: default_stall_window(),
+            escape: Escape::None,
+            walk_steps: default_walk_steps(),
+            walk_tries: default_walk_tries(),
+            seed: 0,
+            lookahead: None,
         }
     }
 }
@@ -142,4 +167,10 @@ fn default_goal_tolerance() -> f64 {
 }
 pub fn default_stall_window() -> i64 {
     12
+}
+fn default_walk_steps() -> i64 {
+    super::types::DEFAULT_WALK_STEPS as i64
+}
+fn default_walk_tries() -> i64 {
+    super::types::DEFAULT_WALK_TRIES as i64
 }
