@@ -8,9 +8,10 @@ use numpy::{IntoPyArray, PyArray3};
 use pyo3::prelude::*;
 use vortex_apf::figure_file::{write_field_figure_on, FigureRequest};
 use vortex_apf_gpu::evaluator::Backend;
-use vortex_apf_model::scene::{parse_mode_list, RenderSettings, Scene};
+use vortex_apf_model::look::{Look, LookText};
+use vortex_apf_model::scene::{parse_mode_list, Scene};
+use vortex_apf_render::style::Style;
 use vortex_apf_render::{RenderError, DEFAULT_TILE};
-use vortex_apf_viewer::render_settings;
 
 use crate::device::drawing_device;
 use crate::errors::{bad_input, detached, render_error, runtime};
@@ -37,14 +38,15 @@ pub struct FigureArgs {
 
 fn request(scene: &Scene, args: FigureArgs) -> Result<FigureRequest, RenderError> {
     let (layers, colormap, scale, limits) = args.style;
-    let overrides = RenderSettings {
+    let given = Look::parse(&LookText {
         layers,
         colormap,
         scale,
         limits,
-    };
+    })
+    .map_err(|e| RenderError::from(e.error))?;
     // What the caller says wins over the scene's [render] section, key by key.
-    let style = render_settings::style(&scene.render, &overrides)?;
+    let style = Style::from_look(&given.or(&scene.render));
     let modes = match &args.modes {
         None => vec![scene.field.mode],
         Some(list) => parse_mode_list(list).map_err(RenderError::BadInput)?,

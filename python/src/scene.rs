@@ -3,9 +3,8 @@
 
 use pyo3::prelude::*;
 use vortex_apf_gpu::Kernel;
-use vortex_apf_model::scene::{source_name, Scene as ModelScene};
+use vortex_apf_model::scene::Scene as ModelScene;
 use vortex_apf_model::{critical, planner};
-use vortex_apf_viewer::render_settings;
 
 use crate::device::{parse_backend, with_evaluator};
 use crate::errors::{bad_input, detached, scene_error};
@@ -31,12 +30,6 @@ impl Scene {
     }
 }
 
-/// The `[render]` section checked as every command checks it.
-fn checked(scene: ModelScene, source: &str) -> PyResult<Scene> {
-    render_settings::check(&scene.render, source).map_err(scene_error)?;
-    Ok(Scene { scene })
-}
-
 #[pymethods]
 impl Scene {
     /// A scene file (TOML), a map (`.yaml`, `.map`) or a built-in scene's name, with `--set`
@@ -45,7 +38,7 @@ impl Scene {
     fn load(py: Python<'_>, arg: String, overrides: Vec<String>) -> PyResult<Scene> {
         detached(py, || {
             let scene = ModelScene::load(Some(&arg), &overrides).map_err(scene_error)?;
-            checked(scene, &source_name(&arg))
+            Ok(Scene { scene })
         })
     }
 
@@ -61,7 +54,7 @@ impl Scene {
         detached(py, || {
             let scene =
                 ModelScene::from_toml_str(text, source_name, &overrides).map_err(scene_error)?;
-            checked(scene, source_name)
+            Ok(Scene { scene })
         })
     }
 

@@ -3,10 +3,9 @@
 use pyo3::prelude::*;
 use vortex_apf::benchmark::{self, run_benchmark, summarise, summary_json};
 use vortex_apf::shard::Shard;
-use vortex_apf::sweep::Variant;
 use vortex_apf_model::map::movingai::{parse_map, parse_scen, Scenario};
 use vortex_apf_model::map::MapError;
-use vortex_apf_model::scene::Scene;
+use vortex_apf_model::scene::{parse_variant_list, Scene, Variant};
 
 use crate::errors::{bad_input, detached, map_error, runtime, scene_error};
 
@@ -14,28 +13,13 @@ fn read(path: &str) -> Result<String, MapError> {
     std::fs::read_to_string(path).map_err(|e| MapError::new(path, format!("cannot read: {e}")))
 }
 
-/// The variants named, in order without repeats (all of them when `names` is `None`), refused
-/// with the CLI's message for an unknown one.
+/// The variants named (`MODE[-DIRECTION][+ESCAPE]` each), in order without repeats; the
+/// paper's study variants when `names` is `None`. Refused with the CLI's message.
 fn variants(names: Option<Vec<String>>) -> PyResult<Vec<Variant>> {
-    let Some(names) = names else {
-        return Ok(Variant::ALL.to_vec());
-    };
-    let mut chosen: Vec<Variant> = Vec::new();
-    for name in names {
-        let v = benchmark::parse_variant(&name).ok_or_else(|| {
-            bad_input(format!(
-                "unknown variant `{name}` (expected {})",
-                benchmark::variant_names().join(", ")
-            ))
-        })?;
-        if !chosen.contains(&v) {
-            chosen.push(v);
-        }
+    match names {
+        None => Ok(Variant::STUDY.to_vec()),
+        Some(names) => parse_variant_list(&names.join(",")).map_err(bad_input),
     }
-    if chosen.is_empty() {
-        return Err(bad_input("modes needs at least one variant"));
-    }
-    Ok(chosen)
 }
 
 /// The map scene the scenarios are planned on and the scenarios, checked as the CLI checks them
@@ -90,8 +74,13 @@ pub fn movingai(
     let variants = variants(modes)?;
     detached(py, || {
         let (scene, scenarios) = inputs(&map, &scen, limit, &overrides)?;
+        for v in &variants {
+            scene.check_mode(v.mode, &map).map_err(scene_error)?;
+        }
         let results =
             run_benchmark(&scene, &scenarios, &variants, Shard::WHOLE, || {}).map_err(runtime)?;
-        Ok(summary_json(&summarise(&map, &scen, &results, &variants)))
+        let times = benchmark::mean_plan_ms(&results, variants.len());
+        let summary = summarise(&map, &scen, &results, &variants);
+        Ok(summary_json(&summary, Some(&times)))
     })
 }

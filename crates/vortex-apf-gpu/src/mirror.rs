@@ -4,6 +4,7 @@
 //! names the constant that no longer matches.
 
 use vortex_apf_model::geometry::Shape;
+#[cfg(test)]
 use vortex_apf_model::harmonic::Cell;
 use vortex_apf_model::planner::Outcome;
 use vortex_apf_model::scene::{AttractiveLaw, Direction, FieldMode};
@@ -48,9 +49,13 @@ pub const UNDECIDED: u32 = 5;
 /// plan again on the CPU: never left in a finished map.
 pub const LATCH_OVERFLOW: u32 = 6;
 
-/// Cell codes of the harmonic kernel: [`vortex_apf_model::harmonic::Cell`] as numbers.
+/// Cell codes of the harmonic kernel: [`vortex_apf_model::harmonic::Cell`] as numbers (the
+/// upload casts the enum itself, so only the naga test reads these).
+#[cfg(test)]
 pub const CELL_FREE: u32 = Cell::Free as u32;
+#[cfg(test)]
 pub const CELL_OBSTACLE: u32 = Cell::Obstacle as u32;
+#[cfg(test)]
 pub const CELL_GOAL: u32 = Cell::Goal as u32;
 
 pub fn shape_code(shape: &Shape) -> u32 {

@@ -43,7 +43,7 @@ pub enum Shape {
 /// Signed distance from `q` to the body's boundary (negative inside) and the unit vector along
 /// which that distance grows fastest. At a point obstacle's exact centre the direction is zero:
 /// the repulsion has no defined direction there, and a zero keeps every force finite.
-pub(crate) fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
+pub fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
     match shape {
         Shape::Point { center } => radial(q, *center, 0.0),
         Shape::Circle { center, radius } => radial(q, *center, *radius),
