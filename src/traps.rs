@@ -112,7 +112,7 @@ pub fn families(study: &TrapStudy) -> Vec<(String, bool, Vec<Scene>)> {
     let mut out = Vec::new();
     for kind in ShapeKind::ALL {
         for dense in [false, true] {
-            let mut rng = Rng::new(study.seed ^ (kind as u64) << 8 ^ dense as u64);
+            let mut rng = Rng::new(study.seed ^ ((kind as u64) << 8) ^ u64::from(dense));
             let n = if dense {
                 DENSE_OBSTACLES
             } else {

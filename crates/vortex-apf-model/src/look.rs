@@ -443,7 +443,7 @@ impl Look {
     }
 
     /// The keys as text again, in the form [`Look::parse`] reads back to an equal look.
-    pub(crate) fn to_text(&self) -> LookText {
+    pub(crate) fn to_text(self) -> LookText {
         LookText {
             layers: self.layers.map(|l| l.to_string()),
             colormap: self.colormap.map(|c| c.name().to_string()),

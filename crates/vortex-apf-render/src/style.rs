@@ -28,7 +28,7 @@ pub const fn rgb8(r: u8, g: u8, b: u8) -> Rgba {
 /// (the `colorous` crate), and ColorBrewer's RdBu reversed for the diverging `bluered`.
 pub trait ColormapColors {
     /// A diverging map is centred: its limits are made symmetric about zero when they straddle it.
-    fn is_diverging(self) -> bool;
+    fn is_diverging(&self) -> bool;
     /// The map at `t` in 0..=1 (clamped).
     fn eval(self, t: f64) -> Rgba;
     /// `n` evenly spaced samples as RGBA8, the lookup table the heatmap shader interpolates.
@@ -38,8 +38,8 @@ pub trait ColormapColors {
 }
 
 impl ColormapColors for Colormap {
-    fn is_diverging(self) -> bool {
-        self == Colormap::BlueRed
+    fn is_diverging(&self) -> bool {
+        *self == Colormap::BlueRed
     }
 
     fn eval(self, t: f64) -> Rgba {

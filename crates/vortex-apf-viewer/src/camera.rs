@@ -32,7 +32,7 @@ impl Camera {
     }
 
     /// The world position under pixel `px` (y down) of the plot rectangle.
-    pub(crate) fn to_world(&self, plot: Rect, px: DVec2) -> DVec2 {
+    pub(crate) fn to_world(self, plot: Rect, px: DVec2) -> DVec2 {
         let t = DVec2::new(
             (px.x - plot.x as f64) / plot.w as f64,
             (plot.bottom() as f64 - px.y) / plot.h as f64,
