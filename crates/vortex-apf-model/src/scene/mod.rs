@@ -13,9 +13,9 @@ pub mod harmonic_settings;
 mod maps;
 mod overrides;
 mod raw;
+mod remedies;
 #[cfg(test)]
 mod render_tests;
-mod remedies;
 mod syntax;
 mod types;
 mod variant;
