@@ -32,7 +32,7 @@ pub struct SolveRecord {
     pub converged: bool,
 }
 
-/// A `side`² maze of [`ROOMS`]² rooms (a seeded depth-first carving), walls a quarter of a room
+/// A `side`² maze of `ROOMS`² rooms (a seeded depth-first carving), walls a quarter of a room
 /// thick, the goal in the middle of the lower-left room.
 pub fn maze(side: u32) -> HarmonicGrid {
     let room = side / ROOMS;

@@ -6,7 +6,7 @@
 //! band in rounds of a bounded number of steps per robot, each round its own submission: no
 //! submission runs long enough to trip a desktop driver's watchdog (a robot may take
 //! `max_iterations` steps), and no invocation runs more loop iterations than Mesa's llvmpipe
-//! allows ([`kernel::MAX_LOOP_ITERATIONS`]). Between rounds a robot's position, step count and
+//! allows (`kernel::MAX_LOOP_ITERATIONS`). Between rounds a robot's position, step count and
 //! outcome wait in the results, its recent positions and latched signs in a second buffer; the
 //! results stay on the GPU until the last round of the last band.
 //!

@@ -98,7 +98,7 @@ impl HarmonicPipeline {
         HarmonicPipeline { pipeline, layout }
     }
 
-    /// Solves `grid` as [`vortex_apf_model::harmonic::solve`] does, each level on the GPU.
+    /// Solves `grid` as `vortex_apf_model::harmonic::solve` does, each level on the GPU.
     /// A grid beyond the adapter's limits is refused before any work.
     pub fn solve(
         &self,

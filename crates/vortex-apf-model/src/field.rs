@@ -117,7 +117,7 @@ pub(crate) fn direction_sign(direction: Direction, centre: DVec2, goal: DVec2, q
 }
 
 /// The field at `q` with the scene's mode and direction, `auto` by the static side rule: the
-/// totals of eq. 7–10, as [`evaluate_with_signs`] computes them. This visits every obstacle:
+/// totals of eq. 7–10, as `evaluate_with_signs` computes them. This visits every obstacle:
 /// it is the reference; the planner and the CPU grids evaluate through
 /// `obstacle_index::ObstacleIndex`, which gives the same sample from the nearby ones.
 pub fn evaluate(scene: &Scene, q: DVec2) -> Sample {

@@ -10,7 +10,7 @@ pub fn available() -> Option<u64> {
 /// drawn from it and everything else need the rest.
 pub(crate) const SHARE: f64 = 0.5;
 
-/// Work that would need more than [`SHARE`] of the free memory.
+/// Work that would need more than `SHARE` of the free memory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shortfall {
     /// Bytes the work needs.
@@ -19,7 +19,7 @@ pub struct Shortfall {
     pub available: u64,
 }
 
-/// Refuses, before any work, `needed` bytes more than [`SHARE`] of the free memory (allowed when
+/// Refuses, before any work, `needed` bytes more than `SHARE` of the free memory (allowed when
 /// the free memory cannot be known).
 pub fn check_share(needed: u64) -> Result<(), Shortfall> {
     match available() {

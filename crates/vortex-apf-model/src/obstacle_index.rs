@@ -13,7 +13,7 @@
 //! index; building one costs one pass over the obstacles, done once per plan, grid or basin map.
 //! Map components are not binned here: [`crate::map::MapBodies::near`] indexes them already.
 //!
-//! [`closest_approaches`] answers the other per-obstacle question a plan asks — how close the
+//! `closest_approaches` answers the other per-obstacle question a plan asks — how close the
 //! path came to each obstacle — with a 2-d tree over the path instead of every obstacle at
 //! every step.
 

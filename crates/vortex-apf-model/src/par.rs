@@ -63,7 +63,7 @@ pub fn max_over_rows<T: Send>(
         .fold(0.0, f64::max);
 }
 
-/// How many threads [`map_indices`] and friends spread over.
+/// How many threads `map_indices` and friends spread over.
 pub fn threads() -> usize {
     #[cfg(feature = "native")]
     return rayon::current_num_threads();

@@ -6,7 +6,7 @@
 //! A map scene's components travel in the same four bindings, so a kernel needs no more storage
 //! buffers for them (adapters may offer as few as four per stage): each boundary cell of the map
 //! (MapBodies::boundary_cells) is one more record after the geometric obstacles, with shape
-//! [`mirror::SHAPE_CELL`] and its component's body index, ordered by component so that every
+//! `mirror::SHAPE_CELL` and its component's body index, ordered by component so that every
 //! bin lists one component's cells one after another; the components' centroids follow the
 //! polygon vertices; and the cells' component labels follow the bin table, for the kernels to
 //! find the body a position lies in.

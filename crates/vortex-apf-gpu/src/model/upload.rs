@@ -52,7 +52,7 @@ pub struct GpuModel {
 }
 
 /// Mirrors `Obstacle` in model.wgsl: a geometric obstacle, or one boundary cell of a map
-/// component (shape [`mirror::SHAPE_CELL`], `center` the cell's centre, `radius` half its side).
+/// component (shape `mirror::SHAPE_CELL`, `center` the cell's centre, `radius` half its side).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuObstacle {
@@ -79,7 +79,7 @@ pub struct SceneData {
     /// The map whose cell labels follow `bins` in binding 3.
     pub(super) map: Option<Arc<MapBodies>>,
     /// Loop iterations of the longest visit of one bin: one per record, and one per vertex of a
-    /// polygon (see [`crate::kernel::MAX_LOOP_ITERATIONS`]).
+    /// polygon (see `crate::kernel::MAX_LOOP_ITERATIONS`).
     pub bin_visit_cost: u64,
     /// The same for a visit of every record (the all-pairs kernel).
     pub all_visit_cost: u64,

@@ -11,7 +11,7 @@
 //! v ← m + ln Σₙ exp(vₙ − m) − ln 4, m the largest of the four neighbours.
 //!
 //! - [`grid`]: the discretisation (which cells are free, blocked, the goal), from any scene;
-//! - [`solve`]: the f64 reference solve (red-black Gauss–Seidel, started coarse-to-fine), the
+//! - `solve`: the f64 reference solve (red-black Gauss–Seidel, started coarse-to-fine), the
 //!   oracle of the GPU kernel, with the same discrete equations and stopping rule;
 //! - [`sample`]: U = −v and F = −∇U at any position by bilinear interpolation;
 //! - [`cache`]: solved fields kept per (bounds, obstacles, map, goal, grid, stopping rule), so

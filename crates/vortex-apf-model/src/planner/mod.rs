@@ -15,7 +15,7 @@
 //! test and the `auto` latch give what asking every obstacle would give, so a step costs the
 //! local obstacle density, not the obstacle count. The per-obstacle clearances are found once,
 //! after the run, from the whole path
-//! ([`closest_approaches`](crate::obstacle_index::closest_approaches)).
+//! (`closest_approaches`).
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
