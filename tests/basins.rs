@@ -100,7 +100,7 @@ fn basins_command_prints_shares_and_refuses_bad_input() {
         let shares = v[mode].as_object().unwrap();
         let total: f64 = shares.values().map(|x| x.as_f64().unwrap()).sum();
         assert!((total - 1.0).abs() < 1e-9, "{mode}: {shares:?}");
-        assert_eq!(shares.len(), 4);
+        assert_eq!(shares.len(), vortex_apf::Outcome::ALL.len());
     }
     let image = image::open(&png).unwrap();
     assert_eq!((image.width(), image.height()), (960, 320));
@@ -196,7 +196,7 @@ fn a_cpu_basin_map_of_fifty_thousand_obstacles_finishes() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let shares = v["vortex"].as_object().unwrap();
-    assert_eq!(shares.len(), 4);
+    assert_eq!(shares.len(), vortex_apf::Outcome::ALL.len());
     let total: f64 = shares.values().map(|x| x.as_f64().unwrap()).sum();
     assert!((total - 1.0).abs() < 1e-9, "{shares:?}");
     // Among so many obstacles some robots hit one and some get through.
@@ -269,7 +269,7 @@ fn basins_json_gives_the_blocked_share_once_beside_the_modes() {
     assert!(blocked > 0.3 && blocked < 0.7, "{v}");
     for mode in ["conventional", "vortex"] {
         let shares = v[mode].as_object().unwrap();
-        assert_eq!(shares.len(), 4, "{v}");
+        assert_eq!(shares.len(), vortex_apf::Outcome::ALL.len(), "{v}");
         let total: f64 = shares.values().map(|x| x.as_f64().unwrap()).sum();
         assert!((total - 1.0).abs() < 1e-9, "{mode}: {shares:?}");
         assert!(
