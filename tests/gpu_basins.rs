@@ -113,12 +113,13 @@ fn assert_agrees(what: &str, a: &Agreement, shares: [f64; Outcome::ALL.len()]) {
     );
 }
 
-/// `base` in every mode it allows (navigation takes discs and points only: the paper's scene
-/// has it, the random scenes with polygons do not) and each of `directions` where they matter.
+/// `base` in every closed-form mode it allows (navigation takes discs and points only: the
+/// paper's scene has it, the random scenes with polygons do not; the solved `harmonic` field has
+/// a kernel of its own, tested in gpu_harmonic.rs) and each of `directions` where they matter.
 fn in_every_mode(base: &Scene, directions: &[Direction]) -> Vec<Scene> {
     let mut out = Vec::new();
     for mode in FieldMode::ALL {
-        if base.check_mode(mode, &base.name).is_err() {
+        if mode.is_solved() || base.check_mode(mode, &base.name).is_err() {
             continue;
         }
         let directions = if mode.has_vortex() {

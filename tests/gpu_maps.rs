@@ -17,7 +17,7 @@ use std::sync::{Arc, OnceLock};
 
 use common::{setup_variants as variants, shared_gpu};
 use glam::DVec2;
-use vortex_apf::field;
+use vortex_apf::{field, remedies};
 use vortex_apf::geometry::signed_distance;
 use vortex_apf::gpu::model::SceneData;
 use vortex_apf::gpu::{BasinPipeline, FieldPipeline, Kernel};
@@ -34,6 +34,16 @@ use vortex_apf::scene::{
 /// world's size, and the skipped band near every body (50 × 1e-4 of that size) keeps that below
 /// 1e-5 of ρ, so the repulsion's 1/ρ² stays well inside this.
 const TOLERANCE: f64 = 1e-4;
+/// The same for Ge & Cui's repulsion, whose dⁿ makes U_r the largest term by far, so f32's error
+/// in ρ is no longer diluted by the attraction (as tests/gpu_field.rs explains).
+const GE_CUI_TOLERANCE: f64 = 3e-4;
+
+fn tolerance(scene: &Scene) -> f64 {
+    match scene.field.mode {
+        FieldMode::GeCui => GE_CUI_TOLERANCE,
+        _ => TOLERANCE,
+    }
+}
 /// Largest share of sampled basin cells whose outcome may differ: tests/gpu_basins.rs's.
 const MAX_DISAGREEMENT: f64 = 0.02;
 /// Share of agreeing cells whose iteration counts must be close: tests/gpu_basins.rs's.
@@ -335,7 +345,10 @@ fn term_scales(scene: &Scene, q: DVec2) -> (f64, f64, bool) {
     }
     let mut map_terms = false;
     bodies(scene).near(q, g.rho0, |_, d, away| {
-        let (u_r, f_r) = field::repulsion(g, d, away, g.rho0);
+        let (u_r, f_r) = match scene.field.mode {
+            FieldMode::GeCui => remedies::ge_cui_repulsion(g, scene.goal, q, (d, away), g.rho0),
+            _ => field::repulsion(g, d, away, g.rho0),
+        };
         u += u_r;
         f += shares * f_r.length();
         map_terms |= u_r > 0.0;
@@ -412,9 +425,10 @@ fn check_field(scene: &Scene, spec: GridSpec, kernel: Kernel) -> Comparison {
         spec.cells(),
         c.with_map_terms
     );
+    let limit = tolerance(scene);
     assert!(
-        c.max_error <= TOLERANCE,
-        "{what}: relative error {:.2e} (limit {TOLERANCE:.0e}); worst {}",
+        c.max_error <= limit,
+        "{what}: relative error {:.2e} (limit {limit:.0e}); worst {}",
         c.max_error,
         c.worst
     );
@@ -524,7 +538,7 @@ fn finite_on_cell_corners_and_edges() {
             let gpu = gpu_grid(&scene, spec, Kernel::Binned);
             let c = compare(&scene, &gpu, &FieldGrid::cpu(&scene, spec));
             assert!(
-                c.max_error <= TOLERANCE,
+                c.max_error <= tolerance(&scene),
                 "{}: relative error {:.2e}; worst {}",
                 scene.name,
                 c.max_error,

@@ -9,13 +9,14 @@ use vortex_apf::benchmark::grid_cell;
 use vortex_apf::map::astar::shortest_path;
 use vortex_apf::map::movingai::{parse_map, parse_scen};
 
-const VARIANTS: [&str; 6] = [
+/// The study's default variants (`Variant::STUDY`): the paper's modes; the remedies and
+/// `harmonic` run when `--modes` names them.
+const VARIANTS: [&str; 5] = [
     "conventional",
     "vortex-cw",
     "vortex-ccw",
     "vortex-auto",
     "hybrid-auto",
-    "harmonic",
 ];
 const OUTCOMES: [&str; 5] = [
     "reached",

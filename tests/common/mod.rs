@@ -137,8 +137,9 @@ pub fn check_refusal_corpus(dir: &std::path::Path) -> usize {
     checked
 }
 
-/// `scene` in every attractive law of `laws` × every mode the scene allows (navigation takes
-/// discs and points only) × every direction that matters for the mode (conventional has none),
+/// `scene` in every attractive law of `laws` × every closed-form mode the scene allows
+/// (navigation takes discs and points only; the solved `harmonic` field has a kernel of its own,
+/// tested in gpu_harmonic.rs) × every direction that matters for the mode (conventional has none),
 /// for checks that must hold in each set-up.
 pub fn setup_variants(
     scene: &vortex_apf::Scene,
@@ -148,7 +149,7 @@ pub fn setup_variants(
     let mut out = Vec::new();
     for &law in laws {
         for mode in FieldMode::ALL {
-            if scene.check_mode(mode, &scene.name).is_err() {
+            if mode.is_solved() || scene.check_mode(mode, &scene.name).is_err() {
                 continue;
             }
             let directions: &[Direction] = if mode.has_vortex() {

@@ -174,9 +174,13 @@ pub(crate) fn add_basins(figure: &mut FieldFigure, scene: &Scene, map: &BasinMap
                 .unwrap_or([255; 3])
         }),
     });
+    // Only a solved field knows a start cannot reach the goal: the other modes' legends keep
+    // their four rows.
+    let solved = scene.field.mode.is_solved();
     figure.swatches = Outcome::ALL
         .iter()
         .zip(map.shares())
+        .filter(|(&o, _)| solved || o != Outcome::Unreachable)
         .map(|(&o, share)| {
             let label = format!("{} {:.1}%", o.name().replace('_', " "), 100.0 * share);
             (label, opaque(outcome_color(o)))
