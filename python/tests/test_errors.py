@@ -54,7 +54,7 @@ def test_bad_names_sizes_and_keys_raise_value_error(cli):
         scene.basins(size=(8, 8), modes=["vortex", "sideways"])
     with pytest.raises(ValueError):
         va.Scene.builtin("nowhere")
-    with pytest.raises(ValueError, match="unknown variant"):
+    with pytest.raises(ValueError, match="variant `sideways`: `sideways` is not a mode"):
         va.movingai(
             REPO / "tests/data/maps/movingai_arena/arena.map",
             REPO / "tests/data/maps/movingai_arena/arena.map.scen",

@@ -9,7 +9,8 @@ def test_the_mode_registry_flows_through():
     # and whatever else the model registers is there too, in its order.
     assert {"conventional", "vortex", "hybrid"} <= set(va.MODES)
     assert va.DIRECTIONS == ("cw", "ccw", "auto")
-    assert va.OUTCOMES == ("reached", "trapped", "collided", "iteration_limit")
+    assert {"ge-cui", "navigation", "harmonic"} <= set(va.MODES)
+    assert va.OUTCOMES == ("reached", "trapped", "collided", "iteration_limit", "unreachable")
     assert "sarog" in va.BUILTIN_SCENES
 
 
