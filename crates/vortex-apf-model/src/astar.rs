@@ -8,6 +8,22 @@ use pathfinding::prelude::astar;
 use crate::geometry::signed_distance;
 use crate::scene::Scene;
 
+/// Cost of a straight and of a diagonal move in milli-cells: integers because A* needs a totally
+/// ordered cost type. The planner's guide (`planner/guide.rs`) searches with the same costs.
+pub(crate) const STRAIGHT: u64 = 1000;
+pub(crate) const DIAGONAL: u64 = 1414;
+/// The eight moves of a grid search, straight ones first.
+pub(crate) const NEIGHBOURS: [(i64, i64); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (1, -1),
+    (-1, 1),
+    (-1, -1),
+];
+
 #[derive(Debug, Clone, Copy)]
 pub struct AstarConfig {
     /// Side of one occupancy cell, in world units.
@@ -100,23 +116,11 @@ pub fn reference_length(scene: &Scene, cfg: AstarConfig) -> Option<f64> {
     let grid = Occupancy::new(scene, cfg);
     let start = grid.cell_of(scene.start);
     let goal = grid.cell_of(scene.goal);
-    // Integer costs (milli-cells) because A* needs a totally ordered cost type.
-    const STRAIGHT: u64 = 1000;
-    const DIAGONAL: u64 = 1414;
     let (cells, _) = astar(
         &(start.0 as i64, start.1 as i64),
         |&(x, y)| {
             let mut next = Vec::with_capacity(8);
-            for (dx, dy) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (dx, dy) in NEIGHBOURS {
                 let diagonal = dx != 0 && dy != 0;
                 // No cutting corners between two blocked cells.
                 if grid.free(x + dx, y + dy)

@@ -16,6 +16,7 @@ use std::collections::BinaryHeap;
 
 use glam::DVec2;
 
+use crate::astar::{DIAGONAL, NEIGHBOURS, STRAIGHT};
 use crate::geometry::signed_distance;
 use crate::obstacle_index::ObstacleIndex;
 
@@ -26,18 +27,6 @@ const MAX_SIDE: f64 = 512.0;
 /// Extra cost of a move beside a blocked cell, as a multiple of its length; it falls off
 /// quadratically to nothing at ρ0.
 const CLEARANCE_PENALTY: f64 = 4.0;
-const STRAIGHT: u64 = 1000;
-const DIAGONAL: u64 = 1414;
-const NEIGHBOURS: [(i64, i64); 8] = [
-    (1, 0),
-    (-1, 0),
-    (0, 1),
-    (0, -1),
-    (1, 1),
-    (1, -1),
-    (-1, 1),
-    (-1, -1),
-];
 
 /// Every free cell's next cell toward the goal.
 #[derive(Debug, Clone)]
