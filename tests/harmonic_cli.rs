@@ -1,6 +1,8 @@
 //! The `harmonic` mode from the command line: `plan` reaches the goal on the TurtleBot3 world,
 //! and the solve's keys are checked like every key (one line naming it, exit 2, no output).
 
+mod common;
+
 use assert_cmd::Command;
 
 fn cli() -> Command {
@@ -20,12 +22,7 @@ fn plan_in_harmonic_mode_reaches_the_goal_on_the_turtlebot3_world() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = common::success_json(&out);
     assert_eq!(json["outcome"], "reached", "{json}");
     assert_eq!(json["mode"], "harmonic");
 }
@@ -64,11 +61,7 @@ fn an_exhausted_sweep_budget_warns_once_and_still_plans() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let warnings: Vec<&str> = stderr
         .lines()

@@ -20,12 +20,7 @@ fn arena() -> (PathBuf, PathBuf) {
 
 fn plan_json(args: &[&str]) -> serde_json::Value {
     let out = cli().args(args).args(["plan", "--json"]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    common::success_json(&out)
 }
 
 fn refused(args: &[&str], says: &str) {
@@ -87,11 +82,7 @@ fn the_plan_flags_take_every_registered_mode_and_escape() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("mode ge-cui") && text.contains("escape guided"),
@@ -187,12 +178,7 @@ fn movingai_runs_the_remedy_variants_and_refuses_navigation_on_a_map() {
         .args(["--limit", "6", "--json", "--modes", modes])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = common::success_json(&out);
     for label in modes.split(',') {
         assert!(
             json["modes"][label]["reached"].is_number(),
@@ -234,11 +220,7 @@ fn sweep_takes_variants_and_names_a_bad_one() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     for label in ["| ge-cui |", "| navigation |", "| conventional+guided |"] {
         assert!(summary.contains(label), "{label}: {summary}");

@@ -23,6 +23,21 @@ pub fn exit_and_stderr(output: &std::process::Output) -> (i32, String) {
     (output.status.code().unwrap_or(-1), stderr)
 }
 
+/// Fails the test with the command's stderr unless it exited successfully.
+pub fn assert_succeeded(output: &std::process::Output) {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// A command's stdout as JSON, after [`assert_succeeded`].
+pub fn success_json(output: &std::process::Output) -> serde_json::Value {
+    assert_succeeded(output);
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
 /// Mean FLIP error allowed: lavapipe and llvmpipe differ by about 1e-4 on these figures.
 const MAX_MEAN: f32 = 0.003;
 /// Share of plainly different pixels allowed.
