@@ -34,6 +34,7 @@ pub mod figures;
 pub mod report;
 pub mod shard;
 pub mod shard_file;
+pub mod stats;
 pub mod sweep;
 pub mod traps;
 #[cfg(feature = "native")]

@@ -1,6 +1,7 @@
 //! The planner study: many seeded random scenes, every mode and direction on each, compared
 //! with an A* reference, summarised per obstacle count.
 
+use crate::stats::median;
 use std::fmt::Write as _;
 
 use crate::shard::Shard;
@@ -218,19 +219,6 @@ pub fn wilson_interval(successes: usize, trials: usize) -> (f64, f64) {
         ((centre - half) / scale).max(0.0),
         ((centre + half) / scale).min(1.0),
     )
-}
-
-fn median(mut values: Vec<f64>) -> Option<f64> {
-    if values.is_empty() {
-        return None;
-    }
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    Some(if values.len().is_multiple_of(2) {
-        0.5 * (values[mid - 1] + values[mid])
-    } else {
-        values[mid]
-    })
 }
 
 /// The summary table's cells, obstacle count major, variants in the study's order.

@@ -149,7 +149,42 @@ fn the_command_writes_every_figure_and_a_self_contained_report() {
         1
     );
     assert!(page.contains("The flow: conventional against vortex"));
+    remedies_table_holds_every_remedy(&page);
     std::fs::remove_dir_all(root).unwrap();
+}
+
+/// The report's remedies table: a row per remedy, a column per scene, the navigation function
+/// left out where it is not defined, and the harmonic field trapping nowhere.
+fn remedies_table_holds_every_remedy(page: &str) {
+    let start = page.find("<h2>Remedies</h2>").expect("a Remedies section");
+    let table = &page[start..start + page[start..].find("</table>").unwrap()];
+    let row = |label: &str| -> Vec<String> {
+        let at = table
+            .find(&format!("<tr><td><code>{label}</code></td>"))
+            .unwrap_or_else(|| panic!("no row {label} in {table}"));
+        let end = at + table[at..].find("</tr>").unwrap();
+        table[at..end]
+            .split("<td class=\"n\">")
+            .skip(1)
+            .map(|c| c.trim_end_matches("</td>").to_string())
+            .collect()
+    };
+    for label in [
+        "conventional",
+        "vortex-auto",
+        "ge-cui",
+        "conventional+random-walk",
+        "conventional+guided",
+    ] {
+        assert_eq!(row(label).len(), 4, "{label}");
+    }
+    let navigation = row("navigation");
+    assert_eq!(navigation[1], "does not apply", "u-trap has polygons");
+    assert_eq!(navigation[3], "does not apply", "tb3-world is a map");
+    assert!(navigation[0].starts_with("reached"), "{}", navigation[0]);
+    for cell in row("harmonic") {
+        assert!(cell.contains("trapped 0.0%"), "harmonic: {cell}");
+    }
 }
 
 #[test]

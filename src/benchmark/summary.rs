@@ -2,6 +2,7 @@
 //! per bucket, and how often our A* found and matched the file's optimal length.
 
 use super::{Run, ScenarioResult};
+use crate::stats::median;
 use crate::sweep::Variant;
 use vortex_apf_model::planner::Outcome;
 
@@ -140,17 +141,4 @@ pub fn summarise(
         },
         variants,
     }
-}
-
-fn median(mut values: Vec<f64>) -> Option<f64> {
-    if values.is_empty() {
-        return None;
-    }
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    Some(if values.len().is_multiple_of(2) {
-        0.5 * (values[mid - 1] + values[mid])
-    } else {
-        values[mid]
-    })
 }

@@ -16,7 +16,7 @@ use vortex_apf_render::{render_field, Layer, Layers, RenderError, Scale, Style};
 use vortex_apf_viewer::overlays::basin_figure;
 
 /// Starts along the scene's longer side: enough to show the thin failure lines, quick on a CPU.
-const BASIN_CELLS: u32 = 160;
+pub(super) const BASIN_CELLS: u32 = 160;
 
 /// The basin map of `scene` in each of `modes` (in the scene's direction), with the scene each
 /// was traced in.
@@ -43,14 +43,35 @@ pub fn basins_image(
     maps: &[(Scene, BasinMap)],
     panel: u32,
 ) -> Result<RgbaImage, RenderError> {
-    let bad = |m: String| RenderError::BadInput(m);
-    let Some((first, _)) = maps.first() else {
-        return Err(bad("no basin maps to draw".into()));
-    };
-    // The panels' axes span the scene; the grid's values are never drawn.
-    let extent =
-        FieldGrid::zeroed(GridSpec::new(first.bounds, 2, 2).map_err(|e| bad(e.to_string()))?);
-    let style = Style {
+    if maps.is_empty() {
+        return Err(RenderError::BadInput("no basin maps to draw".into()));
+    }
+    let panels = maps
+        .iter()
+        .map(|(s, map)| {
+            let extent = extent_of(s.bounds)?;
+            render_field(
+                ctx,
+                &basin_figure(&extent, s, map),
+                &basin_style(),
+                panel,
+                panel,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(side_by_side(&panels))
+}
+
+/// A grid that gives a panel its axes over `bounds`; its values are never drawn.
+pub fn extent_of(bounds: Bounds) -> Result<FieldGrid, RenderError> {
+    let spec = GridSpec::new(bounds, 2, 2).map_err(|e| RenderError::BadInput(e.to_string()))?;
+    Ok(FieldGrid::zeroed(spec))
+}
+
+/// What a basin panel draws: the outcomes in place of the heatmap, the bodies, the goal, axes,
+/// title and the legend of shares.
+pub fn basin_style() -> Style {
+    Style {
         layers: Layers::NONE
             .with(Layer::Heatmap)
             .with(Layer::Obstacles)
@@ -60,12 +81,7 @@ pub fn basins_image(
             .with(Layer::Legend),
         scale: Scale::Linear,
         ..Style::default()
-    };
-    let panels = maps
-        .iter()
-        .map(|(s, map)| render_field(ctx, &basin_figure(&extent, s, map), &style, panel, panel))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(side_by_side(&panels))
+    }
 }
 
 /// Basin map cells over `bounds`, `longer` along its longer side.

@@ -11,6 +11,7 @@ mod flow;
 mod maps;
 mod painter;
 mod paper;
+pub mod remedies;
 pub mod study;
 
 use std::path::Path;
@@ -61,6 +62,24 @@ pub type DrawFn = fn(&Painter, &Study, &FigureOptions) -> Result<RgbaImage, Rend
 /// Writes one figure's caption from the study's numbers.
 pub type CaptionFn = fn(&Study) -> String;
 
+/// Where the report puts a figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Section {
+    /// The scene's own figures.
+    Figures,
+    /// The remedies compared on their own scenes, with their table.
+    Remedies,
+}
+
+impl Section {
+    pub fn heading(self) -> &'static str {
+        match self {
+            Section::Figures => "Figures",
+            Section::Remedies => "Remedies",
+        }
+    }
+}
+
 /// One figure of the set.
 pub struct FigureSpec {
     /// The PNG's name in the output folder.
@@ -69,6 +88,7 @@ pub struct FigureSpec {
     pub title: &'static str,
     pub draw: DrawFn,
     pub caption: CaptionFn,
+    pub section: Section,
 }
 
 impl FigureSpec {
@@ -85,7 +105,12 @@ impl FigureSpec {
             title,
             draw,
             caption,
+            section: Section::Figures,
         }
+    }
+
+    fn under(self, section: Section) -> Self {
+        FigureSpec { section, ..self }
     }
 }
 
@@ -157,7 +182,7 @@ fn paper_figures() -> Vec<FigureSpec> {
     ]
 }
 
-/// What the paper does not show: the flow as LIC, the basin maps and a real map.
+/// What the paper does not show: the flow as LIC, the basin maps, a real map and the remedies.
 fn further_figures() -> Vec<FigureSpec> {
     vec![
         FigureSpec::new(
@@ -184,6 +209,20 @@ fn further_figures() -> Vec<FigureSpec> {
             maps::map_basins,
             maps::map_basins_caption,
         ),
+        FigureSpec::new(
+            "remedies.png",
+            "The remedies side by side: fields and paths",
+            remedies::remedies,
+            remedies::remedies_caption,
+        )
+        .under(Section::Remedies),
+        FigureSpec::new(
+            "remedies_basins.png",
+            "The remedies side by side: basin maps",
+            remedies::remedies_basins,
+            remedies::remedies_basins_caption,
+        )
+        .under(Section::Remedies),
     ]
 }
 
@@ -193,6 +232,7 @@ pub struct WrittenFigure {
     pub file: &'static str,
     pub title: &'static str,
     pub caption: String,
+    pub section: Section,
 }
 
 /// Draws `spec` and writes it into `dir` atomically, compressed well (the
@@ -216,11 +256,12 @@ pub fn write_figure(
         file: spec.file,
         title: spec.title,
         caption: (spec.caption)(study),
+        section: spec.section,
     })
 }
 
 /// The catalog, or the part of it `only` names (`--only`: figure names such as `fig4` or
-/// `comparison`, comma-separated).
+/// `comparison`, comma-separated; a paper figure also by its number alone).
 pub fn select(only: Option<&str>) -> Result<Vec<FigureSpec>, RenderError> {
     let all = catalog();
     let Some(list) = only else {
@@ -231,8 +272,10 @@ pub fn select(only: Option<&str>) -> Result<Vec<FigureSpec>, RenderError> {
         .map(str::trim)
         .filter(|s| !s.is_empty())
         .collect();
+    // `fig4` names fig4_sarog_minimum; `remedies` names remedies alone, not remedies_basins.
     let matches = |spec: &FigureSpec, name: &str| {
-        spec.stem() == name || spec.stem().split('_').next() == Some(name)
+        spec.stem() == name
+            || (name.starts_with("fig") && spec.stem().split('_').next() == Some(name))
     };
     if let Some(unknown) = wanted
         .iter()
@@ -257,7 +300,7 @@ mod tests {
     #[test]
     fn the_catalog_has_the_papers_figures_in_order() {
         let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
-        assert_eq!(files.len(), 13);
+        assert_eq!(files.len(), 15);
         for (i, file) in files.iter().take(8).enumerate() {
             assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
         }
@@ -268,8 +311,27 @@ mod tests {
                 "flow.png",
                 "basins.png",
                 "map_paths.png",
-                "map_basins.png"
+                "map_basins.png",
+                "remedies.png",
+                "remedies_basins.png"
             ]
         );
+    }
+
+    #[test]
+    fn only_takes_a_figures_name_or_a_paper_figures_number() {
+        let stems = |only: &str| -> Vec<&str> {
+            select(Some(only))
+                .unwrap()
+                .iter()
+                .map(FigureSpec::stem)
+                .collect()
+        };
+        assert_eq!(stems("remedies"), ["remedies"]);
+        assert_eq!(
+            stems("fig4,remedies_basins"),
+            ["fig4_sarog_minimum", "remedies_basins"]
+        );
+        assert!(select(Some("map")).is_err());
     }
 }

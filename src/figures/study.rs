@@ -2,13 +2,19 @@
 //! for every mode and direction, and the variants of the scene that isolate one term of the
 //! model (attraction alone, repulsion alone, one obstacle's vortex).
 
+use std::sync::OnceLock;
+
 use glam::DVec2;
+
+use super::remedies::RemedyStudy;
+use vortex_apf_gpu::evaluator::Evaluator;
+use vortex_apf_render::RenderError;
 
 use vortex_apf_model::planner::{self, PlanResult};
 use vortex_apf_model::scene::{Bounds, Direction, FieldMode, Scene};
 
 /// Every planner set-up the report's table lists, in its order.
-pub const SETUPS: [(FieldMode, Direction); 7] = [
+pub const SETUPS: [(FieldMode, Direction); 8] = [
     (FieldMode::Conventional, Direction::Cw),
     (FieldMode::Vortex, Direction::Cw),
     (FieldMode::Vortex, Direction::Ccw),
@@ -16,21 +22,26 @@ pub const SETUPS: [(FieldMode, Direction); 7] = [
     (FieldMode::Hybrid, Direction::Cw),
     (FieldMode::Hybrid, Direction::Ccw),
     (FieldMode::Hybrid, Direction::Auto),
+    (FieldMode::Harmonic, Direction::Auto),
 ];
 
-/// The set-ups the comparison figure draws: one per way of going round an obstacle.
-pub const COMPARED: [(FieldMode, Direction); 5] = [
+/// The set-ups the comparison figure draws: one per way of going round an obstacle, and the
+/// harmonic potential as the reference that has no local minimum.
+pub const COMPARED: [(FieldMode, Direction); 6] = [
     (FieldMode::Conventional, Direction::Cw),
     (FieldMode::Vortex, Direction::Cw),
     (FieldMode::Vortex, Direction::Ccw),
     (FieldMode::Vortex, Direction::Auto),
     (FieldMode::Hybrid, Direction::Auto),
+    (FieldMode::Harmonic, Direction::Auto),
 ];
 
 pub struct Study {
     pub scene: Scene,
     /// One result per entry of [`SETUPS`], in that order.
     pub plans: Vec<PlanResult>,
+    /// The remedies on their own scenes (not this one), run when a figure first needs them.
+    pub remedies: OnceLock<RemedyStudy>,
 }
 
 impl Study {
@@ -42,14 +53,24 @@ impl Study {
         Study {
             scene: scene.clone(),
             plans,
+            remedies: OnceLock::new(),
         }
     }
 
-    /// The result of one set-up (conventional ignores the direction).
+    /// The remedies' study, run on `evaluator` the first time it is asked for.
+    pub fn remedies(&self, evaluator: &Evaluator) -> Result<&RemedyStudy, RenderError> {
+        if let Some(study) = self.remedies.get() {
+            return Ok(study);
+        }
+        let study = RemedyStudy::new(evaluator)?;
+        Ok(self.remedies.get_or_init(|| study))
+    }
+
+    /// The result of one set-up (a mode without vortex ignores the direction).
     pub fn plan(&self, mode: FieldMode, direction: Direction) -> &PlanResult {
         let index = SETUPS
             .iter()
-            .position(|&(m, d)| m == mode && (d == direction || mode == FieldMode::Conventional))
+            .position(|&(m, d)| m == mode && (d == direction || !mode.has_vortex()))
             .expect("SETUPS lists every mode and direction");
         &self.plans[index]
     }

@@ -14,3 +14,16 @@ pub fn side_by_side(panels: &[RgbaImage]) -> RgbaImage {
     }
     out
 }
+
+/// The rows top to bottom, left-aligned, on white where widths differ.
+pub fn stacked(rows: &[RgbaImage]) -> RgbaImage {
+    let width = rows.iter().map(|p| p.width()).max().unwrap_or(0);
+    let height = rows.iter().map(|p| p.height()).sum();
+    let mut out = RgbaImage::from_pixel(width, height, image::Rgba([255, 255, 255, 255]));
+    let mut y = 0;
+    for row in rows {
+        image::imageops::replace(&mut out, row, 0, y as i64);
+        y += row.height();
+    }
+    out
+}

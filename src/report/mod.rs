@@ -3,11 +3,13 @@
 //! table of the planner's outcome for every mode and direction — something to paste into a lab
 //! notebook or a paper draft, or to mail as one file.
 
+mod remedies;
+
 use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::figures::study::Study;
-use crate::figures::{FigureOptions, WrittenFigure};
+use crate::figures::{FigureOptions, Section, WrittenFigure};
 use vortex_apf_model::planner::PlanResult;
 use vortex_apf_model::scene::{FieldMode, Scene, Shape};
 use vortex_apf_render::output::write_atomic;
@@ -82,19 +84,16 @@ fn html(
     }
     scene_section(&mut page, scene);
     outcomes_section(&mut page, study);
-    page.push_str("<h2>Figures</h2>\n");
+    let mut section = None;
     for (figure, png) in figures {
-        let _ = write!(
-            page,
-            "<figure id=\"{id}\">\n<img src=\"data:image/png;base64,{data}\" alt=\"{title}\">\n\
-             <figcaption><b>{title}.</b> {caption} <a href=\"{file}\">{file}</a></figcaption>\n\
-             </figure>\n",
-            id = figure.file.trim_end_matches(".png"),
-            data = base64(png),
-            title = escape(figure.title.trim_end_matches('.')),
-            caption = escape(&figure.caption),
-            file = escape(figure.file),
-        );
+        if section != Some(figure.section) {
+            section = Some(figure.section);
+            let _ = writeln!(page, "<h2>{}</h2>", figure.section.heading());
+            if let (Section::Remedies, Some(remedies)) = (figure.section, study.remedies.get()) {
+                remedies::table(&mut page, remedies);
+            }
+        }
+        figure_html(&mut page, figure, png);
     }
     let o = &about.options;
     let _ = write!(
@@ -112,6 +111,21 @@ fn html(
         o.view.elevation
     );
     page
+}
+
+/// One figure, embedded, with its title and caption.
+fn figure_html(page: &mut String, figure: &WrittenFigure, png: &[u8]) {
+    let _ = write!(
+        page,
+        "<figure id=\"{id}\">\n<img src=\"data:image/png;base64,{data}\" alt=\"{title}\">\n\
+         <figcaption><b>{title}.</b> {caption} <a href=\"{file}\">{file}</a></figcaption>\n\
+         </figure>\n",
+        id = figure.file.trim_end_matches(".png"),
+        data = base64(png),
+        title = escape(figure.title.trim_end_matches('.')),
+        caption = escape(&figure.caption),
+        file = escape(figure.file),
+    );
 }
 
 const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;\
@@ -238,7 +252,7 @@ fn outcomes_section(page: &mut String, study: &Study) {
             "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{:.1}\
              </td><td class=\"n\">{}</td><td class=\"n\">{:.1}</td><td>{}</td></tr>",
             r.mode,
-            if r.mode == FieldMode::Conventional {
+            if !r.mode.has_vortex() {
                 "—".to_string()
             } else {
                 r.direction.to_string()
@@ -352,6 +366,7 @@ mod tests {
             file: "fig1_attractive.png",
             title: "Figure 1. Attractive potential",
             caption: "A bowl.".into(),
+            section: Section::Figures,
         };
         let about = About {
             adapter: "test adapter".into(),
