@@ -16,7 +16,7 @@ use vortex_apf_render::{render_field, Layer, Layers, RenderError, Scale, Style};
 use vortex_apf_viewer::overlays::basin_figure;
 
 /// Starts along the scene's longer side: enough to show the thin failure lines, quick on a CPU.
-pub(super) const BASIN_CELLS: u32 = 160;
+const BASIN_CELLS: u32 = 160;
 
 /// The basin map of `scene` in each of `modes` (in the scene's direction), with the scene each
 /// was traced in.

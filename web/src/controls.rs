@@ -3,7 +3,7 @@
 //! changed address act on the page directly.
 
 use glam::DVec2;
-use vortex_apf_model::scene::{Direction, FieldMode};
+use vortex_apf_model::scene::{Direction, Escape, FieldMode};
 use vortex_apf_model::Scene;
 use vortex_apf_viewer::input::Input;
 use wasm_bindgen::JsCast;
@@ -116,11 +116,12 @@ fn keys(page: &Shared) {
     });
 }
 
-/// The toolbar: scene, mode and direction lists; copy-link, save and help buttons.
+/// The toolbar: scene, mode, direction and escape lists; copy-link, save and help buttons.
 fn toolbar(page: &Shared) -> Result<(), String> {
     fill_list("scene", &crate::link::scene_names())?;
     fill_list("mode", &FieldMode::ALL.map(FieldMode::name))?;
     fill_list("direction", &DIRECTIONS.map(Direction::name))?;
+    fill_list("escape", &Escape::ALL.map(Escape::name))?;
     let p = page.clone();
     on_select("scene", move |name| {
         let mut page = p.borrow_mut();
@@ -146,6 +147,14 @@ fn toolbar(page: &Shared) -> Result<(), String> {
         if let Some(direction) = direction {
             let mut page = p.borrow_mut();
             page.state.scene.field.direction = direction;
+            page.scene_edited();
+        }
+    })?;
+    let p = page.clone();
+    on_select("escape", move |name| {
+        if let Some(escape) = Escape::parse(&name) {
+            let mut page = p.borrow_mut();
+            page.state.scene.planner.escape = escape;
             page.scene_edited();
         }
     })?;
@@ -175,11 +184,12 @@ fn fill_list(id: &str, names: &[&str]) -> Result<(), String> {
     Ok(())
 }
 
-/// Puts the mode and direction lists on the scene's values (after a key changed them).
+/// Puts the mode, direction and escape lists on the scene's values (after a key changed them).
 pub fn sync_lists(scene: &Scene) {
     for (id, value) in [
         ("mode", scene.field.mode.name()),
         ("direction", scene.field.direction.name()),
+        ("escape", scene.planner.escape.name()),
     ] {
         if let Ok(list) = dom::by_id::<HtmlSelectElement>(id) {
             list.set_value(value);

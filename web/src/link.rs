@@ -1,13 +1,14 @@
-//! The view in the page's address: `#scene=NAME&mode=M&direction=D&size=WxH&toml=B64`, read when
-//! the page opens and written back after every change, so a link shows what its author saw.
+//! The view in the page's address: `#scene=NAME&mode=M&direction=D&escape=E&size=WxH&toml=B64`,
+//! read when the page opens and written back after every change, so a link shows what its author
+//! saw. `escape=` is written only when the planner escapes (so older links read as they did).
 //!
 //! `toml=` carries the whole scene (base64url, no padding) once it has been edited; without it
-//! the scene is the named built-in one, with `mode=` and `direction=` applied on top.
+//! the scene is the named built-in one, with `mode=`, `direction=` and `escape=` applied on top.
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine;
 use vortex_apf_model::grid::{parse_size, SizeUnit};
-use vortex_apf_model::scene::{builtin_text, BUILTIN_SCENES, DEFAULT_SCENE};
+use vortex_apf_model::scene::{builtin_text, Escape, BUILTIN_SCENES, DEFAULT_SCENE};
 use vortex_apf_model::Scene;
 
 /// What a link opened: the scene to show, the canvas size it pins (if any), and the one-line
@@ -22,7 +23,7 @@ pub struct Opened {
 }
 
 /// The keys a link may hold, as the error for an unknown one lists them.
-const KEYS: &str = "scene, mode, direction, size, toml";
+const KEYS: &str = "scene, mode, direction, escape, size, toml";
 
 /// Reads a location hash (with or without its `#`).
 pub fn open(hash: &str) -> Opened {
@@ -38,6 +39,7 @@ pub fn open(hash: &str) -> Opened {
             "scene" => &mut fields.scene,
             "mode" => &mut fields.mode,
             "direction" => &mut fields.direction,
+            "escape" => &mut fields.escape,
             "size" => &mut fields.size,
             "toml" => &mut fields.toml,
             _ => {
@@ -73,12 +75,14 @@ struct Fields {
     scene: Option<String>,
     mode: Option<String>,
     direction: Option<String>,
+    escape: Option<String>,
     size: Option<String>,
     toml: Option<String>,
 }
 
 impl Fields {
-    /// The scene: `toml=` when given, else the built-in `base`, with mode and direction on top.
+    /// The scene: `toml=` when given, else the built-in `base`, with mode, direction and escape
+    /// on top.
     fn scene_of(&self, base: &str) -> Result<Scene, String> {
         let mut overrides = Vec::new();
         if let Some(mode) = &self.mode {
@@ -86,6 +90,9 @@ impl Fields {
         }
         if let Some(direction) = &self.direction {
             overrides.push(format!("field.direction={direction}"));
+        }
+        if let Some(escape) = &self.escape {
+            overrides.push(format!("planner.escape={escape}"));
         }
         let (text, source) = match &self.toml {
             Some(encoded) => (decode(encoded)?, "link toml=".to_string()),
@@ -121,7 +128,8 @@ fn one_line(message: &str) -> String {
 }
 
 /// The hash that reproduces `scene` (started from the built-in `base`) at `size`. `toml=` is
-/// left out while the scene is still that built-in one with its mode and direction changed.
+/// left out while the scene is still that built-in one with its mode, direction and escape
+/// changed.
 pub fn hash_of(scene: &Scene, base: &str, size: Option<(u32, u32)>) -> String {
     let field = &scene.field;
     let mut hash = format!(
@@ -129,12 +137,17 @@ pub fn hash_of(scene: &Scene, base: &str, size: Option<(u32, u32)>) -> String {
         field.mode.name(),
         field.direction.name()
     );
+    let escape = scene.planner.escape;
+    if escape != Escape::None {
+        hash += &format!("&escape={escape}");
+    }
     if let Some((w, h)) = size {
         hash += &format!("&size={w}x{h}");
     }
     let unchanged = Scene::builtin(base).is_ok_and(|mut b| {
         b.field.mode = field.mode;
         b.field.direction = field.direction;
+        b.planner.escape = escape;
         b == *scene
     });
     if !unchanged {
@@ -160,6 +173,19 @@ mod tests {
             hash_of(&opened.scene, &opened.base, opened.size),
             "#scene=sarog&mode=conventional&direction=ccw&size=640x480"
         );
+    }
+
+    #[test]
+    fn an_escape_rides_in_the_link_without_the_whole_scene() {
+        let opened = open("#scene=u-trap&mode=conventional&escape=guided");
+        assert_eq!(opened.error, None);
+        assert_eq!(opened.scene.planner.escape, Escape::Guided);
+        assert_eq!(
+            hash_of(&opened.scene, &opened.base, None),
+            "#scene=u-trap&mode=conventional&direction=auto&escape=guided"
+        );
+        let bad = open("#scene=u-trap&escape=teleport").error.unwrap();
+        assert!(bad.contains("planner.escape"), "{bad}");
     }
 
     #[test]

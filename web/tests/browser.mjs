@@ -134,6 +134,15 @@ async function outcomes(context, base, backend) {
   const vortex = await text(reached, "#outcome");
   expect(vortex.startsWith("reached"), `vortex cw sarog: #outcome is "${vortex}"`);
   await reached.close();
+  // The escape list is the library's, and the link's escape= sets it: guided APF leaves the U.
+  const guided = await open(context, base, "#scene=u-trap&mode=conventional&escape=guided");
+  const escapes = await guided.evaluate(() => [...document.getElementById("escape").options].map((o) => o.value));
+  expect(escapes.join(",") === "none,random-walk,guided", `the escape list holds ${escapes}`);
+  const chosen = await guided.evaluate(() => document.getElementById("escape").value);
+  expect(chosen === "guided", `the escape list shows ${chosen}, not guided`);
+  const left = await text(guided, "#outcome");
+  expect(left.startsWith("reached"), `conventional+guided u-trap: #outcome is "${left}"`);
+  await guided.close();
 }
 
 async function matchesRender(context, base, backend) {

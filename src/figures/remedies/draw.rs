@@ -4,8 +4,8 @@
 
 use image::RgbaImage;
 
-use super::{RemedyRun, RemedyStudy, REMEDIES, REMEDY_SCENES};
-use crate::figures::basins::{basin_style, extent_of, BASIN_CELLS};
+use super::{RemedyRun, RemedyStudy, REMEDIES, REMEDY_BASIN_CELLS, REMEDY_SCENES};
+use crate::figures::basins::{basin_style, extent_of};
 use crate::figures::painter::Painter;
 use crate::figures::study::Study;
 use crate::figures::FigureOptions;
@@ -207,9 +207,9 @@ pub(in crate::figures) fn remedies_basins_caption(s: &Study) -> String {
     };
     format!(
         "The basin map of every remedy on the same scenes: a robot started at each of \
-         {BASIN_CELLS} starts along each scene's longer side, coloured by how it ended; the \
-         legends give the shares, and the table below the median path length against A*. \
-         The escapes run on the CPU, robot by robot.{}",
+         {REMEDY_BASIN_CELLS} starts along each scene's longer side, coloured by how it ended; \
+         the legends give the shares, and the report's table the median path length against \
+         A*.{}",
         left_out(study)
     )
 }

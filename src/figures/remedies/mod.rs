@@ -11,7 +11,7 @@ mod draw;
 
 pub(super) use draw::{remedies, remedies_basins, remedies_basins_caption, remedies_caption};
 
-use super::basins::{basin_spec, BASIN_CELLS};
+use super::basins::basin_spec;
 use vortex_apf_gpu::evaluator::Evaluator;
 use vortex_apf_model::astar::{reference_length, AstarConfig};
 use vortex_apf_model::basins::BasinMap;
@@ -42,6 +42,10 @@ pub const REMEDIES: [Variant; 7] = [
     },
     Variant::plain(FieldMode::Harmonic, Direction::Auto),
 ];
+
+/// Basin starts along a scene's longer side: fewer than the paper's basin figure (seven maps a
+/// scene, the escapes robot by robot on the CPU), still enough for the failure lines.
+pub const REMEDY_BASIN_CELLS: u32 = 120;
 
 /// Basin starts whose path length is compared with an A* path, at most, per scene: an even
 /// subsample of the basin map's cells (an A* search each).
@@ -102,7 +106,7 @@ fn remedy_scene(
     name: &'static str,
     scene: &Scene,
 ) -> Result<RemedyScene, RenderError> {
-    let spec = basin_spec(scene.bounds, BASIN_CELLS)?;
+    let spec = basin_spec(scene.bounds, REMEDY_BASIN_CELLS)?;
     let starts = ratio_starts(spec.cells());
     let references = reference_lengths(scene, spec, &starts);
     let runs = REMEDIES
