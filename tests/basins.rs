@@ -1,5 +1,7 @@
 //! Basin maps: which starts reach the goal, and how the others fail.
 
+mod common;
+
 use assert_cmd::Command;
 use glam::DVec2;
 use vortex_apf::basins::basins_cpu;
@@ -90,11 +92,7 @@ fn basins_command_prints_shares_and_refuses_bad_input() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for mode in ["conventional", "vortex", "hybrid"] {
         let shares = v[mode].as_object().unwrap();
@@ -189,11 +187,7 @@ fn a_cpu_basin_map_of_fifty_thousand_obstacles_finishes() {
         ],
         std::time::Duration::from_secs(1200),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let shares = v["vortex"].as_object().unwrap();
     assert_eq!(shares.len(), vortex_apf::Outcome::ALL.len());
@@ -257,11 +251,7 @@ fn basins_json_gives_the_blocked_share_once_beside_the_modes() {
             .args(&args)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_succeeded(&out);
         String::from_utf8(out.stdout).unwrap()
     };
     let v: serde_json::Value = serde_json::from_str(&run(true)).unwrap();

@@ -12,11 +12,7 @@ fn cli() -> Command {
 
 fn plan_json(args: &[&str]) -> serde_json::Value {
     let out = cli().arg("plan").args(args).arg("--json").output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     serde_json::from_slice(&out.stdout).expect("plan --json prints one JSON object")
 }
 
@@ -131,11 +127,7 @@ fn sweep_writes_its_results_and_refuses_bad_arguments() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 3 * 5);
     assert!(std::fs::read_to_string(dir.join("summary.md"))
@@ -212,11 +204,7 @@ fn plan_lists_the_closest_approaches_and_counts_the_obstacles() {
     std::fs::write(&file, scene.to_toml_string()).unwrap();
     let file = file.to_str().unwrap();
     let out = cli().args(["--scene", file, "plan"]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     let line = text
         .lines()

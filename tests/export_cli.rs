@@ -2,6 +2,8 @@
 //! its own zip and .npy headers (zip64 included), the binary's reported peak memory stays
 //! bounded, and an interrupted export leaves nothing behind.
 
+mod common;
+
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -283,11 +285,7 @@ fn csv_export_has_the_grids_lines() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::assert_succeeded(&run);
     let text = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 1 + 1200 * 1000);

@@ -119,11 +119,7 @@ fn the_command_writes_every_figure_and_a_self_contained_report() {
     let root = scratch("report");
     let dir = root.join("made/on/demand");
     let output = figures_command(&dir).arg("--report").output().unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    common::assert_succeeded(&output);
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -214,11 +214,7 @@ fn a_map_file_is_a_scene_with_its_start_and_goal_on_the_command_line() {
         .args(["plan", "--json", "--mode", "hybrid"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["scene"], "arena");
     assert!(v["map_clearance"].as_f64().is_some(), "{v}");

@@ -2,6 +2,8 @@
 //! grid A* reproduces the file's optimal lengths, the `movingai` command reports what it says it
 //! does, and bad input is one line and exit status 2 with nothing written.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
@@ -54,11 +56,7 @@ fn movingai(map: &Path, scen: &Path, extra: &[&str]) -> std::process::Output {
 }
 
 fn json_of(output: &std::process::Output) -> serde_json::Value {
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    common::assert_succeeded(output);
     serde_json::from_slice(&output.stdout).expect("--json prints one JSON object")
 }
 
@@ -180,11 +178,7 @@ fn out_dir_gets_runs_summary_and_chart_and_thread_count_does_not_matter() {
             .arg(&dir)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_succeeded(&out);
         let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
         assert_eq!(csv.lines().count(), 1 + 20 * VARIANTS.len());
         let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();

@@ -3,6 +3,8 @@
 //! of the unsharded run; `merge` refuses missing, doubled and foreign shards by name, exit 2,
 //! with nothing written.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -35,11 +37,7 @@ fn arena() -> (PathBuf, PathBuf) {
 }
 
 fn ok(output: Output) -> Output {
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    common::assert_succeeded(&output);
     output
 }
 

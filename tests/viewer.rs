@@ -1,6 +1,8 @@
 //! The viewer end to end, in a real window: on the display CI starts (Xvfb), or on one these
 //! tests start themselves when none is set. No Xvfb and no display is a failure, not a skip.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command as Process, Stdio};
 use std::sync::{Mutex, OnceLock};
@@ -83,11 +85,7 @@ fn the_window_shows_what_render_draws() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
 
     // The viewer's grid is half the window's resolution over the scene's bounds.
     let rendered = dir.join("render.png");
@@ -104,11 +102,7 @@ fn the_window_shows_what_render_draws() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
 
     let comparison =
         compare_images(&read_image(&rendered).unwrap(), &read_image(&shot).unwrap()).unwrap();
@@ -150,11 +144,7 @@ fn a_scripted_drag_frees_the_conventional_robot() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
 
     let mut before = Scene::default_scene();
     before.field.mode = vortex_apf::FieldMode::Conventional;
@@ -194,11 +184,7 @@ fn on_a_map_the_start_drags_and_the_path_follows() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_succeeded(&out);
     let edited = Scene::load(Some(saved.to_str().unwrap()), &[]).unwrap();
     assert!(edited.map.is_some(), "the saved scene keeps its map");
     assert!(
