@@ -1,6 +1,6 @@
-// The harmonic potential's solve on the GPU: one half-sweep of red-black Gauss–Seidel on
-// v = ln(1 − φ), the f32 twin of vortex_apf_model::harmonic::solve (same update, same colours,
-// same stopping rule). It reads nothing of model.wgsl: the solve knows cells, not obstacles.
+// The harmonic potential's solve on the GPU: one half-sweep of red-black successive
+// over-relaxation on v = ln(1 − φ), the f32 twin of vortex_apf_model::harmonic::solve (same
+// update, same per-cell ω, same colours, same stopping rule). It reads nothing of model.wgsl: the solve knows cells, not obstacles.
 //
 // A dispatch updates the free cells of one colour, (i + j) mod 2 = parity in the padded grid (the
 // blocked ring included); no cell of a colour reads another of its colour, so updating them all
@@ -11,14 +11,19 @@
 // back once per batch, and the result is still that of stopping at the first quiet sweep.
 //
 // Update (Wray, Ruiken, Grupen & Zilberstein, IROS 2016): v ← m + ln Σₙ exp(vₙ − m) − ln 4, m the
-// largest neighbour, so the sum is at least 1 and nothing overflows or is ever NaN.
+// largest neighbour, so the sum is at least 1 and nothing overflows or is ever NaN; then
+// over-relaxed as solve::over_relax does, by local_omega's ω (at most params.omega).
 
 // Cell codes: vortex_apf_model::harmonic::Cell (tied by the naga test in mirror.rs).
 const CELL_FREE: u32 = 0u;
 const CELL_OBSTACLE: u32 = 1u;
 const CELL_GOAL: u32 = 2u;
-// v of a blocked cell: vortex_apf_model::harmonic::OBSTACLE_LOG.
+// v of a blocked cell: vortex_apf_model::harmonic::OBSTACLE_LOG; below UNREACHED_LOG a cell has
+// not been reached from the goal (harmonic::UNREACHED_LOG).
 const OBSTACLE_LOG: f32 = -1.0e30;
+const UNREACHED_LOG: f32 = -5.0e29;
+// solve::MIN_SHRINK.
+const MIN_SHRINK: f32 = 0.015625;
 const LN_4: f32 = 1.3862944;
 // Threads of a workgroup along x and y (mirrored as HARMONIC_WORKGROUP).
 const HARMONIC_WORKGROUP: u32 = 16u;
@@ -31,7 +36,8 @@ struct SweepParams {
     // Index of this sweep within the batch.
     sweep: u32,
     tolerance: f32,
-    _pad0: u32,
+    // The level's largest over-relaxation factor (solve::omega).
+    omega: f32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -49,6 +55,34 @@ fn log_mean(a: f32, b: f32, c: f32, d: f32) -> f32 {
     return m + log(sum) - LN_4;
 }
 
+// solve::local_omega: the optimum ω for the local Jacobi spectral radius of the linearised update,
+// capped by the level's params.omega.
+fn local_omega(c: f32, l: f32, r: f32, d: f32, u: f32) -> f32 {
+    let s = 2.0 / params.omega - 1.0;
+    let rho_max = sqrt(max(1.0 - s * s, 0.0));
+    let rho = min(0.5 * (exp((l + r) * 0.5 - c) + exp((d + u) * 0.5 - c)), rho_max);
+    return 2.0 / (1.0 + sqrt(1.0 - rho * rho));
+}
+
+// solve::over_relax: SOR of u = exp(v) in log space, with the same guards.
+fn over_relax(old: f32, mean: f32, omega: f32) -> f32 {
+    if (omega <= 1.0 || old <= UNREACHED_LOG || mean <= UNREACHED_LOG) {
+        return mean;
+    }
+    let d = mean - old;
+    var updated: f32;
+    if (d >= 0.0) {
+        updated = mean + log(omega + (1.0 - omega) * exp(-d));
+    } else {
+        let shrink = 1.0 + omega * (exp(d) - 1.0);
+        if (shrink < MIN_SHRINK) {
+            return mean;
+        }
+        updated = old + log(shrink);
+    }
+    return min(updated, 0.0);
+}
+
 // The change of the cell this invocation owns, after updating it (0 where nothing is updated).
 fn update(gid: vec3<u32>) -> f32 {
     let j = gid.y;
@@ -61,8 +95,17 @@ fn update(gid: vec3<u32>) -> f32 {
         return 0.0;
     }
     let w = params.width;
-    let updated = log_mean(v[k - 1u], v[k + 1u], v[k - w], v[k + w]);
-    let change = abs(updated - v[k]);
+    let l = v[k - 1u];
+    let r = v[k + 1u];
+    let d = v[k - w];
+    let u = v[k + w];
+    let mean = log_mean(l, r, d, u);
+    let old = v[k];
+    var updated = mean;
+    if (old > UNREACHED_LOG) {
+        updated = over_relax(old, mean, local_omega(old, l, r, d, u));
+    }
+    let change = abs(updated - old);
     v[k] = updated;
     return change;
 }

@@ -2,7 +2,8 @@
 
 Solves Laplace's equation for v = ln(1 - phi) with the log-sum-exp form of the 5-point update
 (Wray, Ruiken, Grupen & Zilberstein, "Log-Space Harmonic Function Path Planning", IROS 2016):
-red-black Gauss-Seidel, started coarse to fine on the same 2x2 pyramid, with the same stopping
+red-black successive over-relaxation of u = 1 - phi in log space with a per-cell omega (the
+Rust reference's over_relax and local_omega), started coarse to fine on the same 2x2 pyramid, with the same stopping
 rule (the largest change of a sweep below the tolerance) as the Rust reference in
 crates/vortex-apf-model/src/harmonic/solve.rs. Each colour is updated with whole-array operations
 and a mask, which is how one writes this in NumPy.
@@ -19,6 +20,8 @@ import time
 import numpy as np
 
 OBSTACLE_LOG = -1.0e30
+UNREACHED_LOG = 0.5 * OBSTACLE_LOG
+MIN_SHRINK = 1.0 / 64.0
 LN_4 = np.log(4.0)
 COARSEST_SIDE = 8
 FREE, BLOCKED, GOAL = 0, 1, 2
@@ -37,9 +40,39 @@ def coarser(kinds):
     return out
 
 
+def level_omega(kinds):
+    """solve::omega: the classical optimum for a square as wide as the level's longer side."""
+    across = max(max(kinds.shape), 2)
+    return 2.0 / (1.0 + np.sin(np.pi / across))
+
+
+def local_omega(centre, left, right, down, up, omega_max):
+    """solve::local_omega: the optimum for the local Jacobi spectral radius, capped."""
+    s = 2.0 / omega_max - 1.0
+    rho_max = np.sqrt(max(1.0 - s * s, 0.0))
+    with np.errstate(over="ignore"):
+        rho = 0.5 * (np.exp((left + right) * 0.5 - centre) + np.exp((down + up) * 0.5 - centre))
+    rho = np.minimum(rho, rho_max)
+    return 2.0 / (1.0 + np.sqrt(1.0 - rho * rho))
+
+
+def over_relax(old, mean, omega):
+    """solve::over_relax: SOR of u = exp(v) in log space, with the same guards."""
+    d = mean - old
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        up = mean + np.log(omega + (1.0 - omega) * np.exp(-np.maximum(d, 0.0)))
+        shrink = 1.0 + omega * (np.exp(np.minimum(d, 0.0)) - 1.0)
+        down = old + np.log(np.maximum(shrink, MIN_SHRINK))
+    out = np.minimum(np.where(d >= 0.0, up, down), 0.0)
+    plain = (omega <= 1.0) | (old <= UNREACHED_LOG) | (mean <= UNREACHED_LOG)
+    plain |= (d < 0.0) & (shrink < MIN_SHRINK)
+    return np.where(plain, mean, out)
+
+
 def relax(kinds, v, tolerance, max_sweeps):
     """Red-black sweeps over the padded v, in place, until the stopping rule holds."""
     h, w = kinds.shape
+    omega_max = level_omega(kinds)
     jj, ii = np.indices((h, w))
     colours = [(kinds == FREE) & ((ii + jj) % 2 == parity) for parity in (0, 1)]
     change = np.inf
@@ -50,8 +83,10 @@ def relax(kinds, v, tolerance, max_sweeps):
             down, up = v[:-2, 1:-1], v[2:, 1:-1]
             top = np.maximum(np.maximum(left, right), np.maximum(down, up))
             total = np.exp(left - top) + np.exp(right - top) + np.exp(down - top) + np.exp(up - top)
-            new = top + np.log(total) - LN_4
+            mean = top + np.log(total) - LN_4
             centre = v[1:-1, 1:-1]
+            omega = local_omega(centre, left, right, down, up, omega_max)
+            new = over_relax(centre, mean, omega)
             if mask.any():
                 change = max(change, float(np.abs(new[mask] - centre[mask]).max()))
             centre[mask] = new[mask]

@@ -1,5 +1,5 @@
 //! The harmonic solve on the GPU: each level of the model's coarse-to-fine pyramid relaxed by the
-//! red-black kernel of `shaders/harmonic.wgsl`, in f32, which log space makes enough
+//! red-black over-relaxation kernel of `shaders/harmonic.wgsl`, in f32, which log space makes enough
 //! (`vortex_apf_model::harmonic`).
 //!
 //! The pyramid, the starting values and the prolongation between levels are the model's
@@ -10,7 +10,8 @@
 
 use bytemuck::{Pod, Zeroable};
 use vortex_apf_model::harmonic::{
-    solve::padded_kinds, solve_levels, HarmonicGrid, HarmonicSettings, Relaxed, Solution,
+    solve::{omega, padded_kinds},
+    solve_levels, HarmonicGrid, HarmonicSettings, Relaxed, Solution,
 };
 
 use crate::context::GpuContext;
@@ -37,7 +38,8 @@ pub struct SweepParams {
     pub parity: u32,
     pub sweep: u32,
     pub tolerance: f32,
-    pub _pad: [u32; 3],
+    pub omega: f32,
+    pub _pad: [u32; 2],
 }
 
 /// The compiled kernel and its bind group layout.
@@ -222,7 +224,8 @@ pub fn check_limits(grid: &HarmonicGrid, limits: &wgpu::Limits) -> Result<(), Gp
 
 /// Every half-sweep's uniform of a batch, [`PARAMS_STRIDE`] bytes apart: red then black of
 /// sweep 0, then of sweep 1, …
-fn sweep_uniforms(width: u32, height: u32, settings: &HarmonicSettings) -> Vec<u8> {
+fn sweep_uniforms(level: &HarmonicGrid, settings: &HarmonicSettings) -> Vec<u8> {
+    let (width, height) = (level.width + 2, level.height + 2);
     (0..2 * BATCH)
         .flat_map(|half| {
             let p = SweepParams {
@@ -231,7 +234,8 @@ fn sweep_uniforms(width: u32, height: u32, settings: &HarmonicSettings) -> Vec<u
                 parity: half % 2,
                 sweep: half / 2,
                 tolerance: settings.tolerance as f32,
-                _pad: [0; 3],
+                omega: omega(level) as f32,
+                _pad: [0; 2],
             };
             let mut bytes = bytemuck::bytes_of(&p).to_vec();
             bytes.resize(PARAMS_STRIDE as usize, 0);
@@ -305,7 +309,7 @@ impl LevelBuffers {
         use wgpu::BufferUsages as U;
         let params = init(
             "harmonic params",
-            &sweep_uniforms(pw, ph, settings),
+            &sweep_uniforms(level, settings),
             U::UNIFORM,
         );
         let kinds = init("harmonic kinds", bytemuck::cast_slice(&kinds), U::STORAGE);

@@ -142,7 +142,8 @@ mod tests {
     fn the_harmonic_shader_uses_the_hosts_codes_and_layout() {
         use crate::harmonic::{SweepParams, HARMONIC_SHADER, HARMONIC_WORKGROUP};
         use crate::shader_check::{shader_layout, validated};
-        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG};
+        use vortex_apf_model::harmonic::solve::MIN_SHRINK;
+        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG, UNREACHED_LOG};
         let module = validated(HARMONIC_SHADER);
         for (name, code) in [
             ("CELL_FREE", CELL_FREE),
@@ -157,6 +158,11 @@ mod tests {
             OBSTACLE_LOG as f32 as f64
         );
         assert_eq!(wgsl_constant(&module, "LN_4"), LN_4 as f32 as f64);
+        assert_eq!(
+            wgsl_constant(&module, "UNREACHED_LOG"),
+            UNREACHED_LOG as f32 as f64
+        );
+        assert_eq!(wgsl_constant(&module, "MIN_SHRINK"), MIN_SHRINK);
         let (members, size) = shader_layout(&module, "SweepParams");
         assert_eq!(size as usize, size_of::<SweepParams>());
         let names: Vec<&str> = members.iter().map(|(n, _)| n.as_str()).collect();
@@ -168,11 +174,12 @@ mod tests {
                 "parity",
                 "sweep",
                 "tolerance",
-                "_pad0",
+                "omega",
                 "_pad1",
                 "_pad2"
             ]
         );
         assert_eq!(members[4].1, 16, "tolerance after four u32s");
+        assert_eq!(members[5].1, 20, "omega after the tolerance");
     }
 }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use vortex_apf_model::field::StationaryKind;
-use vortex_apf_model::harmonic::solve::log_mean;
+use vortex_apf_model::harmonic::solve::{local_omega, log_mean, omega, over_relax, MIN_SHRINK};
 use vortex_apf_model::harmonic::*;
 use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
 use vortex_apf_model::planner::{plan, plan_from, Outcome};
@@ -135,6 +135,58 @@ fn the_log_mean_is_the_log_of_the_mean_and_never_infinite() {
     // One open neighbour among walls: a quarter of its 1 − φ.
     let one = log_mean(-7.0, OBSTACLE_LOG, OBSTACLE_LOG, OBSTACLE_LOG);
     assert!((one - (-7.0 - LN_4)).abs() < 1e-12);
+}
+
+#[test]
+fn over_relaxation_stays_finite_non_positive_and_leaves_unreached_cells_to_the_mean() {
+    let w = 1.95;
+    // A cell the goal has not reached, or whose neighbours it has not, takes the plain mean.
+    assert_eq!(over_relax(OBSTACLE_LOG, -7.0, w), -7.0);
+    assert_eq!(over_relax(-3.0, OBSTACLE_LOG, w), OBSTACLE_LOG);
+    // ω = 1 is Gauss–Seidel.
+    assert_eq!(over_relax(-3.0, -2.0, 1.0), -2.0);
+    // Far below its mean, a cell overshoots it by at most ln ω, not by (ω − 1) times the gap.
+    for gap in [0.01, 1.0, 30.0, 700.0, 1e6] {
+        let up = over_relax(-2.0 - gap, -2.0, w);
+        assert!(
+            up.is_finite() && up > -2.0 && up <= -2.0 + w.ln() + 1e-12,
+            "{gap}: {up}"
+        );
+    }
+    // Near the goal the overshoot is held at v = 0 (φ = 0).
+    assert_eq!(over_relax(-3.0, -0.1, w), 0.0);
+    // Small steps are SOR of u = exp(v): u moves ω times as far as Gauss–Seidel would take it.
+    let (old, mean) = (-5.0_f64, -5.001_f64);
+    let u = old.exp() + w * (mean.exp() - old.exp());
+    assert!((over_relax(old, mean, w) - u.ln()).abs() < 1e-12);
+    // Where the over-relaxed u would shrink below MIN_SHRINK of itself (or go negative), the mean.
+    let mean = old + 0.4_f64.ln();
+    assert!(1.0 + w * ((mean - old).exp() - 1.0) < MIN_SHRINK);
+    assert_eq!(over_relax(old, mean, w), mean);
+}
+
+#[test]
+fn the_local_omega_is_one_in_a_dead_end_and_the_levels_own_in_open_space() {
+    let level = HarmonicGrid {
+        width: 256,
+        height: 100,
+        origin: DVec2::ZERO,
+        cell: 1.0,
+        cells: vec![Cell::Free; 256 * 100],
+    };
+    let most = omega(&level);
+    assert!((most - 2.0 / (1.0 + (std::f64::consts::PI / 256.0).sin())).abs() < 1e-15);
+    // Three walls round it: nothing to over-relax.
+    let dead_end = [-4.0, OBSTACLE_LOG, OBSTACLE_LOG, OBSTACLE_LOG];
+    assert_eq!(local_omega(-5.4, dead_end, most), 1.0);
+    // A one-cell corridor whose u falls by 2 − √3 a cell (its exact solution): ρ = 1/2.
+    let r = (2.0 - 3.0_f64.sqrt()).ln();
+    let corridor = [-10.0 - r, -10.0 + r, OBSTACLE_LOG, OBSTACLE_LOG];
+    let expected = 2.0 / (1.0 + 0.75_f64.sqrt());
+    assert!((local_omega(-10.0, corridor, most) - expected).abs() < 1e-12);
+    // Open space with v linear in x and y: ρ = 1, held to the level's ω.
+    let open = [-9.0, -11.0, -10.5, -9.5];
+    assert!((local_omega(-10.0, open, most) - most).abs() < 1e-12);
 }
 
 #[test]

@@ -1,9 +1,13 @@
-//! The f64 reference solve: red-black Gauss–Seidel on v = ln(1 − φ), coarse to fine.
+//! The f64 reference solve: red-black successive over-relaxation on v = ln(1 − φ), coarse to
+//! fine.
 //!
 //! Each free cell's v becomes the log of the mean of its four neighbours' 1 − φ, computed without
 //! leaving log space: v ← m + ln Σₙ exp(vₙ − m) − ln 4, m the largest neighbour (the log-sum-exp
 //! form of Wray, Ruiken, Grupen & Zilberstein, IROS 2016, whose CUDA solver is red-black
-//! Gauss–Seidel too). A sweep updates the red cells ((i + j) even) from the black ones, then the
+//! Gauss–Seidel). Each update is over-relaxed ([`over_relax`]), by a per-cell ω that is near 1 in
+//! narrow corridors and approaches the classical optimum in open regions ([`local_omega`]):
+//! Gauss–Seidel's slowest error decays at 1 − O(1/W²) per sweep, W the width of the widest open
+//! region, and over-relaxation at 1 − O(1/W). A sweep updates the red cells ((i + j) even) from the black ones, then the
 //! black from the red; since no cell of one colour reads another of its colour, the order within a
 //! colour does not matter, which is what lets the GPU update a colour in one pass and still
 //! solve exactly these equations.
@@ -12,11 +16,11 @@
 //! half-sweep: a solve from scratch needs sweeps in proportion to the longest path. So the grid is
 //! solved first at the coarsest of a pyramid of 2 × 2 coarsenings ([`HarmonicGrid::coarser`]), each
 //! solution (v is nearly resolution-independent: it is ln(1 − φ) at the same place) starting the
-//! next finer level. Every level stops when the largest change of a sweep falls below the
+//! next finer level. Each level's ω is from its own size ([`omega`]). Every level stops when the largest change of a sweep falls below the
 //! tolerance, or after the sweep budget; the finest level's outcome is the solve's.
 
 use super::grid::{Cell, HarmonicGrid};
-use super::{HarmonicSettings, LN_4, OBSTACLE_LOG};
+use super::{HarmonicSettings, LN_4, OBSTACLE_LOG, UNREACHED_LOG};
 
 /// A level's shorter side below which the pyramid stops coarsening.
 pub const COARSEST_SIDE: u32 = 8;
@@ -101,6 +105,7 @@ pub struct Relaxed {
 pub fn relax(grid: &HarmonicGrid, v: &mut [f64], settings: &HarmonicSettings) -> Relaxed {
     let kinds = padded_kinds(grid);
     let width = grid.width as usize + 2;
+    let omega = omega(grid);
     let mut next = v.to_vec();
     let mut relaxed = Relaxed {
         sweeps: 0,
@@ -108,9 +113,9 @@ pub fn relax(grid: &HarmonicGrid, v: &mut [f64], settings: &HarmonicSettings) ->
         converged: false,
     };
     while relaxed.sweeps < settings.max_sweeps {
-        let red = half_sweep(width, &kinds, v, &mut next, 0);
+        let red = half_sweep(width, &kinds, v, &mut next, 0, omega);
         v.copy_from_slice(&next);
-        let black = half_sweep(width, &kinds, v, &mut next, 1);
+        let black = half_sweep(width, &kinds, v, &mut next, 1, omega);
         v.copy_from_slice(&next);
         relaxed.sweeps += 1;
         relaxed.change = red.max(black);
@@ -123,8 +128,15 @@ pub fn relax(grid: &HarmonicGrid, v: &mut [f64], settings: &HarmonicSettings) ->
 }
 
 /// Updates the free cells of one colour (`parity` = (i + j) mod 2, in padded coordinates) into
-/// `next` from `v`; returns the largest change.
-fn half_sweep(width: usize, kinds: &[Cell], v: &[f64], next: &mut [f64], parity: usize) -> f64 {
+/// `next` from `v`, over-relaxed by at most `omega`; returns the largest change.
+fn half_sweep(
+    width: usize,
+    kinds: &[Cell],
+    v: &[f64],
+    next: &mut [f64],
+    parity: usize,
+    omega: f64,
+) -> f64 {
     crate::par::max_over_rows(width, next, |j, row| {
         if j == 0 || (j + 1) * width >= v.len() {
             return 0.0;
@@ -136,13 +148,75 @@ fn half_sweep(width: usize, kinds: &[Cell], v: &[f64], next: &mut [f64], parity:
             if kinds[k] != Cell::Free {
                 continue;
             }
-            let updated = log_mean(v[k - 1], v[k + 1], v[k - width], v[k + width]);
+            let around = [v[k - 1], v[k + 1], v[k - width], v[k + width]];
+            let [l, r, d, u] = around;
+            let mean = log_mean(l, r, d, u);
+            let updated = if v[k] > UNREACHED_LOG {
+                over_relax(v[k], mean, local_omega(v[k], around, omega))
+            } else {
+                mean
+            };
             change = change.max((updated - v[k]).abs());
             row[i] = updated;
         }
         change
     })
 }
+
+/// The largest over-relaxation factor of a level: the classical optimum 2 / (1 + sin(π / L)) of
+/// the 5-point Laplacian on a square L cells across, L the level's longer side (no region of the
+/// level relaxes more slowly than that square). Each cell's own ω is [`local_omega`], at most this.
+pub fn omega(level: &HarmonicGrid) -> f64 {
+    let across = level.width.max(level.height).max(2) as f64;
+    2.0 / (1.0 + (std::f64::consts::PI / across).sin())
+}
+
+/// A cell's ω from its neighbourhood (local SOR, after Botta & Veldman): the optimum
+/// 2 / (1 + √(1 − ρ²)) for the local Jacobi spectral radius ρ of the linearised update, which
+/// weighs neighbour n by exp(vₙ − v)/4: ρ = ½ (exp((v_left + v_right)/2 − v) + exp((v_down +
+/// v_up)/2 − v)), at most 1, and at most the ρ of `omega_max`. Along a narrow corridor, beside a
+/// wall or in a dead end the weights are lopsided and ρ is well below 1, so ω stays near 1 there:
+/// one ω for the whole level, measured on the bench's maze, oscillates without end in its
+/// one-cell corridors at ω = 1.5 and above, in log space and in u = exp(v) alike.
+pub fn local_omega(v: f64, [l, r, d, u]: [f64; 4], omega_max: f64) -> f64 {
+    let s = 2.0 / omega_max - 1.0;
+    let rho_max = (1.0 - s * s).max(0.0).sqrt();
+    let rho = 0.5 * (((l + r) * 0.5 - v).exp() + ((d + u) * 0.5 - v).exp());
+    let rho = rho.min(rho_max);
+    2.0 / (1.0 + (1.0 - rho * rho).sqrt())
+}
+
+/// A cell's new v from its old one and the log-mean of its neighbours: successive
+/// over-relaxation of u = 1 − φ = exp(v), the linear unknown, in log space: u ← u + ω (ū − u),
+/// ū = exp(mean).
+///
+/// With d = mean − old, that is v ← old + ln(1 + ω (eᵈ − 1)), computed without overflow as
+/// mean + ln(ω + (1 − ω) e⁻ᵈ) when d ≥ 0, so a cell far below its neighbours' mean overshoots
+/// it by at most ln ω (extrapolating v itself, old + ω d, overshoots by (ω − 1) d, and that
+/// measured far worse). Guards: a cell or a mean the goal has not reached takes the mean, as
+/// Gauss–Seidel would; so does a cell whose over-relaxed u would shrink below [`MIN_SHRINK`] of
+/// its old u (it goes negative once ū < (1 − 1/ω) u); and v stays ≤ 0 (φ ≥ 0). ω = 1 is
+/// Gauss–Seidel exactly.
+pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
+    if omega <= 1.0 || old <= UNREACHED_LOG || mean <= UNREACHED_LOG {
+        return mean;
+    }
+    let d = mean - old;
+    let updated = if d >= 0.0 {
+        mean + (omega + (1.0 - omega) * (-d).exp()).ln()
+    } else {
+        let shrink = 1.0 + omega * (d.exp() - 1.0);
+        if shrink < MIN_SHRINK {
+            return mean;
+        }
+        old + shrink.ln()
+    };
+    updated.min(0.0)
+}
+
+/// The least factor one over-relaxed update may shrink u = 1 − φ by before the cell takes the
+/// plain mean instead.
+pub const MIN_SHRINK: f64 = 1.0 / 64.0;
 
 /// ln of the mean of exp(a), exp(b), exp(c), exp(d), without overflow or underflow: the largest
 /// is factored out, so the sum is at least 1 and its log finite.
