@@ -45,6 +45,14 @@ pub fn find(scene: &Scene, grid: &FieldGrid) -> Vec<CriticalPoint> {
                 continue;
             }
             let lo = spec.position(i, j);
+            // A solved field is flat where the solve never reached (walls, unknown cells and
+            // regions cut off from the goal): every square there would bracket a "root".
+            if index
+                .harmonic()
+                .is_some_and(|h| !h.reaches(lo + 0.5 * cell))
+            {
+                continue;
+            }
             let scale = corners
                 .iter()
                 .map(|&k| DVec2::new(grid.force_x[k] as f64, grid.force_y[k] as f64).length())

@@ -504,3 +504,26 @@ fn the_critical_points_hold_no_minimum_but_the_goal() {
         assert!(d < cell, "a minimum {d} from the goal: {m:?}");
     }
 }
+
+#[test]
+fn a_maps_critical_points_lie_where_the_solve_reached_and_only_the_goal_is_a_minimum() {
+    use vortex_apf_model::critical::find;
+    use vortex_apf_model::grid::{FieldGrid, GridSpec};
+    let mut scene = Scene::builtin("tb3-world").unwrap();
+    scene.field.mode = FieldMode::Harmonic;
+    // The map's unknown surroundings are one flat plateau of the interpolant: none of it may
+    // come back as stationary points (it once gave thousands, and took minutes).
+    let grid = FieldGrid::cpu(&scene, GridSpec::new(scene.bounds, 256, 256).unwrap());
+    let field = field_for(&scene);
+    let points = find(&scene, &grid);
+    for p in &points {
+        assert!(field.reaches(DVec2::from_array(p.position)), "{p:?}");
+    }
+    let minima: Vec<_> = points
+        .iter()
+        .filter(|p| p.kind == StationaryKind::Minimum)
+        .collect();
+    assert_eq!(minima.len(), 1, "{minima:?}");
+    let d = DVec2::from_array(minima[0].position).distance(scene.goal);
+    assert!(d < field.grid.cell, "the minimum is {d} from the goal");
+}
