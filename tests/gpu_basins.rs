@@ -26,9 +26,13 @@ use vortex_apf::scene::{Direction, FieldMode, Scene};
 
 /// Largest share of sampled cells whose outcome may differ between f32 and f64.
 const MAX_DISAGREEMENT: f64 = 0.02;
-/// The same for the navigation function, measured at 2.05% on `sarog` (lavapipe): the f32 and
-/// f64 robots part on more cells there than in the other modes. Not yet explained (the collinear
-/// saddle of `sarog` is the suspect); the allowance is kept just above the measurement.
+/// The same for the navigation function, measured at 2.05% on `sarog` (lavapipe). The cells that
+/// part are the ones on the line through obstacle 2 and the goal, which runs through cell centres
+/// on the diagonal: a start exactly on it is on the stable line of the saddle behind obstacle 2,
+/// so the f64 robot, whose steps keep it exactly collinear, stops at the saddle, while f32's
+/// rounding puts the GPU robot off the line, from where it slides round to the goal (the CPU map
+/// traps that whole diagonal, 0.4% of a 128² map; the GPU map 0.1%). The allowance is kept just
+/// above the measurement.
 const MAX_NAVIGATION_DISAGREEMENT: f64 = 0.025;
 
 fn max_disagreement(mode: FieldMode) -> f64 {

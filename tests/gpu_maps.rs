@@ -35,8 +35,10 @@ use vortex_apf::{field, remedies};
 /// 1e-5 of ρ, so the repulsion's 1/ρ² stays well inside this.
 const TOLERANCE: f64 = 1e-4;
 /// The same for Ge & Cui's repulsion, whose dⁿ makes U_r the largest term by far, so f32's error
-/// in ρ is no longer diluted by the attraction (as tests/gpu_field.rs explains).
-const GE_CUI_TOLERANCE: f64 = 3e-4;
+/// in ρ is no longer diluted by the attraction (as tests/gpu_field.rs explains). On maps the
+/// distance is to a cell's square, rounded like any other position: measured 3.9e-4 at worst
+/// over the random maps (random-map-1, conic attraction), 5e-4 allowed.
+const GE_CUI_TOLERANCE: f64 = 5e-4;
 
 fn tolerance(scene: &Scene) -> f64 {
     match scene.field.mode {
@@ -339,7 +341,13 @@ fn term_scales(scene: &Scene, q: DVec2) -> (f64, f64, bool) {
     };
     let (mut u, mut f) = (u_a, f_a.length());
     for o in &scene.obstacles {
-        let (u_r, f_r) = field::repulsive(g, o, q);
+        let (u_r, f_r) = match scene.field.mode {
+            FieldMode::GeCui => {
+                let body = vortex_apf::geometry::distance_and_normal(&o.shape, q);
+                remedies::ge_cui_repulsion(g, scene.goal, q, body, o.rho0)
+            }
+            _ => field::repulsive(g, o, q),
+        };
         u += u_r;
         f += shares * f_r.length();
     }
@@ -488,11 +496,7 @@ fn gpu_field_matches_cpu_on_random_maps() {
             AttractiveLaw::Conic,
             AttractiveLaw::Hybrid,
         ];
-        // Ge & Cui's dⁿ at these maps' world coordinates (thousands) magnifies f32's rounding
-        // of ρ past any useful tolerance (measured: 2.9e-2): an open item of issue #27. The
-        // real maps, in cell units, check ge-cui on the GPU.
-        let closed_form = variants(&base, &laws).into_iter();
-        for scene in closed_form.filter(|s| s.field.mode != FieldMode::GeCui) {
+        for scene in variants(&base, &laws) {
             for kernel in [Kernel::Binned, Kernel::AllPairs] {
                 worst = worst.max(check_field(&scene, spec, kernel).max_error);
             }
