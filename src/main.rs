@@ -57,8 +57,8 @@ enum Command {
     /// Animate every mode's robot moving along its path (and tracers carried by the field) over
     /// the field, as an animated GIF or PNG.
     Animate(animate::AnimateArgs),
-    /// Draw the paper's figures 1–8 and a comparison of every planner as PNGs (and, with
-    /// `--report`, a self-contained report.html).
+    /// Draw the paper's figures 1–8, a comparison of every planner, basin maps, a real map and
+    /// the remedies side by side as PNGs (and, with `--report`, a self-contained report.html).
     Figures(figures::FiguresArgs),
     /// Compare two images perceptually (NVIDIA FLIP): exit 0 within the threshold, 1 if not.
     Compare(compare::CompareArgs),

@@ -23,8 +23,8 @@ pub struct FiguresArgs {
     /// Folder for the PNGs (and report.html); created if missing.
     #[arg(long, value_name = "DIR", default_value = "figures")]
     pub out_dir: PathBuf,
-    /// Also write report.html: the scene, every figure with its caption, and the planners'
-    /// outcomes, in one self-contained file.
+    /// Also write report.html: the scene, every figure with its caption, the planners'
+    /// outcomes and the remedies' table, in one self-contained file.
     #[arg(long)]
     pub report: bool,
     /// Size of one panel in pixels (two-panel figures are twice as wide).
