@@ -10,7 +10,6 @@ use crate::figures::painter::Painter;
 use crate::figures::study::Study;
 use crate::figures::FigureOptions;
 use vortex_apf_model::planner::Outcome;
-use vortex_apf_render::figure::MarkerKind;
 use vortex_apf_render::panels::{side_by_side, stacked};
 use vortex_apf_render::{render_field, Layer, Layers, RenderError, Style};
 use vortex_apf_viewer::overlays::{basin_figure, scene_figure};
@@ -70,6 +69,17 @@ fn rows(
     Ok(stacked(&rows))
 }
 
+/// What every remedy panel shows of its scene: the bodies, the map, start and goal, axes and
+/// title.
+fn scene_layers() -> Layers {
+    Layers::NONE
+        .with(Layer::Obstacles)
+        .with(Layer::Map)
+        .with(Layer::Endpoints)
+        .with(Layer::Axes)
+        .with(Layer::Title)
+}
+
 /// The variant's potential with its path and, where it stopped, the trap.
 fn field_panel(
     p: &Painter,
@@ -79,18 +89,13 @@ fn field_panel(
     plan: &vortex_apf_model::planner::PlanResult,
 ) -> Result<RgbaImage, RenderError> {
     let grid = p.grid(&run.scene, o.grid)?;
-    // The critical points are left out (the trap marker is the one that matters here), so the
-    // figure is built without the markers layer and drawn with it.
+    // Built without the markers layer, the figure holds no critical points, only the trap
+    // marker (the one that matters here); drawn with it, that marker shows.
     let build = Style {
-        layers: Layers::NONE
+        layers: scene_layers()
             .with(Layer::Heatmap)
             .with(Layer::Arrows)
-            .with(Layer::Obstacles)
-            .with(Layer::Map)
-            .with(Layer::Endpoints)
-            .with(Layer::Paths)
-            .with(Layer::Axes)
-            .with(Layer::Title),
+            .with(Layer::Paths),
         ..Style::default()
     };
     let draw = Style {
@@ -98,7 +103,6 @@ fn field_panel(
         ..build.clone()
     };
     let mut figure = scene_figure(&grid, &run.scene, std::slice::from_ref(plan), &build);
-    figure.markers.retain(|m| m.kind == MarkerKind::Trap);
     figure.title = format!(
         "{scene} — {}: {}",
         run.variant.label(),
@@ -117,12 +121,7 @@ fn not_applicable(
 ) -> Result<RgbaImage, RenderError> {
     let extent = extent_of(run.scene.bounds)?;
     let style = Style {
-        layers: Layers::NONE
-            .with(Layer::Obstacles)
-            .with(Layer::Map)
-            .with(Layer::Endpoints)
-            .with(Layer::Axes)
-            .with(Layer::Title),
+        layers: scene_layers(),
         ..Style::default()
     };
     let mut figure = scene_figure(&extent, &run.scene, &[], &style);
