@@ -1,6 +1,8 @@
-// The basin map (src/gpu/basins.rs): a robot started at every cell centre, stepped exactly as
-// src/planner.rs plan_from() steps it, until it reaches the goal, is trapped, collides or runs
-// out of iterations. The model is model.wgsl, prepended by Rust.
+// The basin map (crates/vortex-apf-gpu/src/basins.rs): a robot started at every cell centre,
+// stepped exactly as the planner's plan_from() steps it, until it reaches the goal, is trapped,
+// collides or runs out of iterations (or, in a solved field, starts where the solve never
+// reached). The model is model.wgsl, prepended by Rust; a solved (harmonic) field is descended
+// on its grid, bound at 7 (solved_sample()), with the model's bodies for the collisions.
 //
 // One dispatch runs one round of one band of `rows` full rows from `row0`: each robot of the band
 // takes at most `round_steps` steps, then saves what it needs to go on (its position, step count
@@ -34,13 +36,20 @@ struct Run {
     // Non-zero: latch in two bitsets of this many words instead (at most LATCH_WORDS, for scenes
     // of at most LATCH_WORDS · 32 bodies), kept in the invocation: faster than the table.
     latch_words: u32,
+    // A solved field's grid (harmonic only): the lower-left corner of its cell (0, 0) relative
+    // to the local origin, its cell side, and its cells across and up without the blocked ring.
+    solved_origin: vec2<f32>,
+    solved_cell: f32,
+    solved_width: u32,
+    solved_height: u32,
+    _pad: u32,
 }
 
 struct CellResult {
     // Where the robot stopped, relative to the local origin.
     end: vec2<f32>,
-    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit; or LATCH_OVERFLOW.
-    // (unreachable, index 4, only comes from a solved field, which this kernel never runs.)
+    // Index into Outcome::ALL: reached, trapped, collided, iteration_limit, unreachable (a solved
+    // field only); or LATCH_OVERFLOW.
     outcome: u32,
     iterations: u32,
 }
@@ -48,6 +57,10 @@ struct CellResult {
 @group(0) @binding(4) var<uniform> run: Run;
 @group(0) @binding(5) var<storage, read_write> results: array<CellResult>;
 @group(0) @binding(6) var<storage, read_write> saved: array<u32>;
+// A solved field's grid, per padded cell (the blocked ring included, row-major from the bottom):
+// the value the robot descends in x, 1 in y where the solve reached the cell (HarmonicField's
+// padded_descent() and padded_reached()). Other modes bind one unused element.
+@group(0) @binding(7) var<storage, read> solved: array<vec2<f32>>;
 
 // Outcome codes, named as Outcome::name in capitals: src/gpu/mirror.rs declares the same and
 // its test checks them.
@@ -55,7 +68,7 @@ const REACHED: u32 = 0u;
 const TRAPPED: u32 = 1u;
 const COLLIDED: u32 = 2u;
 const ITERATION_LIMIT: u32 = 3u;
-// Only a solved (harmonic) field knows it; this kernel never runs one.
+// Only a solved (harmonic) field knows it, from the solve, before any step.
 const UNREACHABLE: u32 = 4u;
 const UNDECIDED: u32 = 5u;
 // Stopped with no free slot for a latch: the host plans this robot again on the CPU.
@@ -222,6 +235,9 @@ fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
     if MODE == MODE_NAVIGATION {
         return navigation_sample(q);
     }
+    if MODE == MODE_HARMONIC {
+        return solved_sample(q);
+    }
     var s = start_sample(q);
     let own = body_at(q);
     var walk = no_nearest();
@@ -249,6 +265,57 @@ fn sample_latching(q: vec2<f32>, latches: ptr<function, Latches>) -> Sample {
         }
     }
     return s;
+}
+
+// ---- harmonic/sample.rs: a solved field, by bilinear interpolation between cell centres ----
+
+// vortex_apf_model::harmonic::LN_4.
+const LN_4: f32 = 1.3862944;
+
+struct SolvedCorners {
+    // Padded index of the lower-left interpolation corner, and of the one above it.
+    k: u32,
+    above: u32,
+    // The position between them.
+    t: vec2<f32>,
+}
+
+// HarmonicField::corners(): clamped onto the padded grid.
+fn solved_corners(q: vec2<f32>) -> SolvedCorners {
+    let w = run.solved_width + 2u;
+    let top = vec2<f32>(f32(run.solved_width), f32(run.solved_height));
+    let f = clamp((q - run.solved_origin) / run.solved_cell + 0.5, vec2<f32>(0.0), top);
+    let base = max(min(floor(f), top - 1.0), vec2<f32>(0.0));
+    let k = u32(base.y) * w + u32(base.x);
+    return SolvedCorners(k, k + w, f - base);
+}
+
+// HarmonicField::sample(): U = −v and F = −∇U, reported as the attraction; within one cell of
+// the goal F points at the goal itself.
+fn solved_sample(q: vec2<f32>) -> Sample {
+    let c = solved_corners(q);
+    let t = c.t;
+    let d00 = solved[c.k].x;
+    let d10 = solved[c.k + 1u].x;
+    let d01 = solved[c.above].x;
+    let d11 = solved[c.above + 1u].x;
+    let v = (1.0 - t.y) * ((1.0 - t.x) * d00 + t.x * d10) + t.y * ((1.0 - t.x) * d01 + t.x * d11);
+    let dx = (1.0 - t.y) * (d10 - d00) + t.y * (d11 - d01);
+    let dy = (1.0 - t.x) * (d01 - d00) + t.x * (d11 - d10);
+    let h = run.solved_cell;
+    let to_goal = model.goal - q;
+    var f = vec2<f32>(dx, dy) / h;
+    if length(to_goal) < h {
+        f = to_goal * (LN_4 / (h * h));
+    }
+    return Sample(-v, 0.0, f, vec2<f32>(0.0), vec2<f32>(0.0));
+}
+
+// HarmonicField::reaches(): one of the four corners is a cell the solve reached.
+fn solved_reaches(q: vec2<f32>) -> bool {
+    let c = solved_corners(q);
+    let reached = solved[c.k].y + solved[c.k + 1u].y + solved[c.above].y + solved[c.above + 1u].y;
+    return reached > 0.0;
 }
 
 // The ring of recent positions of one robot.
@@ -298,6 +365,11 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
         // A start inside a body is a collision before the first step.
         if inside_a_body(q) {
             results[index] = CellResult(q, COLLIDED, 0u);
+            return;
+        }
+        // A start the solve never reached cannot reach the goal: known before any step.
+        if MODE == MODE_HARMONIC && !solved_reaches(q) {
+            results[index] = CellResult(q, UNREACHABLE, 0u);
             return;
         }
         ring[0] = q;

@@ -99,6 +99,8 @@ const LAW_HYBRID: u32 = 2u;
 const MODE_CONVENTIONAL: u32 = 0u;
 const MODE_VORTEX: u32 = 1u;
 const MODE_HYBRID: u32 = 2u;
+// A solved field: only basins.wgsl runs it (its solved_sample()).
+const MODE_HARMONIC: u32 = 3u;
 const MODE_GE_CUI: u32 = 4u;
 const MODE_NAVIGATION: u32 = 5u;
 

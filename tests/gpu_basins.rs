@@ -13,8 +13,10 @@ mod common;
 use std::sync::OnceLock;
 
 use common::shared_gpu;
+use glam::DVec2;
 use vortex_apf::basins::{basins_cpu, BasinMap};
 use vortex_apf::evaluator::{Backend, Evaluator};
+use vortex_apf::geometry::Shape;
 use vortex_apf::gpu::basins::{LatchStore, LATCH_SLOTS};
 use vortex_apf::gpu::model::SceneData;
 use vortex_apf::gpu::BasinPipeline;
@@ -128,13 +130,14 @@ fn assert_agrees(what: &str, a: &Agreement, shares: [f64; Outcome::ALL.len()], l
     );
 }
 
-/// `base` in every closed-form mode it allows (navigation takes discs and points only: the
-/// paper's scene has it, the random scenes with polygons do not; the solved `harmonic` field has
-/// a kernel of its own, tested in gpu_harmonic.rs) and each of `directions` where they matter.
+/// `base` in every mode it allows (navigation takes discs and points only: the paper's scene
+/// has it, the random scenes with polygons do not; the solved `harmonic` field's robots descend
+/// the f64 solve the planner does, from the model's cache) and each of `directions` where they
+/// matter.
 fn in_every_mode(base: &Scene, directions: &[Direction]) -> Vec<Scene> {
     let mut out = Vec::new();
     for mode in FieldMode::ALL {
-        if mode.is_solved() || base.check_mode(mode, &base.name).is_err() {
+        if base.check_mode(mode, &base.name).is_err() {
             continue;
         }
         let directions = if mode.has_vortex() {
@@ -228,6 +231,47 @@ fn check_against_cpu_map(what: &str, gpu: &BasinMap, cpu: &BasinMap) {
             .count(),
     };
     assert_agrees(what, &a, gpu.shares(), MAX_DISAGREEMENT);
+}
+
+/// `u-trap` with its U closed by a fourth wall, in harmonic mode: the box's inside is free space
+/// the solve never reaches. The kernel knows those starts from the solved grid, before any
+/// step, exactly where the f64 planner does, and runs every other start as the planner does.
+#[test]
+fn a_walled_in_region_is_unreachable_on_the_gpu_as_on_the_cpu() {
+    let mut scene = Scene::builtin("u-trap").unwrap();
+    let mut closing = scene.obstacles[1].clone();
+    closing.shape = Shape::Polygon {
+        vertices: [
+            (130.0, 120.0),
+            (150.0, 120.0),
+            (150.0, 280.0),
+            (130.0, 280.0),
+        ]
+        .map(|(x, y)| DVec2::new(x, y))
+        .to_vec(),
+    };
+    scene.obstacles.push(closing);
+    scene.field.mode = FieldMode::Harmonic;
+    let spec = GridSpec::new(scene.bounds, 64, 64).unwrap();
+    let gpu = pipeline()
+        .compute(shared_gpu(), &scene, spec)
+        .unwrap_or_else(|e| panic!("GPU basin map failed: {e}"));
+    let cpu = basins_cpu(&scene, spec);
+    let unreachable = |map: &BasinMap| -> Vec<usize> {
+        (0..map.outcomes.len())
+            .filter(|&k| map.outcomes[k] == Outcome::Unreachable)
+            .collect()
+    };
+    let inside = unreachable(&cpu);
+    // The box's inside is 70 × 120 of the 400 × 400 bounds: 5% of the starts.
+    assert!(
+        inside.len() > spec.cells() / 25,
+        "{} unreachable",
+        inside.len()
+    );
+    assert_eq!(unreachable(&gpu), inside);
+    assert!(inside.iter().all(|&k| gpu.iterations[k] == 0));
+    check_against_cpu_map("closed u-trap (harmonic)", &gpu, &cpu);
 }
 
 /// 5,000 point obstacles at about the density of the README's 200,000-point scene (one within ρ0

@@ -406,3 +406,17 @@ fn tiled_grid_matches_cpu_across_tile_boundaries() {
     let c = check(&scene, spec, Kernel::Binned);
     assert!(c.compared > 0);
 }
+
+/// A solved field has no closed form per cell: the field kernel says so, by the mode's name,
+/// rather than evaluate some other mode's formula (the Evaluator samples its solve instead).
+#[test]
+fn the_field_kernel_refuses_a_solved_field_by_name() {
+    let mut scene = Scene::default_scene();
+    scene.field.mode = FieldMode::Harmonic;
+    let spec = GridSpec::new(scene.bounds, 8, 8).unwrap();
+    let e = pipeline()
+        .compute(shared_gpu(), &scene, spec, Kernel::Binned)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the `harmonic` field is a solved grid"), "{e}");
+}

@@ -690,6 +690,31 @@ fn gpu_basins_match_the_planner_on_random_maps() {
     }
 }
 
+/// The harmonic field's robots on the real maps and random maps descend the solve the planner
+/// does (the model's cache) on the GPU. The depot is left out: its 604 × 307-cell solve takes
+/// half a minute on the f64 reference here, and the other maps already hold its kinds of cell.
+#[test]
+fn gpu_harmonic_basins_match_the_planner_on_maps() {
+    let mut maps = real_maps();
+    let depot = maps.remove(1);
+    assert_eq!(depot.0.planner.max_iterations, 3644, "the depot is second");
+    for seed in [3, 4, 5] {
+        let scene = random_map_scene(seed);
+        let bounds = scene.bounds;
+        maps.push((scene, bounds));
+    }
+    for (mut scene, window) in maps {
+        scene.field.mode = FieldMode::Harmonic;
+        scene.planner.max_iterations = 500;
+        let a = check_basins(&scene, GridSpec::new(window, 41, 37).unwrap(), 2);
+        assert!(
+            a.collided_at_start > 0,
+            "{}: no start on a blocked cell",
+            scene.name
+        );
+    }
+}
+
 /// The depot's own planner settings: 3644 iterations, which the kernel runs in many rounds (its
 /// busiest bin lists over a hundred cells, and no invocation may loop more than 65535 times).
 #[test]

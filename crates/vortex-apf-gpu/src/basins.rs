@@ -23,6 +23,7 @@ use glam::{DVec2, Vec2};
 use super::kernel::{self, encode_band, row_bands, Band, KernelBindings};
 use super::mirror;
 use super::model::{self, PipelineCache, SceneData, Variant};
+use super::solved_grid::SolvedGrid;
 use super::{GpuContext, GpuError};
 use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::GridSpec;
@@ -91,6 +92,12 @@ pub struct GpuRun {
     pub latch_slots: u32,
     /// Words of each latch bitset, or 0 without them ([`LatchStore::Bits`]).
     pub latch_words: u32,
+    /// A solved field's grid ([`SolvedGrid`]'s placement; zero in other modes).
+    pub solved_origin: [f32; 2],
+    pub solved_cell: f32,
+    pub solved_width: u32,
+    pub solved_height: u32,
+    pub _pad: u32,
 }
 
 /// Mirrors `CellResult` in basins.wgsl.
@@ -104,6 +111,8 @@ pub struct GpuCellResult {
 
 /// The kernel's outputs: the results, and the robots saved between rounds.
 const OUTPUTS: u32 = 2;
+/// The kernel's own input: a solved field's grid (one unused element in other modes).
+const INPUTS: u32 = 1;
 
 /// The basin kernel, compiled per scene variant on first use; `None` on an adapter with too few
 /// storage buffers per shader stage, which is said when a map is asked for.
@@ -140,8 +149,14 @@ impl BasinPipeline {
     pub fn new(ctx: &GpuContext) -> BasinPipeline {
         let device = &ctx.device;
         let storage = device.limits().max_storage_buffers_per_shader_stage;
-        let kernel = (storage >= model::storage_buffers(OUTPUTS)).then(|| {
-            let layout = model::kernel_layout(device, "basins", size_of::<GpuRun>(), OUTPUTS);
+        let kernel = (storage >= model::storage_buffers(OUTPUTS + INPUTS)).then(|| {
+            let layout = model::kernel_layout_reading(
+                device,
+                "basins",
+                size_of::<GpuRun>(),
+                OUTPUTS,
+                INPUTS,
+            );
             let pipelines = PipelineCache::new(device, "basins.wgsl", SHADER, &layout);
             (layout, pipelines)
         });
@@ -202,19 +217,21 @@ impl BasinPipeline {
             return Err(GpuError::Unsupported(format!(
                 "the GPU basin map binds {} storage buffers in one shader stage; the adapter \
                  allows {}",
-                model::storage_buffers(OUTPUTS),
+                model::storage_buffers(OUTPUTS + INPUTS),
                 device.limits().max_storage_buffers_per_shader_stage
             )));
         };
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
         let data = SceneData::new(scene, &spec.bounds)?;
+        let solved = SolvedGrid::of(scene, data.origin);
         let rounds = plan_rounds(scene, &data, store)?;
         let rows = band_rows(spec, rounds.saved_stride, &device.limits());
         let saved_bytes =
             (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
-        check_fits(spec, bytes, saved_bytes, &device.limits())?;
+        let solved_bytes = solved.as_ref().map_or(0, SolvedGrid::bytes);
+        check_fits(spec, [bytes, saved_bytes, solved_bytes], &device.limits())?;
         let pipeline = pipelines.get(device, "basins", Variant::of(scene));
-        let runs = band_runs(scene, spec, &data, rounds, rows);
+        let runs = band_runs(scene, spec, &data, rounds, rows, solved.as_ref());
         let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
         let scene_buffers = data.upload(device)?;
         let results = kernel::output_buffer(device, "basin results", bytes);
@@ -226,11 +243,13 @@ impl BasinPipeline {
             mapped_at_creation: false,
         });
         let staging = kernel::staging_buffer(device, "basin staging", bytes);
+        let solved_cells = solved_buffer(device, solved.as_ref());
         let bindings = KernelBindings {
             scene: &scene_buffers,
             bands: &run_uniforms,
             band_size: size_of::<GpuRun>(),
             outputs: &[&results, &saved],
+            inputs: &[&solved_cells],
         };
         let bind_group = kernel::bind_group(device, layout, "basins", &bindings);
         let dispatch = Dispatch {
@@ -345,23 +364,33 @@ fn largest_binding(limits: &wgpu::Limits) -> u64 {
         .min(limits.max_buffer_size)
 }
 
-/// Refuses a map whose results, or a band's robots saved between rounds, exceed one binding, or
-/// whose rows one dispatch cannot cover.
-fn check_fits(
-    spec: GridSpec,
-    bytes: u64,
-    saved_bytes: u64,
-    limits: &wgpu::Limits,
-) -> Result<(), GpuError> {
+/// Binding 7: the solved grid, or one unused element (a storage binding cannot be empty).
+fn solved_buffer(device: &wgpu::Device, solved: Option<&SolvedGrid>) -> wgpu::Buffer {
+    use wgpu::util::DeviceExt;
+    let none = [[0.0f32; 2]];
+    let cells = solved.map_or(&none[..], |s| &s.cells);
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("basin solved grid"),
+        contents: bytemuck::cast_slice(cells),
+        usage: wgpu::BufferUsages::STORAGE,
+    })
+}
+
+/// Refuses a map whose results, a band's robots saved between rounds or the solved grid it
+/// descends (`needs`, in that order) exceed one binding, or whose rows one dispatch cannot cover.
+fn check_fits(spec: GridSpec, needs: [u64; 3], limits: &wgpu::Limits) -> Result<(), GpuError> {
     let largest = largest_binding(limits);
-    for (what, need) in [
-        ("results", bytes),
-        ("robots saved between rounds", saved_bytes),
-    ] {
+    let smaller_map = "use a smaller --size";
+    let what = [
+        ("results", smaller_map),
+        ("robots saved between rounds", smaller_map),
+        ("solved field grid", "use a smaller field.harmonic_cells"),
+    ];
+    for ((what, fix), need) in what.into_iter().zip(needs) {
         if need > largest {
             return Err(GpuError::TooLarge(format!(
                 "a basin map of {}x{} cells needs {need} bytes of {what}, more than one \
-                 binding holds ({largest}); use a smaller --size",
+                 binding holds ({largest}); {fix}",
                 spec.width, spec.height
             )));
         }
@@ -377,6 +406,7 @@ fn band_runs(
     data: &SceneData,
     rounds: Rounds,
     rows: u32,
+    solved: Option<&SolvedGrid>,
 ) -> Vec<GpuRun> {
     let planner = &scene.planner;
     row_bands(spec.height, rows)
@@ -396,6 +426,11 @@ fn band_runs(
                 saved_stride: rounds.saved_stride,
                 latch_slots: rounds.latch_slots,
                 latch_words: rounds.latch_words,
+                solved_origin: solved.map_or([0.0; 2], |s| s.origin),
+                solved_cell: solved.map_or(1.0, |s| s.cell),
+                solved_width: solved.map_or(0, |s| s.width),
+                solved_height: solved.map_or(0, |s| s.height),
+                _pad: 0,
             };
             [
                 run,
@@ -507,7 +542,12 @@ mod tests {
                 first_round,
                 saved_stride,
                 latch_slots,
-                latch_words
+                latch_words,
+                solved_origin,
+                solved_cell,
+                solved_width,
+                solved_height,
+                _pad
             )
         );
         assert_eq!(
@@ -571,6 +611,10 @@ mod tests {
             mirror::LATCH_OVERFLOW as f64
         );
         assert_eq!(mirror::outcome_of(mirror::LATCH_OVERFLOW), None);
+        assert_eq!(
+            wgsl_constant(&module, "LN_4"),
+            vortex_apf_model::harmonic::LN_4 as f32 as f64
+        );
         assert_eq!(
             wgsl_constant(&module, "VANISHED_FORCE"),
             vortex_apf_model::planner::VANISHED_FORCE as f32 as f64

@@ -16,8 +16,9 @@
 //!
 //! A solved field (`harmonic`) is solved by the same rule — the WGSL kernel
 //! ([`crate::harmonic`]) or the f64 reference — once per scene into the model's solve cache; its
-//! grids and basin maps then sample that solve on the CPU (bilinear interpolation, far cheaper
-//! than the solve).
+//! grids then sample that solve on the CPU (bilinear interpolation, far cheaper than the solve),
+//! and its basin maps descend it by the same rule again (the basin kernel reads the solved grid,
+//! [`crate::solved_grid`]).
 //!
 //! A basin map with a planner escape is the exception: always the CPU's (see
 //! [`Evaluator::basins`]).
@@ -262,13 +263,13 @@ impl Evaluator {
     }
 
     /// A robot started at every cell centre of `spec`, each run to its outcome. A solved field
-    /// is solved by the rule above, then descended on the CPU; a planner escape
-    /// (`planner.escape`) runs on the CPU whatever the backend: the basin kernel has no random
-    /// walks and no guide, and a map without them would not be the planner's.
+    /// is solved by the rule above first, then descended by the same rule (the basin kernel
+    /// reads the solved grid); a planner escape (`planner.escape`) runs on the CPU whatever the
+    /// backend: the basin kernel has no random walks and no guide, and a map without them would
+    /// not be the planner's.
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
         if scene.field.mode.is_solved() {
             self.solved(scene)?;
-            return Ok(self.basins_on_cpu(scene, spec));
         }
         if scene.planner.escape != Escape::None {
             return Ok(self.basins_on_cpu(scene, spec));

@@ -125,6 +125,7 @@ impl FieldPipeline {
         kernel: Kernel,
         mut out: Option<&mut FieldGrid>,
     ) -> Result<(), GpuError> {
+        refuse_solved(scene)?;
         let device = &ctx.device;
         let limits = device.limits();
         let tiling = plan_tiles(&spec, &limits)?;
@@ -209,6 +210,7 @@ impl FieldPipeline {
             bands: tile_uniforms,
             band_size: size_of::<GpuTile>(),
             outputs: &[&output],
+            inputs: &[],
         };
         let bind_group = kernel::bind_group(device, &self.layout, "field", &bindings);
         Slot {
@@ -287,6 +289,18 @@ async fn read_tile(
         }
     })
     .await
+}
+
+/// A solved field has no closed form for the kernel to evaluate per cell.
+fn refuse_solved(scene: &Scene) -> Result<(), GpuError> {
+    if !scene.field.mode.is_solved() {
+        return Ok(());
+    }
+    Err(GpuError::Unsupported(format!(
+        "the `{}` field is a solved grid, not a closed form the field kernel evaluates (the \
+         Evaluator samples it on the CPU)",
+        scene.field.mode
+    )))
 }
 
 #[cfg(test)]

@@ -63,10 +63,12 @@ pub struct KernelBindings<'a> {
     pub bands: &'a wgpu::Buffer,
     pub band_size: usize,
     pub outputs: &'a [&'a wgpu::Buffer],
+    /// Read-only buffers of the kernel's own, bound after the outputs.
+    pub inputs: &'a [&'a wgpu::Buffer],
 }
 
 /// The bind group of [`super::model::kernel_layout`]: bindings 0–3 the scene, 4 the band's
-/// uniform, 5 on the outputs.
+/// uniform, 5 on the outputs, then the inputs.
 pub fn bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
@@ -84,7 +86,7 @@ pub fn bind_group(
     });
     entries.extend(
         (5..)
-            .zip(b.outputs)
+            .zip(b.outputs.iter().chain(b.inputs))
             .map(|(binding, output)| wgpu::BindGroupEntry {
                 binding,
                 resource: output.as_entire_binding(),

@@ -24,6 +24,7 @@ pub mod model;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod shader_check;
 pub(crate) mod shaders;
+pub mod solved_grid;
 
 pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
 pub use context::{AdapterSummary, GpuContext, Needs};

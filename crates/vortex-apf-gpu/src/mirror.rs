@@ -27,6 +27,9 @@ pub const LAW_HYBRID: u32 = 2;
 pub const MODE_CONVENTIONAL: u32 = 0;
 pub const MODE_VORTEX: u32 = 1;
 pub const MODE_HYBRID: u32 = 2;
+/// A solved field: only the basin kernel runs it, descending the solved grid (the field kernel
+/// refuses it; the Evaluator samples its grids on the CPU).
+pub const MODE_HARMONIC: u32 = 3;
 pub const MODE_GE_CUI: u32 = 4;
 pub const MODE_NAVIGATION: u32 = 5;
 
@@ -39,8 +42,7 @@ pub const REACHED: u32 = 0;
 pub const TRAPPED: u32 = 1;
 pub const COLLIDED: u32 = 2;
 pub const ITERATION_LIMIT: u32 = 3;
-/// Declared for the index rule only: the basin kernel never runs a solved (`harmonic`) field,
-/// the one kind that knows a start cannot reach the goal.
+/// A start whose region the solve never reached (a solved field only).
 pub const UNREACHABLE: u32 = 4;
 /// The kernel's "still running": never written to a result, so only the tests need it here.
 #[cfg(test)]
@@ -79,9 +81,7 @@ pub fn mode_code(mode: FieldMode) -> u32 {
         FieldMode::Conventional => MODE_CONVENTIONAL,
         FieldMode::Vortex => MODE_VORTEX,
         FieldMode::Hybrid => MODE_HYBRID,
-        FieldMode::Harmonic => {
-            unreachable!("SceneData::new refuses solved modes before any pipeline is chosen")
-        }
+        FieldMode::Harmonic => MODE_HARMONIC,
         FieldMode::GeCui => MODE_GE_CUI,
         FieldMode::Navigation => MODE_NAVIGATION,
     }
@@ -127,6 +127,7 @@ mod tests {
             ("MODE_CONVENTIONAL", MODE_CONVENTIONAL),
             ("MODE_VORTEX", MODE_VORTEX),
             ("MODE_HYBRID", MODE_HYBRID),
+            ("MODE_HARMONIC", MODE_HARMONIC),
             ("MODE_GE_CUI", MODE_GE_CUI),
             ("MODE_NAVIGATION", MODE_NAVIGATION),
             ("DIRECTION_CW", DIRECTION_CW),

@@ -16,16 +16,31 @@ pub fn kernel_layout(
     run_size: usize,
     outputs: u32,
 ) -> wgpu::BindGroupLayout {
+    kernel_layout_reading(device, label, run_size, outputs, 0)
+}
+
+/// [`kernel_layout`] with `inputs` read-only storage buffers of the kernel's own after the
+/// outputs (the basin kernel's solved grid).
+pub fn kernel_layout_reading(
+    device: &wgpu::Device,
+    label: &str,
+    run_size: usize,
+    outputs: u32,
+    inputs: u32,
+) -> wgpu::BindGroupLayout {
     let mut entries = scene_layout_entries().to_vec();
     entries.push(uniform_entry(4, true, run_size));
     entries.extend((5..5 + outputs).map(|binding| storage_entry(binding, false)));
+    let first_input = 5 + outputs;
+    entries.extend((first_input..first_input + inputs).map(|binding| storage_entry(binding, true)));
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
         entries: &entries,
     })
 }
 
-/// Storage buffers a kernel with `outputs` outputs binds in one shader stage.
+/// Storage buffers a kernel with `outputs` outputs (and inputs of its own, counted among them)
+/// binds in one shader stage.
 pub fn storage_buffers(outputs: u32) -> u32 {
     3 + outputs
 }

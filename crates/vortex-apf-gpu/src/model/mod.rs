@@ -22,8 +22,8 @@ mod limits;
 mod upload;
 
 pub use bindings::{
-    dynamic_uniforms, kernel_layout, scene_bind_entries, scene_layout_entries, storage_buffers,
-    storage_entry, uniform_entry,
+    dynamic_uniforms, kernel_layout, kernel_layout_reading, scene_bind_entries,
+    scene_layout_entries, storage_buffers, storage_entry, uniform_entry,
 };
 pub use upload::{GpuModel, GpuObstacle, SceneData};
 

@@ -122,12 +122,6 @@ fn geometric_records(
 impl SceneData {
     /// The scene, binned over `bounds` (the grid's), relative to the bounds' centre.
     pub fn new(scene: &Scene, bounds: &Bounds) -> Result<SceneData, GpuError> {
-        if scene.field.mode.is_solved() {
-            return Err(GpuError::Unsupported(format!(
-                "the `{}` field is a solved grid, not a closed form the field and basin kernels                  evaluate (the Evaluator samples it on the CPU)",
-                scene.field.mode
-            )));
-        }
         check_f32_range(scene)?;
         // The bounds' centre: halves the largest coordinate and removes any offset of the scene
         // in the plane, which is where f32 loses its digits.

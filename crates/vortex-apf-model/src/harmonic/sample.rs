@@ -124,6 +124,19 @@ impl HarmonicField {
             .any(|&c| self.reached[c])
     }
 
+    /// The values the robot descends, per padded cell ((width + 2) × (height + 2), row-major
+    /// from the bottom): what the GPU basin kernel interpolates, as [`HarmonicField::sample`]
+    /// does.
+    pub fn padded_descent(&self) -> &[f64] {
+        &self.descent
+    }
+
+    /// Per padded cell, whether it is a free cell (or the goal) the solve reached: what
+    /// [`HarmonicField::reaches`] reads.
+    pub fn padded_reached(&self) -> &[bool] {
+        &self.reached
+    }
+
     /// Whether free cell (i, j) of the grid was reached by the solve.
     pub fn cell_reached(&self, i: u32, j: u32) -> bool {
         self.reached[(j as usize + 1) * (self.grid.width as usize + 2) + i as usize + 1]
