@@ -42,7 +42,8 @@ struct Run {
     solved_cell: f32,
     solved_width: u32,
     solved_height: u32,
-    _pad: u32,
+    // Parts each step is taken in: planner::sub_steps(), 1 in a closed-form field.
+    sub_steps: u32,
 }
 
 struct CellResult {
@@ -318,6 +319,31 @@ fn solved_reaches(q: vec2<f32>) -> bool {
     return reached > 0.0;
 }
 
+// The planner's step_from(): one step of run.step along f_t, in run.sub_steps parts, each along
+// the force where it starts; it ends early at a part inside a body, or where the force vanishes.
+struct Moved {
+    q: vec2<f32>,
+    collided: bool,
+}
+
+fn step_from(start: vec2<f32>, f_t: vec2<f32>, latches: ptr<function, Latches>) -> Moved {
+    let part = run.step / f32(run.sub_steps);
+    // glam's normalize(): times the reciprocal of the length.
+    var q = start + part * (f_t * (1.0 / length(f_t)));
+    for (var k = 1u; k < run.sub_steps; k++) {
+        if inside_a_body(q) {
+            return Moved(q, true);
+        }
+        let s = sample_latching(q, latches);
+        let f = total_force(s);
+        if length(f) <= VANISHED_FORCE * length(s.f_a) {
+            break;
+        }
+        q += part * (f * (1.0 / length(f)));
+    }
+    return Moved(q, inside_a_body(q));
+}
+
 // The ring of recent positions of one robot.
 alias Ring = array<vec2<f32>, RING>;
 
@@ -400,11 +426,11 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
             outcome = TRAPPED;
             break;
         }
-        // glam's normalize(): times the reciprocal of the length.
-        q += run.step * (f_t * (1.0 / length(f_t)));
+        let moved = step_from(q, f_t, &latches);
+        q = moved.q;
         steps += 1u;
         ring[steps % (window + 1u)] = q;
-        if inside_a_body(q) {
+        if moved.collided {
             outcome = COLLIDED;
             break;
         }

@@ -130,7 +130,7 @@ fn real_maps_solve_the_same_on_the_gpu() {
             ["start=[3.5,40.5]", "goal=[44.5,5.5]"],
         ),
         (
-            format!("{root}/../shared/maps/movingai_den312d/den312d.map"),
+            format!("{root}/tests/data/maps/movingai_den312d/den312d.map"),
             ["start=[10.5,69.5]", "goal=[40.5,20.5]"],
         ),
     ];

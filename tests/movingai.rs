@@ -1,6 +1,7 @@
-//! The Moving AI benchmark study on the real arena map (`tests/data/maps/movingai_arena/`): our
-//! grid A* reproduces the file's optimal lengths, the `movingai` command reports what it says it
-//! does, and bad input is one line and exit status 2 with nothing written.
+//! The Moving AI benchmark study on the real arena map (`tests/data/maps/movingai_arena/`; and
+//! on den312d beside it for the harmonic field): our grid A* reproduces the file's optimal
+//! lengths, the `movingai` command reports what it says it does, and bad input is one line and
+//! exit status 2 with nothing written.
 
 mod common;
 
@@ -284,4 +285,19 @@ fn harmonic_reaches_every_arena_scenario() {
     assert_eq!(harmonic["outcomes"]["unreachable"], 0.0);
     let ratio = harmonic["median_length_ratio"].as_f64().unwrap();
     assert!(ratio > 0.92 && ratio < 1.2, "median length ratio {ratio}");
+}
+
+/// On den312d, a dungeon of one- and two-cell passages, a step of a whole cell taken along the
+/// force where it starts cut a wall's corner in 3 of the 320 scenarios. In half-cell sub-steps
+/// (`planner::sub_steps`) every scenario is reached, at the same one-cell step length and
+/// iteration budget.
+#[test]
+fn harmonic_reaches_every_den312d_scenario() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_den312d");
+    let (map, scen) = (dir.join("den312d.map"), dir.join("den312d.map.scen"));
+    let json = json_of(&movingai(&map, &scen, &["--modes", "harmonic", "--json"]));
+    let harmonic = &json["modes"]["harmonic"];
+    assert_eq!(json["scenarios"], 320);
+    assert_eq!(harmonic["outcomes"]["collided"], 0.0, "{harmonic}");
+    assert_eq!(harmonic["reached"], 1.0, "{harmonic}");
 }

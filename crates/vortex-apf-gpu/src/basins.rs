@@ -97,7 +97,8 @@ pub struct GpuRun {
     pub solved_cell: f32,
     pub solved_width: u32,
     pub solved_height: u32,
-    pub _pad: u32,
+    /// Parts each step is taken in ([`vortex_apf_model::planner::sub_steps`]).
+    pub sub_steps: u32,
 }
 
 /// Mirrors `CellResult` in basins.wgsl.
@@ -129,6 +130,8 @@ struct Rounds {
     saved_stride: u32,
     latch_slots: u32,
     latch_words: u32,
+    /// Parts each step is taken in.
+    sub_steps: u32,
 }
 
 /// A GPU basin map, and which of its robots (cell indices, ascending) found no free slot in their
@@ -224,7 +227,8 @@ impl BasinPipeline {
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
         let data = SceneData::new(scene, &spec.bounds)?;
         let solved = SolvedGrid::of(scene, data.origin);
-        let rounds = plan_rounds(scene, &data, store)?;
+        let sub_steps = solved.as_ref().map_or(1, |s| s.sub_steps);
+        let rounds = plan_rounds(scene, &data, store, sub_steps)?;
         let rows = band_rows(spec, rounds.saved_stride, &device.limits());
         let saved_bytes =
             (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
@@ -316,11 +320,16 @@ impl Dispatch<'_> {
 }
 
 /// Rounds small enough that no invocation runs more than [`kernel::MAX_LOOP_ITERATIONS`] loop
-/// iterations: a step runs the step loop once and visits its position's bin twice (the force,
-/// then the collision test); a round may also test the start, restore the robot and save it with
-/// its latch bits. A latch table costs no loop: its lookups are written out, and the host empties
-/// it.
-fn plan_rounds(scene: &Scene, data: &SceneData, store: LatchStore) -> Result<Rounds, GpuError> {
+/// iterations: a step runs the step loop once and, in each of its `sub_steps` parts, visits its
+/// position's bin twice (the force, then the collision test); a round may also test the start,
+/// restore the robot and save it with its latch bits. A latch table costs no loop: its lookups
+/// are written out, and the host empties it.
+fn plan_rounds(
+    scene: &Scene,
+    data: &SceneData,
+    store: LatchStore,
+    sub_steps: u32,
+) -> Result<Rounds, GpuError> {
     let window = scene.planner.stall_window as u32;
     let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
     let (latch_words, latch_slots) = match store {
@@ -330,7 +339,7 @@ fn plan_rounds(scene: &Scene, data: &SceneData, store: LatchStore) -> Result<Rou
     };
     let visit = data.bin_visit_cost;
     let per_round = visit + 2 * (window as u64 + 1) + 2 * latch_words as u64 + 16;
-    let per_step = 2 * visit + 1;
+    let per_step = (2 * visit + 1) * sub_steps as u64;
     let steps = kernel::MAX_LOOP_ITERATIONS.saturating_sub(per_round) / per_step;
     if steps == 0 {
         return Err(GpuError::Unsupported(format!(
@@ -346,6 +355,7 @@ fn plan_rounds(scene: &Scene, data: &SceneData, store: LatchStore) -> Result<Rou
         saved_stride: 2 * (window + 1) + 2 * latch_words + latch_slots,
         latch_slots,
         latch_words,
+        sub_steps,
     })
 }
 
@@ -430,7 +440,7 @@ fn band_runs(
                 solved_cell: solved.map_or(1.0, |s| s.cell),
                 solved_width: solved.map_or(0, |s| s.width),
                 solved_height: solved.map_or(0, |s| s.height),
-                _pad: 0,
+                sub_steps: rounds.sub_steps,
             };
             [
                 run,
@@ -547,7 +557,7 @@ mod tests {
                 solved_cell,
                 solved_width,
                 solved_height,
-                _pad
+                sub_steps
             )
         );
         assert_eq!(
@@ -570,7 +580,7 @@ mod tests {
         scene.field.direction = Direction::Auto;
         scene.planner.max_iterations = 1_000_000;
         let data = SceneData::new(&scene, &scene.bounds).unwrap();
-        let rounds = plan_rounds(&scene, &data, LatchStore::for_scene(&scene)).unwrap();
+        let rounds = plan_rounds(&scene, &data, LatchStore::for_scene(&scene), 1).unwrap();
         let window = scene.planner.stall_window as u64;
         let per_round = data.bin_visit_cost + 2 * (window + 1) + 2 * rounds.latch_words as u64;
         let per_step = 2 * data.bin_visit_cost + 1;
@@ -579,7 +589,7 @@ mod tests {
         assert!(rounds.count as u64 * rounds.steps as u64 >= 1_000_000);
         assert_eq!((rounds.latch_words, rounds.latch_slots), (1, 0));
         assert_eq!(rounds.saved_stride as u64, 2 * (window + 1) + 2);
-        let table = plan_rounds(&scene, &data, LatchStore::Table(LATCH_SLOTS)).unwrap();
+        let table = plan_rounds(&scene, &data, LatchStore::Table(LATCH_SLOTS), 1).unwrap();
         assert_eq!((table.latch_words, table.latch_slots), (0, 2048));
         assert_eq!(table.saved_stride as u64, 2 * (window + 1) + 2048);
     }

@@ -7,6 +7,7 @@
 
 use glam::DVec2;
 use vortex_apf_model::harmonic::{self, HarmonicField};
+use vortex_apf_model::planner;
 use vortex_apf_model::scene::Scene;
 
 /// A solved grid, ready for binding 7 of `shaders/basins.wgsl`.
@@ -21,6 +22,8 @@ pub struct SolvedGrid {
     /// Cells across and up, without the blocked ring.
     pub width: u32,
     pub height: u32,
+    /// Parts each of the planner's steps is taken in ([`planner::sub_steps`]).
+    pub sub_steps: u32,
 }
 
 impl SolvedGrid {
@@ -28,16 +31,15 @@ impl SolvedGrid {
     /// it on its backend first; anyone else gets the f64 reference's solve); `None` for a
     /// closed-form mode.
     pub fn of(scene: &Scene, origin: DVec2) -> Option<SolvedGrid> {
-        scene
-            .field
-            .mode
-            .is_solved()
-            .then(|| SolvedGrid::from_field(&harmonic::field_for(scene), origin))
+        scene.field.mode.is_solved().then(|| {
+            let field = harmonic::field_for(scene);
+            SolvedGrid::from_field(&field, origin, scene.planner.step)
+        })
     }
 
     /// `field`'s planes in f32 (every value is finite there: blocked and unreached cells hold
-    /// the wall rule's values, far above f32's lowest).
-    pub fn from_field(field: &HarmonicField, origin: DVec2) -> SolvedGrid {
+    /// the wall rule's values, far above f32's lowest), for a planner of steps `step`.
+    pub fn from_field(field: &HarmonicField, origin: DVec2, step: f64) -> SolvedGrid {
         let cells = field
             .padded_descent()
             .iter()
@@ -51,6 +53,7 @@ impl SolvedGrid {
             cell: grid.cell as f32,
             width: grid.width,
             height: grid.height,
+            sub_steps: planner::sub_steps(step, Some(field)) as u32,
         }
     }
 

@@ -1,4 +1,5 @@
-//! Path tracing: q_{k+1} = q_k + step · F_t / |F_t|, from the start until something decides.
+//! Path tracing: q_{k+1} = q_k + step · F_t / |F_t|, from the start until something decides
+//! (in a solved field, in [`sub_steps`] no longer than half its cell).
 //!
 //! The planner evaluates the analytic f64 field at continuous positions (never a grid), and
 //! reports how the run ended instead of silently stopping:
@@ -6,7 +7,7 @@
 //! - `trapped`: F_t vanished, or the robot made no net progress over the stall window. A
 //!   fixed-step robot at a saddle does not stand still: it hops back and forth across it, so
 //!   "no progress over a short window" is what catches it before round-off slides it off;
-//! - `collided`: a step ended inside an obstacle's body;
+//! - `collided`: a step (or one of its sub-steps) ended inside an obstacle's body;
 //! - `iteration_limit`: none of these within max_iterations (endless orbits end here);
 //! - `unreachable`: (`harmonic` mode) the start's region is not connected to the goal, which the
 //!   solve itself shows, so no step is taken.
@@ -128,6 +129,18 @@ impl PlanResult {
 pub const STALL_DISPLACEMENT_IN_STEPS: f64 = 2.0;
 /// |F_t| this small relative to |F_a| counts as a vanished force (mirrored in basins.wgsl).
 pub const VANISHED_FORCE: f64 = 1e-9;
+
+/// Sub-steps one step of length `step` is taken in: as many as keep each within half a cell of
+/// the `solved` field's grid, one in a closed-form field. A solved field's force is bilinear
+/// within a cell and turns at its edges, so a step of a whole cell along the force where it
+/// starts can cut a wall's corner (on Moving AI's den312d it did, in 3 of 320 scenarios); a step
+/// still covers `step` (the sum of its sub-steps), and counts as one iteration.
+pub fn sub_steps(step: f64, solved: Option<&crate::harmonic::HarmonicField>) -> usize {
+    // The slack keeps a step of a whole number of half cells from rounding up to one more.
+    solved.map_or(1, |field| {
+        (step / (0.5 * field.grid.cell) - 1e-9).ceil().max(1.0) as usize
+    })
+}
 
 /// How a run ended, without the path and its per-obstacle metrics: what a basin map keeps of
 /// each robot.

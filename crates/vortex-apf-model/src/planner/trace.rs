@@ -45,9 +45,10 @@ pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, clearance: boo
         let stuck = if f_t.length() <= VANISHED_FORCE * pull {
             Some(q)
         } else {
-            q += cfg.step * f_t.normalize();
+            let (next, collided) = tracer.step_from(q, f_t);
+            q = next;
             tracer.advance(q);
-            if let Some(i) = index.obstacle_containing(q) {
+            if let Some(i) = collided {
                 tracer.collided_with = Some(i);
                 outcome = Some(Outcome::Collided);
                 break;
@@ -100,6 +101,8 @@ pub(super) struct Tracer<'a> {
     walks: usize,
     /// The path index the stall window may reach back to: the end of the last walk.
     stall_from: usize,
+    /// Parts each step is taken in ([`super::sub_steps`]).
+    sub_steps: usize,
 }
 
 /// The start's coordinates as one number, to tell robots' random streams apart.
@@ -118,6 +121,10 @@ impl<'a> Tracer<'a> {
             rng: Rng::for_item(scene.planner.seed, start_key(start)),
             walks: 0,
             stall_from: 0,
+            sub_steps: super::sub_steps(
+                scene.planner.step,
+                index.harmonic().map(|field| field.as_ref()),
+            ),
             path: vec![start],
             path_length: 0.0,
             turning: 0.0,
@@ -186,6 +193,26 @@ impl<'a> Tracer<'a> {
             }
             _ => (sample.f_t, pull),
         }
+    }
+
+    /// Where one step of the step length from `q` along `f_t` ends, and the obstacle it ended
+    /// in, if any: taken in `sub_steps` parts, each along the force where it starts. It ends
+    /// early at a part inside a body, or where the force vanishes (the next step's check then
+    /// traps the robot there).
+    fn step_from(&self, q: DVec2, f_t: DVec2) -> (DVec2, Option<usize>) {
+        let part = self.scene.planner.step / self.sub_steps as f64;
+        let mut p = q + part * f_t.normalize();
+        for _ in 1..self.sub_steps {
+            if let Some(i) = self.index.obstacle_containing(p) {
+                return (p, Some(i));
+            }
+            let (f, pull) = self.force(p);
+            if f.length() <= VANISHED_FORCE * pull {
+                break;
+            }
+            p += part * f.normalize();
+        }
+        (p, self.index.obstacle_containing(p))
     }
 
     /// Steps taken so far.
