@@ -25,6 +25,8 @@ const UNREACHED_LOG: f32 = -5.0e29;
 // solve::MIN_SHRINK.
 const MIN_SHRINK: f32 = 0.015625;
 const LN_4: f32 = 1.3862944;
+// harmonic::ROUNDING_SLACK: the share of |v| a change may have without counting.
+const ROUNDING_SLACK: f32 = 4.76837158203125e-7;
 // Threads of a workgroup along x and y (mirrored as HARMONIC_WORKGROUP).
 const HARMONIC_WORKGROUP: u32 = 16u;
 
@@ -105,7 +107,8 @@ fn update(gid: vec3<u32>) -> f32 {
     if (old > UNREACHED_LOG) {
         updated = over_relax(old, mean, local_omega(old, l, r, d, u));
     }
-    let change = abs(updated - old);
+    // solve::counted_change: f32's rounding of the new v does not count.
+    let change = max(abs(updated - old) - ROUNDING_SLACK * abs(updated), 0.0);
     v[k] = updated;
     return change;
 }

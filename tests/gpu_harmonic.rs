@@ -176,3 +176,35 @@ fn a_grid_beyond_the_adapters_binding_limit_is_refused_naming_it() {
     let refused = pipeline().solve(shared_gpu(), &huge, &scene.field.harmonic);
     assert!(refused.is_err(), "a 32768² grid does not fit one binding");
 }
+
+/// The bench's 128² maze: far from the goal v falls to about −360, where one f32 update's
+/// rounding (a few units in the last place, each 2–4·10⁻⁵ there) is about the tolerance, so cells
+/// flicker from sweep to sweep. Before the stopping rule left f32's rounding out
+/// (`harmonic::ROUNDING_SLACK`), this GPU solve ran out its 100,000 sweeps (measured on lavapipe);
+/// now it stops when the CPU's does, with the same values.
+#[test]
+fn a_maze_whose_far_values_round_past_the_tolerance_converges_on_the_gpu() {
+    let grid = vortex_apf::bench_harmonic::maze(128);
+    let settings = harmonic::HarmonicSettings::default();
+    let cpu = harmonic::solve(&grid, &settings);
+    let reached = cpu
+        .v
+        .iter()
+        .copied()
+        .filter(|&v| v > harmonic::UNREACHED_LOG);
+    let lowest = reached.fold(0.0, f64::min);
+    assert!(
+        lowest < -256.0,
+        "{lowest}: the maze is too shallow for the case"
+    );
+    let gpu = gpu_solve(&grid, &settings);
+    assert!(
+        gpu.converged,
+        "GPU solve stopped on its budget, change {}",
+        gpu.last_change
+    );
+    // The goal only steers the sampled force near it; compare() reads the solves.
+    let cpu_field = HarmonicField::new(grid.clone(), cpu, glam::DVec2::ZERO);
+    let gpu_field = HarmonicField::new(grid, gpu, glam::DVec2::ZERO);
+    compare("maze 128²", &cpu_field, &gpu_field);
+}

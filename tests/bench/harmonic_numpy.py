@@ -22,6 +22,7 @@ import numpy as np
 OBSTACLE_LOG = -1.0e30
 UNREACHED_LOG = 0.5 * OBSTACLE_LOG
 MIN_SHRINK = 1.0 / 64.0
+ROUNDING_SLACK = 8.0 / 2.0**24
 LN_4 = np.log(4.0)
 COARSEST_SIDE = 8
 FREE, BLOCKED, GOAL = 0, 1, 2
@@ -88,7 +89,9 @@ def relax(kinds, v, tolerance, max_sweeps):
             omega = local_omega(centre, left, right, down, up, omega_max)
             new = over_relax(centre, mean, omega)
             if mask.any():
-                change = max(change, float(np.abs(new[mask] - centre[mask]).max()))
+                # solve::counted_change: f32's rounding of the new v does not count.
+                moved = np.abs(new[mask] - centre[mask]) - ROUNDING_SLACK * np.abs(new[mask])
+                change = max(change, float(np.maximum(moved, 0.0).max()))
             centre[mask] = new[mask]
         if change < tolerance:
             return sweep, change, True

@@ -144,7 +144,7 @@ mod tests {
         use crate::harmonic::{SweepParams, HARMONIC_SHADER, HARMONIC_WORKGROUP};
         use crate::shader_check::{shader_layout, validated};
         use vortex_apf_model::harmonic::solve::MIN_SHRINK;
-        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG, UNREACHED_LOG};
+        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG, ROUNDING_SLACK, UNREACHED_LOG};
         let module = validated(HARMONIC_SHADER);
         for (name, code) in [
             ("CELL_FREE", CELL_FREE),
@@ -164,6 +164,7 @@ mod tests {
             UNREACHED_LOG as f32 as f64
         );
         assert_eq!(wgsl_constant(&module, "MIN_SHRINK"), MIN_SHRINK);
+        assert_eq!(wgsl_constant(&module, "ROUNDING_SLACK"), ROUNDING_SLACK);
         let (members, size) = shader_layout(&module, "SweepParams");
         assert_eq!(size as usize, size_of::<SweepParams>());
         let names: Vec<&str> = members.iter().map(|(n, _)| n.as_str()).collect();

@@ -20,7 +20,7 @@
 //! tolerance, or after the sweep budget; the finest level's outcome is the solve's.
 
 use super::grid::{Cell, HarmonicGrid};
-use super::{HarmonicSettings, LN_4, OBSTACLE_LOG, UNREACHED_LOG};
+use super::{HarmonicSettings, LN_4, OBSTACLE_LOG, ROUNDING_SLACK, UNREACHED_LOG};
 
 /// A level's shorter side below which the pyramid stops coarsening.
 pub const COARSEST_SIDE: u32 = 8;
@@ -156,11 +156,18 @@ fn half_sweep(
             } else {
                 mean
             };
-            change = change.max((updated - v[k]).abs());
+            change = change.max(counted_change(v[k], updated));
             row[i] = updated;
         }
         change
     })
+}
+
+/// How much a cell's update from `old` to `updated` counts toward a sweep's change: |Δv| less
+/// f32's rounding of the new value ([`ROUNDING_SLACK`] of |v|), at least 0. A cell the goal has
+/// just reached changes by about 10³⁰, far above any slack; an unreached one by nothing.
+pub fn counted_change(old: f64, updated: f64) -> f64 {
+    ((updated - old).abs() - ROUNDING_SLACK * updated.abs()).max(0.0)
 }
 
 /// The largest over-relaxation factor of a level: the classical optimum 2 / (1 + sin(π / L)) of
