@@ -15,9 +15,6 @@ use web_sys::{
 use crate::dom;
 use crate::page::Shared;
 
-/// The vortex directions, in the order the `d` key steps through them.
-const DIRECTIONS: [Direction; 3] = [Direction::Cw, Direction::Ccw, Direction::Auto];
-
 /// Wheel pixels per line: Chromium scrolls 100 pixels a notch.
 const WHEEL_PIXELS_PER_LINE: f64 = 100.0;
 
@@ -120,7 +117,7 @@ fn keys(page: &Shared) {
 fn toolbar(page: &Shared) -> Result<(), String> {
     fill_list("scene", &crate::link::scene_names())?;
     fill_list("mode", &FieldMode::ALL.map(FieldMode::name))?;
-    fill_list("direction", &DIRECTIONS.map(Direction::name))?;
+    fill_list("direction", &Direction::ALL.map(Direction::name))?;
     fill_list("escape", &Escape::ALL.map(Escape::name))?;
     let p = page.clone();
     on_select("scene", move |name| {
@@ -133,31 +130,13 @@ fn toolbar(page: &Shared) -> Result<(), String> {
             Err(e) => dom::show_error(&e.to_string()),
         }
     })?;
-    let p = page.clone();
-    on_select("mode", move |name| {
-        if let Some(mode) = FieldMode::parse(&name) {
-            let mut page = p.borrow_mut();
-            page.state.scene.field.mode = mode;
-            page.scene_edited();
-        }
+    on_scene_choice(page, "mode", FieldMode::parse, |s, mode| {
+        s.field.mode = mode
     })?;
-    let p = page.clone();
-    on_select("direction", move |name| {
-        let direction = DIRECTIONS.into_iter().find(|d| d.name() == name);
-        if let Some(direction) = direction {
-            let mut page = p.borrow_mut();
-            page.state.scene.field.direction = direction;
-            page.scene_edited();
-        }
+    on_scene_choice(page, "direction", Direction::parse, |s, d| {
+        s.field.direction = d
     })?;
-    let p = page.clone();
-    on_select("escape", move |name| {
-        if let Some(escape) = Escape::parse(&name) {
-            let mut page = p.borrow_mut();
-            page.state.scene.planner.escape = escape;
-            page.scene_edited();
-        }
-    })?;
+    on_scene_choice(page, "escape", Escape::parse, |s, e| s.planner.escape = e)?;
     // Every change writes the view into the address, so the address is the link.
     on_click("copy-link", || {
         let href = dom::window().location().href().unwrap_or_default();
@@ -205,6 +184,24 @@ fn on_select(id: &str, mut chosen: impl FnMut(String) + 'static) -> Result<(), S
         let _ = target.blur();
     });
     Ok(())
+}
+
+/// A list whose choice, once `parse` names it, is written into the scene by `apply`, which
+/// re-plans it.
+fn on_scene_choice<T: 'static>(
+    page: &Shared,
+    id: &str,
+    parse: fn(&str) -> Option<T>,
+    apply: impl Fn(&mut Scene, T) + 'static,
+) -> Result<(), String> {
+    let p = page.clone();
+    on_select(id, move |name| {
+        if let Some(choice) = parse(&name) {
+            let mut page = p.borrow_mut();
+            apply(&mut page.state.scene, choice);
+            page.scene_edited();
+        }
+    })
 }
 
 fn on_click(id: &str, mut clicked: impl FnMut() + 'static) -> Result<(), String> {

@@ -39,7 +39,7 @@ impl SolvedGrid {
 
     /// `field`'s planes in f32 (every value is finite there: blocked and unreached cells hold
     /// the wall rule's values, far above f32's lowest), for a planner of steps `step`.
-    pub fn from_field(field: &HarmonicField, origin: DVec2, step: f64) -> SolvedGrid {
+    fn from_field(field: &HarmonicField, origin: DVec2, step: f64) -> SolvedGrid {
         let cells = field
             .padded_descent()
             .iter()
