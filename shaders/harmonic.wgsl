@@ -13,6 +13,13 @@
 // Update (Wray, Ruiken, Grupen & Zilberstein, IROS 2016): v ← m + ln Σₙ exp(vₙ − m) − ln 4, m the
 // largest neighbour, so the sum is at least 1 and nothing overflows or is ever NaN; then
 // over-relaxed as solve::over_relax does, by local_omega's ω (at most params.omega).
+//
+// Each cell's v is a pair of f32s, v = hi + lo, and a cell is updated relative to its own hi:
+// the neighbours' (hi − own hi) + lo is exact where neighbours are within a factor of two, so the
+// update works in numbers of a few units however deep v is. Far from the goal v reaches hundreds
+// below zero, where one f32 rounds by a few 10⁻⁵ and over-relaxation amplifies that past the
+// tolerance: a single-f32 v never stopped at 512² (measured on lavapipe and in an f32 emulation
+// of this kernel; the pair stops after the f64 reference's sweeps).
 
 // Cell codes: vortex_apf_model::harmonic::Cell (tied by the naga test in mirror.rs).
 const CELL_FREE: u32 = 0u;
@@ -22,11 +29,12 @@ const CELL_GOAL: u32 = 2u;
 // not been reached from the goal (harmonic::UNREACHED_LOG).
 const OBSTACLE_LOG: f32 = -1.0e30;
 const UNREACHED_LOG: f32 = -5.0e29;
-// solve::MIN_SHRINK.
+// solve::MIN_SHRINK and solve::MAX_RELAXED_RISE.
 const MIN_SHRINK: f32 = 0.015625;
+const MAX_RELAXED_RISE: f32 = 0.02;
 const LN_4: f32 = 1.3862944;
-// harmonic::ROUNDING_SLACK: the share of |v| a change may have without counting.
-const ROUNDING_SLACK: f32 = 4.76837158203125e-7;
+// How far from its hi a cell's lo may grow before it is folded in.
+const LO_SPAN: f32 = 1.0;
 // Threads of a workgroup along x and y (mirrored as HARMONIC_WORKGROUP).
 const HARMONIC_WORKGROUP: u32 = 16u;
 
@@ -46,7 +54,8 @@ struct SweepParams {
 
 @group(0) @binding(0) var<uniform> params: SweepParams;
 @group(0) @binding(1) var<storage, read> kinds: array<u32>;
-@group(0) @binding(2) var<storage, read_write> v: array<f32>;
+// (hi, lo) per cell: v = hi + lo.
+@group(0) @binding(2) var<storage, read_write> v: array<vec2<f32>>;
 @group(0) @binding(3) var<storage, read_write> changes: array<atomic<u32>>;
 
 var<workgroup> largest: array<f32, 256>;
@@ -66,23 +75,42 @@ fn local_omega(c: f32, l: f32, r: f32, d: f32, u: f32) -> f32 {
     return 2.0 / (1.0 + sqrt(1.0 - rho * rho));
 }
 
-// solve::over_relax: SOR of u = exp(v) in log space, with the same guards.
+// solve::over_relax on values relative to the cell's hi, for a cell and a mean the goal has
+// reached (the caller checks that, and holds v ≤ 0).
 fn over_relax(old: f32, mean: f32, omega: f32) -> f32 {
-    if (omega <= 1.0 || old <= UNREACHED_LOG || mean <= UNREACHED_LOG) {
+    if (omega <= 1.0) {
         return mean;
     }
     let d = mean - old;
-    var updated: f32;
     if (d >= 0.0) {
-        updated = mean + log(omega + (1.0 - omega) * exp(-d));
-    } else {
-        let shrink = 1.0 + omega * (exp(d) - 1.0);
-        if (shrink < MIN_SHRINK) {
+        if (d > MAX_RELAXED_RISE) {
             return mean;
         }
-        updated = old + log(shrink);
+        return mean + log(omega + (1.0 - omega) * exp(-d));
     }
-    return min(updated, 0.0);
+    let shrink = 1.0 + omega * (exp(d) - 1.0);
+    if (shrink < MIN_SHRINK) {
+        return mean;
+    }
+    return old + log(shrink);
+}
+
+// Neighbour n's v less `base`, without rounding either to f32 first.
+fn relative(n: u32, base: f32) -> f32 {
+    let pair = v[n];
+    return (pair.x - base) + pair.y;
+}
+
+// base + x as a new (hi, lo): kept as it is while x is small, else summed exactly (Knuth's
+// two-sum), so no bits of v are lost when lo is folded into hi.
+fn rebased(base: f32, x: f32) -> vec2<f32> {
+    if (abs(x) <= LO_SPAN) {
+        return vec2<f32>(base, x);
+    }
+    let hi = base + x;
+    let x_part = hi - base;
+    let lo = (base - (hi - x_part)) + (x - x_part);
+    return vec2<f32>(hi, lo);
 }
 
 // The change of the cell this invocation owns, after updating it (0 where nothing is updated).
@@ -96,20 +124,26 @@ fn update(gid: vec3<u32>) -> f32 {
     if (kinds[k] != CELL_FREE) {
         return 0.0;
     }
-    let w = params.width;
-    let l = v[k - 1u];
-    let r = v[k + 1u];
-    let d = v[k - w];
-    let u = v[k + w];
-    let mean = log_mean(l, r, d, u);
-    let old = v[k];
-    var updated = mean;
-    if (old > UNREACHED_LOG) {
-        updated = over_relax(old, mean, local_omega(old, l, r, d, u));
+    let own = v[k];
+    // An unreached cell (about OBSTACLE_LOG) is no base: its neighbours' values would cancel.
+    let reached = own.x + own.y > UNREACHED_LOG;
+    var base = 0.0;
+    if (reached) {
+        base = own.x;
     }
-    // solve::counted_change: f32's rounding of the new v does not count.
-    let change = max(abs(updated - old) - ROUNDING_SLACK * abs(updated), 0.0);
-    v[k] = updated;
+    let w = params.width;
+    let l = relative(k - 1u, base);
+    let r = relative(k + 1u, base);
+    let d = relative(k - w, base);
+    let u = relative(k + w, base);
+    let old = (own.x - base) + own.y;
+    let mean = log_mean(l, r, d, u);
+    var updated = mean;
+    if (reached && base + mean > UNREACHED_LOG) {
+        updated = min(over_relax(old, mean, local_omega(old, l, r, d, u)), -base);
+    }
+    let change = abs(updated - old);
+    v[k] = rebased(base, updated);
     return change;
 }
 

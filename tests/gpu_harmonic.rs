@@ -18,9 +18,10 @@ use vortex_apf::rng::Rng;
 use vortex_apf::scene::{FieldMode, Scene};
 
 /// Largest difference of v allowed between the two solves, relative to max(1, |v|). Both run the
-/// same sweeps from the same start; f32 rounds each update to about 6e-8 of |v|, and the two may
-/// stop a sweep apart where the last change sits at the tolerance, which moves v by about that
-/// tolerance (1e-4) times the sweeps' slow decay: far below this.
+/// same sweeps from the same start; the GPU holds v as a pair of f32s and rounds each update by
+/// about 6e-8 (of the update, not of |v|), and the two may stop a sweep apart where the last
+/// change sits at the tolerance, which moves v by about that tolerance (1e-4) times the sweeps'
+/// slow decay: far below this.
 const V_TOLERANCE: f64 = 2e-3;
 
 fn pipeline() -> &'static HarmonicPipeline {
@@ -166,7 +167,7 @@ fn a_grid_beyond_the_adapters_binding_limit_is_refused_naming_it() {
         e.contains("max_storage_buffer_binding_size") && e.contains("1024x1024"),
         "{e}"
     );
-    // The pipeline checks before it allocates anything: a 32768² grid (4 GiB of v) is refused
+    // The pipeline checks before it allocates anything: a 32768² grid (8 GiB of v) is refused
     // even though its cells were never filled in.
     let huge = HarmonicGrid {
         width: 1 << 15,
@@ -177,11 +178,11 @@ fn a_grid_beyond_the_adapters_binding_limit_is_refused_naming_it() {
     assert!(refused.is_err(), "a 32768² grid does not fit one binding");
 }
 
-/// The bench's 128² maze: far from the goal v falls to about −360, where one f32 update's
-/// rounding (a few units in the last place, each 2–4·10⁻⁵ there) is about the tolerance, so cells
-/// flicker from sweep to sweep. Before the stopping rule left f32's rounding out
-/// (`harmonic::ROUNDING_SLACK`), this GPU solve ran out its 100,000 sweeps (measured on lavapipe);
-/// now it stops when the CPU's does, with the same values.
+/// The bench's 128² maze: far from the goal v falls to about −360, where one f32 rounds by
+/// 2–4·10⁻⁵ and over-relaxation amplifies that to about the tolerance, so a single-f32 v
+/// flickers from sweep to sweep and never stops (measured on lavapipe: 100,000 sweeps). Held as
+/// a pair hi + lo it stops with the CPU, after the CPU's sweeps (compare checks them), with the
+/// same values.
 #[test]
 fn a_maze_whose_far_values_round_past_the_tolerance_converges_on_the_gpu() {
     let grid = vortex_apf::bench_harmonic::maze(128);

@@ -22,7 +22,7 @@ import numpy as np
 OBSTACLE_LOG = -1.0e30
 UNREACHED_LOG = 0.5 * OBSTACLE_LOG
 MIN_SHRINK = 1.0 / 64.0
-ROUNDING_SLACK = 8.0 / 2.0**24
+MAX_RELAXED_RISE = 0.02
 LN_4 = np.log(4.0)
 COARSEST_SIDE = 8
 FREE, BLOCKED, GOAL = 0, 1, 2
@@ -67,6 +67,7 @@ def over_relax(old, mean, omega):
     out = np.minimum(np.where(d >= 0.0, up, down), 0.0)
     plain = (omega <= 1.0) | (old <= UNREACHED_LOG) | (mean <= UNREACHED_LOG)
     plain |= (d < 0.0) & (shrink < MIN_SHRINK)
+    plain |= d > MAX_RELAXED_RISE
     return np.where(plain, mean, out)
 
 
@@ -89,9 +90,7 @@ def relax(kinds, v, tolerance, max_sweeps):
             omega = local_omega(centre, left, right, down, up, omega_max)
             new = over_relax(centre, mean, omega)
             if mask.any():
-                # solve::counted_change: f32's rounding of the new v does not count.
-                moved = np.abs(new[mask] - centre[mask]) - ROUNDING_SLACK * np.abs(new[mask])
-                change = max(change, float(np.maximum(moved, 0.0).max()))
+                change = max(change, float(np.abs(new[mask] - centre[mask]).max()))
             centre[mask] = new[mask]
         if change < tolerance:
             return sweep, change, True

@@ -1,6 +1,7 @@
 //! The harmonic solve on the GPU: each level of the model's coarse-to-fine pyramid relaxed by the
 //! red-black over-relaxation kernel of `shaders/harmonic.wgsl`, in f32, which log space makes enough
-//! (`vortex_apf_model::harmonic`).
+//! (`vortex_apf_model::harmonic`). Each cell holds v as a pair of f32s, hi + lo ([`split`]), so
+//! that v hundreds below zero still moves by less than the tolerance.
 //!
 //! The pyramid, the starting values and the prolongation between levels are the model's
 //! ([`solve_levels`]), so the GPU and the f64 reference start every level from the same values
@@ -11,7 +12,7 @@
 use bytemuck::{Pod, Zeroable};
 use vortex_apf_model::harmonic::{
     solve::{omega, padded_kinds},
-    solve_levels, HarmonicGrid, HarmonicSettings, Relaxed, Solution,
+    solve_levels, HarmonicGrid, HarmonicSettings, Relaxed, Solution, UNREACHED_LOG,
 };
 
 use crate::context::GpuContext;
@@ -145,11 +146,11 @@ impl HarmonicPipeline {
                 }
             }
         }
-        let solved: Vec<f32> = ctx.read_mapped(&buffers.read_v(ctx), |bytes| {
+        let solved: Vec<[f32; 2]> = ctx.read_mapped(&buffers.read_v(ctx), |bytes| {
             bytemuck::cast_slice(bytes).to_vec()
         })?;
-        for (out, &x) in v.iter_mut().zip(&solved) {
-            *out = x as f64;
+        for (out, &[hi, lo]) in v.iter_mut().zip(&solved) {
+            *out = hi as f64 + lo as f64;
         }
         Ok(relaxed)
     }
@@ -194,7 +195,7 @@ impl HarmonicPipeline {
 /// wider than the adapter allows, naming the limit.
 pub fn check_limits(grid: &HarmonicGrid, limits: &wgpu::Limits) -> Result<(), GpuError> {
     let (pw, ph) = (grid.width as u64 + 2, grid.height as u64 + 2);
-    let bytes = pw * ph * 4;
+    let bytes = pw * ph * size_of::<[f32; 2]>() as u64;
     let binding = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
@@ -220,6 +221,17 @@ pub fn check_limits(grid: &HarmonicGrid, limits: &wgpu::Limits) -> Result<(), Gp
         )));
     }
     Ok(())
+}
+
+/// v as the kernel's (hi, lo) pair: hi the nearest f32, lo the rest of a reached value (an
+/// unreached one, about `OBSTACLE_LOG`, needs no more than hi).
+pub fn split(v: f64) -> [f32; 2] {
+    let hi = v as f32;
+    if v > UNREACHED_LOG {
+        [hi, (v - hi as f64) as f32]
+    } else {
+        [hi, 0.0]
+    }
 }
 
 /// Every half-sweep's uniform of a batch, [`PARAMS_STRIDE`] bytes apart: red then black of
@@ -305,7 +317,7 @@ impl LevelBuffers {
             })
         };
         let kinds: Vec<u32> = padded_kinds(level).iter().map(|&c| c as u32).collect();
-        let values: Vec<f32> = v.iter().map(|&x| x as f32).collect();
+        let values: Vec<[f32; 2]> = v.iter().map(|&x| split(x)).collect();
         use wgpu::BufferUsages as U;
         let params = init(
             "harmonic params",
@@ -334,7 +346,7 @@ impl LevelBuffers {
                 pw.div_ceil(2).div_ceil(HARMONIC_WORKGROUP),
                 ph.div_ceil(HARMONIC_WORKGROUP),
             ),
-            bytes: values.len() as u64 * 4,
+            bytes: size_of_val(values.as_slice()) as u64,
             v,
             changes,
             changes_read,

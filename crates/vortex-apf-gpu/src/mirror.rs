@@ -143,8 +143,8 @@ mod tests {
     fn the_harmonic_shader_uses_the_hosts_codes_and_layout() {
         use crate::harmonic::{SweepParams, HARMONIC_SHADER, HARMONIC_WORKGROUP};
         use crate::shader_check::{shader_layout, validated};
-        use vortex_apf_model::harmonic::solve::MIN_SHRINK;
-        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG, ROUNDING_SLACK, UNREACHED_LOG};
+        use vortex_apf_model::harmonic::solve::{MAX_RELAXED_RISE, MIN_SHRINK};
+        use vortex_apf_model::harmonic::{LN_4, OBSTACLE_LOG, UNREACHED_LOG};
         let module = validated(HARMONIC_SHADER);
         for (name, code) in [
             ("CELL_FREE", CELL_FREE),
@@ -164,7 +164,10 @@ mod tests {
             UNREACHED_LOG as f32 as f64
         );
         assert_eq!(wgsl_constant(&module, "MIN_SHRINK"), MIN_SHRINK);
-        assert_eq!(wgsl_constant(&module, "ROUNDING_SLACK"), ROUNDING_SLACK);
+        assert_eq!(
+            wgsl_constant(&module, "MAX_RELAXED_RISE"),
+            MAX_RELAXED_RISE as f32 as f64
+        );
         let (members, size) = shader_layout(&module, "SweepParams");
         assert_eq!(size as usize, size_of::<SweepParams>());
         let names: Vec<&str> = members.iter().map(|(n, _)| n.as_str()).collect();

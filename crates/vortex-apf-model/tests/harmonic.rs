@@ -7,7 +7,9 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use vortex_apf_model::field::StationaryKind;
-use vortex_apf_model::harmonic::solve::{local_omega, log_mean, omega, over_relax, MIN_SHRINK};
+use vortex_apf_model::harmonic::solve::{
+    local_omega, log_mean, omega, over_relax, MAX_RELAXED_RISE, MIN_SHRINK,
+};
 use vortex_apf_model::harmonic::*;
 use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
 use vortex_apf_model::planner::{plan, plan_from, Outcome};
@@ -145,16 +147,17 @@ fn over_relaxation_stays_finite_non_positive_and_leaves_unreached_cells_to_the_m
     assert_eq!(over_relax(-3.0, OBSTACLE_LOG, w), OBSTACLE_LOG);
     // ω = 1 is Gauss–Seidel.
     assert_eq!(over_relax(-3.0, -2.0, 1.0), -2.0);
-    // Far below its mean, a cell overshoots it by at most ln ω, not by (ω − 1) times the gap.
-    for gap in [0.01, 1.0, 30.0, 700.0, 1e6] {
+    // A small rise overshoots the mean, by at most (ω − 1) times the gap; a rise past
+    // MAX_RELAXED_RISE, the goal's news arriving, takes the mean itself.
+    for gap in [0.001, 0.01, 0.95 * MAX_RELAXED_RISE] {
         let up = over_relax(-2.0 - gap, -2.0, w);
-        assert!(
-            up.is_finite() && up > -2.0 && up <= -2.0 + w.ln() + 1e-12,
-            "{gap}: {up}"
-        );
+        assert!(up > -2.0 && up <= -2.0 + (w - 1.0) * gap, "{gap}: {up}");
+    }
+    for gap in [1.05 * MAX_RELAXED_RISE, 1.0, 30.0, 700.0, 1e6] {
+        assert_eq!(over_relax(-2.0 - gap, -2.0, w), -2.0, "{gap}");
     }
     // Near the goal the overshoot is held at v = 0 (φ = 0).
-    assert_eq!(over_relax(-3.0, -0.1, w), 0.0);
+    assert_eq!(over_relax(-0.005, -0.001, w), 0.0);
     // Small steps are SOR of u = exp(v): u moves ω times as far as Gauss–Seidel would take it.
     let (old, mean) = (-5.0_f64, -5.001_f64);
     let u = old.exp() + w * (mean.exp() - old.exp());

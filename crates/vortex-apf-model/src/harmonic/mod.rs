@@ -36,15 +36,6 @@ pub const OBSTACLE_LOG: f64 = -1.0e30;
 /// connected to it (or the sweep budget ran out before the solve got there).
 pub const UNREACHED_LOG: f64 = 0.5 * OBSTACLE_LOG;
 
-/// The share of |v| a sweep's change of a cell may have without counting: f32's rounding of v
-/// (8 · 2⁻²⁴, four to eight units in the last place). Far from the goal |v| reaches hundreds or
-/// thousands (ln(1 − φ) falls by about 1.3 a cell along a one-cell corridor), where a unit in the
-/// last place of an f32 is above the default tolerance: the GPU's cells would flicker by a unit
-/// for ever and its solve never stop (measured: the bench's 128² maze ran out its 100,000 sweeps).
-/// The CPU reference and the NumPy twin count a change the same way ([`solve::counted_change`]),
-/// so all three stop after the same sweeps; near the goal (|v| < 10) the slack is under 5·10⁻⁶.
-pub const ROUNDING_SLACK: f64 = 8.0 / 16_777_216.0;
-
 /// ln 4: the log of the 5-point stencil's neighbour count.
 pub const LN_4: f64 = std::f64::consts::LN_2 * 2.0;
 

@@ -20,7 +20,7 @@
 //! tolerance, or after the sweep budget; the finest level's outcome is the solve's.
 
 use super::grid::{Cell, HarmonicGrid};
-use super::{HarmonicSettings, LN_4, OBSTACLE_LOG, ROUNDING_SLACK, UNREACHED_LOG};
+use super::{HarmonicSettings, LN_4, OBSTACLE_LOG, UNREACHED_LOG};
 
 /// A level's shorter side below which the pyramid stops coarsening.
 pub const COARSEST_SIDE: u32 = 8;
@@ -156,18 +156,11 @@ fn half_sweep(
             } else {
                 mean
             };
-            change = change.max(counted_change(v[k], updated));
+            change = change.max((updated - v[k]).abs());
             row[i] = updated;
         }
         change
     })
-}
-
-/// How much a cell's update from `old` to `updated` counts toward a sweep's change: |Δv| less
-/// f32's rounding of the new value ([`ROUNDING_SLACK`] of |v|), at least 0. A cell the goal has
-/// just reached changes by about 10³⁰, far above any slack; an unreached one by nothing.
-pub fn counted_change(old: f64, updated: f64) -> f64 {
-    ((updated - old).abs() - ROUNDING_SLACK * updated.abs()).max(0.0)
 }
 
 /// The largest over-relaxation factor of a level: the classical optimum 2 / (1 + sin(π / L)) of
@@ -197,12 +190,11 @@ pub fn local_omega(v: f64, [l, r, d, u]: [f64; 4], omega_max: f64) -> f64 {
 /// over-relaxation of u = 1 − φ = exp(v), the linear unknown, in log space: u ← u + ω (ū − u),
 /// ū = exp(mean).
 ///
-/// With d = mean − old, that is v ← old + ln(1 + ω (eᵈ − 1)), computed without overflow as
-/// mean + ln(ω + (1 − ω) e⁻ᵈ) when d ≥ 0, so a cell far below its neighbours' mean overshoots
-/// it by at most ln ω (extrapolating v itself, old + ω d, overshoots by (ω − 1) d, and that
-/// measured far worse). Guards: a cell or a mean the goal has not reached takes the mean, as
-/// Gauss–Seidel would; so does a cell whose over-relaxed u would shrink below [`MIN_SHRINK`] of
-/// its old u (it goes negative once ū < (1 − 1/ω) u); and v stays ≤ 0 (φ ≥ 0). ω = 1 is
+/// With d = mean − old, that is v ← old + ln(1 + ω (eᵈ − 1)), written as
+/// mean + ln(ω + (1 − ω) e⁻ᵈ) when d ≥ 0. Guards: a cell or a mean the goal has not reached
+/// takes the mean, as Gauss–Seidel would; so does a cell rising by more than
+/// [`MAX_RELAXED_RISE`], and one whose over-relaxed u would shrink below [`MIN_SHRINK`] of its
+/// old u (it goes negative once ū < (1 − 1/ω) u); and v stays ≤ 0 (φ ≥ 0). ω = 1 is
 /// Gauss–Seidel exactly.
 pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
     if omega <= 1.0 || old <= UNREACHED_LOG || mean <= UNREACHED_LOG {
@@ -210,6 +202,9 @@ pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
     }
     let d = mean - old;
     let updated = if d >= 0.0 {
+        if d > MAX_RELAXED_RISE {
+            return mean;
+        }
         mean + (omega + (1.0 - omega) * (-d).exp()).ln()
     } else {
         let shrink = 1.0 + omega * (d.exp() - 1.0);
@@ -220,6 +215,15 @@ pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
     };
     updated.min(0.0)
 }
+
+/// The largest rise of v an update over-relaxes; a cell whose neighbours' mean is further above
+/// it takes the mean. A large rise is the goal's news arriving at a cell, and over-relaxing it
+/// overshoots by up to ln ω: cheap for u, whose error there is tiny in absolute terms, but in v a
+/// relative error that the far field then drains by a few hundredths a sweep. Measured on the
+/// bench's maze, the first thousand finest-level sweeps at 256² pushed v up to 114 above where
+/// the solve ended, and draining it took most of the 3,320 sweeps; with this guard there is no
+/// overshoot and the level takes 1,930 (2% chosen from 0.3%–100%: the real maps take fewest).
+pub const MAX_RELAXED_RISE: f64 = 0.02;
 
 /// The least factor one over-relaxed update may shrink u = 1 − φ by before the cell takes the
 /// plain mean instead.
