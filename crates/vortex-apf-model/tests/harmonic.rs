@@ -8,7 +8,7 @@ use glam::DVec2;
 
 use vortex_apf_model::field::StationaryKind;
 use vortex_apf_model::harmonic::solve::{
-    local_omega, log_mean, omega, over_relax, MAX_RELAXED_RISE, MIN_SHRINK,
+    local_omega, log_mean, omega, over_relax, Relaxation, MAX_RELAXED_RISE, MIN_SHRINK,
 };
 use vortex_apf_model::harmonic::*;
 use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
@@ -166,6 +166,52 @@ fn over_relaxation_stays_finite_non_positive_and_leaves_unreached_cells_to_the_m
     let mean = old + 0.4_f64.ln();
     assert!(1.0 + w * ((mean - old).exp() - 1.0) < MIN_SHRINK);
     assert_eq!(over_relax(old, mean, w), mean);
+}
+
+/// A neighbourhood like the ones a solve meets: values near the cell's, far above or below it,
+/// blocked or unreached neighbours, and now and then an unreached cell.
+fn random_neighbourhood(rng: &mut Rng) -> (f64, [f64; 4]) {
+    let depth = rng.range(-2000.0, 0.0);
+    let mut near = |rng: &mut Rng| match rng.below(8) {
+        0 => OBSTACLE_LOG,
+        1 => depth + rng.range(-800.0, 800.0),
+        2 => depth + rng.range(-0.05, 0.05),
+        _ => depth + rng.range(-3.0, 3.0),
+    };
+    let old = if rng.below(20) == 0 {
+        OBSTACLE_LOG
+    } else {
+        near(rng)
+    };
+    let around = [near(rng), near(rng), near(rng), near(rng)];
+    (old.min(0.0), around.map(|x| x.min(0.0)))
+}
+
+#[test]
+fn the_fused_update_is_the_composition_of_mean_omega_and_over_relaxation() {
+    let mut rng = Rng::new(26);
+    for omega_max in [1.0, 1.5, 1.9, 1.99] {
+        let fused = Relaxation::new(omega_max);
+        for _ in 0..200_000 {
+            let (old, around) = random_neighbourhood(&mut rng);
+            let [l, r, d, u] = around;
+            let mean = log_mean(l, r, d, u);
+            let expected = if old > UNREACHED_LOG {
+                over_relax(old, mean, local_omega(old, around, omega_max))
+            } else {
+                mean
+            };
+            let got = fused.update(old, around);
+            assert!(got.is_finite(), "{old} {around:?}: {got}");
+            // Within rounding of the two evaluations (the fused one takes exp(mean − old)
+            // without first rounding mean to |v|'s precision).
+            let slack = 1e-12 * expected.abs().max(1.0);
+            assert!(
+                (got - expected).abs() <= slack,
+                "ω {omega_max}, old {old}, around {around:?}: {got} against {expected}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -137,31 +137,95 @@ fn half_sweep(
     parity: usize,
     omega: f64,
 ) -> f64 {
+    let cap = Relaxation::new(omega);
     crate::par::max_over_rows(width, next, |j, row| {
         if j == 0 || (j + 1) * width >= v.len() {
             return 0.0;
         }
+        let (below, here, above) = (
+            &v[(j - 1) * width..j * width],
+            &v[j * width..(j + 1) * width],
+            &v[(j + 1) * width..(j + 2) * width],
+        );
+        let kinds = &kinds[j * width..(j + 1) * width];
         let mut change: f64 = 0.0;
         let first = 1 + (j + 1 + parity) % 2;
         for i in (first..width - 1).step_by(2) {
-            let k = j * width + i;
-            if kinds[k] != Cell::Free {
+            if kinds[i] != Cell::Free {
                 continue;
             }
-            let around = [v[k - 1], v[k + 1], v[k - width], v[k + width]];
-            let [l, r, d, u] = around;
-            let mean = log_mean(l, r, d, u);
-            let updated = if v[k] > UNREACHED_LOG {
-                over_relax(v[k], mean, local_omega(v[k], around, omega))
-            } else {
-                mean
-            };
-            change = change.max((updated - v[k]).abs());
+            let around = [here[i - 1], here[i + 1], below[i], above[i]];
+            let updated = cap.update(here[i], around);
+            change = change.max((updated - here[i]).abs());
             row[i] = updated;
         }
         change
     })
 }
+
+/// One level's over-relaxation limits, and the update of a cell under them.
+#[derive(Debug, Clone, Copy)]
+pub struct Relaxation {
+    /// The local Jacobi radius the level's largest ω ([`omega`]) stands for.
+    rho_max: f64,
+    /// exp([`MAX_RELAXED_RISE`]): the largest ratio of mean u to own u that is over-relaxed.
+    rise_ratio: f64,
+}
+
+impl Relaxation {
+    pub fn new(omega_max: f64) -> Relaxation {
+        let s = 2.0 / omega_max - 1.0;
+        Relaxation {
+            rho_max: (1.0 - s * s).max(0.0).sqrt(),
+            rise_ratio: MAX_RELAXED_RISE.exp(),
+        }
+    }
+
+    /// A free cell's new v from its old one and its neighbours `[left, right, down, up]`:
+    /// `over_relax(old, log_mean(..), local_omega(..))`, or the plain mean for a cell the goal
+    /// has not reached, evaluated with one logarithm and five exponentials instead of two and
+    /// seven (the three share exp(vₙ − m) and exp(m − old)); equal to that composition within
+    /// rounding, as a test checks.
+    pub fn update(&self, old: f64, around: [f64; 4]) -> f64 {
+        let [l, r, d, u] = around;
+        let m = l.max(r).max(d).max(u);
+        // exp(x − m), without calling exp where the answer is exactly 1 or 0 (a blocked or
+        // unreached neighbour: exp(−10²⁹) underflows).
+        let [el, er, ed, eu] = around.map(|x| {
+            if x == m {
+                1.0
+            } else if x <= UNREACHED_LOG {
+                0.0
+            } else {
+                (x - m).exp()
+            }
+        });
+        let sum = el + er + ed + eu;
+        let mean = || m + sum.ln() - LN_4;
+        let gap = m - old;
+        // Beyond 700 exp(gap) overflows, and the rise is past MAX_RELAXED_RISE anyway.
+        if old <= UNREACHED_LOG || m <= UNREACHED_LOG || gap > 700.0 {
+            return mean();
+        }
+        let above = gap.exp();
+        // q = exp(mean − old), the ratio of the neighbours' mean u to the cell's own.
+        let q = 0.25 * sum * above;
+        if q > self.rise_ratio {
+            return mean();
+        }
+        let rho = 0.5 * ((el * er).sqrt() + (ed * eu).sqrt()) * above;
+        let omega = 2.0 / (1.0 + (1.0 - rho.min(self.rho_max).powi(2)).sqrt());
+        let shrink = 1.0 + omega * (q - 1.0);
+        if omega <= 1.0 || shrink < MIN_SHRINK {
+            return mean();
+        }
+        (old + shrink.ln()).min(0.0)
+    }
+}
+
+// The update's definition: log_mean, local_omega and over_relax, composed as Relaxation::update
+// describes. WGSL and NumPy evaluate exactly this composition; the CPU takes the fused form,
+// tested equal to it.
 
 /// The largest over-relaxation factor of a level: the classical optimum 2 / (1 + sin(π / L)) of
 /// the 5-point Laplacian on a square L cells across, L the level's longer side (no region of the
