@@ -172,7 +172,7 @@ fn over_relaxation_stays_finite_non_positive_and_leaves_unreached_cells_to_the_m
 /// blocked or unreached neighbours, and now and then an unreached cell.
 fn random_neighbourhood(rng: &mut Rng) -> (f64, [f64; 4]) {
     let depth = rng.range(-2000.0, 0.0);
-    let mut near = |rng: &mut Rng| match rng.below(8) {
+    let near = |rng: &mut Rng| match rng.below(8) {
         0 => OBSTACLE_LOG,
         1 => depth + rng.range(-800.0, 800.0),
         2 => depth + rng.range(-0.05, 0.05),
