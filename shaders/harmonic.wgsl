@@ -86,7 +86,10 @@ fn over_relax(old: f32, mean: f32, omega: f32) -> f32 {
         if (d > MAX_RELAXED_RISE) {
             return mean;
         }
-        return mean + log(omega + (1.0 - omega) * exp(-d));
+        // solve::rising_omega: less over-relaxation the larger the rise.
+        let most = exp(MAX_RELAXED_RISE) - 1.0;
+        let rising = 1.0 + (omega - 1.0) * (1.0 - (exp(d) - 1.0) / most);
+        return mean + log(rising + (1.0 - rising) * exp(-d));
     }
     let shrink = 1.0 + omega * (exp(d) - 1.0);
     if (shrink < MIN_SHRINK) {

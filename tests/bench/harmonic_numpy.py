@@ -61,7 +61,10 @@ def over_relax(old, mean, omega):
     """solve::over_relax: SOR of u = exp(v) in log space, with the same guards."""
     d = mean - old
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        up = mean + np.log(omega + (1.0 - omega) * np.exp(-np.maximum(d, 0.0)))
+        # solve::rising_omega: less over-relaxation the larger the rise.
+        rise = np.exp(np.clip(d, 0.0, MAX_RELAXED_RISE)) - 1.0
+        rising = 1.0 + (omega - 1.0) * (1.0 - rise / (np.exp(MAX_RELAXED_RISE) - 1.0))
+        up = mean + np.log(rising + (1.0 - rising) * np.exp(-np.maximum(d, 0.0)))
         shrink = 1.0 + omega * (np.exp(np.minimum(d, 0.0)) - 1.0)
         down = old + np.log(np.maximum(shrink, MIN_SHRINK))
     out = np.minimum(np.where(d >= 0.0, up, down), 0.0)

@@ -156,6 +156,9 @@ fn over_relaxation_stays_finite_non_positive_and_leaves_unreached_cells_to_the_m
     for gap in [1.05 * MAX_RELAXED_RISE, 1.0, 30.0, 700.0, 1e6] {
         assert_eq!(over_relax(-2.0 - gap, -2.0, w), -2.0, "{gap}");
     }
+    // And continuously so: just below the limit the overshoot is all but gone.
+    let below = over_relax(-2.0 - 0.999 * MAX_RELAXED_RISE, -2.0, w);
+    assert!(below > -2.0 && below < -2.0 + 1e-4, "{below}");
     // Near the goal the overshoot is held at v = 0 (φ = 0).
     assert_eq!(over_relax(-0.005, -0.001, w), 0.0);
     // Small steps are SOR of u = exp(v): u moves ω times as far as Gauss–Seidel would take it.

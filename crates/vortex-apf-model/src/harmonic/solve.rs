@@ -215,6 +215,11 @@ impl Relaxation {
         }
         let rho = 0.5 * ((el * er).sqrt() + (ed * eu).sqrt()) * above;
         let omega = 2.0 / (1.0 + (1.0 - rho.min(self.rho_max).powi(2)).sqrt());
+        let omega = if q > 1.0 {
+            1.0 + (omega - 1.0) * (self.rise_ratio - q) / (self.rise_ratio - 1.0)
+        } else {
+            omega
+        };
         let shrink = 1.0 + omega * (q - 1.0);
         if omega <= 1.0 || shrink < MIN_SHRINK {
             return mean();
@@ -255,11 +260,11 @@ pub fn local_omega(v: f64, [l, r, d, u]: [f64; 4], omega_max: f64) -> f64 {
 /// ū = exp(mean).
 ///
 /// With d = mean − old, that is v ← old + ln(1 + ω (eᵈ − 1)), written as
-/// mean + ln(ω + (1 − ω) e⁻ᵈ) when d ≥ 0. Guards: a cell or a mean the goal has not reached
-/// takes the mean, as Gauss–Seidel would; so does a cell rising by more than
-/// [`MAX_RELAXED_RISE`], and one whose over-relaxed u would shrink below [`MIN_SHRINK`] of its
-/// old u (it goes negative once ū < (1 − 1/ω) u); and v stays ≤ 0 (φ ≥ 0). ω = 1 is
-/// Gauss–Seidel exactly.
+/// mean + ln(ω + (1 − ω) e⁻ᵈ) when d ≥ 0. A rise is over-relaxed less the larger it is
+/// ([`rising_omega`]), and one past [`MAX_RELAXED_RISE`] takes the mean. Guards: a cell or a mean
+/// the goal has not reached takes the mean, as Gauss–Seidel would; so does a cell whose
+/// over-relaxed u would shrink below [`MIN_SHRINK`] of its old u (it goes negative once
+/// ū < (1 − 1/ω) u); and v stays ≤ 0 (φ ≥ 0). ω = 1 is Gauss–Seidel exactly.
 pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
     if omega <= 1.0 || old <= UNREACHED_LOG || mean <= UNREACHED_LOG {
         return mean;
@@ -269,6 +274,7 @@ pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
         if d > MAX_RELAXED_RISE {
             return mean;
         }
+        let omega = rising_omega(omega, d);
         mean + (omega + (1.0 - omega) * (-d).exp()).ln()
     } else {
         let shrink = 1.0 + omega * (d.exp() - 1.0);
@@ -286,8 +292,18 @@ pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
 /// relative error that the far field then drains by a few hundredths a sweep. Measured on the
 /// bench's maze, the first thousand finest-level sweeps at 256² pushed v up to 114 above where
 /// the solve ended, and draining it took most of the 3,320 sweeps; with this guard there is no
-/// overshoot and the level takes 1,930 (2% chosen from 0.3%–100%: the real maps take fewest).
+/// overshoot and the level takes 1,940 (2% chosen from 0.3%–100%: the real maps take fewest).
 pub const MAX_RELAXED_RISE: f64 = 0.02;
+
+/// The ω of a cell rising by `d` (0 ≤ d ≤ [`MAX_RELAXED_RISE`]): `omega` for no rise, falling
+/// linearly in u's relative rise eᵈ − 1 to 1 at the largest, so the update is continuous in d.
+/// Cut off at once instead, a cell near ω = 2 can rise by just under the limit, overshoot, fall
+/// back and rise again for ever: the 1024² maze held a change of 0.039 (2 × 0.02 × ω) for
+/// thousands of sweeps and took 10,740 on its finest level; tapered, 7,754 (twice 512²'s).
+pub fn rising_omega(omega: f64, d: f64) -> f64 {
+    let most = MAX_RELAXED_RISE.exp() - 1.0;
+    1.0 + (omega - 1.0) * (1.0 - (d.exp() - 1.0) / most)
+}
 
 /// The least factor one over-relaxed update may shrink u = 1 − φ by before the cell takes the
 /// plain mean instead.
