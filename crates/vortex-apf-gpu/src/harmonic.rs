@@ -1,6 +1,6 @@
 //! The harmonic solve on the GPU: each level of the model's coarse-to-fine pyramid relaxed by the
 //! red-black over-relaxation kernel of `shaders/harmonic.wgsl`, in f32, which log space makes enough
-//! (`vortex_apf_model::harmonic`). Each cell holds v as a pair of f32s, hi + lo ([`split`]), so
+//! (`vortex_apf_model::harmonic`). Each cell holds v as a pair of f32s, hi + lo (`split`), so
 //! that v hundreds below zero still moves by less than the tolerance.
 //!
 //! The pyramid, the starting values and the prolongation between levels are the model's
@@ -225,7 +225,7 @@ pub fn check_limits(grid: &HarmonicGrid, limits: &wgpu::Limits) -> Result<(), Gp
 
 /// v as the kernel's (hi, lo) pair: hi the nearest f32, lo the rest of a reached value (an
 /// unreached one, about `OBSTACLE_LOG`, needs no more than hi).
-pub fn split(v: f64) -> [f32; 2] {
+fn split(v: f64) -> [f32; 2] {
     let hi = v as f32;
     if v > UNREACHED_LOG {
         [hi, (v - hi as f64) as f32]
