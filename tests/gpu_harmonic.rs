@@ -179,10 +179,11 @@ fn a_grid_beyond_the_adapters_binding_limit_is_refused_naming_it() {
 }
 
 /// The bench's 128² maze: far from the goal v falls to about −360, where one f32 rounds by
-/// 2–4·10⁻⁵ and over-relaxation amplifies that to about the tolerance, so a single-f32 v
-/// flickers from sweep to sweep and never stops (measured on lavapipe: 100,000 sweeps). Held as
-/// a pair hi + lo it stops with the CPU, after the CPU's sweeps (compare checks them), with the
-/// same values.
+/// 2–4·10⁻⁵, about the tolerance once over-relaxation amplifies it. A single-f32 v flickered
+/// there and never stopped (lavapipe: 100,000 sweeps) under the update before rises were
+/// guarded; with the guard a single f32 stops at 128² and 256², and only the bench's 512² (two
+/// minutes on lavapipe, so not here) still ran out its budget. Held as a pair hi + lo, v stops
+/// with the CPU, after the CPU's sweeps (compare checks them), with the same values.
 #[test]
 fn a_maze_whose_far_values_round_past_the_tolerance_converges_on_the_gpu() {
     let grid = vortex_apf::bench_harmonic::maze(128);

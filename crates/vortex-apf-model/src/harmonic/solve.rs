@@ -216,7 +216,7 @@ impl Relaxation {
         let rho = 0.5 * ((el * er).sqrt() + (ed * eu).sqrt()) * above;
         let omega = 2.0 / (1.0 + (1.0 - rho.min(self.rho_max).powi(2)).sqrt());
         let omega = if q > 1.0 {
-            1.0 + (omega - 1.0) * (self.rise_ratio - q) / (self.rise_ratio - 1.0)
+            rising_omega(omega, q)
         } else {
             omega
         };
@@ -274,7 +274,7 @@ pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
         if d > MAX_RELAXED_RISE {
             return mean;
         }
-        let omega = rising_omega(omega, d);
+        let omega = rising_omega(omega, d.exp());
         mean + (omega + (1.0 - omega) * (-d).exp()).ln()
     } else {
         let shrink = 1.0 + omega * (d.exp() - 1.0);
@@ -292,17 +292,19 @@ pub fn over_relax(old: f64, mean: f64, omega: f64) -> f64 {
 /// relative error that the far field then drains by a few hundredths a sweep. Measured on the
 /// bench's maze, the first thousand finest-level sweeps at 256² pushed v up to 114 above where
 /// the solve ended, and draining it took most of the 3,320 sweeps; with this guard there is no
-/// overshoot and the level takes 1,940 (2% chosen from 0.3%–100%: the real maps take fewest).
+/// overshoot and the level takes 1,940 (1,939 with [`rising_omega`]'s taper; 2% chosen from
+/// 0.3%–100%: the real maps take fewest).
 pub const MAX_RELAXED_RISE: f64 = 0.02;
 
-/// The ω of a cell rising by `d` (0 ≤ d ≤ [`MAX_RELAXED_RISE`]): `omega` for no rise, falling
-/// linearly in u's relative rise eᵈ − 1 to 1 at the largest, so the update is continuous in d.
+/// The ω of a cell whose neighbours' mean u is `ratio` times its own (1 ≤ ratio ≤
+/// exp([`MAX_RELAXED_RISE`])): `omega` for no rise, falling linearly in u's relative rise
+/// ratio − 1 to 1 at the largest, so the update is continuous in the rise.
 /// Cut off at once instead, a cell near ω = 2 can rise by just under the limit, overshoot, fall
 /// back and rise again for ever: the 1024² maze held a change of 0.039 (2 × 0.02 × ω) for
 /// thousands of sweeps and took 10,740 on its finest level; tapered, 7,754 (twice 512²'s).
-pub fn rising_omega(omega: f64, d: f64) -> f64 {
+pub fn rising_omega(omega: f64, ratio: f64) -> f64 {
     let most = MAX_RELAXED_RISE.exp() - 1.0;
-    1.0 + (omega - 1.0) * (1.0 - (d.exp() - 1.0) / most)
+    1.0 + (omega - 1.0) * (1.0 - (ratio - 1.0) / most)
 }
 
 /// The least factor one over-relaxed update may shrink u = 1 − φ by before the cell takes the
