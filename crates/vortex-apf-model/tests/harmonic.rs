@@ -10,6 +10,7 @@ use vortex_apf_model::field::StationaryKind;
 use vortex_apf_model::harmonic::solve::{
     local_omega, log_mean, omega, over_relax, Relaxation, MAX_RELAXED_RISE, MIN_SHRINK,
 };
+use vortex_apf_model::harmonic::wide::Wide;
 use vortex_apf_model::harmonic::*;
 use vortex_apf_model::map::{MapBodies, Occupancy, OccupancyGrid, UnknownAs};
 use vortex_apf_model::planner::{plan, plan_from, Outcome};
@@ -204,8 +205,15 @@ fn the_fused_update_is_the_composition_of_mean_omega_and_over_relaxation() {
             } else {
                 mean
             };
-            let got = fused.update(old, around);
+            let step = fused.update(Wide::from_log(old), around.map(Wide::from_log));
+            let got = step.value.log();
             assert!(got.is_finite(), "{old} {around:?}: {got}");
+            let change = step.change.max(step.ratio.ln().abs());
+            let moved = (got - old).abs();
+            assert!(
+                (change - moved).abs() <= 1e-9 * moved.max(1.0),
+                "{old} {around:?}: change {change} against {moved}"
+            );
             // Within rounding of the two evaluations (the fused one takes exp(mean − old)
             // without first rounding mean to |v|'s precision).
             let slack = 1e-12 * expected.abs().max(1.0);

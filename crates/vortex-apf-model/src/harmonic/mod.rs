@@ -13,6 +13,7 @@
 //! - [`grid`]: the discretisation (which cells are free, blocked, the goal), from any scene;
 //! - `solve`: the f64 reference solve (red-black Gauss–Seidel, started coarse-to-fine), the
 //!   oracle of the GPU kernel, with the same discrete equations and stopping rule;
+//! - [`wide`]: u = exp(v) with a 32-bit exponent, in which the CPU sweeps without calling exp;
 //! - [`sample`]: U = −v and F = −∇U at any position by bilinear interpolation;
 //! - [`cache`]: solved fields kept per (bounds, obstacles, map, goal, grid, stopping rule), so
 //!   moving the start, a basin map or a study's scenarios sharing a goal never solve again.
@@ -21,6 +22,7 @@ pub mod cache;
 pub mod grid;
 pub mod sample;
 pub mod solve;
+pub mod wide;
 
 pub use cache::{field_for, field_with, forget, take_warnings};
 pub use grid::{Cell, HarmonicGrid};

@@ -16,10 +16,18 @@
 //! half-sweep: a solve from scratch needs sweeps in proportion to the longest path. So the grid is
 //! solved first at the coarsest of a pyramid of 2 × 2 coarsenings ([`HarmonicGrid::coarser`]), each
 //! solution (v is nearly resolution-independent: it is ln(1 − φ) at the same place) starting the
-//! next finer level. Each level's ω is from its own size ([`omega`]). Every level stops when the largest change of a sweep falls below the
-//! tolerance, or after the sweep budget; the finest level's outcome is the solve's.
+//! next finer level. Each level's ω is from its own size ([`omega`]). Every level stops when the
+//! largest change of a sweep falls below the tolerance, or after the sweep budget; the finest
+//! level's outcome is the solve's.
+//!
+//! [`log_mean`], [`local_omega`] and [`over_relax`] are the update's definition, which the WGSL
+//! kernel and the NumPy script evaluate as written. The CPU sweeps evaluate it in u = exp(v)
+//! held with a wide exponent ([`Wide`], [`Relaxation::update`]), where each exp(vₙ − v) is a
+//! quotient and a level calls no exp or log but to convert v in and out; a test holds the two
+//! equal within rounding.
 
 use super::grid::{Cell, HarmonicGrid};
+use super::wide::Wide;
 use super::{HarmonicSettings, LN_4, OBSTACLE_LOG, UNREACHED_LOG};
 
 /// A level's shorter side below which the pyramid stops coarsening.
@@ -101,22 +109,24 @@ pub struct Relaxed {
     pub converged: bool,
 }
 
-/// Red-black sweeps over a padded `v` until the stopping rule holds.
+/// Red-black sweeps over a padded `v` until the stopping rule holds, in u = exp(v) with a wide
+/// exponent ([`Wide`]): v is converted once on the way in and once on the way out.
 pub fn relax(grid: &HarmonicGrid, v: &mut [f64], settings: &HarmonicSettings) -> Relaxed {
     let kinds = padded_kinds(grid);
     let width = grid.width as usize + 2;
-    let omega = omega(grid);
-    let mut next = v.to_vec();
+    let relaxation = Relaxation::new(omega(grid));
+    let mut u: Vec<Wide> = v.iter().map(|&x| Wide::from_log(x)).collect();
+    let mut next = u.clone();
     let mut relaxed = Relaxed {
         sweeps: 0,
         change: f64::INFINITY,
         converged: false,
     };
     while relaxed.sweeps < settings.max_sweeps {
-        let red = half_sweep(width, &kinds, v, &mut next, 0, omega);
-        v.copy_from_slice(&next);
-        let black = half_sweep(width, &kinds, v, &mut next, 1, omega);
-        v.copy_from_slice(&next);
+        let red = half_sweep(width, &kinds, &u, &mut next, 0, &relaxation);
+        std::mem::swap(&mut u, &mut next);
+        let black = half_sweep(width, &kinds, &u, &mut next, 1, &relaxation);
+        std::mem::swap(&mut u, &mut next);
         relaxed.sweeps += 1;
         relaxed.change = red.max(black);
         if relaxed.change < settings.tolerance {
@@ -124,44 +134,112 @@ pub fn relax(grid: &HarmonicGrid, v: &mut [f64], settings: &HarmonicSettings) ->
             break;
         }
     }
+    for (x, w) in v.iter_mut().zip(&u) {
+        *x = w.log();
+    }
     relaxed
 }
 
-/// Updates the free cells of one colour (`parity` = (i + j) mod 2, in padded coordinates) into
-/// `next` from `v`, over-relaxed by at most `omega`; returns the largest change.
+/// Writes into `next` every cell of `u`, the free cells of one colour (`parity` = (i + j) mod 2,
+/// in padded coordinates) updated; returns the largest change of v.
 fn half_sweep(
     width: usize,
     kinds: &[Cell],
-    v: &[f64],
-    next: &mut [f64],
+    u: &[Wide],
+    next: &mut [Wide],
     parity: usize,
-    omega: f64,
+    relaxation: &Relaxation,
 ) -> f64 {
-    let cap = Relaxation::new(omega);
     crate::par::max_over_rows(width, next, |j, row| {
-        if j == 0 || (j + 1) * width >= v.len() {
+        let here = &u[j * width..(j + 1) * width];
+        row.copy_from_slice(here);
+        if j == 0 || (j + 1) * width >= u.len() {
             return 0.0;
         }
-        let (below, here, above) = (
-            &v[(j - 1) * width..j * width],
-            &v[j * width..(j + 1) * width],
-            &v[(j + 1) * width..(j + 2) * width],
+        let (below, above) = (
+            &u[(j - 1) * width..j * width],
+            &u[(j + 1) * width..(j + 2) * width],
         );
         let kinds = &kinds[j * width..(j + 1) * width];
-        let mut change: f64 = 0.0;
+        let mut largest = LargestChange::default();
         let first = 1 + (j + 1 + parity) % 2;
         for i in (first..width - 1).step_by(2) {
             if kinds[i] != Cell::Free {
                 continue;
             }
             let around = [here[i - 1], here[i + 1], below[i], above[i]];
-            let updated = cap.update(here[i], around);
-            change = change.max((updated - here[i]).abs());
-            row[i] = updated;
+            let step = relaxation.update(here[i], around);
+            largest.add(&step);
+            row[i] = step.value;
         }
-        change
+        largest.value()
     })
 }
+
+/// The largest |Δv| of a row, kept as the largest and smallest quotient of new u to old so that
+/// no cell takes a logarithm.
+struct LargestChange {
+    most: f64,
+    least: f64,
+    other: f64,
+}
+
+impl Default for LargestChange {
+    fn default() -> LargestChange {
+        LargestChange {
+            most: 1.0,
+            least: 1.0,
+            other: 0.0,
+        }
+    }
+}
+
+impl LargestChange {
+    fn add(&mut self, step: &Step) {
+        self.most = self.most.max(step.ratio);
+        self.least = self.least.min(step.ratio);
+        self.other = self.other.max(step.change);
+    }
+
+    fn value(&self) -> f64 {
+        self.other.max(self.most.ln()).max(-self.least.ln())
+    }
+}
+
+/// A cell's update: its new u, and how far it moved.
+#[derive(Debug, Clone, Copy)]
+pub struct Step {
+    pub value: Wide,
+    /// New u over old u, where both are reached and the quotient is an f64; 1 otherwise.
+    pub ratio: f64,
+    /// |Δv| of a move `ratio` does not hold (a cell reached or lost, or a rise past 2¹⁰⁰⁰);
+    /// 0 otherwise.
+    pub change: f64,
+}
+
+impl Step {
+    /// A move measured in v, for the rare cells `ratio` cannot describe.
+    fn measured(old: Wide, value: Wide) -> Step {
+        let change = if value == old {
+            0.0
+        } else {
+            (value.log() - old.log()).abs()
+        };
+        Step {
+            value,
+            ratio: 1.0,
+            change,
+        }
+    }
+}
+
+/// The most powers of two a neighbour may stand above a cell for the update to take their
+/// quotient as an f64; a rise that large (v up by 690 and more) takes the mean anyway.
+const WIDEST_RISE: i32 = 1000;
+
+/// The least q in which the quotients [`Wide::over`] drops (each below 2⁻¹⁰²²) make no
+/// difference in f64.
+const DROPPED_QUOTIENTS_NEGLIGIBLE: f64 = 1e-280;
 
 /// One level's over-relaxation limits, and the update of a cell under them.
 #[derive(Debug, Clone, Copy)]
@@ -181,39 +259,23 @@ impl Relaxation {
         }
     }
 
-    /// A free cell's new v from its old one and its neighbours `[left, right, down, up]`:
-    /// `over_relax(old, log_mean(..), local_omega(..))`, or the plain mean for a cell the goal
-    /// has not reached, evaluated with one logarithm and five exponentials instead of two and
-    /// seven (the three share exp(vₙ − m) and exp(m − old)); equal to that composition within
-    /// rounding, as a test checks.
-    pub fn update(&self, old: f64, around: [f64; 4]) -> f64 {
-        let [l, r, d, u] = around;
-        let m = l.max(r).max(d).max(u);
-        // exp(x − m), without calling exp where the answer is exactly 1 or 0 (a blocked or
-        // unreached neighbour: exp(−10²⁹) underflows).
-        let [el, er, ed, eu] = around.map(|x| {
-            if x == m {
-                1.0
-            } else if x <= UNREACHED_LOG {
-                0.0
-            } else {
-                (x - m).exp()
-            }
-        });
-        let sum = el + er + ed + eu;
-        let mean = || m + sum.ln() - LN_4;
-        let gap = m - old;
-        // Beyond 700 exp(gap) overflows, and the rise is past MAX_RELAXED_RISE anyway.
-        if old <= UNREACHED_LOG || m <= UNREACHED_LOG || gap > 700.0 {
-            return mean();
+    /// A free cell's update from its old u and its neighbours' `[left, right, down, up]`:
+    /// `over_relax(old, log_mean(..), local_omega(..))` in v, or the plain mean for a cell the
+    /// goal has not reached, evaluated in u, where each weight exp(vₙ − v) is the quotient
+    /// uₙ / u; equal to that composition within rounding, as a test checks.
+    #[inline]
+    pub fn update(&self, old: Wide, around: [Wide; 4]) -> Step {
+        let rise = around
+            .iter()
+            .fold(i32::MIN, |most, n| most.max(n.exponent_above(old)));
+        if old.is_zero() || rise > WIDEST_RISE {
+            return Step::measured(old, Wide::mean(around));
         }
-        let above = gap.exp();
-        // q = exp(mean − old), the ratio of the neighbours' mean u to the cell's own.
-        let q = 0.25 * sum * above;
-        if q > self.rise_ratio {
-            return mean();
-        }
-        let rho = 0.5 * ((el * er).sqrt() + (ed * eu).sqrt()) * above;
+        let inverse = old.inverse_mantissa();
+        let [l, r, d, u] = around.map(|n| n.over(old, inverse));
+        // q, the neighbours' mean u over the cell's own.
+        let q = 0.25 * (l + r + d + u);
+        let rho = 0.5 * ((l * r).sqrt() + (d * u).sqrt());
         let omega = 2.0 / (1.0 + (1.0 - rho.min(self.rho_max).powi(2)).sqrt());
         let omega = if q > 1.0 {
             rising_omega(omega, q)
@@ -221,10 +283,32 @@ impl Relaxation {
             omega
         };
         let shrink = 1.0 + omega * (q - 1.0);
-        if omega <= 1.0 || shrink < MIN_SHRINK {
-            return mean();
+        if q > self.rise_ratio || omega <= 1.0 || shrink < MIN_SHRINK {
+            let value = Wide::mean(around);
+            // Quotients below 2⁻¹⁰²² were dropped: q itself is then no measure of the move.
+            if q < DROPPED_QUOTIENTS_NEGLIGIBLE {
+                return Step::measured(old, value);
+            }
+            return Step {
+                value,
+                ratio: q,
+                change: 0.0,
+            };
         }
-        (old + shrink.ln()).min(0.0)
+        let value = old.scaled(shrink);
+        // v stays ≤ 0: u at most 1.
+        if value.exponent_above(Wide::ONE) >= 0 {
+            return Step {
+                value: Wide::ONE,
+                ratio: Wide::ONE.over(old, inverse),
+                change: 0.0,
+            };
+        }
+        Step {
+            value,
+            ratio: shrink,
+            change: 0.0,
+        }
     }
 }
 
