@@ -376,6 +376,31 @@ fn a_walled_in_goal_leaves_every_start_unreachable_and_every_value_finite() {
 }
 
 #[test]
+fn a_region_the_coarse_goal_cell_joins_but_a_wall_cuts_off_is_unreachable_and_the_solve_stops() {
+    // The goal at column 16 of 32, a wall down column 17: the 2 × 2 coarse cell holding the goal
+    // keeps the wall's cell open, so coarse levels reach the right half; the fine level does not.
+    let row = format!("{}#{}", ".".repeat(17), ".".repeat(14));
+    let rows = vec![row.as_str(); 32];
+    let scene = map_scene("cut-off", &rows, (28, 20), (16, 16));
+    let field = field_for(&scene);
+    let solution = &field.solution;
+    assert!(solution.converged, "last change {}", solution.last_change);
+    assert!(
+        solution.total_sweeps < 1_000,
+        "{} sweeps: a level ran out its budget",
+        solution.total_sweeps
+    );
+    for j in 0..32 {
+        for i in 18..32 {
+            let v = solution.v[j * 32 + i];
+            assert!(v <= UNREACHED_LOG, "({i}, {j}) holds {v}");
+        }
+    }
+    assert_eq!(plan(&scene).outcome, Outcome::Unreachable);
+    assert!(solution.v[16 * 32 + 2] > UNREACHED_LOG);
+}
+
+#[test]
 fn a_single_free_cell_and_a_map_of_only_the_goal_stay_finite() {
     let lone = map_scene(
         "lone-cell",

@@ -423,24 +423,45 @@ fn initial(grid: &HarmonicGrid) -> Vec<f64> {
 }
 
 /// A fine level's starting v from the coarser level's solution (both padded): each free cell
-/// takes its coarse parent's value where the parent is open, φ = 1 where it is blocked.
+/// the goal reaches at the fine level takes its coarse parent's value, and every other cell
+/// φ = 1. The coarse goal cell keeps its blocked children open, so a region it reached may lie
+/// behind a wall of the goal's at the fine level; started from its parents' values there, such
+/// a region has nothing to hold it up and sinks by a fixed amount every sweep, for ever (on
+/// 16room_000 two levels ran out their 100,000 sweeps so).
 fn prolong(coarse: &HarmonicGrid, coarse_v: &[f64], fine: &HarmonicGrid) -> Vec<f64> {
     let cw = coarse.width as usize + 2;
-    padded_kinds(fine)
-        .into_iter()
+    let fw = fine.width as usize + 2;
+    let kinds = padded_kinds(fine);
+    let reached = reached_from_goal(&kinds, fw);
+    kinds
+        .iter()
         .enumerate()
         .map(|(k, kind)| {
-            let (i, j) = (k % (fine.width as usize + 2), k / (fine.width as usize + 2));
+            let (i, j) = (k % fw, k / fw);
             match kind {
                 Cell::Goal => 0.0,
-                Cell::Obstacle => OBSTACLE_LOG,
-                Cell::Free => {
-                    let parent = ((j - 1) / 2 + 1) * cw + (i - 1) / 2 + 1;
-                    coarse_v[parent]
-                }
+                Cell::Free if reached[k] => coarse_v[((j - 1) / 2 + 1) * cw + (i - 1) / 2 + 1],
+                _ => OBSTACLE_LOG,
             }
         })
         .collect()
+}
+
+/// Which cells of the padded `kinds` (rows of `width`) the goal reaches through free cells,
+/// moving between edge neighbours as the 5-point update does.
+fn reached_from_goal(kinds: &[Cell], width: usize) -> Vec<bool> {
+    let mut reached: Vec<bool> = kinds.iter().map(|&c| c == Cell::Goal).collect();
+    let mut frontier: Vec<usize> = (0..kinds.len()).filter(|&k| reached[k]).collect();
+    // The padding ring is blocked, so a free cell's four neighbours are all inside the plane.
+    while let Some(k) = frontier.pop() {
+        for n in [k - 1, k + 1, k - width, k + width] {
+            if !reached[n] && kinds[n] == Cell::Free {
+                reached[n] = true;
+                frontier.push(n);
+            }
+        }
+    }
+    reached
 }
 
 /// The grid's own cells of a padded plane.
