@@ -288,9 +288,9 @@ fn harmonic_reaches_every_arena_scenario() {
 }
 
 /// On den312d, a dungeon of one- and two-cell passages, a step of a whole cell taken along the
-/// force where it starts cut a wall's corner in 3 of the 320 scenarios. In half-cell sub-steps
-/// (`planner::sub_steps`) every scenario is reached, at the same one-cell step length and
-/// iteration budget.
+/// force where it starts cut a wall's corner in 3 of the 320 scenarios. In sub-steps of a
+/// fraction of a cell (`planner::sub_steps`) every scenario is reached, at the same one-cell step
+/// length and iteration budget.
 #[test]
 fn harmonic_reaches_every_den312d_scenario() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_den312d");
@@ -299,5 +299,19 @@ fn harmonic_reaches_every_den312d_scenario() {
     let harmonic = &json["modes"]["harmonic"];
     assert_eq!(json["scenarios"], 320);
     assert_eq!(harmonic["outcomes"]["collided"], 0.0, "{harmonic}");
+    assert_eq!(harmonic["reached"], 1.0, "{harmonic}");
+}
+
+/// A one-cell door of 16room_000 (`door.map`: its columns 488–511, rows 212–237, with the file's
+/// scenario 11 moved onto the excerpt): the harmonic valley through the door is a cell wide, and
+/// a step taken in half-cell parts zigzagged across it, advancing too little for the stall
+/// window (`trapped`). In quarter-cell parts the robot goes through.
+#[test]
+fn harmonic_goes_through_a_one_cell_door_of_16room_000() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_16room_000");
+    let (map, scen) = (dir.join("door.map"), dir.join("door.map.scen"));
+    let json = json_of(&movingai(&map, &scen, &["--modes", "harmonic", "--json"]));
+    let harmonic = &json["modes"]["harmonic"];
+    assert_eq!(json["scenarios"], 1);
     assert_eq!(harmonic["reached"], 1.0, "{harmonic}");
 }

@@ -614,17 +614,17 @@ fn a_maps_critical_points_lie_where_the_solve_reached_and_only_the_goal_is_a_min
 }
 
 #[test]
-fn a_step_is_cut_into_parts_of_at_most_half_a_solve_cell() {
+fn a_step_is_cut_into_parts_of_at_most_a_quarter_of_a_solve_cell() {
     use vortex_apf_model::planner::sub_steps;
     let field = field_for(&corridor(20, 3));
     assert_eq!(field.grid.cell, 1.0);
     assert_eq!(sub_steps(1.0, None), 1, "closed-form fields step whole");
-    assert_eq!(sub_steps(0.5, Some(&field)), 1);
+    assert_eq!(sub_steps(0.25, Some(&field)), 1);
     assert_eq!(
         sub_steps(1.0, Some(&field)),
-        2,
-        "a whole number of half cells"
+        4,
+        "a whole number of quarter cells"
     );
-    assert_eq!(sub_steps(1.2, Some(&field)), 3);
+    assert_eq!(sub_steps(0.6, Some(&field)), 3);
     assert_eq!(sub_steps(0.01, Some(&field)), 1);
 }

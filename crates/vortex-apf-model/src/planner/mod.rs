@@ -1,5 +1,5 @@
 //! Path tracing: q_{k+1} = q_k + step · F_t / |F_t|, from the start until something decides
-//! (in a solved field, in [`sub_steps`] no longer than half its cell).
+//! (in a solved field, in [`sub_steps`] no longer than a quarter of its cell).
 //!
 //! The planner evaluates the analytic f64 field at continuous positions (never a grid), and
 //! reports how the run ended instead of silently stopping:
@@ -130,15 +130,19 @@ pub const STALL_DISPLACEMENT_IN_STEPS: f64 = 2.0;
 /// |F_t| this small relative to |F_a| counts as a vanished force (mirrored in basins.wgsl).
 pub const VANISHED_FORCE: f64 = 1e-9;
 
-/// Sub-steps one step of length `step` is taken in: as many as keep each within half a cell of
-/// the `solved` field's grid, one in a closed-form field. A solved field's force is bilinear
-/// within a cell and turns at its edges, so a step of a whole cell along the force where it
-/// starts can cut a wall's corner (on Moving AI's den312d it did, in 3 of 320 scenarios); a step
-/// still covers `step` (the sum of its sub-steps), and counts as one iteration.
+/// Sub-steps one step of length `step` is taken in: as many as keep each within a quarter of a
+/// cell of the `solved` field's grid, one in a closed-form field. A solved field's force is
+/// bilinear within a cell and turns at its edges. Taken whole along the force where it starts, a
+/// step of a cell can cut a wall's corner (on Moving AI's den312d it did, in 3 of 320
+/// scenarios); in half-cell parts it still zigzags across a one-cell door, whose valley is a cell
+/// wide, and advances too little for the stall window (on 16room_000, 2 of the first 12
+/// scenarios). A step still covers `step` (the sum of its sub-steps), and counts as one
+/// iteration.
 pub fn sub_steps(step: f64, solved: Option<&crate::harmonic::HarmonicField>) -> usize {
-    // The slack keeps a step of a whole number of half cells from rounding up to one more.
+    const QUARTER: f64 = 0.25;
+    // The slack keeps a step of a whole number of quarter cells from rounding up to one more.
     solved.map_or(1, |field| {
-        (step / (0.5 * field.grid.cell) - 1e-9).ceil().max(1.0) as usize
+        (step / (QUARTER * field.grid.cell) - 1e-9).ceil().max(1.0) as usize
     })
 }
 
