@@ -329,7 +329,8 @@ struct Moved {
 fn step_from(start: vec2<f32>, f_t: vec2<f32>, latches: ptr<function, Latches>) -> Moved {
     let part = run.step / f32(run.sub_steps);
     // glam's normalize(): times the reciprocal of the length.
-    var q = start + part * (f_t * (1.0 / length(f_t)));
+    var heading = f_t * (1.0 / length(f_t));
+    var q = start + part * heading;
     for (var k = 1u; k < run.sub_steps; k++) {
         if inside_a_body(q) {
             return Moved(q, true);
@@ -339,9 +340,22 @@ fn step_from(start: vec2<f32>, f_t: vec2<f32>, latches: ptr<function, Latches>) 
         if length(f) <= VANISHED_FORCE * length(s.f_a) {
             break;
         }
-        q += part * (f * (1.0 / length(f)));
+        heading = along_crease(heading, f * (1.0 / length(f)));
+        q += part * heading;
     }
     return Moved(q, inside_a_body(q));
+}
+
+// planner::along_crease(): the unit force, or, where it turned back from the last part's heading
+// by more than a right angle (a crease crossed), the two's bisector.
+const OPPOSITE: f32 = 1e-12;
+
+fn along_crease(last: vec2<f32>, force: vec2<f32>) -> vec2<f32> {
+    let bisector = last + force;
+    if dot(last, force) >= 0.0 || dot(bisector, bisector) < OPPOSITE {
+        return force;
+    }
+    return bisector * (1.0 / length(bisector));
 }
 
 // The ring of recent positions of one robot.

@@ -633,5 +633,9 @@ mod tests {
             wgsl_constant(&module, "STALL_DISPLACEMENT_IN_STEPS"),
             vortex_apf_model::planner::STALL_DISPLACEMENT_IN_STEPS as f32 as f64
         );
+        assert_eq!(
+            wgsl_constant(&module, "OPPOSITE"),
+            vortex_apf_model::planner::OPPOSITE as f32 as f64
+        );
     }
 }

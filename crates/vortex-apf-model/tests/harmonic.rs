@@ -300,6 +300,40 @@ fn a_thousand_cell_corridor_is_descended_from_its_far_end() {
     assert!(r.path_length < 1.1 * 1000.0, "{}", r.path_length);
 }
 
+/// A corridor one cell wide, started off its centre line and walked in steps of a whole cell:
+/// across it the interpolated force flips at the centre line, and parts that each followed it
+/// crossed the line back and forth, advancing by its small share along the corridor. Along the
+/// crease the robot walks the corridor at about a cell a step.
+#[test]
+fn a_one_cell_corridor_is_walked_along_its_crease() {
+    let mut scene = corridor(60, 1);
+    scene.start.y += 0.3;
+    scene.planner.step = 1.0;
+    let r = plan(&scene);
+    assert_eq!(r.outcome, Outcome::Reached, "after {} steps", r.iterations);
+    assert!(r.iterations < 90, "{} steps for 59 cells", r.iterations);
+}
+
+#[test]
+fn a_part_turned_back_by_more_than_a_right_angle_follows_the_crease() {
+    use vortex_apf_model::planner::along_crease;
+    let last = DVec2::new(1.0, -0.05).normalize();
+    let back = DVec2::new(-1.0, -0.05).normalize();
+    let along = along_crease(last, back);
+    assert!((along - DVec2::new(0.0, -1.0)).length() < 1e-12, "{along}");
+    let turned = DVec2::new(0.1, 1.0).normalize();
+    assert_eq!(
+        along_crease(last, turned),
+        turned,
+        "a right angle or less is followed"
+    );
+    assert_eq!(
+        along_crease(last, -last),
+        -last,
+        "an exact reversal keeps the force"
+    );
+}
+
 /// The same corridor solved for φ itself in f32 (red-black Gauss–Seidel on the plain 5-point
 /// mean): φ rounds to exactly 1 a few dozen cells from the goal, so greedy descent from the far
 /// end has nowhere to go. This is why the solve is in log space.

@@ -16,6 +16,10 @@ use std::f64::consts::LN_2;
 /// difference of two exponents never overflows.
 const ZERO_EXPONENT: i32 = i32::MIN / 4;
 
+/// The least exponent a reached cell's u is given: far enough above [`ZERO_EXPONENT`] that u = 0
+/// stays 0 against it.
+const DEEPEST_EXPONENT: i32 = ZERO_EXPONENT / 2;
+
 /// u = mantissa × 2^exponent, the mantissa in [1, 2), or 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wide {
@@ -36,12 +40,14 @@ impl Wide {
         exponent: 0,
     };
 
-    /// u = exp(v); 0 for a v at or below [`UNREACHED_LOG`].
+    /// u = exp(v); 0 for a v at or below [`UNREACHED_LOG`]. A u below 2^[`DEEPEST_EXPONENT`]
+    /// (v below about −1.9 × 10⁸; a one-cell corridor loses 1.3 of v a cell, so no grid within
+    /// the solve's limits gets near it) is held there.
     pub fn from_log(v: f64) -> Wide {
         if v <= UNREACHED_LOG {
             return Wide::ZERO;
         }
-        let whole = (v / LN_2).floor();
+        let whole = (v / LN_2).floor().max(f64::from(DEEPEST_EXPONENT));
         Wide::normalised((v - whole * LN_2).exp(), whole as i32)
     }
 
@@ -134,6 +140,9 @@ mod tests {
         assert_eq!(Wide::ZERO.log(), OBSTACLE_LOG);
         assert_eq!(Wide::from_log(0.0), Wide::ONE);
         assert_eq!(Wide::ONE.log(), 0.0);
+        let deepest = Wide::from_log(0.25 * UNREACHED_LOG);
+        assert!(!deepest.is_zero() && deepest.log().is_finite());
+        assert_eq!(deepest.over(deepest, deepest.inverse_mantissa()), 1.0);
     }
 
     #[test]

@@ -146,6 +146,26 @@ pub fn sub_steps(step: f64, solved: Option<&crate::harmonic::HarmonicField>) -> 
     })
 }
 
+/// The heading of a step's next part, from the last part's heading and the unit force where it
+/// ended: that force, unless it turned back by more than a right angle. Then the last part
+/// crossed a crease and the next follows it, along the two headings' bisector. A solved field
+/// is bilinear between cell centres, so across a valley one cell wide (a door) its gradient
+/// flips at the centre line however close to it the robot is: following the force, every part
+/// crosses the line, and a step advances only by the force's small share along the valley (on
+/// 16room_000 a twentieth of a cell, which the stall window calls a trap). An exact reversal
+/// keeps the force (a stationary point, for the stall window to judge).
+pub fn along_crease(last: DVec2, force: DVec2) -> DVec2 {
+    let bisector = last + force;
+    if last.dot(force) >= 0.0 || bisector.length_squared() < OPPOSITE {
+        return force;
+    }
+    bisector.normalize()
+}
+
+/// How close to opposite two unit headings are (their sum's squared length) for
+/// [`along_crease`] to take them as exactly opposite (mirrored in basins.wgsl).
+pub const OPPOSITE: f64 = 1e-12;
+
 /// How a run ended, without the path and its per-obstacle metrics: what a basin map keeps of
 /// each robot.
 #[derive(Debug, Clone, Copy, PartialEq)]

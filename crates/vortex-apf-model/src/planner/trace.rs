@@ -196,12 +196,13 @@ impl<'a> Tracer<'a> {
     }
 
     /// Where one step of the step length from `q` along `f_t` ends, and the obstacle it ended
-    /// in, if any: taken in `sub_steps` parts, each along the force where it starts. It ends
-    /// early at a part inside a body, or where the force vanishes (the next step's check then
-    /// traps the robot there).
+    /// in, if any: taken in `sub_steps` parts, each along the force where it starts, or along a
+    /// crease the last part crossed ([`super::along_crease`]). It ends early at a part inside a
+    /// body, or where the force vanishes (the next step's check then traps the robot there).
     fn step_from(&self, q: DVec2, f_t: DVec2) -> (DVec2, Option<usize>) {
         let part = self.scene.planner.step / self.sub_steps as f64;
-        let mut p = q + part * f_t.normalize();
+        let mut heading = f_t.normalize();
+        let mut p = q + part * heading;
         for _ in 1..self.sub_steps {
             if let Some(i) = self.index.obstacle_containing(p) {
                 return (p, Some(i));
@@ -210,7 +211,8 @@ impl<'a> Tracer<'a> {
             if f.length() <= VANISHED_FORCE * pull {
                 break;
             }
-            p += part * f.normalize();
+            heading = super::along_crease(heading, f.normalize());
+            p += part * heading;
         }
         (p, self.index.obstacle_containing(p))
     }
