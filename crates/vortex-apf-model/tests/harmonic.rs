@@ -192,10 +192,10 @@ fn random_neighbourhood(rng: &mut Rng) -> (f64, [f64; 4]) {
 }
 
 #[test]
-fn the_fused_update_is_the_composition_of_mean_omega_and_over_relaxation() {
+fn the_update_in_u_is_the_composition_of_mean_omega_and_over_relaxation() {
     let mut rng = Rng::new(26);
     for omega_max in [1.0, 1.5, 1.9, 1.99] {
-        let fused = Relaxation::new(omega_max);
+        let relaxation = Relaxation::new(omega_max);
         for _ in 0..200_000 {
             let (old, around) = random_neighbourhood(&mut rng);
             let [l, r, d, u] = around;
@@ -205,7 +205,7 @@ fn the_fused_update_is_the_composition_of_mean_omega_and_over_relaxation() {
             } else {
                 mean
             };
-            let step = fused.update(Wide::from_log(old), around.map(Wide::from_log));
+            let step = relaxation.update(Wide::from_log(old), around.map(Wide::from_log));
             let got = step.value.log();
             assert!(got.is_finite(), "{old} {around:?}: {got}");
             let change = step.change.max(step.ratio.ln().abs());
@@ -214,7 +214,7 @@ fn the_fused_update_is_the_composition_of_mean_omega_and_over_relaxation() {
                 (change - moved).abs() <= 1e-9 * moved.max(1.0),
                 "{old} {around:?}: change {change} against {moved}"
             );
-            // Within rounding of the two evaluations (the fused one takes exp(mean − old)
+            // Within rounding of the two evaluations (the one in u takes exp(mean − old)
             // without first rounding mean to |v|'s precision).
             let slack = 1e-12 * expected.abs().max(1.0);
             assert!(

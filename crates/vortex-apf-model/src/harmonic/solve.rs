@@ -313,8 +313,8 @@ impl Relaxation {
 }
 
 // The update's definition: log_mean, local_omega and over_relax, composed as Relaxation::update
-// describes. WGSL and NumPy evaluate exactly this composition; the CPU takes the fused form,
-// tested equal to it.
+// describes. WGSL and NumPy evaluate exactly this composition; the CPU evaluates it in u
+// (Relaxation::update), tested equal to it.
 
 /// The largest over-relaxation factor of a level: the classical optimum 2 / (1 + sin(π / L)) of
 /// the 5-point Laplacian on a square L cells across, L the level's longer side (no region of the

@@ -134,10 +134,10 @@ pub const VANISHED_FORCE: f64 = 1e-9;
 /// cell of the `solved` field's grid, one in a closed-form field. A solved field's force is
 /// bilinear within a cell and turns at its edges. Taken whole along the force where it starts, a
 /// step of a cell can cut a wall's corner (on Moving AI's den312d it did, in 3 of 320
-/// scenarios); in half-cell parts it still zigzags across a one-cell door, whose valley is a cell
-/// wide, and advances too little for the stall window (on 16room_000, 2 of the first 12
-/// scenarios). A step still covers `step` (the sum of its sub-steps), and counts as one
-/// iteration.
+/// scenarios). In half-cell parts it still stalled in two of 16room_000's one-cell doors (of the
+/// first 12 scenarios), which quarter-cell parts pass; a part's heading turns along a crease
+/// ([`along_crease`]) for the doors that no part size passes. A step still covers `step` (the
+/// sum of its sub-steps), and counts as one iteration.
 pub fn sub_steps(step: f64, solved: Option<&crate::harmonic::HarmonicField>) -> usize {
     const QUARTER: f64 = 0.25;
     // The slack keeps a step of a whole number of quarter cells from rounding up to one more.
