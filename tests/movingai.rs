@@ -29,9 +29,19 @@ const OUTCOMES: [&str; 5] = [
     "unreachable",
 ];
 
+/// `NAME.map` and its `NAME.map.scen` in `tests/data/maps/FOLDER`.
+fn data_map(folder: &str, name: &str) -> (PathBuf, PathBuf) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/maps")
+        .join(folder);
+    (
+        dir.join(format!("{name}.map")),
+        dir.join(format!("{name}.map.scen")),
+    )
+}
+
 fn arena() -> (PathBuf, PathBuf) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_arena");
-    (dir.join("arena.map"), dir.join("arena.map.scen"))
+    data_map("movingai_arena", "arena")
 }
 
 fn cli() -> Command {
@@ -293,8 +303,7 @@ fn harmonic_reaches_every_arena_scenario() {
 /// length and iteration budget.
 #[test]
 fn harmonic_reaches_every_den312d_scenario() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_den312d");
-    let (map, scen) = (dir.join("den312d.map"), dir.join("den312d.map.scen"));
+    let (map, scen) = data_map("movingai_den312d", "den312d");
     let json = json_of(&movingai(&map, &scen, &["--modes", "harmonic", "--json"]));
     let harmonic = &json["modes"]["harmonic"];
     assert_eq!(json["scenarios"], 320);
@@ -308,8 +317,7 @@ fn harmonic_reaches_every_den312d_scenario() {
 /// window (`trapped`). In quarter-cell parts the robot goes through.
 #[test]
 fn harmonic_goes_through_a_one_cell_door_of_16room_000() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai_16room_000");
-    let (map, scen) = (dir.join("door.map"), dir.join("door.map.scen"));
+    let (map, scen) = data_map("movingai_16room_000", "door");
     let json = json_of(&movingai(&map, &scen, &["--modes", "harmonic", "--json"]));
     let harmonic = &json["modes"]["harmonic"];
     assert_eq!(json["scenarios"], 1);
