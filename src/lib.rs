@@ -1,15 +1,18 @@
 //! vortex-apf: artificial potential field path planning with vortex fields.
 //!
-//! This is the app: what a user asks for by name — the paper's figure set and report
-//! ([`figures`], [`report`]), sweeps and the Moving AI study ([`sweep`], [`benchmark`]), exports,
-//! animations, shards and the desktop window ([`window`]). The layers below it are crates of their
-//! own, re-exported here under their old module names so that a script or test needs one
-//! dependency:
+//! This package is the command-line program (`src/main.rs`, `src/cmd/`) and the desktop window
+//! ([`window`]); what they do lives in the library crates under `crates/`, which a script or a
+//! test can use alone. For one dependency, they are re-exported here under their module names:
 //!
-//! - `vortex_apf_model` (the f64 model: [`scene`], [`field`], [`planner`], [`critical`], [`basins`], …),
-//! - `vortex_apf_gpu` ([`gpu`], [`evaluator`]),
-//! - `vortex_apf_render` ([`render`], [`output`]),
-//! - `vortex_apf_viewer` ([`viewer`], [`overlays`]).
+//! - `vortex_apf_model` — the f64 model: [`scene`], [`field`], [`planner`], [`critical`],
+//!   [`basins`], maps, …
+//! - `vortex_apf_gpu` — [`gpu`], [`evaluator`];
+//! - `vortex_apf_render` — [`render`], [`output`];
+//! - `vortex_apf_viewer` — [`viewer`], [`overlays`];
+//! - `vortex_apf_study` — [`sweep`], [`benchmark`], [`traps`], [`shard`], [`shard_file`], [`stats`];
+//! - `vortex_apf_figures` — [`figures`] (the figure set), [`report`], [`figure_file`],
+//!   [`animate`], [`export`];
+//! - `vortex_apf_bench` — [`bench`] (native builds only).
 //!
 //! # Example
 //!
@@ -23,23 +26,13 @@
 //! assert_eq!(plan(&scene).outcome, Outcome::Reached);
 //! ```
 
-pub mod animate;
-#[cfg(feature = "native")]
-pub mod bench;
-pub mod bench_harmonic;
-pub mod benchmark;
-pub mod export;
-pub mod figure_file;
-pub mod figures;
-pub mod report;
-pub mod shard;
-pub mod shard_file;
-pub mod stats;
-pub mod sweep;
-pub mod traps;
 #[cfg(feature = "native")]
 pub mod window;
 
+#[cfg(feature = "native")]
+pub use vortex_apf_bench as bench;
+pub use vortex_apf_figures as figures;
+pub use vortex_apf_figures::{animate, export, figure_file, report};
 pub use vortex_apf_gpu as gpu;
 pub use vortex_apf_gpu::evaluator;
 pub use vortex_apf_model::{
@@ -50,5 +43,6 @@ pub use vortex_apf_model::{evaluate, plan, Direction, FieldMode, Outcome, PlanRe
 pub use vortex_apf_model::{Scene, SceneError};
 pub use vortex_apf_render as render;
 pub use vortex_apf_render::output;
+pub use vortex_apf_study::{benchmark, shard, shard_file, stats, sweep, traps};
 pub use vortex_apf_viewer as viewer;
 pub use vortex_apf_viewer::overlays;

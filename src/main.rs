@@ -12,6 +12,7 @@ use cmd::{
     animate, basins, bench, compare, critical, export, figures, info, merge, movingai, plan,
     render, scenes, sweep, traps, view, GlobalArgs, UsageError,
 };
+use vortex_apf::benchmark::InputError;
 use vortex_apf::export::ExportError;
 use vortex_apf::shard_file::MergeError;
 use vortex_apf::window::ViewerError;
@@ -158,6 +159,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
     if err.is::<SceneError>()
         || err.is::<UsageError>()
         || err.is::<MapError>()
+        || err.is::<InputError>()
         || err.is::<MergeError>()
         || err.is::<ScriptError>()
         || err

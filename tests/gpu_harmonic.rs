@@ -186,7 +186,7 @@ fn a_grid_beyond_the_adapters_binding_limit_is_refused_naming_it() {
 /// with the CPU, after the CPU's sweeps (compare checks them), with the same values.
 #[test]
 fn a_maze_whose_far_values_round_past_the_tolerance_converges_on_the_gpu() {
-    let grid = vortex_apf::bench_harmonic::maze(128);
+    let grid = vortex_apf::bench::harmonic::maze(128);
     let settings = harmonic::HarmonicSettings::default();
     let cpu = harmonic::solve(&grid, &settings);
     let reached = cpu

@@ -2,7 +2,7 @@
 //! keep their shape as the grid grows: a coarse-to-fine solve should need sweeps in proportion
 //! to the side there, not to the area.
 
-use vortex_apf::bench_harmonic::maze;
+use vortex_apf::bench::harmonic::maze;
 use vortex_apf::harmonic::{self, HarmonicSettings};
 
 /// The finest level's sweeps at 64², 128² and 256² at most double, to within 5%, per doubling of

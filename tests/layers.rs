@@ -1,8 +1,9 @@
 //! What Cargo cannot check about the layers of `../shared/DESIGN.md`.
 //!
 //! Cargo already refuses an import that runs upward: each layer is a crate (model, gpu, render,
-//! viewer, then this app), and a crate can only name the crates it depends on. Two rules are left:
-//! the model, the page and the Python module pull in no desktop (or, for the model, GPU) crate
+//! then viewer, study, figures and bench, then the CLI and window of this package), and a crate
+//! can only name the crates it depends on. Two rules are left: the model, the study crate, the
+//! page and the Python module pull in no desktop (or, for the model and the studies, GPU) crate
 //! through any dependency, and inside each crate no top-level modules import each other in a
 //! circle (test modules aside).
 
@@ -16,6 +17,9 @@ const CRATES: &[&str] = &[
     "crates/vortex-apf-gpu",
     "crates/vortex-apf-render",
     "crates/vortex-apf-viewer",
+    "crates/vortex-apf-study",
+    "crates/vortex-apf-figures",
+    "crates/vortex-apf-bench",
 ];
 
 /// Every package in `package`'s normal (not dev, not build) dependency tree, one name a line.
@@ -55,6 +59,20 @@ fn the_model_depends_on_no_gpu_window_or_terminal_crate() {
     let forbidden = ["wgpu", "winit", "clap", "indicatif", "vortex-apf-gpu"];
     assert_none_of("vortex-apf-model", &[], &forbidden);
     assert_none_of("vortex-apf-model", &["--no-default-features"], &["rayon"]);
+}
+
+#[test]
+fn the_studies_depend_on_no_gpu_window_or_terminal_crate() {
+    // They compute and summarise; their charts are drawn by the figures crate.
+    let forbidden = ["wgpu", "winit", "clap", "indicatif", "vortex-apf-gpu"];
+    assert_none_of("vortex-apf-study", &[], &forbidden);
+    assert_none_of("vortex-apf-study", &["--no-default-features"], &["rayon"]);
+}
+
+#[test]
+fn the_figures_depend_on_no_window_or_terminal_crate() {
+    let forbidden = ["winit", "clap", "indicatif", "ctrlc", "vortex-apf"];
+    assert_none_of("vortex-apf-figures", &[], &forbidden);
 }
 
 #[test]
@@ -155,8 +173,8 @@ fn modules_on_cycles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<String> 
 }
 #[test]
 fn the_python_module_depends_on_no_window_or_terminal_crate() {
-    // It builds on the app's library without the CLI's `native` feature.
-    let forbidden = ["winit", "clap", "indicatif", "ctrlc"];
+    // It is a shell over the library crates, as the CLI is, and never over the CLI's package.
+    let forbidden = ["winit", "clap", "indicatif", "ctrlc", "vortex-apf"];
     assert_none_of("vortex-apf-python", &[], &forbidden);
 }
 
@@ -167,7 +185,7 @@ fn no_modules_of_a_crate_import_each_other_in_a_circle() {
     let mut wrong = Vec::new();
     for krate in crates {
         let edges = imports(&root.join(krate).join("src"));
-        assert!(edges.len() > 1, "found no modules in {krate}/src");
+        assert!(!edges.is_empty(), "found no modules in {krate}/src");
         let cycle = modules_on_cycles(&edges);
         if !cycle.is_empty() {
             wrong.push(format!("{krate}: {}", cycle.join(", ")));

@@ -5,7 +5,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-use vortex_apf::figures::basins::{basin_maps, basins_image};
+use vortex_apf_figures::basins::{basin_maps, basins_image};
 use vortex_apf_model::basins::{outcome_index, BasinMap};
 use vortex_apf_model::scene::{parse_mode_list, Scene};
 use vortex_apf_model::Outcome;

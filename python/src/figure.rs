@@ -6,7 +6,7 @@ use image::RgbaImage;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
 use pyo3::prelude::*;
-use vortex_apf::figure_file::{write_field_figure_on, FigureRequest};
+use vortex_apf_figures::figure_file::{write_field_figure_on, FigureRequest};
 use vortex_apf_gpu::evaluator::Backend;
 use vortex_apf_model::look::{Look, LookText};
 use vortex_apf_model::scene::{parse_mode_list, Scene};

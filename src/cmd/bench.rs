@@ -4,7 +4,8 @@ use std::io::Write;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::{bench, bench_harmonic};
+use vortex_apf::bench;
+use vortex_apf::bench::harmonic as bench_harmonic;
 
 use super::{open_evaluator, GlobalArgs};
 

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
+use vortex_apf::figures::charts;
 use vortex_apf::shard_file;
 use vortex_apf_render::output::prepare_output_dir;
 
@@ -25,7 +26,7 @@ pub fn run(args: MergeArgs) -> Result<()> {
     let shards = shard_file::read_shards(&args.dir)?;
     let merged = shard_file::merge(&args.dir, &shards)?;
     prepare_output_dir(&args.out_dir)?;
-    super::write_study(&args.out_dir, &merged.files())?;
+    super::write_study(&args.out_dir, &charts::merged_files(&merged))?;
     let (command, items) = merged.describe();
     let what = if command == "sweep" {
         "scenes"

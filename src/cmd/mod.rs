@@ -47,9 +47,9 @@ use clap::Args;
 use vortex_apf_gpu::evaluator::{Backend, Evaluator};
 use vortex_apf_render::output::write_atomic;
 
+use vortex_apf::figures::charts::StudyFiles;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
-use vortex_apf::sweep::StudyFiles;
 use vortex_apf_model::scene::{self, FieldMode, Scene};
 
 #[derive(Args)]

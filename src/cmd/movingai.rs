@@ -1,17 +1,16 @@
 //! `movingai`: the planner variants on a Moving AI benchmark map and its scenarios.
 
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::benchmark::{self, Summary};
+use vortex_apf::benchmark::{self, MovingaiInputs, Summary};
+use vortex_apf::figures::charts;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::{ShardFile, Study};
 use vortex_apf::sweep::Variant;
-use vortex_apf_model::map::movingai::{parse_map, parse_scen, Scenario};
-use vortex_apf_model::map::MapError;
-use vortex_apf_model::scene::Scene;
 use vortex_apf_model::Outcome;
 use vortex_apf_render::output::prepare_output_dir;
 
@@ -52,71 +51,34 @@ fn parse_variant_list(list: &str) -> Result<super::VariantList, String> {
     vortex_apf_model::scene::parse_variant_list(list).map(super::VariantList)
 }
 
-fn read(path: &PathBuf) -> Result<String, MapError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| MapError::new(&path.display().to_string(), format!("cannot read: {e}")))
-}
-
-/// What the study reads: the map scene the scenarios are planned on (default gains for the map,
-/// `--set` on top), the scenarios, and the two files' texts (a shard records their digests).
-struct Inputs {
-    scene: Scene,
-    scenarios: Vec<Scenario>,
-    map_text: String,
-    scen_text: String,
-}
-
 /// The study's inputs, everything checked before any work starts or any file is written.
-fn inputs(global: &GlobalArgs, args: &MovingaiArgs) -> Result<Inputs> {
-    if args.limit == Some(0) {
-        return Err(UsageError("--limit must be at least 1".into()).into());
-    }
+fn inputs(
+    global: &GlobalArgs,
+    args: &MovingaiArgs,
+    variants: &[Variant],
+) -> Result<MovingaiInputs> {
+    let limit = match args.limit {
+        Some(0) => return Err(UsageError("--limit must be at least 1".into()).into()),
+        n => n.and_then(NonZeroUsize::new),
+    };
     if args.shard.is_some() && args.out_dir.is_none() {
         return Err(UsageError(
             "--shard needs --out-dir DIR, the folder its shard-K-of-N.json goes to".into(),
         )
         .into());
     }
-    let map_name = args.map.display().to_string();
-    let scen_name = args.scen.display().to_string();
-    if !map_name.ends_with(".map") {
-        return Err(MapError::new(&map_name, "expected a Moving AI `.map` file").into());
-    }
-    let map_text = read(&args.map)?;
-    let scen_text = read(&args.scen)?;
-    let grid = parse_map(&map_text, &map_name)?;
-    let mut scenarios = parse_scen(&scen_text, &scen_name, &grid)?;
-    if scenarios.is_empty() {
-        return Err(MapError::new(&scen_name, "the file holds no scenarios").into());
-    }
-    scenarios.truncate(args.limit.unwrap_or(usize::MAX));
-    // The scene needs a start and a goal to load; each run puts its own in their place.
-    let first = scenarios
-        .iter()
-        .find(|s| s.start != s.goal)
-        .unwrap_or(&scenarios[0]);
-    let mut overrides = benchmark::endpoint_overrides(&grid, first);
-    overrides.extend(global.overrides.iter().cloned());
-    let scene = Scene::load(Some(&map_name), &overrides)?;
-    Ok(Inputs {
-        scene,
-        scenarios,
-        map_text,
-        scen_text,
-    })
+    let overrides = &global.overrides;
+    Ok(MovingaiInputs::load(
+        &args.map, &args.scen, limit, overrides, variants,
+    )?)
 }
 
 pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
-    let inputs = inputs(global, &args)?;
     let variants = args
         .modes
         .clone()
         .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0);
-    for v in &variants {
-        inputs
-            .scene
-            .check_mode(v.mode, &args.map.display().to_string())?;
-    }
+    let inputs = inputs(global, &args, &variants)?;
     if let Some(dir) = &args.out_dir {
         prepare_output_dir(dir)?;
     }
@@ -154,7 +116,7 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     }
     let summary = benchmark::summarise(&map, &scen, &results, &variants);
     if let Some(dir) = &args.out_dir {
-        super::write_study(dir, &benchmark::study_files(&summary, &results))?;
+        super::write_study(dir, &charts::movingai_files(&summary, &results))?;
     }
     let times = benchmark::mean_plan_ms(&results, variants.len());
     if args.json {

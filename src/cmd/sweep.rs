@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+use vortex_apf::figures::charts;
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::{self, SweepConfig, Variant};
@@ -99,7 +100,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             seconds,
         );
     }
-    super::write_study(&args.out_dir, &sweep::study_files(&cfg, &runs))?;
+    super::write_study(&args.out_dir, &charts::sweep_files(&cfg, &runs))?;
     outln!(
         "{} scenes x {} variants in {seconds:.1} s; wrote {}",
         total,

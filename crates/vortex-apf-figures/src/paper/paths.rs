@@ -5,9 +5,9 @@ use glam::DVec2;
 use image::RgbaImage;
 
 use super::{number_obstacles, outcome_title, outcome_words, panel_of_two};
-use crate::figures::painter::Painter;
-use crate::figures::study::{SceneVariants, Study, COMPARED};
-use crate::figures::FigureOptions;
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::study::{SceneVariants, Study, COMPARED};
 use vortex_apf_model::planner::PlanResult;
 use vortex_apf_model::scene::{Direction, FieldMode};
 use vortex_apf_render::figure::{FieldFigure, MarkerKind};
@@ -15,7 +15,7 @@ use vortex_apf_render::panels::side_by_side;
 use vortex_apf_render::{Layer, Layers, RenderError, Style};
 use vortex_apf_viewer::overlays::{plan_label, scene_figure};
 
-pub(in crate::figures) fn conventional(
+pub(crate) fn conventional(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -32,7 +32,7 @@ pub(in crate::figures) fn conventional(
     )
 }
 
-pub(in crate::figures) fn conventional_caption(s: &Study) -> String {
+pub(crate) fn conventional_caption(s: &Study) -> String {
     let r = s.plan(FieldMode::Conventional, s.scene.field.direction);
     let near = nearest_obstacle(r)
         .map(|(k, c)| format!(", {c:.1} from obstacle {k}"))
@@ -44,11 +44,7 @@ pub(in crate::figures) fn conventional_caption(s: &Study) -> String {
     )
 }
 
-pub(in crate::figures) fn vortex(
-    p: &Painter,
-    s: &Study,
-    o: &FigureOptions,
-) -> Result<RgbaImage, RenderError> {
+pub(crate) fn vortex(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let size = panel_of_two(o.size);
     let panel = |direction, title| path_panel(p, s, o, size, FieldMode::Vortex, direction, title);
     let cw = panel(Direction::Cw, "Vortex APF, clockwise")?;
@@ -56,7 +52,7 @@ pub(in crate::figures) fn vortex(
     Ok(side_by_side(&[cw, ccw]))
 }
 
-pub(in crate::figures) fn vortex_caption(s: &Study) -> String {
+pub(crate) fn vortex_caption(s: &Study) -> String {
     let describe = |direction: Direction, words: &str| {
         let r = s.plan(FieldMode::Vortex, direction);
         let passes = s
@@ -81,7 +77,7 @@ pub(in crate::figures) fn vortex_caption(s: &Study) -> String {
     )
 }
 
-pub(in crate::figures) fn comparison(
+pub(crate) fn comparison(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -109,7 +105,7 @@ pub(in crate::figures) fn comparison(
     })
 }
 
-pub(in crate::figures) fn comparison_caption(s: &Study) -> String {
+pub(crate) fn comparison_caption(s: &Study) -> String {
     let lines: Vec<String> = COMPARED
         .iter()
         .map(|&(mode, direction)| {

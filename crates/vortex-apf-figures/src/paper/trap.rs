@@ -6,9 +6,9 @@ use image::RgbaImage;
 
 use super::surfaces::{bowl_clip, surface};
 use super::{aligned_obstacle, outcome_words, panel_of_two, point};
-use crate::figures::painter::Painter;
-use crate::figures::study::{SceneVariants, Study};
-use crate::figures::FigureOptions;
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::study::{SceneVariants, Study};
 use vortex_apf_model::scene::{Bounds, FieldMode, Obstacle};
 use vortex_apf_render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay};
 use vortex_apf_render::panels::side_by_side;
@@ -18,11 +18,7 @@ use vortex_apf_viewer::overlays::{plan_color, potential_label};
 /// The start–goal line's colour: light, to stand out on the dark end of the colormap.
 const GUIDE: Rgba = [0.96, 0.96, 0.96, 1.0];
 
-pub(in crate::figures) fn sarog(
-    p: &Painter,
-    s: &Study,
-    o: &FigureOptions,
-) -> Result<RgbaImage, RenderError> {
+pub(crate) fn sarog(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let direction = s.scene.field.direction;
     let scene = s.scene.with_setup(FieldMode::Conventional, direction);
     let plan = s.plan(FieldMode::Conventional, direction);
@@ -96,7 +92,7 @@ pub(in crate::figures) fn sarog(
     Ok(side_by_side(&[left, right]))
 }
 
-pub(in crate::figures) fn sarog_caption(s: &Study) -> String {
+pub(crate) fn sarog_caption(s: &Study) -> String {
     let r = s.plan(FieldMode::Conventional, s.scene.field.direction);
     let line = match aligned_obstacle(s) {
         Some(k) => format!("Start, obstacle {k} and goal lie on one line."),

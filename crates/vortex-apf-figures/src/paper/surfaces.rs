@@ -5,9 +5,9 @@ use glam::DVec2;
 use image::RgbaImage;
 
 use super::point;
-use crate::figures::painter::Painter;
-use crate::figures::study::{SceneVariants, Study};
-use crate::figures::FigureOptions;
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::study::{SceneVariants, Study};
 use vortex_apf_model::field;
 use vortex_apf_model::scene::{AttractiveLaw, Scene};
 use vortex_apf_render::surface::{Clip, Heights, SurfaceFigure};
@@ -17,7 +17,7 @@ use vortex_apf_render::RenderError;
 /// cells are the spikes' narrow tips.
 const SPIKE_CLIP: Clip = Clip::Percentile(99.0);
 
-pub(in crate::figures) fn attractive(
+pub(crate) fn attractive(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -30,7 +30,7 @@ pub(in crate::figures) fn attractive(
     p.surface(&fig, o.size)
 }
 
-pub(in crate::figures) fn attractive_caption(s: &Study) -> String {
+pub(crate) fn attractive_caption(s: &Study) -> String {
     let g = &s.scene.gains;
     let shape = match g.attractive {
         AttractiveLaw::Quadratic => "a paraboloid, Uₐ = ½ kₐ d²",
@@ -46,7 +46,7 @@ pub(in crate::figures) fn attractive_caption(s: &Study) -> String {
     )
 }
 
-pub(in crate::figures) fn repulsive(
+pub(crate) fn repulsive(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -58,7 +58,7 @@ pub(in crate::figures) fn repulsive(
     p.surface(&fig, o.size)
 }
 
-pub(in crate::figures) fn repulsive_caption(s: &Study) -> String {
+pub(crate) fn repulsive_caption(s: &Study) -> String {
     let g = &s.scene.gains;
     format!(
         "The repulsive potential of the {} (kᵣ = {}, influence distance ρ₀ = {}). Each obstacle \
@@ -72,11 +72,7 @@ pub(in crate::figures) fn repulsive_caption(s: &Study) -> String {
     )
 }
 
-pub(in crate::figures) fn total(
-    p: &Painter,
-    s: &Study,
-    o: &FigureOptions,
-) -> Result<RgbaImage, RenderError> {
+pub(crate) fn total(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let grid = p.grid(&s.scene, o.mesh)?;
     let mut fig = surface(&grid, o, bowl_clip(&s.scene));
     fig.title = "Total potential Uₜ = Uₐ + ΣUᵣ".into();
@@ -86,7 +82,7 @@ pub(in crate::figures) fn total(
     p.surface(&fig, o.size)
 }
 
-pub(in crate::figures) fn total_caption(s: &Study) -> String {
+pub(crate) fn total_caption(s: &Study) -> String {
     format!(
         "The total potential is the sum of the two: the attractive bowl with the obstacles' \
          spikes standing on it. The spikes are cut off at the bowl's highest point ({}) unless \

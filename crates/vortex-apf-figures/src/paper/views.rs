@@ -5,16 +5,16 @@ use glam::DVec2;
 use image::RgbaImage;
 
 use super::{aligned_obstacle, number_obstacles, panel_of_two, plot_transform, point};
-use crate::figures::painter::Painter;
-use crate::figures::study::{SceneVariants, Study};
-use crate::figures::FigureOptions;
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::study::{SceneVariants, Study};
 use vortex_apf_model::scene::Direction;
 use vortex_apf_render::figure::FieldFigure;
 use vortex_apf_render::layout::Metrics;
 use vortex_apf_render::panels::side_by_side;
 use vortex_apf_render::{DrawList, Layers, RenderError, Style};
 
-pub(in crate::figures) fn vortex_direction(
+pub(crate) fn vortex_direction(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -43,7 +43,7 @@ pub(in crate::figures) fn vortex_direction(
     Ok(side_by_side(&panels))
 }
 
-pub(in crate::figures) fn vortex_direction_caption(s: &Study) -> String {
+pub(crate) fn vortex_direction_caption(s: &Study) -> String {
     let k = s.blocking_obstacle().map_or(1, |i| i + 1);
     format!(
         "Direction of the vortex field of obstacle {k} alone: its repulsive force turned by a \
@@ -54,7 +54,7 @@ pub(in crate::figures) fn vortex_direction_caption(s: &Study) -> String {
     )
 }
 
-pub(in crate::figures) fn configuration(
+pub(crate) fn configuration(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -91,7 +91,7 @@ pub(in crate::figures) fn configuration(
     })
 }
 
-pub(in crate::figures) fn configuration_caption(s: &Study) -> String {
+pub(crate) fn configuration_caption(s: &Study) -> String {
     let scene = &s.scene;
     let obstacles: Vec<String> = scene
         .obstacles

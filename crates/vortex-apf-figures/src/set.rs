@@ -1,62 +1,21 @@
 //! The paper's figure set: figures 1–8 and a comparison of every planner, drawn on the GPU from
-//! the same scene, planner and overlays as `render`, and optionally a self-contained report page
-//! (`report.rs`, which builds on this module).
+//! the same scene, planner and overlays as `render`, and further figures of our own; the report
+//! page (`report`) builds on this module.
 //!
 //! A figure is a [`FigureSpec`]: a file name, a title, a drawing function and a caption written
 //! from the study's numbers. [`catalog`] lists them in order; a figure added there (the basin
 //! map, say) is drawn, written, counted by the progress bar and put in the report like the rest.
 
-pub mod basins;
-mod flow;
-mod maps;
-mod painter;
-mod paper;
-pub mod remedies;
-pub mod study;
-
 use std::path::Path;
 
 use image::RgbaImage;
 
-pub use painter::Painter;
-use study::Study;
-
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::study::Study;
+use crate::{basin_figure, flow, maps, paper, remedy_figures};
 use vortex_apf_render::png::write_png_compact_atomic;
-use vortex_apf_render::surface::{Clip, View};
-use vortex_apf_render::{RenderError, Scale};
-
-/// How the figures are drawn (the command line's settings).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FigureOptions {
-    /// One panel's size in pixels; two-panel figures are twice as wide.
-    pub size: (u32, u32),
-    /// Field grid cells along the longer side, for the 2-D figures.
-    pub grid: u32,
-    /// Mesh cells along the longer side, for the 3-D surfaces.
-    pub mesh: u32,
-    pub view: View,
-    /// Replaces every surface's own clip when set.
-    pub clip: Option<Clip>,
-    /// How the surfaces' heights follow the potential: linear or log.
-    pub heights: Scale,
-    /// The `flow` figure's LIC streak length in world units; `None` for one from the bounds.
-    pub lic_length: Option<f64>,
-}
-
-impl Default for FigureOptions {
-    fn default() -> FigureOptions {
-        FigureOptions {
-            size: (1200, 900),
-            grid: 512,
-            mesh: 256,
-            view: View::default(),
-            clip: None,
-            heights: Scale::Linear,
-            lic_length: None,
-        }
-    }
-}
-
+use vortex_apf_render::RenderError;
 /// Draws one figure.
 pub type DrawFn = fn(&Painter, &Study, &FigureOptions) -> Result<RgbaImage, RenderError>;
 /// Writes one figure's caption from the study's numbers.
@@ -194,8 +153,8 @@ fn further_figures() -> Vec<FigureSpec> {
         FigureSpec::new(
             "basins.png",
             "Basin maps: from where each mode reaches the goal",
-            basins::basins,
-            basins::basins_caption,
+            basin_figure::basins,
+            basin_figure::basins_caption,
         ),
         FigureSpec::new(
             "map_paths.png",
@@ -212,15 +171,15 @@ fn further_figures() -> Vec<FigureSpec> {
         FigureSpec::new(
             "remedies.png",
             "The remedies side by side: fields and paths",
-            remedies::remedies,
-            remedies::remedies_caption,
+            remedy_figures::remedies,
+            remedy_figures::remedies_caption,
         )
         .under(Section::Remedies),
         FigureSpec::new(
             "remedies_basins.png",
             "The remedies side by side: basin maps",
-            remedies::remedies_basins,
-            remedies::remedies_basins_caption,
+            remedy_figures::remedies_basins,
+            remedy_figures::remedies_basins_caption,
         )
         .under(Section::Remedies),
     ]

@@ -8,8 +8,9 @@ mod remedies;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::figures::study::Study;
-use crate::figures::{FigureOptions, Section, WrittenFigure};
+use crate::options::FigureOptions;
+use crate::set::{Section, WrittenFigure};
+use crate::study::Study;
 use vortex_apf_model::planner::PlanResult;
 use vortex_apf_model::scene::{FieldMode, Scene, Shape};
 use vortex_apf_render::output::write_atomic;
@@ -338,7 +339,7 @@ fn base64(bytes: &[u8]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figures::FigureOptions;
+    use crate::options::FigureOptions;
 
     #[test]
     fn base64_matches_the_rfc_vectors() {

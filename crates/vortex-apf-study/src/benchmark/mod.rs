@@ -9,14 +9,14 @@
 //! over 4, rounded down, in the published sets), as a CSV of every run, a Markdown summary, a
 //! JSON object and a chart of success per bucket.
 
+mod inputs;
 mod json;
 mod output;
 mod summary;
 
+pub use inputs::{InputError, MovingaiInputs};
 pub use json::summary_json;
-pub use output::{
-    bucket_table, runs_csv, study_files, success_chart, summary_markdown, variant_table,
-};
+pub use output::{bucket_table, runs_csv, summary_markdown, variant_table};
 pub use summary::{summarise, AstarSummary, Summary, Tally, VariantSummary};
 
 use crate::shard::Shard;

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use super::escape;
-use crate::figures::remedies::{RemedyRun, RemedyStudy, REMEDIES};
+use crate::remedies::{RemedyRun, RemedyStudy, REMEDIES};
 use vortex_apf_model::planner::Outcome;
 
 /// The section's introduction and table.

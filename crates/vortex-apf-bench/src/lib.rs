@@ -1,12 +1,18 @@
-//! `vortex-apf bench`: the field evaluators side by side on five fixed cases (the paper's scene,
-//! random points, two maps), and the basin map on the GPU and with the CPU planner, after a
-//! warm-up, median of several repetitions.
+//! The benchmarks behind `vortex-apf bench`, as a library: the field evaluators side by side on
+//! five fixed cases (the paper's scene, random points, two maps) and the basin map on the GPU
+//! and with the CPU planner, after a warm-up, median of several repetitions ([`run`],
+//! [`Table`]); and the harmonic solve on a maze at several sizes ([`harmonic`]).
+//!
+//! It depends on the model and GPU crates: timing the kernels is its job, so it is the one study
+//! that needs an adapter, and it stays apart from the GPU-free study crate.
 //!
 //! The slow evaluators (CPU reference, GPU all-pairs, the CPU planner's basin map) would take
 //! many minutes on the large cases on a 2-core machine, so each is timed on a centred band of
 //! the grid's rows sized to a work budget and scaled to the whole grid; `measured_cells` says
 //! how many cells were actually computed, and the table marks such lines "(extrapolated)", so
 //! the extrapolation is never hidden.
+
+pub mod harmonic;
 
 use std::fmt;
 use std::time::Instant;

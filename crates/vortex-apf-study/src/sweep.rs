@@ -9,7 +9,6 @@ use vortex_apf_model::astar::{reference_length, AstarConfig};
 use vortex_apf_model::planner::{plan, Outcome};
 use vortex_apf_model::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf_model::rng::Rng;
-use vortex_apf_render::figure::LineChart;
 
 /// One planner set-up the study compares: the model's `MODE[-DIRECTION][+ESCAPE]`.
 pub use vortex_apf_model::scene::Variant;
@@ -149,26 +148,6 @@ pub fn runs_csv(cfg: &SweepConfig, runs: &[Run]) -> String {
     out
 }
 
-/// What a study writes to its output folder, built in one place so that a run in one process
-/// and a run merged from shards write the same bytes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StudyFiles {
-    pub runs_csv: String,
-    pub summary_md: String,
-    /// Drawn to `success.png` where there is a GPU adapter to draw it.
-    pub chart: LineChart,
-}
-
-/// The sweep's output files for `runs`, the runs of every scene of the study in order.
-pub fn study_files(cfg: &SweepConfig, runs: &[Run]) -> StudyFiles {
-    let cells = summarise(cfg, runs);
-    StudyFiles {
-        runs_csv: runs_csv(cfg, runs),
-        summary_md: summary_markdown(cfg, &cells),
-        chart: success_chart(cfg, &cells),
-    }
-}
-
 /// How many scenes the study plans: its items, as [`Shard`] splits them.
 pub fn scene_count(cfg: &SweepConfig) -> usize {
     cfg.scenes * cfg.obstacle_counts.len()
@@ -293,33 +272,6 @@ pub fn summary_markdown(cfg: &SweepConfig, cells: &[Cell]) -> String {
         }
     }
     out
-}
-
-/// Success rate (%) against obstacle count, one series per variant.
-pub fn success_chart(cfg: &SweepConfig, cells: &[Cell]) -> LineChart {
-    let series = cfg
-        .variants
-        .iter()
-        .map(|&variant| {
-            let points = cells
-                .iter()
-                .filter(|c| c.variant == variant && c.solvable > 0)
-                .map(|c| (c.obstacles as f64, 100.0 * c.success_rate()))
-                .collect();
-            (variant.label(), points)
-        })
-        .collect();
-    LineChart {
-        title: format!(
-            "Success rate, {} scenes per count{}",
-            cfg.scenes,
-            if cfg.aligned { ", SAROG-aligned" } else { "" }
-        ),
-        x_label: "obstacles".into(),
-        y_label: "reached the goal (%)".into(),
-        series,
-        y_range: Some((0.0, 100.0)),
-    }
 }
 
 #[cfg(test)]

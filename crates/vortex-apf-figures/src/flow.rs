@@ -5,10 +5,10 @@
 
 use image::RgbaImage;
 
-use super::painter::Painter;
-use super::paper::{outcome_title, outcome_words, panel_of_two};
-use super::study::{SceneVariants, Study};
-use super::FigureOptions;
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::paper::{outcome_title, outcome_words, panel_of_two};
+use crate::study::{SceneVariants, Study};
 use vortex_apf_model::scene::{Direction, FieldMode};
 use vortex_apf_render::panels::side_by_side;
 use vortex_apf_render::{Layer, Layers, RenderError, Style};

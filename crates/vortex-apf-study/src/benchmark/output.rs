@@ -1,12 +1,10 @@
-//! The study's files: runs.csv (every run), summary.md (the per-variant and per-bucket tables)
-//! and the chart of success per bucket.
+//! The study's files: runs.csv (every run) and summary.md (the per-variant and per-bucket
+//! tables); the chart of success per bucket is drawn by the figures crate.
 
 use std::fmt::Write as _;
 
 use super::{ScenarioResult, Summary, MATCH_TOLERANCE};
-use crate::sweep::StudyFiles;
 use vortex_apf_model::planner::Outcome;
-use vortex_apf_render::figure::LineChart;
 
 /// runs.csv: one row per scenario and variant, in file order.
 pub fn runs_csv(results: &[ScenarioResult]) -> String {
@@ -135,42 +133,4 @@ pub fn summary_markdown(summary: &Summary) -> String {
         variant_table(summary),
         bucket_table(summary),
     )
-}
-
-/// The study's output files (as `--out-dir` writes them) for `results`, every scenario of the
-/// study in file order, summarised as `summary`.
-pub fn study_files(summary: &Summary, results: &[ScenarioResult]) -> StudyFiles {
-    StudyFiles {
-        runs_csv: runs_csv(results),
-        summary_md: summary_markdown(summary),
-        chart: success_chart(summary),
-    }
-}
-
-/// Reached share (%) against bucket, one series per variant.
-pub fn success_chart(summary: &Summary) -> LineChart {
-    let series = summary
-        .variants
-        .iter()
-        .map(|v| {
-            let points = v
-                .buckets
-                .iter()
-                .filter(|(_, t)| t.scenarios > 0)
-                .map(|(b, t)| (*b as f64, 100.0 * t.reached()))
-                .collect();
-            (v.variant.label(), points)
-        })
-        .collect();
-    let name = summary.map.rsplit('/').next().unwrap_or(&summary.map);
-    LineChart {
-        title: format!(
-            "Moving AI {name}: success per bucket, {} scenarios",
-            summary.scenarios
-        ),
-        x_label: "bucket (optimal length / 4)".into(),
-        y_label: "reached the goal (%)".into(),
-        series,
-        y_range: Some((0.0, 100.0)),
-    }
 }

@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 
 use glam::DVec2;
 
-use super::remedies::RemedyStudy;
+use crate::remedies::RemedyStudy;
 use vortex_apf_gpu::evaluator::Evaluator;
 use vortex_apf_render::RenderError;
 

@@ -4,11 +4,11 @@
 
 use image::RgbaImage;
 
-use super::{RemedyRun, RemedyStudy, REMEDIES, REMEDY_BASIN_CELLS, REMEDY_SCENES};
-use crate::figures::basins::{basin_style, extent_of};
-use crate::figures::painter::Painter;
-use crate::figures::study::Study;
-use crate::figures::FigureOptions;
+use crate::basins::{basin_style, extent_of};
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::remedies::{RemedyRun, RemedyStudy, REMEDIES, REMEDY_BASIN_CELLS, REMEDY_SCENES};
+use crate::study::Study;
 use vortex_apf_model::planner::Outcome;
 use vortex_apf_render::panels::{side_by_side, stacked};
 use vortex_apf_render::{render_field, Layer, Layers, RenderError, Style};
@@ -19,7 +19,7 @@ fn panel_side(o: &FigureOptions) -> u32 {
     (o.size.1 / 2).max(64)
 }
 
-pub(in crate::figures) fn remedies(
+pub(crate) fn remedies(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -31,7 +31,7 @@ pub(in crate::figures) fn remedies(
     })
 }
 
-pub(in crate::figures) fn remedies_basins(
+pub(crate) fn remedies_basins(
     p: &Painter,
     s: &Study,
     o: &FigureOptions,
@@ -160,7 +160,7 @@ fn left_out(study: &RemedyStudy) -> String {
     }
 }
 
-pub(in crate::figures) fn remedies_caption(s: &Study) -> String {
+pub(crate) fn remedies_caption(s: &Study) -> String {
     let Some(study) = s.remedies.get() else {
         return String::new();
     };
@@ -200,7 +200,7 @@ pub(in crate::figures) fn remedies_caption(s: &Study) -> String {
     )
 }
 
-pub(in crate::figures) fn remedies_basins_caption(s: &Study) -> String {
+pub(crate) fn remedies_basins_caption(s: &Study) -> String {
     let Some(study) = s.remedies.get() else {
         return String::new();
     };

@@ -20,7 +20,7 @@ pub(super) use views::{
     configuration, configuration_caption, vortex_direction, vortex_direction_caption,
 };
 
-use super::study::Study;
+use crate::study::Study;
 use vortex_apf_model::planner::{Outcome, PlanResult};
 use vortex_apf_model::scene::{Bounds, Scene};
 use vortex_apf_render::layout::{Metrics, Rect, WorldToPixel};

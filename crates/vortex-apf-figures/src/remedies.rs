@@ -7,11 +7,7 @@
 //! reached starts' path lengths to their A* reference. A variant that does not apply to a scene
 //! (the navigation function on a polygon or a map) keeps the scene's own one-line reason.
 
-mod draw;
-
-pub(super) use draw::{remedies, remedies_basins, remedies_basins_caption, remedies_caption};
-
-use super::basins::basin_spec;
+use crate::basins::basin_spec;
 use vortex_apf_gpu::evaluator::Evaluator;
 use vortex_apf_model::astar::{reference_length, AstarConfig};
 use vortex_apf_model::basins::BasinMap;
@@ -183,5 +179,5 @@ fn median_ratio(
             reference.filter(|&r| r > 0.0).map(|r| length / r)
         })
         .collect();
-    crate::stats::median(ratios)
+    vortex_apf_study::stats::median(ratios)
 }

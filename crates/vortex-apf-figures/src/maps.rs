@@ -3,10 +3,11 @@
 
 use image::RgbaImage;
 
-use super::painter::Painter;
-use super::paper::{comparison, comparison_caption};
-use super::study::Study;
-use super::{basins, FigureOptions};
+use crate::basin_figure;
+use crate::options::FigureOptions;
+use crate::painter::Painter;
+use crate::paper::{comparison, comparison_caption};
+use crate::study::Study;
 use vortex_apf_model::scene::Scene;
 use vortex_apf_render::RenderError;
 
@@ -40,7 +41,7 @@ pub(super) fn map_basins(
     _: &Study,
     o: &FigureOptions,
 ) -> Result<RgbaImage, RenderError> {
-    basins::basins(p, &map_study(), o)
+    basin_figure::basins(p, &map_study(), o)
 }
 
 pub(super) fn map_basins_caption(_: &Study) -> String {
@@ -49,6 +50,6 @@ pub(super) fn map_basins_caption(_: &Study) -> String {
          which this scene counts as blocked) are no start at all: the map is drawn there, the \
          legend gives their share of all cells apart, and the outcome shares are of the free \
          starts.",
-        basins::basins_caption(&map_study())
+        basin_figure::basins_caption(&map_study())
     )
 }

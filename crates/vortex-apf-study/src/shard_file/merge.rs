@@ -9,7 +9,7 @@ use serde_json::Value;
 use super::{fail, MergeError, Results, ScenarioRecord, ShardFile, Study};
 use crate::benchmark::{self, ScenarioResult};
 use crate::shard::Shard;
-use crate::sweep::{self, StudyFiles, SweepConfig, Variant};
+use crate::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::map::movingai::Scenario;
 use vortex_apf_model::random_scene::ShapeKind;
 
@@ -51,14 +51,6 @@ pub enum Merged {
 }
 
 impl Merged {
-    /// The files the unsharded run writes.
-    pub fn files(&self) -> StudyFiles {
-        match self {
-            Merged::Sweep { cfg, runs } => sweep::study_files(cfg, runs),
-            Merged::Movingai { summary, results } => benchmark::study_files(summary, results),
-        }
-    }
-
     /// "sweep" or "movingai", and how many items (scenes, scenarios) the study holds.
     pub fn describe(&self) -> (&'static str, usize) {
         match self {

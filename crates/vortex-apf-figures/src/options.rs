@@ -1,0 +1,36 @@
+//! How the figures are drawn: the settings every figure function of the set reads.
+
+use vortex_apf_render::surface::{Clip, View};
+use vortex_apf_render::Scale;
+
+/// How the figures are drawn (the command line's settings).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FigureOptions {
+    /// One panel's size in pixels; two-panel figures are twice as wide.
+    pub size: (u32, u32),
+    /// Field grid cells along the longer side, for the 2-D figures.
+    pub grid: u32,
+    /// Mesh cells along the longer side, for the 3-D surfaces.
+    pub mesh: u32,
+    pub view: View,
+    /// Replaces every surface's own clip when set.
+    pub clip: Option<Clip>,
+    /// How the surfaces' heights follow the potential: linear or log.
+    pub heights: Scale,
+    /// The `flow` figure's LIC streak length in world units; `None` for one from the bounds.
+    pub lic_length: Option<f64>,
+}
+
+impl Default for FigureOptions {
+    fn default() -> FigureOptions {
+        FigureOptions {
+            size: (1200, 900),
+            grid: 512,
+            mesh: 256,
+            view: View::default(),
+            clip: None,
+            heights: Scale::Linear,
+            lic_length: None,
+        }
+    }
+}
