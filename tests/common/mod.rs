@@ -6,6 +6,8 @@
 //! Each test binary uses only some of these helpers, so unused ones are not warned about.
 #![allow(dead_code)]
 
+pub mod maps;
+
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
