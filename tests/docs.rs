@@ -1,19 +1,21 @@
 //! The documentation's promises, tested, so README.md and the book in `docs/` cannot drift from
 //! the program they describe:
 //!
-//! - every ```` ```console ```` block of README.md and `docs/` runs (trycmd): each `$ vortex-apf …`
-//!   line is run and its output compared with what the page shows (`...` on a line of its own
-//!   and `[..]` within a line stand for output that varies). Each page runs in a scratch folder
-//!   of its own under `target/docs-examples/`, where `tests/`, `assets/`, `docs/` and `python/`
-//!   are links to the repository's and the files beside the page are linked in too, so a page
-//!   can name `my-scene.toml` and write `field.png` without touching the checkout.
-//!   `TRYCMD=overwrite` writes the outputs the commands gave back into the pages;
+//! - every ```` ```console ```` block of README.md and `docs/` runs (trycmd): each
+//!   `$ vortex-apf …` line is run and its output compared with what the page shows (`...` on a
+//!   line of its own and `[..]` within a line stand for output that varies). Each page runs in
+//!   a scratch folder of its own under `target/docs-examples/run-PID/`, where `tests/`,
+//!   `assets/`, `docs/` and `python/` are links to the repository's and the files beside the
+//!   page are linked in too, so a page can name `my-scene.toml` and write `field.png` without
+//!   touching the checkout. `TRYCMD=overwrite` writes the outputs the commands gave back into
+//!   the pages;
 //! - `docs/reference/cli.md` is every command's `--help`, generated from the binary, so a changed
 //!   flag fails here until `UPDATE_DOCS=1 cargo test --release --test docs` rewrites the page;
 //! - every scene key in `docs/reference/scene.md` with a bad value is given that value and must
 //!   be refused with the documented message, by the real loader (`--set`, then `plan`);
 //! - the tutorial's scene, shown on its page, is the file `docs/tutorial/my-scene.toml`;
-//! - every relative link and image in README.md and `docs/` names a file that exists.
+//! - every relative link and image in README.md and `docs/` names a file that exists, and
+//!   `docs/SUMMARY.md` lists every page of the book.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -86,7 +88,11 @@ fn every_fence_names_its_language() {
 #[test]
 fn examples_run() {
     let root = root();
-    let scratch = root.join("target/docs-examples");
+    // One folder per run, so that two test runs at once (two checkouts' CI, or a developer's
+    // run beside another) never see each other's files; it is removed when every example passed.
+    let scratch = root
+        .join("target/docs-examples")
+        .join(format!("run-{}", std::process::id()));
     let _ = fs::remove_dir_all(&scratch);
     fs::create_dir_all(&scratch).unwrap();
     let runtime = scratch.join("runtime");
@@ -130,10 +136,11 @@ fn examples_run() {
     cases.run();
 
     if std::env::var("TRYCMD").is_ok_and(|m| m == "overwrite") {
-        for (copy, page) in copies {
+        for (copy, page) in &copies {
             fs::copy(copy, page).unwrap();
         }
     }
+    let _ = fs::remove_dir_all(&scratch);
 }
 
 #[cfg(unix)]
