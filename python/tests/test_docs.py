@@ -18,7 +18,9 @@ import pytest
 
 from conftest import REPO, _cli_path
 
-FENCE = re.compile(r"^(\s*)(`{3,})(.*)$")
+# A fence line as CommonMark has it: up to three spaces, three backticks or more, and no
+# backtick after them (a line that starts with an inline code span is prose).
+FENCE = re.compile(r"^( {0,3})(`{3,})([^`]*)$")
 
 
 def _pages():
