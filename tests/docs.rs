@@ -14,8 +14,9 @@
 //! - every scene key in `docs/reference/scene.md` with a bad value is given that value and must
 //!   be refused with the documented message, by the real loader (`--set`, then `plan`);
 //! - the tutorial's scene, shown on its page, is the file `docs/tutorial/my-scene.toml`;
-//! - every relative link and image in README.md and `docs/` names a file that exists, and
-//!   `docs/SUMMARY.md` lists every page of the book.
+//! - every relative link and image in README.md and `docs/` names a file that exists (in the
+//!   book, one under `docs/`, which is all mdBook copies), and `docs/SUMMARY.md` lists every page
+//!   of the book.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -452,13 +453,49 @@ fn targets(text: &str) -> Vec<String> {
     found
 }
 
+/// The anchors of a page's headings, as mdBook and GitHub make them: lower case, spaces to
+/// hyphens, other punctuation dropped.
+fn headings(text: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        if let Some(info) = fence(line) {
+            if !inside || info.is_empty() {
+                inside = !inside;
+            }
+            continue;
+        }
+        let Some(title) = line.strip_prefix('#').filter(|_| !inside) else {
+            continue;
+        };
+        let slug = title
+            .trim_start_matches('#')
+            .trim()
+            .chars()
+            .filter_map(|c| match c {
+                ' ' => Some('-'),
+                c if c.is_alphanumeric() || c == '-' || c == '_' => c.to_lowercase().next(),
+                _ => None,
+            })
+            .collect();
+        found.push(slug);
+    }
+    found
+}
+
 /// Pages the book links to that are written with the measurements they report, apart from the
 /// rest of the book: `docs/dev/build-times.md` comes with the build-time measurements. A link to
 /// one is checked once the page exists.
 const KEPT_ELSEWHERE: &[&str] = &["docs/dev/build-times.md"];
 
 fn kept_elsewhere(root: &Path, resolved: &Path) -> bool {
-    let normal: PathBuf = resolved.components().fold(PathBuf::new(), |mut p, c| {
+    let normal = normalize(resolved);
+    KEPT_ELSEWHERE.iter().any(|k| normal == root.join(k))
+}
+
+/// A path with its `.` and `..` parts resolved, without touching the file system.
+fn normalize(path: &Path) -> PathBuf {
+    path.components().fold(PathBuf::new(), |mut p, c| {
         match c {
             std::path::Component::ParentDir => {
                 p.pop();
@@ -467,8 +504,7 @@ fn kept_elsewhere(root: &Path, resolved: &Path) -> bool {
             other => p.push(other),
         }
         p
-    });
-    KEPT_ELSEWHERE.iter().any(|k| normal == root.join(k))
+    })
 }
 
 #[test]
@@ -480,18 +516,33 @@ fn relative_links_and_images_resolve() {
         let text = read(&root.join(&page));
         let folder = root.join(&page).parent().unwrap().to_path_buf();
         for target in targets(&text) {
-            if target.is_empty()
-                || target.starts_with('#')
-                || target.contains("://")
-                || target.starts_with("mailto:")
-            {
+            if target.is_empty() || target.contains("://") || target.starts_with("mailto:") {
                 continue;
             }
-            let file = target.split('#').next().unwrap();
+            let (file, anchor) = match target.split_once('#') {
+                Some((f, a)) => (f, Some(a)),
+                None => (target.as_str(), None),
+            };
             count += 1;
-            let resolved = folder.join(file);
+            let resolved = if file.is_empty() {
+                root.join(&page)
+            } else {
+                folder.join(file)
+            };
+            if let Some(anchor) = anchor {
+                let headed = resolved.extension().is_some_and(|e| e == "md")
+                    && resolved.exists()
+                    && !headings(&read(&resolved)).iter().any(|h| h == anchor);
+                if headed {
+                    broken.push(format!("{}: {target} (no such heading)", page.display()));
+                }
+            }
             if !resolved.exists() && !kept_elsewhere(&root, &resolved) {
                 broken.push(format!("{}: {target}", page.display()));
+            }
+            // mdBook copies only what is under docs/, so the book's own links stay inside it.
+            if page.starts_with("docs") && !normalize(&resolved).starts_with(root.join("docs")) {
+                broken.push(format!("{}: {target} (outside docs/)", page.display()));
             }
         }
     }
