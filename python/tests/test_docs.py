@@ -25,7 +25,11 @@ FENCE = re.compile(r"^( {0,3})(`{3,})([^`]*)$")
 
 def _pages():
     pages = [REPO / "README.md", *sorted((REPO / "docs").rglob("*.md"))]
-    return [p for p in pages if "```python" in p.read_text(encoding="utf-8")]
+    return [
+        p
+        for p in pages
+        if any(lang == "python" for lang, _ in _blocks(p.read_text(encoding="utf-8")))
+    ]
 
 
 def _blocks(text):
