@@ -134,6 +134,7 @@ pub fn scene_on_map(name: &str, grid: OccupancyGrid, rng: &mut Rng) -> Scene {
             shape: Shape::Point { center: free(rng) },
             rho0,
             rho0_overridden: false,
+            motion: Default::default(),
         },
         Obstacle {
             shape: Shape::Circle {
@@ -142,6 +143,7 @@ pub fn scene_on_map(name: &str, grid: OccupancyGrid, rng: &mut Rng) -> Scene {
             },
             rho0: 0.7 * rho0,
             rho0_overridden: true,
+            motion: Default::default(),
         },
     ];
     scene.map = Some(SceneMap {

@@ -167,6 +167,7 @@ fn random_points(base: &Scene, count: usize, side: f64, seed: u64) -> Scene {
             },
             rho0: 50.0,
             rho0_overridden: false,
+            motion: Default::default(),
         })
         .collect();
     Scene {

@@ -214,6 +214,7 @@ mod tests {
             },
             rho0,
             rho0_overridden: false,
+            motion: Default::default(),
         }
     }
 

@@ -99,6 +99,7 @@ impl RandomSceneSpec {
                     shape,
                     rho0: gains.rho0,
                     rho0_overridden: false,
+                    motion: Default::default(),
                 });
             }
         }
@@ -110,6 +111,8 @@ impl RandomSceneSpec {
             },
             start,
             goal,
+            goal_motion: Default::default(),
+            time: 0.0,
             gains,
             field: FieldConfig {
                 harmonic: Default::default(),

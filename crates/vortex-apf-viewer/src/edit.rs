@@ -75,6 +75,7 @@ pub(crate) fn add_point_obstacle(scene: &mut Scene, at: DVec2) -> bool {
         shape: Shape::Point { center: at },
         rho0: scene.gains.rho0,
         rho0_overridden: false,
+        motion: Default::default(),
     };
     let margin = scene.gains.rho_min;
     let covers = |p: DVec2| signed_distance(&obstacle.shape, p) < margin;

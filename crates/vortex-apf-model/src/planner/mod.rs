@@ -22,12 +22,14 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 mod guide;
+mod moving;
 mod trace;
 
 use crate::field::StationaryKind;
 use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Direction, Escape, FieldMode, Scene};
 pub use guide::Guide;
+pub use moving::behind_sign;
 use trace::trace;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -98,6 +100,28 @@ pub struct PlanResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub collided_with: Option<usize>,
     pub path: Vec<DVec2>,
+    /// When the scene moves: the run's clock and what it measured over time (its keys sit
+    /// beside the others in JSON; a still scene's plan has none of them).
+    #[serde(flatten)]
+    pub timing: Option<Timing>,
+}
+
+/// A run in a moving scene, in time. In such a run `min_clearance` is each body's least
+/// distance at any instant (the sweeps between iterations included), not only at path points.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Timing {
+    /// The scene's `time`, when the run started.
+    pub start_time: f64,
+    /// How long an iteration lasts: `planner.step / planner.speed`.
+    pub step_time: f64,
+    /// When the robot reached the goal; `None` unless it did.
+    pub arrival_time: Option<f64>,
+    /// The least distance from the robot to any body over the run (map cells within ρ0).
+    pub clearance: Option<f64>,
+    /// When that least distance was reached.
+    pub min_clearance_time: Option<f64>,
+    /// The time of every path point, in order.
+    pub times: Vec<f64>,
 }
 
 impl PlanResult {
@@ -210,14 +234,33 @@ pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
     plan_with(&Prepared::new(scene), start)
 }
 
-/// [`plan_from`] on a prepared scene.
+/// [`plan_from`] on a prepared scene. A scene where something moves is planned in time
+/// (`moving`): its iterations see the world as it is then. A solved field cannot follow the
+/// motion (it would need a solve every step), so in a solved mode a moving scene is planned in
+/// its still snapshot at its start time; [`Scene::check_mode`] refuses that combination for
+/// the command line and Python.
 pub fn plan_with(prepared: &Prepared, start: DVec2) -> PlanResult {
+    let scene = prepared.index.scene();
+    if scene.moves() {
+        if scene.field.mode.is_solved() {
+            return plan_from(&scene.at(scene.time), start);
+        }
+        return moving::plan_moving(scene, start);
+    }
     trace(prepared, start, true).finish()
 }
 
 /// The outcome, step count and end of [`plan_with`]'s run, without its clearances (the basin map
 /// starts a robot in every cell and keeps only these).
 pub fn run_from(prepared: &Prepared, start: DVec2) -> RunEnd {
+    if prepared.index.scene().moves() {
+        let r = plan_with(prepared, start);
+        return RunEnd {
+            outcome: r.outcome,
+            iterations: r.iterations,
+            end: *r.path.last().expect("the path holds the start"),
+        };
+    }
     let tracer = trace(prepared, start, false);
     RunEnd {
         outcome: tracer.outcome.expect("a finished trace has an outcome"),
@@ -248,6 +291,7 @@ mod tests {
                 shape,
                 rho0: scene.gains.rho0,
                 rho0_overridden: false,
+                motion: Default::default(),
             })
             .collect();
         scene

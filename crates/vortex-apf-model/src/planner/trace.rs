@@ -322,6 +322,7 @@ impl<'a> Tracer<'a> {
             trap: self.trap,
             collided_with: self.collided_with,
             path: self.path,
+            timing: None,
         }
     }
 }

@@ -27,6 +27,26 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         "tb3-world",
         include_str!("../../../../assets/scenes/tb3-world.toml"),
     ),
+    (
+        "crossing",
+        include_str!("../../../../assets/scenes/crossing.toml"),
+    ),
+    (
+        "head-on",
+        include_str!("../../../../assets/scenes/head-on.toml"),
+    ),
+    (
+        "overtake",
+        include_str!("../../../../assets/scenes/overtake.toml"),
+    ),
+    (
+        "chase",
+        include_str!("../../../../assets/scenes/chase.toml"),
+    ),
+    (
+        "sarog-moving",
+        include_str!("../../../../assets/scenes/sarog-moving.toml"),
+    ),
 ];
 
 pub const DEFAULT_SCENE: &str = "sarog";

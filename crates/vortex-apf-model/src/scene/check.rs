@@ -2,6 +2,7 @@
 
 use glam::DVec2;
 
+use super::check_motion::MotionKeys;
 use super::harmonic_settings::{HarmonicSettings, MAX_CELLS};
 use super::{
     raw, Bounds, Gains, Obstacle, PlannerConfig, SceneError, Shape, DEFAULT_GE_CUI_N,
@@ -190,6 +191,7 @@ impl Check<'_> {
             walk_tries: p.walk_tries as usize,
             seed: p.seed,
             lookahead,
+            speed: self.speed(p.speed)?,
         })
     }
 
@@ -245,10 +247,17 @@ impl Check<'_> {
         if let Some(r) = o.rho0 {
             self.positive(&key("rho0"), r)?;
         }
+        let (velocity, path, repeat) = (key("velocity"), key("path"), key("repeat"));
+        let motion = self.motion(MotionKeys {
+            velocity: (&velocity, o.velocity),
+            path: (&path, o.path.as_deref()),
+            repeat: (&repeat, o.repeat),
+        })?;
         Ok(Obstacle {
             shape,
             rho0: o.rho0.unwrap_or(rho0),
             rho0_overridden: o.rho0.is_some(),
+            motion,
         })
     }
 

@@ -5,11 +5,12 @@
 use std::path::Path;
 
 use super::builtin::builtin_source_name;
+use super::check_motion::{raw_motion, MotionKeys};
 use super::overrides::apply_override;
 use super::syntax::syntax_error;
 use super::{
     builtin_text, check, is_map_file, load_grid, maps, names_builtin, raw, FieldConfig, Folder,
-    MapFiles, NoFiles, Scene, SceneError, Shape, DEFAULT_SCENE,
+    MapFiles, NoFiles, Scene, SceneError, Shape, DEFAULT_SCENE, DEFAULT_SPEED,
 };
 use crate::look::Look;
 use crate::map::UnknownAs;
@@ -95,8 +96,12 @@ impl Scene {
             .obstacles
             .iter()
             .map(|o| {
+                let (velocity, path, repeat) = raw_motion(&o.motion);
                 let mut r = raw::Obstacle {
                     rho0: o.rho0_overridden.then_some(o.rho0),
+                    velocity,
+                    path,
+                    repeat,
                     ..Default::default()
                 };
                 match &o.shape {
@@ -112,6 +117,7 @@ impl Scene {
                 r
             })
             .collect();
+        let (goal_velocity, goal_path, goal_repeat) = raw_motion(&self.goal_motion);
         raw::Scene {
             name: self.name.clone(),
             bounds: Some([
@@ -122,6 +128,10 @@ impl Scene {
             ]),
             start: Some(self.start.to_array()),
             goal: Some(self.goal.to_array()),
+            goal_velocity,
+            goal_path,
+            goal_repeat,
+            time: (self.time != 0.0).then_some(self.time),
             gains: raw::Gains {
                 k_a: self.gains.k_a,
                 k_r: self.gains.k_r,
@@ -143,6 +153,7 @@ impl Scene {
                 walk_tries: self.planner.walk_tries as i64,
                 seed: self.planner.seed,
                 lookahead: Some(self.planner.lookahead),
+                speed: (self.planner.speed != DEFAULT_SPEED).then_some(self.planner.speed),
             },
             obstacles,
             render: self.render.to_text(),
@@ -171,6 +182,12 @@ impl Scene {
         let bodies = map.as_ref().map(|m| m.bodies.as_ref());
         let bounds = check.bounds(raw.bounds, bodies)?;
         let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
+        let goal_motion = check.motion(MotionKeys {
+            velocity: ("goal_velocity", raw.goal_velocity),
+            path: ("goal_path", raw.goal_path.as_deref()),
+            repeat: ("goal_repeat", raw.goal_repeat),
+        })?;
+        let time = check.start_time(raw.time)?;
         let gains = check.gains(&raw.gains)?;
         let harmonic = check.harmonic(&raw.field)?;
         let planner = check.planner(&raw.planner, gains.rho0)?;
@@ -186,6 +203,8 @@ impl Scene {
             bounds,
             start,
             goal,
+            goal_motion,
+            time,
             gains,
             field: FieldConfig {
                 mode: raw.field.mode,
@@ -198,13 +217,19 @@ impl Scene {
             render: Look::default(),
             map,
         };
-        for (key, p) in [("start", start), ("goal", goal)] {
-            if let Some(i) = scene.obstacle_containing(p) {
+        let now = scene.snapshot();
+        for (key, p) in [("start", start), ("goal", now.goal)] {
+            if let Some(i) = now.obstacle_containing(p) {
                 let body = match i.checked_sub(scene.obstacles.len()) {
                     None => format!("inside the body of obstacles[{i}]"),
                     Some(c) => format!("on a blocked cell of the map (its obstacle {c})"),
                 };
-                return Err(check.invalid(key, format!("{:?} lies {body}", p.to_array())));
+                let when = match scene.moves() {
+                    true => format!(" at time {}", scene.time),
+                    false => String::new(),
+                };
+                let message = format!("{:?} lies {body}{when}", p.to_array());
+                return Err(check.invalid(key, message));
             }
         }
         // Checked last: a file with other faults too is still refused for those first.

@@ -8,9 +8,11 @@ use glam::DVec2;
 
 mod builtin;
 mod check;
+mod check_motion;
 mod file;
 pub mod harmonic_settings;
 mod maps;
+mod motion;
 mod overrides;
 mod raw;
 mod remedies;
@@ -25,9 +27,10 @@ pub use crate::geometry::{Bounds, Shape};
 use crate::look::Look;
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
+pub use motion::{Motion, Repeat, TimedPath};
 pub use types::{
     listed, parse_mode_list, AttractiveLaw, Direction, Escape, FieldConfig, FieldMode, Gains,
-    Obstacle, PlannerConfig, DEFAULT_RHO_MIN,
+    Obstacle, PlannerConfig, DEFAULT_RHO_MIN, DEFAULT_SPEED,
 };
 pub use variant::{parse_variant_list, Variant};
 
@@ -37,7 +40,13 @@ pub struct Scene {
     pub name: String,
     pub bounds: Bounds,
     pub start: DVec2,
+    /// The goal at time 0 (or as written, for a path); see [`Scene::goal_at`].
     pub goal: DVec2,
+    /// How the goal moves.
+    pub goal_motion: Motion,
+    /// The scene's start time in seconds: where a plan starts, and the instant a field figure
+    /// shows ([`Scene::snapshot`]).
+    pub time: f64,
     pub gains: Gains,
     pub field: FieldConfig,
     pub planner: PlannerConfig,

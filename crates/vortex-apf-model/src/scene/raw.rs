@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AttractiveLaw, Direction, Escape, FieldMode};
+use super::{AttractiveLaw, Direction, Escape, FieldMode, Repeat};
 use crate::look::LookText;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -16,6 +16,14 @@ pub struct Scene {
     pub start: Option<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goal: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_velocity: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_path: Option<Vec<[f64; 3]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_repeat: Option<Repeat>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<f64>,
     pub gains: Gains,
     #[serde(default)]
     pub field: Field,
@@ -96,6 +104,8 @@ pub struct Planner {
     pub seed: u64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lookahead: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
 }
 
 fn is_no_escape(e: &Escape) -> bool {
@@ -113,6 +123,12 @@ pub struct Obstacle {
     pub vertices: Option<Vec<[f64; 2]>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rho0: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<Vec<[f64; 3]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repeat: Option<Repeat>,
 }
 
 impl Default for Field {
@@ -140,6 +156,7 @@ impl Default for Planner {
             walk_tries: default_walk_tries(),
             seed: 0,
             lookahead: None,
+            speed: None,
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use glam::DVec2;
 
-use super::{FieldMode, Scene, SceneError, Shape};
+use super::{Escape, FieldMode, Scene, SceneError, Shape};
 
 /// The navigation function's exponent k when `gains.nav_k` is not given: the smallest whole k
 /// for which `critical` finds the goal's minimum and no other on the built-in sphere scenes
@@ -13,8 +13,10 @@ pub const DEFAULT_NAV_K: f64 = 4.0;
 
 impl Scene {
     /// Whether the scene can be evaluated in `mode`; the error names `source_name`, the first
-    /// obstacle the mode cannot take and why. Every mode but `navigation` takes every scene.
+    /// obstacle the mode cannot take and why. Every mode but `navigation` takes every still
+    /// scene; a moving one is planned in the closed-form modes without an escape.
     pub fn check_mode(&self, mode: FieldMode, source_name: &str) -> Result<(), SceneError> {
+        self.check_motion(mode, source_name)?;
         if mode != FieldMode::Navigation {
             return Ok(());
         }
@@ -35,6 +37,35 @@ impl Scene {
             return Err(invalid(
                 "map".into(),
                 &format!("its blocked cells (obstacle {first} on) are not discs or points"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A moving scene is planned step by step in its snapshots: a solved field (harmonic) would
+    /// need a solve every step, and the escapes plan in a still world.
+    fn check_motion(&self, mode: FieldMode, source_name: &str) -> Result<(), SceneError> {
+        if !self.moves() {
+            return Ok(());
+        }
+        let invalid = |key: &str, message: String| SceneError::Invalid {
+            source_name: source_name.to_string(),
+            key: key.to_string(),
+            message,
+        };
+        if mode.is_solved() {
+            return Err(invalid(
+                "field.mode",
+                format!("mode `{mode}` solves a still scene, and this one moves: use a closed-form mode"),
+            ));
+        }
+        if self.planner.escape != Escape::None {
+            return Err(invalid(
+                "planner.escape",
+                format!(
+                    "escape `{}` plans in a still scene, and this one moves",
+                    self.planner.escape
+                ),
             ));
         }
         Ok(())

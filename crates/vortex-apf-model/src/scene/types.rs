@@ -217,6 +217,8 @@ pub struct Obstacle {
     pub rho0: f64,
     /// Whether ρ0 was set on the obstacle itself (kept so a scene writes back as it was read).
     pub rho0_overridden: bool,
+    /// How the body moves; `shape` is where it is at time 0 (or as written, for a path).
+    pub motion: super::Motion,
 }
 
 impl Obstacle {
@@ -286,7 +288,13 @@ pub struct PlannerConfig {
     pub seed: u64,
     /// How far ahead along the A* path the guided attraction pulls (`guided`).
     pub lookahead: f64,
+    /// The robot's speed in world units a second: an iteration lasts `step / speed` seconds.
+    pub speed: f64,
 }
+
+/// The robot's speed when `planner.speed` is not given: one world unit a second, so an
+/// iteration of a unit step lasts a second.
+pub const DEFAULT_SPEED: f64 = 1.0;
 
 /// Steps of one random walk when `planner.walk_steps` is not given.
 pub const DEFAULT_WALK_STEPS: usize = 100;
@@ -307,6 +315,7 @@ impl PlannerConfig {
             walk_tries: DEFAULT_WALK_TRIES,
             seed: 0,
             lookahead: rho0,
+            speed: DEFAULT_SPEED,
         }
     }
 }

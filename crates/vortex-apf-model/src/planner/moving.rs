@@ -1,0 +1,314 @@
+//! The planner in a world that moves: a small simulation loop. Iteration k lasts
+//! dt = step / speed seconds and sees the scene's snapshot at t_k = time + k·dt: the robot reads
+//! the force there, takes its step, and the step is checked against every body as it sweeps
+//! over [t_k, t_k + dt] (both move linearly over each piece of the interval, so a body that
+//! passes over the robot between two iterations is a collision). The clearance to every body is
+//! followed over the same sweeps, so it is the least distance at any instant, not only at the
+//! iterations.
+//!
+//! `auto` latches each body's turn when the robot enters its influence, as the still planner
+//! does; a moving body's turn is the one that passes behind it ([`behind_sign`]).
+
+use std::collections::HashMap;
+
+use glam::DVec2;
+
+use super::{Outcome, PlanResult, Timing, Trap, STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE};
+use crate::field::{self, CCW, CW};
+use crate::geometry::signed_distance;
+use crate::scene::{Direction, Escape, Scene};
+
+/// How close to parallel the tangent and the relative velocity may be for [`behind_sign`] to
+/// fall back to the still side rule (a body coming straight at the robot has no behind).
+const HEAD_ON: f64 = 1e-9;
+
+/// The vortex turn that passes behind a body moving at `body_velocity`: of the two ways round,
+/// the one whose tangent at `q` runs against the body's velocity, so the robot slips round the
+/// side the body is leaving. The body's own velocity decides, not its velocity relative to the
+/// robot: on a collision course the relative velocity runs along the line between the two and
+/// tells the sides apart no better than chance. A still body, or one coming straight at the
+/// robot or going straight away from it, keeps the still side rule toward the goal.
+pub fn behind_sign(centre: DVec2, body_velocity: DVec2, q: DVec2, goal: DVec2) -> f64 {
+    // The way round that a counter-clockwise vortex sends the robot.
+    let tangent = (q - centre).perp();
+    let along = tangent.dot(body_velocity);
+    if along.abs() <= HEAD_ON * tangent.length() * body_velocity.length() {
+        return field::side_sign(centre, goal, q);
+    }
+    if along > 0.0 {
+        CW
+    } else {
+        CCW
+    }
+}
+
+/// The least signed distance from a point moving linearly from `a` to `b` to a body that moves
+/// linearly by `da` to `db` over the same time, and where on the way (0 to 1) it falls. The
+/// signed distance to a convex body is convex along a line, so a golden-section search finds it.
+fn least_distance(
+    scene: &Scene,
+    i: usize,
+    (a, b): (DVec2, DVec2),
+    (da, db): (DVec2, DVec2),
+) -> (f64, f64) {
+    let shape = &scene.obstacles[i].shape;
+    // In the body's frame the robot moves linearly from a − da to b − db.
+    let (from, to) = (a - da, b - db);
+    let distance = |s: f64| signed_distance(shape, from.lerp(to, s));
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..48 {
+        let m1 = hi - ratio * (hi - lo);
+        let m2 = lo + ratio * (hi - lo);
+        if distance(m1) <= distance(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    [
+        (distance(0.0), 0.0),
+        (distance(1.0), 1.0),
+        (distance(0.5 * (lo + hi)), 0.5 * (lo + hi)),
+    ]
+    .into_iter()
+    .min_by(|x, y| x.0.total_cmp(&y.0))
+    .expect("three candidates")
+}
+
+/// One run in a moving scene: the path with its times, the latched turns and the clearances.
+struct Run<'a> {
+    scene: &'a Scene,
+    dt: f64,
+    path: Vec<DVec2>,
+    times: Vec<f64>,
+    signs: HashMap<usize, f64>,
+    /// Per geometric obstacle, the least distance over the run.
+    clearance: Vec<f64>,
+    /// The least distance to any body and when, once there is a body.
+    closest: Option<(f64, f64)>,
+    collided_with: Option<usize>,
+    trap: Option<Trap>,
+}
+
+impl<'a> Run<'a> {
+    fn new(scene: &'a Scene, start: DVec2) -> Self {
+        let t0 = scene.time;
+        let now = scene.at(t0);
+        let clearance: Vec<f64> = now
+            .obstacles
+            .iter()
+            .map(|o| signed_distance(&o.shape, start))
+            .collect();
+        let closest = clearance.iter().copied().reduce(f64::min).map(|d| (d, t0));
+        let mut run = Run {
+            scene,
+            dt: scene.planner.step / scene.planner.speed,
+            path: vec![start],
+            times: vec![t0],
+            signs: HashMap::new(),
+            clearance,
+            closest,
+            collided_with: now.obstacle_containing(start),
+            trap: None,
+        };
+        run.follow_map(start, t0);
+        run
+    }
+
+    /// Notes a position's least distance to the map's blocked cells (within ρ0, as the still
+    /// planner follows them): the cells never move, so the step's end is what counts.
+    fn follow_map(&mut self, q: DVec2, t: f64) {
+        let Some(map) = &self.scene.map else {
+            return;
+        };
+        let mut least = None::<f64>;
+        map.bodies.near(q, self.scene.gains.rho0, |_, d, _| {
+            least = Some(least.map_or(d, |l| l.min(d)));
+        });
+        if let Some(d) = least {
+            self.note_clearance(d, t);
+        }
+    }
+
+    fn note_clearance(&mut self, d: f64, t: f64) {
+        if self.closest.is_none_or(|(least, _)| d < least) {
+            self.closest = Some((d, t));
+        }
+    }
+
+    fn q(&self) -> DVec2 {
+        *self.path.last().expect("the path holds the start")
+    }
+
+    fn t(&self) -> f64 {
+        *self.times.last().expect("the times hold the start's")
+    }
+
+    /// Fixes the turn of every body the robot has just come within ρ0 of (`auto` only).
+    fn latch_signs(&mut self, now: &Scene) {
+        if now.field.direction != Direction::Auto {
+            return;
+        }
+        let (q, t) = (self.q(), self.t());
+        for (i, o) in now.obstacles.iter().enumerate() {
+            if signed_distance(&o.shape, q) <= o.rho0 {
+                let body_velocity = self.scene.obstacles[i].motion.velocity(t);
+                self.signs
+                    .entry(i)
+                    .or_insert_with(|| behind_sign(o.centroid(), body_velocity, q, now.goal));
+            }
+        }
+        if let Some(map) = &now.map {
+            let first = now.obstacles.len();
+            let signs = &mut self.signs;
+            map.bodies.near(q, now.gains.rho0, |c, _, _| {
+                let centre = map.bodies.components[c].centroid;
+                signs
+                    .entry(first + c)
+                    .or_insert_with(|| field::side_sign(centre, now.goal, q));
+            });
+        }
+    }
+
+    fn force(&self, now: &Scene, q: DVec2) -> field::Sample {
+        field::evaluate_with_signs(now, q, |i, centre| {
+            self.signs
+                .get(&i)
+                .copied()
+                .unwrap_or_else(|| field::direction_sign(now.field.direction, centre, now.goal, q))
+        })
+    }
+
+    /// Takes the step to `next` over [t, t + dt], following every body over the sweep: the
+    /// first body the robot touched on the way, if any.
+    fn advance(&mut self, next: DVec2) -> Option<usize> {
+        let (q, t) = (self.q(), self.t());
+        let t1 = t + self.dt;
+        let mut hit = None;
+        for (i, o) in self.scene.obstacles.iter().enumerate() {
+            let margin = self.scene.body_margin(o);
+            let pieces = o.motion.pieces(t, t1);
+            for w in pieces.windows(2) {
+                let at = |s: f64| q.lerp(next, (s - t) / (t1 - t));
+                let moved = (o.displacement(w[0]), o.displacement(w[1]));
+                let (d, s) = least_distance(self.scene, i, (at(w[0]), at(w[1])), moved);
+                if d < self.clearance[i] {
+                    self.clearance[i] = d;
+                }
+                self.note_clearance(d, w[0] + s * (w[1] - w[0]));
+                if d < margin && hit.is_none() {
+                    hit = Some(i);
+                }
+            }
+        }
+        self.path.push(next);
+        self.times.push(t1);
+        self.follow_map(next, t1);
+        // Map cells stay still: the step's end is checked against them as in a still scene.
+        hit.or_else(|| {
+            let map = self.scene.map.as_ref()?;
+            Some(self.scene.obstacles.len() + map.bodies.component_at(next)?)
+        })
+    }
+
+    /// The centre of the last window of positions when their net displacement is too small.
+    fn stalled(&self) -> Option<DVec2> {
+        let window = self.scene.planner.stall_window;
+        let n = self.path.len();
+        if n <= window {
+            return None;
+        }
+        let recent = &self.path[n - 1 - window..];
+        let displacement = recent[window].distance(recent[0]);
+        (displacement < STALL_DISPLACEMENT_IN_STEPS * self.scene.planner.step)
+            .then(|| recent.iter().copied().sum::<DVec2>() / recent.len() as f64)
+    }
+
+    fn trap_at(&mut self, now: &Scene, position: DVec2) {
+        let h = 1e-4 * self.scene.planner.step;
+        let j = field::jacobian(|p| self.force(now, p).f_t, position, h);
+        let stationary = field::classify(j);
+        self.trap = Some(Trap {
+            position,
+            kind: stationary.kind,
+            spirals: stationary.spirals,
+        });
+    }
+
+    /// The step loop: what ended the run.
+    fn run(&mut self) -> Outcome {
+        let cfg = &self.scene.planner;
+        if self.collided_with.is_some() {
+            return Outcome::Collided;
+        }
+        while self.path.len() - 1 < cfg.max_iterations {
+            let now = self.scene.at(self.t());
+            let q = self.q();
+            if q.distance(now.goal) <= cfg.goal_tolerance {
+                return Outcome::Reached;
+            }
+            self.latch_signs(&now);
+            let sample = self.force(&now, q);
+            if sample.f_t.length() <= VANISHED_FORCE * sample.f_a.length() {
+                self.trap_at(&now, q);
+                return Outcome::Trapped;
+            }
+            if let Some(i) = self.advance(q + cfg.step * sample.f_t.normalize()) {
+                self.collided_with = Some(i);
+                return Outcome::Collided;
+            }
+            if let Some(centre) = self.stalled() {
+                self.trap_at(&self.scene.at(self.t()), centre);
+                return Outcome::Trapped;
+            }
+        }
+        let goal = self.scene.goal_at(self.t());
+        if self.q().distance(goal) <= cfg.goal_tolerance {
+            Outcome::Reached
+        } else {
+            Outcome::IterationLimit
+        }
+    }
+
+    fn finish(self, outcome: Outcome) -> PlanResult {
+        let end = self.q();
+        let t = self.t();
+        let turning = self
+            .path
+            .windows(3)
+            .map(|w| (w[1] - w[0]).angle_to(w[2] - w[1]).abs())
+            .sum();
+        PlanResult {
+            outcome,
+            mode: self.scene.field.mode,
+            direction: self.scene.field.direction,
+            escape: Escape::None,
+            escapes: 0,
+            iterations: self.path.len() - 1,
+            path_length: self.path.windows(2).map(|w| w[0].distance(w[1])).sum(),
+            distance_to_goal: end.distance(self.scene.goal_at(t)),
+            min_clearance: self.clearance,
+            map_clearance: None,
+            turning,
+            trap: self.trap,
+            collided_with: self.collided_with,
+            timing: Some(Timing {
+                start_time: self.times[0],
+                step_time: self.dt,
+                arrival_time: (outcome == Outcome::Reached).then_some(t),
+                clearance: self.closest.map(|(d, _)| d),
+                min_clearance_time: self.closest.map(|(_, t)| t),
+                times: self.times,
+            }),
+            path: self.path,
+        }
+    }
+}
+
+/// Plans from `start` in a scene where something moves.
+pub(super) fn plan_moving(scene: &Scene, start: DVec2) -> PlanResult {
+    let mut run = Run::new(scene, start);
+    let outcome = run.run();
+    run.finish(outcome)
+}
