@@ -72,10 +72,12 @@ pub fn attractive_potential<'py>(
     ys: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f32>>> {
     let shape = (ys.len(), xs.len());
+    // The goal where it is at the scene's time.
+    let goal = scene.goal_at(scene.time);
     let values = detached(py, || {
         let rows = par::map_slice(&ys, |&y| {
             xs.iter()
-                .map(|&x| field::attractive(&scene.gains, scene.goal, DVec2::new(x, y)).0 as f32)
+                .map(|&x| field::attractive(&scene.gains, goal, DVec2::new(x, y)).0 as f32)
                 .collect::<Vec<f32>>()
         });
         Ok(rows.concat())

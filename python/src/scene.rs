@@ -26,6 +26,12 @@ impl Scene {
         if let Some(d) = direction {
             scene.field.direction = parse_direction(d)?;
         }
+        if scene.moves() {
+            // A moving scene takes the closed-form modes only, as the CLI's `--mode` checks.
+            scene
+                .check_mode(scene.field.mode, &scene.name)
+                .map_err(scene_error)?;
+        }
         Ok(scene)
     }
 }
@@ -108,7 +114,8 @@ impl Scene {
         direction: Option<&str>,
         backend: &str,
     ) -> PyResult<String> {
-        let scene = self.with_field(mode, direction)?;
+        // The points of the field as it stands at the scene's time.
+        let scene = self.with_field(mode, direction)?.snapshot().into_owned();
         let backend = parse_backend(backend)?;
         let spec = grid_spec(&scene, width, height)?;
         detached(py, || {

@@ -10,7 +10,7 @@ use vortex_apf::export::{Export, ExportFormat};
 use vortex_apf_render::output;
 
 use super::grid::GridArgs;
-use super::{load_scene, open_evaluator, GlobalArgs};
+use super::{load_snapshot, open_evaluator, GlobalArgs};
 
 #[derive(Args)]
 pub struct ExportArgs {
@@ -36,7 +36,7 @@ fn format_parser() -> impl TypedValueParser<Value = ExportFormat> {
 pub fn run(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
     let started = Instant::now();
     // Every limit before any work: the size, the scene, the folder, the file's size on disk.
-    let scene = load_scene(global)?;
+    let scene = load_snapshot(global)?;
     let spec = args.grid.spec(&scene)?;
     output::check_output_file(&args.out)?;
     let export = Export::new(&scene, spec, args.format, &args.out)?;

@@ -16,7 +16,7 @@ use vortex_apf_render::surface::{Clip, View};
 use vortex_apf_render::{check_size, Scale};
 
 use super::size::{parse_size, Unit};
-use super::{check_lic_length, load_scene, placement_suffix, GlobalArgs, UsageError};
+use super::{check_lic_length, load_snapshot, placement_suffix, GlobalArgs, UsageError};
 
 #[derive(Debug, Clone, Args)]
 pub struct FiguresArgs {
@@ -105,7 +105,7 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     let started = Instant::now();
     let options = options(&args)?;
     let specs = select(args.only.as_deref())?;
-    let scene = load_scene(global)?;
+    let scene = load_snapshot(global)?;
     prepare_output_dir(&args.out_dir)?;
     let painter = Painter::new(global.backend)?;
     let study = Study::new(&scene);

@@ -8,7 +8,7 @@ use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::scene::Scene;
 
 use super::size::{parse_size, Unit};
-use super::{load_scene, open_evaluator, GlobalArgs, UsageError};
+use super::{load_snapshot, open_evaluator, GlobalArgs, UsageError};
 
 #[derive(Args)]
 pub struct GridArgs {
@@ -46,7 +46,7 @@ impl GridArgs {
 /// The scene's field over its bounds at `--size`, by `--backend`, held whole.
 pub fn field_grid(global: &GlobalArgs, args: &GridArgs) -> Result<(Scene, FieldGrid)> {
     parse_size("--size", &args.size, Unit::Cells)?;
-    let scene = load_scene(global)?;
+    let scene = load_snapshot(global)?;
     let spec = args.spec(&scene)?;
     spec.check_memory().map_err(|e| UsageError(e.to_string()))?;
     let grid = open_evaluator(global)?.field_by(&scene, spec, args.kernel())?;

@@ -68,6 +68,25 @@ pub struct GlobalArgs {
     /// the f64 reference. Figures are drawn on the adapter whichever it is.
     #[arg(long, global = true, default_value = "auto", value_parser = backend_parser())]
     pub backend: Backend,
+    /// The scene's time in seconds (its `time` key): where `plan` and `basins` start, and the
+    /// instant `render`, `export`, `critical` and `view` show when bodies or the goal move.
+    #[arg(
+        long,
+        global = true,
+        value_name = "SECONDS",
+        allow_negative_numbers = true
+    )]
+    pub time: Option<String>,
+}
+
+/// `--time`'s value: a finite number of seconds, 0 or more.
+fn parse_time(text: &str) -> Result<f64, UsageError> {
+    match text.parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        _ => Err(UsageError(format!(
+            "--time {text}: expected a finite number of seconds, 0 or more"
+        ))),
+    }
 }
 
 fn backend_parser() -> impl TypedValueParser<Value = Backend> {
@@ -90,9 +109,20 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
     }
 }
 
-/// The scene `--scene` and `--set` describe, checked whole (its `[render]` table included).
+/// The scene `--scene`, `--set` and `--time` describe, checked whole (its `[render]` table
+/// included).
 pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
-    Ok(Scene::load(Some(&global.scene), &global.overrides)?)
+    let mut overrides = global.overrides.clone();
+    if let Some(text) = &global.time {
+        overrides.push(format!("time={:?}", parse_time(text)?));
+    }
+    Ok(Scene::load(Some(&global.scene), &overrides)?)
+}
+
+/// [`load_scene`] at its time, still: every body and the goal where they are then. What a
+/// figure, an export or a search of one instant shows.
+pub fn load_snapshot(global: &GlobalArgs) -> Result<Scene> {
+    Ok(load_scene(global)?.snapshot().into_owned())
 }
 
 /// `--modes` of `sweep` and `movingai`: variants in the grammar `MODE[-DIRECTION][+ESCAPE]`,

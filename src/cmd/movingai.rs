@@ -84,13 +84,7 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
     }
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let count = shard.items(inputs.scenarios.len()).count();
-    let bar = indicatif::ProgressBar::new(count as u64).with_style(
-        indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} scenarios, {eta} left",
-        )
-        .expect("the progress template is valid")
-        .progress_chars("=> "),
-    );
+    let bar = super::progress::study_bar(count as u64, "scenarios");
     let started = Instant::now();
     let results =
         benchmark::run_benchmark(&inputs.scene, &inputs.scenarios, &variants, shard, || {

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf_model::planner::{self, PlanResult};
+use vortex_apf_model::planner::{self, PlanResult, Timing};
 use vortex_apf_model::scene::{listed, Direction, Escape, FieldMode, Scene};
 
 use super::{load_scene, GlobalArgs};
@@ -50,12 +50,14 @@ fn parse_escape(s: &str) -> Result<Escape, String> {
 
 pub fn run(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
     let mut scene = load_scene(global)?;
+    if let Some(escape) = args.escape {
+        scene.planner.escape = escape;
+    }
     if let Some(mode) = args.mode {
         super::check_modes(global, &scene, &[mode])?;
         scene.field.mode = mode;
-    }
-    if let Some(escape) = args.escape {
-        scene.planner.escape = escape;
+    } else if args.escape.is_some() {
+        super::check_modes(global, &scene, &[scene.field.mode])?;
     }
     if let Some(direction) = args.direction {
         scene.field.direction = direction;
@@ -131,10 +133,31 @@ fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io
         writeln!(out, "closest approaches ({which}): {}", closest.join(", "))?;
     }
     match r.map_clearance {
-        Some(c) => writeln!(out, "closest to a blocked map cell: {c:.3}"),
-        None if scene.map.is_some() => {
-            writeln!(out, "never within rho0 of a blocked map cell")
+        Some(c) => writeln!(out, "closest to a blocked map cell: {c:.3}")?,
+        None if scene.map.is_some() && r.timing.is_none() => {
+            writeln!(out, "never within rho0 of a blocked map cell")?
         }
+        None => {}
+    }
+    match &r.timing {
+        Some(timing) => write_timing(out, timing),
         None => Ok(()),
+    }
+}
+
+/// A moving scene's clock: when the run started and arrived, and its closest approach.
+fn write_timing(out: &mut impl Write, timing: &Timing) -> std::io::Result<()> {
+    let arrival = match timing.arrival_time {
+        Some(t) => format!("arrived at t = {t:.2} s"),
+        None => "did not arrive".into(),
+    };
+    writeln!(
+        out,
+        "in time: started at t = {:.2} s, {:.3} s an iteration, {arrival}",
+        timing.start_time, timing.step_time
+    )?;
+    match (timing.clearance, timing.min_clearance_time) {
+        (Some(c), Some(t)) => writeln!(out, "closest to any body: {c:.3} at t = {t:.2} s"),
+        _ => Ok(()),
     }
 }

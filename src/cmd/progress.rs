@@ -5,6 +5,17 @@
 use indicatif::{ProgressBar, ProgressStyle};
 use vortex_apf_gpu::evaluator::Progress;
 
+/// A bar of `total` items of a study (`scenes`, `scenarios`), with the time left.
+pub fn study_bar(total: u64, items: &str) -> ProgressBar {
+    ProgressBar::new(total).with_style(
+        ProgressStyle::with_template(&format!(
+            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {items}, {{eta}} left"
+        ))
+        .expect("the progress template is valid")
+        .progress_chars("=> "),
+    )
+}
+
 /// A bar for the robots of a basin map traced on the CPU, with the time left.
 pub struct RobotBar(ProgressBar);
 

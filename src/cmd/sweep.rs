@@ -5,11 +5,12 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::figures::charts;
+use vortex_apf::moving::{self, MovingConfig};
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::random_scene::ShapeKind;
-use vortex_apf_render::output::prepare_output_dir;
+use vortex_apf_render::output::{prepare_output_dir, write_atomic};
 
 use super::UsageError;
 
@@ -44,6 +45,18 @@ pub struct SweepArgs {
     /// paper's modes, conventional, vortex-cw, vortex-ccw, vortex-auto, hybrid-auto.
     #[arg(long, value_parser = parse_variant_list)]
     modes: Option<super::VariantList>,
+    /// Study moving obstacles instead: every obstacle of each scene moves in a random (seeded)
+    /// heading at each of these speeds, as multiples of the robot's (comma-separated, e.g.
+    /// 0,0.25,0.5,1,1.5). Writes moving.csv and moving.md: per speed and variant, how runs
+    /// ended, the closest approach to any body (median, 5th percentile) and the arrival time
+    /// over the straight-line time.
+    #[arg(
+        long,
+        value_name = "SPEEDS",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    moving: Option<Vec<f64>>,
 }
 
 fn parse_variant_list(list: &str) -> Result<super::VariantList, String> {
@@ -64,6 +77,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
             UsageError("--obstacles and --shapes need at least one value each".into()).into(),
         );
     }
+    if let Some(speeds) = &args.moving {
+        check_speeds(speeds, args.shard.is_some())?;
+    }
     prepare_output_dir(&args.out_dir)?;
     let cfg = SweepConfig {
         scenes: args.scenes,
@@ -75,15 +91,12 @@ pub fn run(args: SweepArgs) -> Result<()> {
             .modes
             .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0),
     };
+    if let Some(speeds) = args.moving {
+        return run_moving(MovingConfig { sweep: cfg, speeds }, &args.out_dir);
+    }
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let total = shard.items(sweep::scene_count(&cfg)).count() as u64;
-    let bar = indicatif::ProgressBar::new(total).with_style(
-        indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} scenes, {eta} left",
-        )
-        .expect("the progress template is valid")
-        .progress_chars("=> "),
-    );
+    let bar = super::progress::study_bar(total, "scenes");
     let started = std::time::Instant::now();
     let runs = sweep::run_sweep(&cfg, shard, || bar.inc(1));
     bar.finish_and_clear();
@@ -117,5 +130,48 @@ pub fn run(args: SweepArgs) -> Result<()> {
             100.0 * c.success_rate()
         )?;
     }
+    Ok(())
+}
+
+/// `--moving`'s speeds: at least one, each finite and 0 or more; the study runs whole.
+fn check_speeds(speeds: &[f64], sharded: bool) -> Result<(), UsageError> {
+    if speeds.is_empty() {
+        return Err(UsageError("--moving needs at least one speed".into()));
+    }
+    if let Some(s) = speeds.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(UsageError(format!(
+            "--moving {s}: a speed is a finite multiple of the robot's, 0 or more"
+        )));
+    }
+    if sharded {
+        return Err(UsageError(
+            "--moving runs whole: it does not take --shard".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// `sweep --moving`: the study, its two files and its table.
+fn run_moving(cfg: MovingConfig, out_dir: &std::path::Path) -> Result<()> {
+    let total = (cfg.sweep.scenes * cfg.sweep.obstacle_counts.len()) as u64;
+    let bar = super::progress::study_bar(total, "scenes");
+    let started = std::time::Instant::now();
+    let runs = moving::run_moving(&cfg, || bar.inc(1));
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    let cells = moving::summarise_moving(&cfg, &runs);
+    let table = moving::moving_markdown(&cfg, &cells);
+    write_atomic(
+        &out_dir.join("moving.csv"),
+        moving::moving_csv(&cfg, &runs).as_bytes(),
+    )?;
+    write_atomic(&out_dir.join("moving.md"), table.as_bytes())?;
+    outln!(
+        "{total} scenes x {} speeds x {} variants in {seconds:.1} s; wrote {}",
+        cfg.speeds.len(),
+        cfg.sweep.variants.len(),
+        out_dir.display()
+    )?;
+    out!("{table}")?;
     Ok(())
 }

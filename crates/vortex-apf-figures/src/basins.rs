@@ -44,9 +44,10 @@ pub fn basins_image(
         .iter()
         .map(|(s, map)| {
             let extent = extent_of(s.bounds)?;
+            // Every robot starts at the scene's time: its bodies are drawn where they are then.
             render_field(
                 ctx,
-                &basin_figure(&extent, s, map),
+                &basin_figure(&extent, &s.snapshot(), map),
                 &basin_style(),
                 panel,
                 panel,

@@ -52,7 +52,8 @@ pub struct Written {
 }
 
 /// Draws the scene's field with the requested layers and paths into `request.out`, on a
-/// device of its own.
+/// device of its own. A moving scene's field and bodies are drawn as they stand at its time,
+/// and its paths are planned in time from there.
 pub fn write_field_figure(scene: &Scene, request: &FigureRequest) -> Result<Written, RenderError> {
     write_field_figure_on(&GpuContext::headless()?, scene, request)
 }
@@ -82,16 +83,14 @@ pub fn write_field_figure_on(
         .map_err(|e| RenderError::BadInput(e.to_string()))?;
     // The overview settles where the field is computed: every tile after it agrees.
     let evaluator = Evaluator::on(ctx, request.backend);
-    let overview = evaluator.field(scene, overview_spec)?;
-
-    let shows_paths = [Layer::Paths, Layer::Markers]
-        .iter()
-        .any(|&l| request.style.layers.contains(l));
-    let plans = if shows_paths {
+    let plans = if shows_paths(&request.style) {
         plan_modes(scene, &request.modes)
     } else {
         Vec::new()
     };
+    let scene = &*scene.snapshot();
+    let overview = evaluator.field(scene, overview_spec)?;
+
     let mut figure = scene_figure(&overview, scene, &plans, &request.style);
     if let Some(title) = &request.title {
         figure.title = title.clone();
@@ -126,6 +125,13 @@ pub fn write_field_figure_on(
         backend: ctx.info.backend.clone(),
         placement: evaluator.placement(),
     })
+}
+
+/// Whether a figure in `style` draws the planners' paths (or their markers).
+fn shows_paths(style: &Style) -> bool {
+    [Layer::Paths, Layer::Markers]
+        .iter()
+        .any(|&l| style.layers.contains(l))
 }
 
 /// About one grid cell per pixel of a `width`×`height` figure's plot, capped at

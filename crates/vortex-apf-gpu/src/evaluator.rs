@@ -213,7 +213,8 @@ impl Evaluator {
         self.cpu_reason.map(placement_text)
     }
 
-    /// U_t and F_t at every cell centre of `spec`.
+    /// U_t and F_t at every cell centre of `spec`, of the scene as it is at its time
+    /// ([`Scene::snapshot`]).
     pub fn field(&self, scene: &Scene, spec: GridSpec) -> Result<FieldGrid, GpuError> {
         self.field_by(scene, spec, Kernel::Binned)
     }
@@ -225,6 +226,7 @@ impl Evaluator {
         spec: GridSpec,
         kernel: Kernel,
     ) -> Result<FieldGrid, GpuError> {
+        let scene = &*scene.snapshot();
         if scene.field.mode.is_solved() {
             self.solved(scene)?;
             return Ok(FieldGrid::cpu(scene, spec));
@@ -264,14 +266,14 @@ impl Evaluator {
 
     /// A robot started at every cell centre of `spec`, each run to its outcome. A solved field
     /// is solved by the rule above first, then descended by the same rule (the basin kernel
-    /// reads the solved grid); a planner escape (`planner.escape`) runs on the CPU whatever the
-    /// backend: the basin kernel has no random walks and no guide, and a map without them would
-    /// not be the planner's.
+    /// reads the solved grid); a planner escape (`planner.escape`) and a moving scene run on the
+    /// CPU whatever the backend: the basin kernel has no random walks, no guide and no clock, and
+    /// a map without them would not be the planner's.
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
         if scene.field.mode.is_solved() {
             self.solved(scene)?;
         }
-        if scene.planner.escape != Escape::None {
+        if scene.planner.escape != Escape::None || scene.moves() {
             return Ok(self.basins_on_cpu(scene, spec));
         }
         self.either(

@@ -4,6 +4,8 @@
 //!   ([`sweep::SweepConfig`], [`sweep::run_sweep`]).
 //! - [`benchmark`]: the Moving AI benchmark over a `.map` and its `.scen` scenarios
 //!   ([`benchmark::MovingaiInputs`], [`benchmark::run_benchmark`], [`benchmark::Summary`]).
+//! - [`moving`]: the sweep's scenes with their obstacles moving at multiples of the robot's
+//!   speed ([`moving::MovingConfig`], [`moving::run_moving`]).
 //! - [`traps`]: the census of stationary points and trapped starts that checks the paper's claim
 //!   ([`traps::TrapStudy`]).
 //! - [`shard`] and [`shard_file`]: a study split N ways, each part written as a file, and the
@@ -17,6 +19,7 @@
 //! `native` feature (the default) the runs use every core through the model's `par`.
 
 pub mod benchmark;
+pub mod moving;
 pub mod shard;
 pub mod shard_file;
 pub mod stats;

@@ -59,7 +59,10 @@ class Plan:
 
     ``path`` is an ``(N, 2)`` array; ``steps`` and ``length`` are ``iterations`` and
     ``path_length``; ``clearance`` the closest the path came to any body; ``trap_kind`` the
-    trap's kind (``minimum``, ``saddle``, ``maximum``) when ``outcome == "trapped"``.
+    trap's kind (``minimum``, ``saddle``, ``maximum``) when ``outcome == "trapped"``. In a
+    moving scene ``times`` is every path point's time (an ``(N,)`` array), ``arrival_time``
+    when the goal was reached and ``min_clearance_time`` when the robot came closest to a body;
+    all three are ``None`` in a still scene.
     """
 
     def __init__(self, data: Dict[str, Any]):
@@ -76,6 +79,10 @@ class Plan:
         self.trap: Optional[Dict[str, Any]] = data.get("trap")
         self.collided_with: Optional[int] = data.get("collided_with")
         self.path = np.asarray(data["path"], dtype=float).reshape(-1, 2)
+        times = data.get("times")
+        self.times = None if times is None else np.asarray(times, dtype=float)
+        self.arrival_time: Optional[float] = data.get("arrival_time")
+        self.min_clearance_time: Optional[float] = data.get("min_clearance_time")
 
     @property
     def reached(self) -> bool:
@@ -87,7 +94,10 @@ class Plan:
 
     @property
     def clearance(self) -> Optional[float]:
-        """The closest the path came to any obstacle or blocked map cell, or ``None``."""
+        """The closest the path came to any obstacle or blocked map cell, or ``None`` (in a
+        moving scene, at any instant of the run)."""
+        if "clearance" in self._data:
+            return self._data["clearance"]
         values = list(self.min_clearance)
         if self.map_clearance is not None:
             values.append(self.map_clearance)

@@ -141,6 +141,13 @@ class Scene:
         self._core, self._overrides, self._summary = changed._core, overrides, changed._summary
         return self
 
+    def _at(self, time: Optional[float]) -> "_core.Scene":
+        """The compiled scene at start time ``time`` (its ``time`` key; ``None``: as it is),
+        validated as ``--time`` is: a bad time raises ``ValueError``."""
+        if time is None:
+            return self._core
+        return self._read(self._source, self._overrides + [f"time={float(time)!r}"])._core
+
     def to_toml(self) -> str:
         """The scene as a scene file; :meth:`from_toml` reads it back to an equal scene."""
         return self._core.to_toml()
@@ -182,19 +189,30 @@ class Scene:
         mode: Optional[str] = None,
         direction: Optional[str] = None,
         backend: str = "auto",
+        time: Optional[float] = None,
     ) -> Field:
         """U_t, U_a, U_r, F_x, F_y over the bounds on a ``size=(W, H)`` grid of cell centres.
 
         ``backend`` is the CLI's ``--backend``: ``auto`` (the GPU on a hardware adapter, the
         CPU beside a software one or without one), ``gpu`` or ``cpu`` (the f64 reference).
+        ``time`` (seconds) is the CLI's ``--time``: the field with every moving body and the
+        goal where they are then.
         """
         w, h = _size(size)
-        u, fx, fy, xs, ys, on = self._core.field(w, h, mode, direction, backend)
-        return Field(self._core, u, fx, fy, xs, ys, self.extent, on)
+        core = self._at(time)
+        u, fx, fy, xs, ys, on = core.field(w, h, mode, direction, backend)
+        return Field(core, u, fx, fy, xs, ys, self.extent, on)
 
-    def plan(self, mode: Optional[str] = None, direction: Optional[str] = None) -> Plan:
-        """The planner's run from the start, on the exact f64 field, as ``plan --json``."""
-        return Plan(json.loads(self._core.plan_json(mode, direction)))
+    def plan(
+        self,
+        mode: Optional[str] = None,
+        direction: Optional[str] = None,
+        time: Optional[float] = None,
+    ) -> Plan:
+        """The planner's run from the start, on the exact f64 field, as ``plan --json``; in a
+        moving scene it starts at ``time`` (default: the scene's own) and its iterations see
+        the world as it is then."""
+        return Plan(json.loads(self._at(time).plan_json(mode, direction)))
 
     def basins(
         self,
@@ -202,17 +220,19 @@ class Scene:
         modes: ModeList = None,
         mode: Optional[str] = None,
         backend: str = "auto",
+        time: Optional[float] = None,
     ) -> Basins:
         """A robot started at every cell centre of a ``size`` grid, for each of ``modes``.
 
         ``modes`` is a list or the CLI's comma-separated text (default
-        conventional, vortex, hybrid); ``mode`` names a single one.
+        conventional, vortex, hybrid); ``mode`` names a single one. In a moving scene every
+        robot starts at ``time`` (default: the scene's own).
         """
         if mode is not None and modes is not None:
             raise ValueError("basins: give `modes` or `mode`, not both")
         w, h = _size(size)
         names = mode if mode is not None else (_mode_list(modes) or DEFAULT_BASIN_MODES)
-        return Basins(self._core.basins(w, h, names, backend))
+        return Basins(self._at(time).basins(w, h, names, backend))
 
     def critical_points(
         self,
@@ -220,11 +240,13 @@ class Scene:
         mode: Optional[str] = None,
         direction: Optional[str] = None,
         backend: str = "auto",
+        time: Optional[float] = None,
     ) -> list:
         """The field's stationary points, as ``critical --json``: dicts of ``position``,
-        ``kind`` (minimum, saddle, maximum), ``potential`` and ``spirals``."""
+        ``kind`` (minimum, saddle, maximum), ``potential`` and ``spirals``; at ``time`` in a
+        moving scene."""
         w, h = _size(size)
-        return json.loads(self._core.critical_json(w, h, mode, direction, backend))
+        return json.loads(self._at(time).critical_json(w, h, mode, direction, backend))
 
     def render(
         self,
@@ -237,18 +259,20 @@ class Scene:
         grid: Any = None,
         title: Optional[str] = None,
         backend: str = "auto",
+        time: Optional[float] = None,
     ) -> Figure:
         """The figure ``vortex-apf render`` draws, with the same options (see its ``--help``).
 
         ``layers`` is a list or changes to the default (``"+streamlines,-arrows"``); unset
-        options follow the scene's ``[render]`` section. Drawn on the GPU adapter.
+        options follow the scene's ``[render]`` section. Drawn on the GPU adapter. In a moving
+        scene the field and bodies are drawn as they are at ``time`` and the paths start then.
         """
         w, h = _size(size)
         cells = None if grid is None else _size(grid, "grid")
         style = (layers, colormap, scale, limits)
         with tempfile.TemporaryDirectory(prefix="vortex-apf-") as folder:
             path = os.path.join(folder, "figure.png")
-            adapter = self._core.render_png(
+            adapter = self._at(time).render_png(
                 path, w, h, style, _mode_list(modes), cells, title, backend
             )
             with open(path, "rb") as f:

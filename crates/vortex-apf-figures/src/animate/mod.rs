@@ -7,6 +7,7 @@
 pub mod timeline;
 pub mod tracers;
 
+use std::borrow::Cow;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -15,6 +16,7 @@ use timeline::Timeline;
 use tracers::Tracers;
 use vortex_apf_gpu::evaluator::{placement, Backend, Evaluator};
 use vortex_apf_gpu::GpuContext;
+use vortex_apf_model::obstacle_index::ObstacleIndex;
 use vortex_apf_model::scene::{FieldMode, Scene};
 use vortex_apf_render::animation::{
     write_animation_atomic, AnimationFormat, AnimationSpec, MAX_FPS,
@@ -88,7 +90,8 @@ pub fn default_layers() -> Layers {
 pub struct AnimationWritten {
     pub frames: u32,
     pub bytes: u64,
-    /// Drawing the still backdrop (field, LIC) once.
+    /// Computing and drawing the backdrops (field, LIC): once for a still scene, every frame
+    /// for a moving one.
     pub backdrop: Duration,
     /// Drawing and reading back the frames.
     pub drawing: Duration,
@@ -135,22 +138,24 @@ pub fn check_request(request: &AnimationRequest) -> Result<(AnimationFormat, u32
     Ok((format, frames))
 }
 
-/// Draws the animation into `request.out`, calling `progress(frames done)` after each frame.
+/// Draws the animation into `request.out`, calling `progress(frames done)` after each frame. A
+/// moving scene's field is computed and drawn anew for every frame, at the scene time the
+/// frame shows ([`scene_time`]); a still scene's backdrop is drawn once.
 pub fn write_animation(
     scene: &Scene,
     request: &AnimationRequest,
     progress: &mut dyn FnMut(u32),
 ) -> Result<AnimationWritten, RenderError> {
     let (format, frames) = check_request(request)?;
-    let started = Instant::now();
     let ctx = GpuContext::headless()?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
     let plans = plan_modes(scene, &request.modes);
     let timeline = Timeline::new(&plans, request.seconds);
-    let backdrop = draw_backdrop(&ctx, &renderer, scene, request, &timeline)?;
-    let backdrop_time = started.elapsed();
-    let layers = request.style.layers;
-    let mut tracers = Tracers::new(scene, request.particles);
+    let mut backdrops = Backdrops::new(&ctx, &renderer, scene, request, &timeline)?;
+    // A still scene's tracers move in one index; a moving scene's in each frame's snapshot.
+    let still_index = (!scene.moves()).then(|| ObstacleIndex::new(scene));
+    let first = scene.snapshot();
+    let mut tracers = Tracers::new(&ObstacleIndex::new(&first), request.particles);
     let spec = AnimationSpec {
         width: request.width,
         height: request.height,
@@ -162,26 +167,26 @@ pub fn write_animation(
     write_animation_atomic(&request.out, format, &spec, |push| {
         let dt = 1.0 / request.fps as f64;
         for k in 0..frames {
-            let drawn = Instant::now();
             let t = k as f64 * dt;
-            let mut motion = Motion::default();
-            if layers.contains(Layer::Paths) {
-                motion.movers = (0..timeline.tracks.len())
-                    .map(|i| timeline.mover(i, t))
-                    .collect();
-                if !layers.contains(Layer::Markers) {
-                    motion.movers.iter_mut().for_each(|m| m.trapped = false);
-                }
-            }
-            motion.tracers = tracers.tails();
-            let list = motion_draw_list(&backdrop, &motion);
+            let (backdrop, now) = backdrops.at(t)?;
+            let drawn = Instant::now();
+            let motion = frame_motion(&timeline, request.style.layers, &tracers, t);
+            let list = motion_draw_list(backdrop, &motion);
             let frame = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
             let image = offscreen::render_tiled(&ctx, &renderer, &frame, DEFAULT_TILE)?;
             let encoded = Instant::now();
             drawing += encoded - drawn;
             push(&image)?;
             encoding += encoded.elapsed();
-            tracers.advance(dt, TRACER_SPEEDUP * timeline.speed * dt);
+            let frame_index;
+            let index = match &still_index {
+                Some(index) => index,
+                None => {
+                    frame_index = ObstacleIndex::new(&now);
+                    &frame_index
+                }
+            };
+            tracers.advance(index, dt, TRACER_SPEEDUP * timeline.speed * dt);
             progress(k + 1);
         }
         Ok(())
@@ -190,12 +195,82 @@ pub fn write_animation(
     Ok(AnimationWritten {
         frames,
         bytes,
-        backdrop: backdrop_time,
+        backdrop: backdrops.spent,
         drawing,
         encoding,
         adapter: format!("{} ({})", ctx.info.name, ctx.info.backend),
         placement: placement(&ctx.info, request.backend),
     })
+}
+
+/// The scene time that animation time `t` shows. The robots follow their paths at the
+/// timeline's common speed; in a moving scene every step is `planner.step` long and lasts
+/// `step / speed` seconds, so a robot `s` along its path is `s / speed` seconds into its run.
+pub fn scene_time(scene: &Scene, timeline: &Timeline, t: f64) -> f64 {
+    scene.time + timeline.speed * t / scene.planner.speed
+}
+
+/// What moves in the frame at `t`: the robots with their trails (as the layers ask) and the
+/// tracers.
+fn frame_motion(timeline: &Timeline, layers: Layers, tracers: &Tracers, t: f64) -> Motion {
+    let mut motion = Motion::default();
+    if layers.contains(Layer::Paths) {
+        motion.movers = (0..timeline.tracks.len())
+            .map(|i| timeline.mover(i, t))
+            .collect();
+        if !layers.contains(Layer::Markers) {
+            motion.movers.iter_mut().for_each(|m| m.trapped = false);
+        }
+    }
+    motion.tracers = tracers.tails();
+    motion
+}
+
+/// The frames' backdrops: a still scene's, drawn once; a moving scene's, drawn for each frame
+/// from its snapshot then.
+struct Backdrops<'a> {
+    ctx: &'a GpuContext,
+    renderer: &'a FigureRenderer,
+    scene: &'a Scene,
+    request: &'a AnimationRequest,
+    timeline: &'a Timeline,
+    current: Backdrop,
+    /// Time spent computing and drawing backdrops.
+    spent: Duration,
+}
+
+impl<'a> Backdrops<'a> {
+    fn new(
+        ctx: &'a GpuContext,
+        renderer: &'a FigureRenderer,
+        scene: &'a Scene,
+        request: &'a AnimationRequest,
+        timeline: &'a Timeline,
+    ) -> Result<Self, RenderError> {
+        let started = Instant::now();
+        let current = draw_backdrop(ctx, renderer, &scene.snapshot(), request, timeline)?;
+        Ok(Backdrops {
+            ctx,
+            renderer,
+            scene,
+            request,
+            timeline,
+            current,
+            spent: started.elapsed(),
+        })
+    }
+
+    /// The backdrop of the frame at animation time `t`, and the still scene it shows.
+    fn at(&mut self, t: f64) -> Result<(&Backdrop, Cow<'a, Scene>), RenderError> {
+        if !self.scene.moves() {
+            return Ok((&self.current, Cow::Borrowed(self.scene)));
+        }
+        let started = Instant::now();
+        let now = self.scene.at(scene_time(self.scene, self.timeline, t));
+        self.current = draw_backdrop(self.ctx, self.renderer, &now, self.request, self.timeline)?;
+        self.spent += started.elapsed();
+        Ok((&self.current, Cow::Owned(now)))
+    }
 }
 
 /// The still part of every frame: the scene's field figure with the request's layers, less

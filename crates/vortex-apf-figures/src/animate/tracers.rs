@@ -10,7 +10,6 @@ use glam::DVec2;
 
 use vortex_apf_model::obstacle_index::ObstacleIndex;
 use vortex_apf_model::rng::Rng;
-use vortex_apf_model::scene::Scene;
 
 /// The tracers' seed: the same animation every time.
 const SEED: u64 = 0x7ace_5eed;
@@ -27,24 +26,23 @@ struct Tracer {
     life: f64,
 }
 
-/// The tracers of one animation.
-pub struct Tracers<'a> {
-    index: ObstacleIndex<'a>,
+/// The tracers of one animation. Each call is handed the field they move in, as an index over
+/// a still scene: the same one every frame, or a moving scene's snapshot of the frame.
+pub struct Tracers {
     rng: Rng,
     items: Vec<Tracer>,
 }
 
-impl<'a> Tracers<'a> {
+impl Tracers {
     /// `count` tracers spread over the scene's free space, their ages staggered so that they do
     /// not all start again at once.
-    pub fn new(scene: &'a Scene, count: usize) -> Tracers<'a> {
+    pub fn new(index: &ObstacleIndex, count: usize) -> Tracers {
         let mut tracers = Tracers {
-            index: ObstacleIndex::new(scene),
             rng: Rng::new(SEED),
             items: Vec::with_capacity(count),
         };
         for _ in 0..count {
-            let mut t = tracers.spawn();
+            let mut t = tracers.spawn(index);
             t.age = tracers.rng.range(0.0, t.life);
             tracers.items.push(t);
         }
@@ -52,15 +50,15 @@ impl<'a> Tracers<'a> {
     }
 
     /// A tracer at a random free place.
-    fn spawn(&mut self) -> Tracer {
-        let bounds = self.index.scene().bounds;
+    fn spawn(&mut self, index: &ObstacleIndex) -> Tracer {
+        let bounds = index.scene().bounds;
         let mut at = bounds.min;
         for _ in 0..32 {
             at = DVec2::new(
                 self.rng.range(bounds.min.x, bounds.max.x),
                 self.rng.range(bounds.min.y, bounds.max.y),
             );
-            if self.index.obstacle_containing(at).is_none() {
+            if index.obstacle_containing(at).is_none() {
                 break;
             }
         }
@@ -73,13 +71,13 @@ impl<'a> Tracers<'a> {
 
     /// Moves every tracer `distance` along the field over `dt` seconds, starting again those
     /// that end their run.
-    pub fn advance(&mut self, dt: f64, distance: f64) {
-        let scene = self.index.scene();
+    pub fn advance(&mut self, index: &ObstacleIndex, dt: f64, distance: f64) {
+        let scene = index.scene();
         let h = scene.bounds.size().max_element() / STEPS_PER_SIDE;
         let steps = (distance / h).ceil().max(1.0) as usize;
         for k in 0..self.items.len() {
             let head = *self.items[k].tail.back().expect("a tracer has a position");
-            let moved = self.carry(head, distance / steps as f64, steps);
+            let moved = carry(index, head, distance / steps as f64, steps);
             let t = &mut self.items[k];
             t.age += dt;
             match moved {
@@ -89,35 +87,9 @@ impl<'a> Tracers<'a> {
                         t.tail.pop_front();
                     }
                 }
-                _ => self.items[k] = self.spawn(),
+                _ => self.items[k] = self.spawn(index),
             }
         }
-    }
-
-    /// `q` after `steps` steps of `h` along F_t's direction; `None` when it reaches the goal,
-    /// leaves the bounds, enters a body (a map's blocked cell included) or meets a point with
-    /// no direction.
-    fn carry(&self, mut q: DVec2, h: f64, steps: usize) -> Option<DVec2> {
-        let scene = self.index.scene();
-        let near_goal = 2.0 * scene.planner.goal_tolerance.max(h);
-        for _ in 0..steps {
-            let f = self.index.evaluate(q).f_t;
-            let n = f.length();
-            if !(n > 0.0 && n.is_finite()) {
-                return None;
-            }
-            q += h * f / n;
-            let inside = q.cmpge(scene.bounds.min).all() && q.cmple(scene.bounds.max).all();
-            if !inside || q.distance(scene.goal) < near_goal {
-                return None;
-            }
-            // Every step, not only the frame's last: a tracer must not cross a thin wall
-            // between two frames and draw its tail through it.
-            if self.index.obstacle_containing(q).is_some() {
-                return None;
-            }
-        }
-        Some(q)
     }
 
     /// Each tracer's recent positions, oldest first.
@@ -129,18 +101,46 @@ impl<'a> Tracers<'a> {
     }
 }
 
+/// `q` after `steps` steps of `h` along F_t's direction in `index`'s scene; `None` when it
+/// reaches the goal, leaves the bounds, enters a body (a map's blocked cell included) or meets
+/// a point with no direction.
+fn carry(index: &ObstacleIndex, mut q: DVec2, h: f64, steps: usize) -> Option<DVec2> {
+    let scene = index.scene();
+    let near_goal = 2.0 * scene.planner.goal_tolerance.max(h);
+    for _ in 0..steps {
+        let f = index.evaluate(q).f_t;
+        let n = f.length();
+        if !(n > 0.0 && n.is_finite()) {
+            return None;
+        }
+        q += h * f / n;
+        let inside = q.cmpge(scene.bounds.min).all() && q.cmple(scene.bounds.max).all();
+        if !inside || q.distance(scene.goal) < near_goal {
+            return None;
+        }
+        // Every step, not only the frame's last: a tracer must not cross a thin wall
+        // between two frames and draw its tail through it.
+        if index.obstacle_containing(q).is_some() {
+            return None;
+        }
+    }
+    Some(q)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use vortex_apf_model::scene::Scene;
 
     #[test]
     fn tracers_on_a_map_stay_off_its_blocked_cells() {
         let scene = Scene::builtin("tb3-world").unwrap();
         let bodies = &scene.map.as_ref().unwrap().bodies;
-        let mut tracers = Tracers::new(&scene, 200);
+        let index = ObstacleIndex::new(&scene);
+        let mut tracers = Tracers::new(&index, 200);
         let mut points = 0;
         for _ in 0..20 {
-            tracers.advance(1.0 / 30.0, 0.1);
+            tracers.advance(&index, 1.0 / 30.0, 0.1);
             for p in tracers.tails().iter().flatten() {
                 assert!(
                     bodies.component_at(*p).is_none(),
@@ -156,11 +156,11 @@ mod tests {
     #[test]
     fn tracers_stay_in_the_free_space_and_follow_the_force() {
         let scene = Scene::default_scene();
-        let mut tracers = Tracers::new(&scene, 50);
-        for _ in 0..30 {
-            tracers.advance(1.0 / 30.0, 2.0);
-        }
         let index = ObstacleIndex::new(&scene);
+        let mut tracers = Tracers::new(&index, 50);
+        for _ in 0..30 {
+            tracers.advance(&index, 1.0 / 30.0, 2.0);
+        }
         let mut moved = 0;
         for tail in tracers.tails() {
             for p in &tail {
@@ -177,9 +177,9 @@ mod tests {
         }
         assert!(moved > 25, "{moved}");
         // The same seed gives the same tracers.
-        let mut again = Tracers::new(&scene, 50);
+        let mut again = Tracers::new(&index, 50);
         for _ in 0..30 {
-            again.advance(1.0 / 30.0, 2.0);
+            again.advance(&index, 1.0 / 30.0, 2.0);
         }
         assert_eq!(again.tails(), tracers.tails());
     }

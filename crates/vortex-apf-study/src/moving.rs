@@ -1,0 +1,274 @@
+//! The moving-obstacle study (`sweep --moving`): the sweep's random scenes with every obstacle
+//! set moving in a seeded random heading, at each speed asked (as a multiple of the robot's),
+//! every variant planned in time on each. Per speed and variant it counts how runs ended and
+//! reports the closest approach to any body (median and 5th percentile) and the arrival time
+//! over the straight-line time.
+//!
+//! A scene's headings are drawn once, so its speeds differ in speed only, and they are seeded
+//! per scene like the sweep's scenes: the result depends on neither the thread count nor the
+//! order of the work.
+
+use std::fmt::Write as _;
+
+use glam::DVec2;
+
+use crate::stats::{median, quantile};
+use crate::sweep::{SweepConfig, Variant};
+use vortex_apf_model::planner::{plan, Outcome};
+use vortex_apf_model::random_scene::RandomSceneSpec;
+use vortex_apf_model::rng::Rng;
+use vortex_apf_model::scene::{Motion, Scene};
+
+/// The sweep's scenes and variants, and the obstacle speeds as multiples of the robot's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingConfig {
+    pub sweep: SweepConfig,
+    pub speeds: Vec<f64>,
+}
+
+/// One scene at one speed, planned with one variant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingRun {
+    pub scene: usize,
+    pub scene_seed: u64,
+    pub obstacles: usize,
+    /// Obstacle speed over the robot's.
+    pub speed: f64,
+    pub variant: Variant,
+    pub outcome: Outcome,
+    pub iterations: usize,
+    /// The least distance to any body over the run (at any instant).
+    pub clearance: Option<f64>,
+    /// Arrival time over the straight-line time, for reached runs.
+    pub time_ratio: Option<f64>,
+}
+
+/// The study's scenes in order (obstacle count major, as the sweep's): the obstacle count of
+/// each.
+fn scene_counts(cfg: &SweepConfig) -> Vec<usize> {
+    cfg.obstacle_counts
+        .iter()
+        .flat_map(|&count| std::iter::repeat_n(count, cfg.scenes))
+        .collect()
+}
+
+/// The scene `scene_seed` draws, every obstacle moving at `speed` times the robot's speed in
+/// its own heading (the headings drawn after the scene from the same generator).
+pub fn moving_scene(cfg: &SweepConfig, count: usize, scene_seed: u64, speed: f64) -> Scene {
+    let mut rng = Rng::new(scene_seed);
+    let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);
+    let mut scene = spec.generate(&mut rng);
+    let robot = scene.planner.speed;
+    for o in &mut scene.obstacles {
+        let heading = DVec2::from_angle(rng.range(0.0, std::f64::consts::TAU));
+        o.motion = Motion::Velocity(speed * robot * heading);
+    }
+    scene
+}
+
+fn run_scene(cfg: &MovingConfig, index: usize, count: usize) -> Vec<MovingRun> {
+    let scene_seed = Rng::for_item(cfg.sweep.seed, index as u64).next_u64();
+    let mut runs = Vec::new();
+    for &speed in &cfg.speeds {
+        let mut scene = moving_scene(&cfg.sweep, count, scene_seed, speed);
+        let straight = scene.start.distance(scene.goal) / scene.planner.speed;
+        for &variant in &cfg.sweep.variants {
+            if scene.check_mode(variant.mode, &scene.name).is_err() {
+                continue;
+            }
+            variant.apply_to(&mut scene);
+            let r = plan(&scene);
+            let timing = r.timing.as_ref();
+            // A still run (speed 0) has no clock: it takes its steps at the robot's speed.
+            let step_time = scene.planner.step / scene.planner.speed;
+            let arrival = match timing {
+                Some(t) => t.arrival_time.map(|a| a - t.start_time),
+                None => (r.outcome == Outcome::Reached).then_some(r.iterations as f64 * step_time),
+            };
+            runs.push(MovingRun {
+                scene: index,
+                scene_seed,
+                obstacles: count,
+                speed,
+                variant,
+                outcome: r.outcome,
+                iterations: r.iterations,
+                clearance: timing.map_or_else(|| r.clearance(), |t| t.clearance),
+                time_ratio: arrival.map(|a| a / straight),
+            });
+        }
+    }
+    runs
+}
+
+/// Plans every scene at every speed with every variant, in order; `progress` is called once per
+/// finished scene.
+pub fn run_moving(cfg: &MovingConfig, progress: impl Fn() + Sync) -> Vec<MovingRun> {
+    let counts = scene_counts(&cfg.sweep);
+    let scenes: Vec<usize> = (0..counts.len()).collect();
+    vortex_apf_model::par::map_slice(&scenes, |&i| {
+        let runs = run_scene(cfg, i, counts[i]);
+        progress();
+        runs
+    })
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// One speed and variant, summarised.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingCell {
+    pub speed: f64,
+    pub variant: Variant,
+    pub runs: usize,
+    pub reached: usize,
+    pub collided: usize,
+    pub trapped: usize,
+    pub median_clearance: Option<f64>,
+    pub p5_clearance: Option<f64>,
+    pub median_time_ratio: Option<f64>,
+}
+
+/// Every speed and variant, in the order asked.
+pub fn summarise_moving(cfg: &MovingConfig, runs: &[MovingRun]) -> Vec<MovingCell> {
+    let mut cells = Vec::new();
+    for &speed in &cfg.speeds {
+        for &variant in &cfg.sweep.variants {
+            let these: Vec<&MovingRun> = runs
+                .iter()
+                .filter(|r| r.speed == speed && r.variant == variant)
+                .collect();
+            let count = |o: Outcome| these.iter().filter(|r| r.outcome == o).count();
+            let clearances: Vec<f64> = these.iter().filter_map(|r| r.clearance).collect();
+            cells.push(MovingCell {
+                speed,
+                variant,
+                runs: these.len(),
+                reached: count(Outcome::Reached),
+                collided: count(Outcome::Collided),
+                trapped: count(Outcome::Trapped),
+                median_clearance: median(clearances.clone()),
+                p5_clearance: quantile(clearances, 0.05),
+                median_time_ratio: median(these.iter().filter_map(|r| r.time_ratio).collect()),
+            });
+        }
+    }
+    cells
+}
+
+/// moving.csv: one row per scene, speed and variant.
+pub fn moving_csv(cfg: &MovingConfig, runs: &[MovingRun]) -> String {
+    let mut out = String::from(
+        "seed,scene,scene_seed,obstacles,speed,variant,outcome,iterations,clearance,time_ratio\n",
+    );
+    let opt = |v: Option<f64>| v.map(|x| format!("{x:.6}")).unwrap_or_default();
+    for r in runs {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{}",
+            cfg.sweep.seed,
+            r.scene,
+            r.scene_seed,
+            r.obstacles,
+            r.speed,
+            r.variant.label(),
+            r.outcome.name(),
+            r.iterations,
+            opt(r.clearance),
+            opt(r.time_ratio),
+        );
+    }
+    out
+}
+
+/// moving.md: the table of [`summarise_moving`].
+pub fn moving_markdown(cfg: &MovingConfig, cells: &[MovingCell]) -> String {
+    let s = &cfg.sweep;
+    let mut out = format!(
+        "# Moving obstacles: {} scenes per count ({:?} obstacles), seed {}\n\n\
+         | speed | variant | runs | reached | collided | trapped | clearance median | clearance 5% | time / straight |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+        s.scenes, s.obstacle_counts, s.seed
+    );
+    let pct = |n: usize, of: usize| format!("{:.1}%", 100.0 * n as f64 / of.max(1) as f64);
+    let num = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.3}"));
+    for c in cells {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            c.speed,
+            c.variant.label(),
+            c.runs,
+            pct(c.reached, c.runs),
+            pct(c.collided, c.runs),
+            pct(c.trapped, c.runs),
+            num(c.median_clearance),
+            num(c.p5_clearance),
+            num(c.median_time_ratio),
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shard::Shard;
+    use crate::sweep::run_sweep;
+    use vortex_apf_model::random_scene::ShapeKind;
+    use vortex_apf_model::scene::{Direction, FieldMode};
+
+    fn config(speeds: Vec<f64>) -> MovingConfig {
+        MovingConfig {
+            sweep: SweepConfig {
+                scenes: 6,
+                seed: 7,
+                obstacle_counts: vec![8],
+                aligned: false,
+                shapes: ShapeKind::ALL.to_vec(),
+                variants: vec![
+                    Variant::plain(FieldMode::Conventional, Direction::Auto),
+                    Variant::plain(FieldMode::Vortex, Direction::Auto),
+                ],
+            },
+            speeds,
+        }
+    }
+
+    #[test]
+    fn at_speed_zero_the_study_is_the_sweep_of_the_same_scenes() {
+        let cfg = config(vec![0.0, 1.0]);
+        let moving = run_moving(&cfg, || {});
+        let still = run_sweep(&cfg.sweep, Shard::WHOLE, || {});
+        let at_zero: Vec<&MovingRun> = moving.iter().filter(|r| r.speed == 0.0).collect();
+        assert_eq!(at_zero.len(), still.len());
+        for (m, s) in at_zero.iter().zip(&still) {
+            assert_eq!(
+                (m.scene, m.variant, m.outcome),
+                (s.scene, s.variant, s.outcome)
+            );
+            assert_eq!(m.iterations, s.iterations);
+        }
+        // At speed 1 the same scenes move: some run differs from its still twin.
+        let at_one = moving.iter().filter(|r| r.speed == 1.0);
+        assert!(at_one
+            .zip(&still)
+            .any(|(m, s)| m.iterations != s.iterations));
+    }
+
+    #[test]
+    fn a_scenes_headings_are_its_own_whatever_the_speed() {
+        let cfg = config(vec![0.5, 1.5]);
+        let slow = moving_scene(&cfg.sweep, 8, 42, 0.5);
+        let fast = moving_scene(&cfg.sweep, 8, 42, 1.5);
+        for (a, b) in slow.obstacles.iter().zip(&fast.obstacles) {
+            let (va, vb) = (a.motion.velocity(0.0), b.motion.velocity(0.0));
+            assert!((vb - 3.0 * va).length() < 1e-12);
+            assert_eq!(a.shape, b.shape);
+        }
+        let cells = summarise_moving(&cfg, &run_moving(&cfg, || {}));
+        assert_eq!(cells.len(), 4);
+        assert!(cells.iter().all(|c| c.runs == 6));
+    }
+}
