@@ -2,7 +2,8 @@
 //! files a user keeps.
 //!
 //! - The figure set ([`set`]: [`catalog`], [`select`], [`write_figure`]) — the paper's figures
-//!   1–8, the comparison of every planner, the flow, basin maps, a real map and the remedies —
+//!   1–8, the comparison of every planner, the flow, basin maps, a real map, the remedies and a
+//!   moving obstacle ([`moving_figure`]) —
 //!   drawn from one [`study::Study`] of the scene with a [`Painter`], and the self-contained
 //!   page that shows them ([`report`]).
 //! - One field figure at any size, tiled and streamed to PNG ([`figure_file`]).
@@ -31,6 +32,7 @@ pub mod study;
 mod basin_figure;
 mod flow;
 mod maps;
+pub mod moving_figure;
 mod paper;
 mod remedy_figures;
 

@@ -13,7 +13,7 @@ use image::RgbaImage;
 use crate::options::FigureOptions;
 use crate::painter::Painter;
 use crate::study::Study;
-use crate::{basin_figure, flow, maps, paper, remedy_figures};
+use crate::{basin_figure, flow, maps, moving_figure, paper, remedy_figures};
 use vortex_apf_render::png::write_png_compact_atomic;
 use vortex_apf_render::RenderError;
 /// Draws one figure.
@@ -28,6 +28,8 @@ pub enum Section {
     Figures,
     /// The remedies compared on their own scenes, with their table.
     Remedies,
+    /// An obstacle that moves, with its table.
+    Moving,
 }
 
 impl Section {
@@ -35,6 +37,7 @@ impl Section {
         match self {
             Section::Figures => "Figures",
             Section::Remedies => "Remedies",
+            Section::Moving => "Moving obstacles",
         }
     }
 }
@@ -141,7 +144,8 @@ fn paper_figures() -> Vec<FigureSpec> {
     ]
 }
 
-/// What the paper does not show: the flow as LIC, the basin maps, a real map and the remedies.
+/// What the paper does not show: the flow as LIC, the basin maps, a real map, the remedies and a
+/// moving obstacle.
 fn further_figures() -> Vec<FigureSpec> {
     vec![
         FigureSpec::new(
@@ -182,6 +186,13 @@ fn further_figures() -> Vec<FigureSpec> {
             remedy_figures::remedies_basins_caption,
         )
         .under(Section::Remedies),
+        FigureSpec::new(
+            "moving.png",
+            "A moving obstacle: the field at four instants",
+            moving_figure::moving,
+            moving_figure::moving_caption,
+        )
+        .under(Section::Moving),
     ]
 }
 
@@ -259,7 +270,7 @@ mod tests {
     #[test]
     fn the_catalog_has_the_papers_figures_in_order() {
         let files: Vec<&str> = catalog().iter().map(|s| s.file).collect();
-        assert_eq!(files.len(), 15);
+        assert_eq!(files.len(), 16);
         for (i, file) in files.iter().take(8).enumerate() {
             assert!(file.starts_with(&format!("fig{}_", i + 1)), "{file}");
         }
@@ -272,7 +283,8 @@ mod tests {
                 "map_paths.png",
                 "map_basins.png",
                 "remedies.png",
-                "remedies_basins.png"
+                "remedies_basins.png",
+                "moving.png"
             ]
         );
     }

@@ -8,6 +8,7 @@ mod remedies;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::moving_figure::{moving_table, MovingRuns};
 use crate::options::FigureOptions;
 use crate::set::{Section, WrittenFigure};
 use crate::study::Study;
@@ -92,6 +93,9 @@ fn html(
             let _ = writeln!(page, "<h2>{}</h2>", figure.section.heading());
             if let (Section::Remedies, Some(remedies)) = (figure.section, study.remedies.get()) {
                 remedies::table(&mut page, remedies);
+            }
+            if figure.section == Section::Moving {
+                moving_table(&mut page, &MovingRuns::new());
             }
         }
         figure_html(&mut page, figure, png);
