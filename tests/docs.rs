@@ -483,16 +483,6 @@ fn headings(text: &str) -> Vec<String> {
     found
 }
 
-/// Pages the book links to that are written with the measurements they report, apart from the
-/// rest of the book: `docs/dev/build-times.md` comes with the build-time measurements. A link to
-/// one is checked once the page exists.
-const KEPT_ELSEWHERE: &[&str] = &["docs/dev/build-times.md"];
-
-fn kept_elsewhere(root: &Path, resolved: &Path) -> bool {
-    let normal = normalize(resolved);
-    KEPT_ELSEWHERE.iter().any(|k| normal == root.join(k))
-}
-
 /// A path with its `.` and `..` parts resolved, without touching the file system.
 fn normalize(path: &Path) -> PathBuf {
     path.components().fold(PathBuf::new(), |mut p, c| {
@@ -537,7 +527,7 @@ fn relative_links_and_images_resolve() {
                     broken.push(format!("{}: {target} (no such heading)", page.display()));
                 }
             }
-            if !resolved.exists() && !kept_elsewhere(&root, &resolved) {
+            if !resolved.exists() {
                 broken.push(format!("{}: {target}", page.display()));
             }
             // mdBook copies only what is under docs/, so the book's own links stay inside it.

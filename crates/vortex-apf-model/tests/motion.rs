@@ -193,7 +193,7 @@ fn bad_motion_is_refused_naming_the_key() {
         ),
         (
             vec!["obstacles.0.path=[[0.0, 1.0, 1.0]]"],
-            "key `obstacles[0].path`: needs at least two points",
+            "key `obstacles[0].path`: needs at least two points [t, x, y], got 1",
         ),
         (
             vec!["obstacles.0.velocity=[nan, 1.0]"],

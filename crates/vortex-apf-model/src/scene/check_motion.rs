@@ -46,10 +46,7 @@ impl Check<'_> {
         if points.len() < 2 {
             return Err(self.invalid(
                 key,
-                format!(
-                    "needs at least two points [t, x, y] (got {}); a body that stays put needs no path",
-                    points.len()
-                ),
+                format!("needs at least two points [t, x, y], got {}", points.len()),
             ));
         }
         for p in points {
