@@ -319,6 +319,50 @@ fn scene_keys_refuse_their_documented_bad_values() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
+/// The keys the loader takes in one section, as its refusal of an unknown key lists them
+/// (`expected one of `a`, `b``, or `expected `a` or `b``).
+fn loader_keys(scene: &str, prefix: &str) -> Vec<String> {
+    let assignment = format!("{prefix}no_such_key=1");
+    let (code, _, stderr) = run(&["--scene", scene, "--set", &assignment, "plan"]);
+    assert_eq!(code, 2, "{assignment}: {stderr}");
+    let listed = stderr
+        .split_once("expected ")
+        .unwrap_or_else(|| panic!("{assignment}: no list of keys in `{stderr}`"))
+        .1;
+    listed
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|key| format!("{prefix}{key}"))
+        .collect()
+}
+
+#[test]
+fn every_key_the_loader_takes_is_in_the_table() {
+    let text = read(&root().join("docs/reference/scene.md"));
+    let documented: Vec<String> = key_rows(&text)
+        .iter()
+        .map(|row| unquote(&row[0]).to_string())
+        .collect();
+    // The sections are tables of keys, not keys: their own keys are listed below.
+    let sections = ["gains", "field", "planner", "obstacles", "render", "map"];
+    let mut keys = loader_keys("sarog", "");
+    for section in ["gains", "field", "planner", "render"] {
+        keys.extend(loader_keys("sarog", &format!("{section}.")));
+    }
+    keys.extend(loader_keys("tb3-world", "map."));
+    keys.extend(loader_keys("sarog", "obstacles.0."));
+    let missing: Vec<&String> = keys
+        .iter()
+        .filter(|k| !sections.contains(&k.as_str()) && !documented.contains(k))
+        .collect();
+    assert!(keys.len() > 40, "only {} keys found", keys.len());
+    assert!(
+        missing.is_empty(),
+        "keys missing from the table: {missing:?}"
+    );
+}
+
 /// How an error names a key: `obstacles.0.radius` is `obstacles[0].radius` there.
 fn shown_key(key: &str) -> String {
     let parts: Vec<&str> = key.split('.').collect();

@@ -11,7 +11,7 @@ use crate::paper::{outcome_title, outcome_words, panel_of_two};
 use crate::study::{SceneVariants, Study};
 use vortex_apf_model::scene::{Direction, FieldMode};
 use vortex_apf_render::panels::side_by_side;
-use vortex_apf_render::{Layer, Layers, RenderError, Style};
+use vortex_apf_render::RenderError;
 use vortex_apf_viewer::overlays::scene_figure;
 
 /// The two set-ups compared, with their panel titles.
@@ -22,15 +22,7 @@ const PANELS: [(FieldMode, Direction, &str); 2] = [
 
 pub(super) fn flow(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let size = panel_of_two(o.size);
-    let style = Style {
-        // The texture shows the direction; arrows and contours would only clutter it.
-        layers: Layers::default()
-            .with(Layer::Lic)
-            .without(Layer::Arrows)
-            .without(Layer::Contours),
-        lic_length: o.lic_length,
-        ..Style::default()
-    };
+    let style = o.lic_style();
     let panels = PANELS
         .iter()
         .map(|&(mode, direction, title)| {

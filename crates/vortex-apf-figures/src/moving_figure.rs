@@ -12,7 +12,7 @@ use crate::study::{SceneVariants, Study};
 use vortex_apf_model::planner::{self, PlanResult};
 use vortex_apf_model::scene::{Direction, FieldMode, Scene};
 use vortex_apf_render::panels::side_by_side;
-use vortex_apf_render::{Layer, Layers, RenderError, Style};
+use vortex_apf_render::RenderError;
 use vortex_apf_viewer::overlays::{plan_label, scene_figure};
 
 /// The built-in moving scene the figure shows, whatever scene the rest of the set is drawn for.
@@ -89,14 +89,7 @@ fn until(plan: &PlanResult, t: f64) -> PlanResult {
 pub(crate) fn moving(p: &Painter, _: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let runs = MovingRuns::new();
     let size = (o.size.0 / 2, o.size.1 / 2);
-    let style = Style {
-        layers: Layers::default()
-            .with(Layer::Lic)
-            .without(Layer::Arrows)
-            .without(Layer::Contours),
-        lic_length: o.lic_length,
-        ..Style::default()
-    };
+    let style = o.lic_style();
     let panels = runs
         .instants()
         .iter()

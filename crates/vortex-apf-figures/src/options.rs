@@ -1,7 +1,7 @@
 //! How the figures are drawn: the settings every figure function of the set reads.
 
 use vortex_apf_render::surface::{Clip, View};
-use vortex_apf_render::Scale;
+use vortex_apf_render::{Layer, Layers, Scale, Style};
 
 /// How the figures are drawn (the command line's settings).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +31,27 @@ impl Default for FigureOptions {
             clip: None,
             heights: Scale::Linear,
             lic_length: None,
+        }
+    }
+}
+
+/// The layers of a picture of the flow: the potential tinted by its LIC texture, which shows
+/// the direction, with everything else but arrows and contours (which would only clutter it).
+pub fn lic_layers() -> Layers {
+    Layers::default()
+        .with(Layer::Lic)
+        .without(Layer::Arrows)
+        .without(Layer::Contours)
+}
+
+impl FigureOptions {
+    /// The style of the figures that show the flow (`flow`, `moving`), with these options'
+    /// streak length.
+    pub fn lic_style(&self) -> Style {
+        Style {
+            layers: lic_layers(),
+            lic_length: self.lic_length,
+            ..Style::default()
         }
     }
 }

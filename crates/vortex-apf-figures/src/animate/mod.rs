@@ -79,10 +79,7 @@ impl AnimationRequest {
 /// The layers an animation shows unless told otherwise: the potential tinted by its LIC
 /// texture, the obstacles, start and goal, the trails and traps, the frame and the legend.
 pub fn default_layers() -> Layers {
-    Layers::default()
-        .with(Layer::Lic)
-        .without(Layer::Arrows)
-        .without(Layer::Contours)
+    crate::options::lic_layers()
 }
 
 /// What was written, for the command's closing line.
