@@ -68,8 +68,8 @@ pub struct GlobalArgs {
     /// the f64 reference. Figures are drawn on the adapter whichever it is.
     #[arg(long, global = true, default_value = "auto", value_parser = backend_parser())]
     pub backend: Backend,
-    /// The scene's time in seconds (its `time` key): where `plan` and `basins` start, and the
-    /// instant `render`, `export`, `critical` and `view` show when bodies or the goal move.
+    /// The scene's time in seconds (its `time` key): where `plan`, `basins` and `view` start, and
+    /// the instant `render`, `export` and `critical` show when bodies or the goal move.
     #[arg(
         long,
         global = true,

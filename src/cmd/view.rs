@@ -10,7 +10,7 @@ use vortex_apf_model::scene::{self, Scene};
 use vortex_apf_viewer::watch::SceneWatch;
 
 use super::size::{parse_size, Unit};
-use super::{load_snapshot, GlobalArgs, UsageError};
+use super::{load_scene, GlobalArgs, UsageError};
 
 #[derive(Args)]
 pub struct ViewArgs {
@@ -44,7 +44,7 @@ pub struct ViewArgs {
 }
 
 pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
-    let scene = load_snapshot(global)?;
+    let scene = load_scene(global)?;
     let (width, height) = parse_size("--size", &args.size, Unit::Pixels)?;
     let script = match &args.script {
         Some(path) => {

@@ -81,8 +81,9 @@ impl App {
         let dragging = self.state.is_dragging();
         let spec = field_spec(self.state.camera.view, (size.width, size.height), dragging)
             .map_err(|e| ViewerError::Io(e.to_string()))?;
+        // The field of the time shown; a basin map starts every robot at the scene's own time.
+        self.grid = Some(g.evaluator.field(&self.state.now(), spec)?);
         let scene = &self.state.scene;
-        self.grid = Some(g.evaluator.field(scene, spec)?);
         self.basins = if self.state.show_basins && !self.state.is_dragging() {
             let basin_spec = basin_spec(spec).map_err(|e| ViewerError::Io(e.to_string()))?;
             Some(g.evaluator.basins(scene, basin_spec)?)

@@ -147,6 +147,8 @@ struct App {
     frame_times: Vec<f64>,
     /// Where the benchmark's dragged obstacle started.
     bench_home: Option<DVec2>,
+    /// When a moving scene's clock last moved on.
+    last_tick: Instant,
     error: Option<ViewerError>,
 }
 
@@ -172,8 +174,20 @@ impl App {
             frames_drawn: 0,
             frame_times: Vec::new(),
             bench_home: None,
+            last_tick: Instant::now(),
             error: None,
         }
+    }
+
+    /// Moves a playing scene's clock on by the wall-clock time since the last frame; true when
+    /// the field must be drawn again.
+    fn tick(&mut self) -> bool {
+        let now = Instant::now();
+        let seconds = (now - self.last_tick).as_secs_f64();
+        self.last_tick = now;
+        let moved = self.state.tick(seconds);
+        self.field_stale |= moved;
+        moved
     }
 
     fn fail(&mut self, event_loop: &ActiveEventLoop, error: ViewerError) {
@@ -270,6 +284,7 @@ impl ApplicationHandler for App {
                 g.window.request_redraw();
                 self.gfx = Some(g);
                 self.started = Instant::now();
+                self.last_tick = self.started;
                 if let Some(watch) = &self.options.watch {
                     eprintln!(
                         "watching {}: saving it reloads the scene",
@@ -349,6 +364,14 @@ impl ApplicationHandler for App {
         }
         self.follow_file();
         self.replay_due(event_loop);
+        if self.tick() && !self.driven() {
+            // A playing scene is drawn frame after frame.
+            event_loop.set_control_flow(ControlFlow::Poll);
+            if let Some(g) = &self.gfx {
+                g.window.request_redraw();
+            }
+            return;
+        }
         if !self.driven() {
             // Redraw only on change; wake for the next scripted event or look at the file.
             event_loop.set_control_flow(match self.next_wake() {

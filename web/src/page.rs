@@ -99,6 +99,15 @@ impl Page {
         }
     }
 
+    /// Moves a playing scene's clock on by `seconds` of wall-clock time, as the desktop window
+    /// does every frame.
+    fn tick(&mut self, seconds: f64) {
+        if self.state.tick(seconds) {
+            self.field_stale = true;
+            self.redraw = true;
+        }
+    }
+
     /// Replans after a change made outside the state machine (the mode and direction lists).
     pub fn scene_edited(&mut self) {
         self.state.plan = vortex_apf_model::plan(&self.state.scene);
@@ -136,6 +145,7 @@ impl Page {
                 false => None,
             };
             Ok(Job {
+                shown: self.state.now().into_owned(),
                 scene: self.state.scene.clone(),
                 spec,
                 basins,
@@ -153,6 +163,9 @@ impl Page {
 
 /// A field to compute, taken from the page so the page is free while the GPU works.
 struct Job {
+    /// The scene as it stands at the time shown, whose field is drawn.
+    shown: Scene,
+    /// The scene itself, whose basin map starts every robot at its own time.
     scene: Scene,
     spec: GridSpec,
     basins: Option<GridSpec>,
@@ -161,9 +174,12 @@ struct Job {
 /// The frame loop, for the life of the page.
 pub async fn run_frames(page: Shared, gfx: Rc<Gfx>) {
     let mut shown_link = String::new();
+    let mut last_frame = dom::now_ms();
     loop {
         dom::next_frame().await;
         let begun = dom::now_ms();
+        page.borrow_mut().tick((begun - last_frame) / 1000.0);
+        last_frame = begun;
         let job = page.borrow_mut().field_job(gfx.size());
         if let Some(job) = job {
             if let Err(e) = compute(&page, &gfx, job).await {
@@ -211,7 +227,7 @@ pub async fn run_frames(page: Shared, gfx: Rc<Gfx>) {
 async fn compute(page: &Shared, gfx: &Gfx, job: Result<Job, String>) -> Result<(), String> {
     let job = job?;
     let grid = gfx
-        .field(&job.scene, job.spec)
+        .field(&job.shown, job.spec)
         .await
         .map_err(|e| e.to_string())?;
     let basins = match job.basins {

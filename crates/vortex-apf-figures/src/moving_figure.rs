@@ -72,20 +72,6 @@ impl Default for MovingRuns {
     }
 }
 
-/// A run as far as it got by time `t`: its path up to then, its trap only once it has stopped.
-fn until(plan: &PlanResult, t: f64) -> PlanResult {
-    let Some(timing) = &plan.timing else {
-        return plan.clone();
-    };
-    let upto = timing.times.partition_point(|&time| time <= t).max(1);
-    let mut cut = plan.clone();
-    cut.path.truncate(upto);
-    if upto < plan.path.len() {
-        cut.trap = None;
-    }
-    cut
-}
-
 pub(crate) fn moving(p: &Painter, _: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let runs = MovingRuns::new();
     let size = (o.size.0 / 2, o.size.1 / 2);
@@ -96,7 +82,7 @@ pub(crate) fn moving(p: &Painter, _: &Study, o: &FigureOptions) -> Result<RgbaIm
         .map(|&t| {
             let now = runs.scene.at(t);
             let grid = p.grid(&now, o.grid / 2)?;
-            let plans: Vec<PlanResult> = runs.plans.iter().map(|r| until(r, t)).collect();
+            let plans: Vec<PlanResult> = runs.plans.iter().map(|r| r.until(t)).collect();
             let mut fig = scene_figure(&grid, &now, &plans, &style);
             fig.title = format!("t = {t:.1} s");
             p.field(&fig, &style, size)

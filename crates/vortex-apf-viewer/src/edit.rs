@@ -39,34 +39,36 @@ pub fn position(scene: &Scene, handle: Handle) -> DVec2 {
     }
 }
 
-/// Moves a handle to `to` (an obstacle by its centroid). Refuses, returning false, a move that
-/// would make the scene invalid; the pointer then simply does not take the handle there.
-pub(crate) fn move_to(scene: &mut Scene, handle: Handle, to: DVec2) -> bool {
+/// Moves a handle to `to` (an obstacle by its centroid) as the scene stands at time `t`: a
+/// moving body or goal is moved by the same shift at every instant (its path with it). Refuses,
+/// returning false, a move that would make the scene invalid at its start time; the pointer
+/// then simply does not take the handle there.
+pub(crate) fn move_to(scene: &mut Scene, handle: Handle, to: DVec2, t: f64) -> bool {
     let mut moved = scene.clone();
     match handle {
         Handle::Start => moved.start = to,
-        Handle::Goal => moved.goal = to,
+        Handle::Goal if moved.goal_motion.is_still() => moved.goal = to,
+        Handle::Goal => {
+            let shift = to - moved.goal_at(t);
+            moved.goal += shift;
+            moved.goal_motion = moved.goal_motion.translated(shift);
+        }
         Handle::Obstacle(i) => {
-            let shift = to - moved.obstacles[i].centroid();
-            translate(&mut moved.obstacles[i], shift);
+            let shift = to - moved.obstacles[i].at(t).centroid();
+            moved.obstacles[i] = moved.obstacles[i].translated(shift);
         }
     }
-    let valid = moved.bounds.contains(moved.start)
-        && moved.bounds.contains(moved.goal)
-        && moved.start != moved.goal
-        && moved.obstacle_containing(moved.start).is_none()
-        && moved.obstacle_containing(moved.goal).is_none();
+    let now = moved.snapshot();
+    let valid = now.bounds.contains(now.start)
+        && now.bounds.contains(now.goal)
+        && now.start != now.goal
+        && now.obstacle_containing(now.start).is_none()
+        && now.obstacle_containing(now.goal).is_none();
+    drop(now);
     if valid {
         *scene = moved;
     }
     valid
-}
-
-fn translate(obstacle: &mut Obstacle, shift: DVec2) {
-    match &mut obstacle.shape {
-        Shape::Point { center } | Shape::Circle { center, .. } => *center += shift,
-        Shape::Polygon { vertices } => vertices.iter_mut().for_each(|v| *v += shift),
-    }
 }
 
 /// Adds a point obstacle at `at` (the paper's kind) unless that would cover start or goal.
@@ -106,18 +108,40 @@ mod tests {
         assert!(move_to(
             &mut scene,
             Handle::Obstacle(1),
-            DVec2::new(210.0, 190.0)
+            DVec2::new(210.0, 190.0),
+            0.0
         ));
         assert_eq!(scene.obstacles[1].centroid(), DVec2::new(210.0, 190.0));
         // Onto the goal, or the start out of the world: refused, scene unchanged.
         let before = scene.clone();
         let goal = scene.goal;
-        assert!(!move_to(&mut scene, Handle::Obstacle(1), goal));
-        assert!(!move_to(&mut scene, Handle::Start, DVec2::new(-5.0, 10.0)));
+        assert!(!move_to(&mut scene, Handle::Obstacle(1), goal, 0.0));
+        assert!(!move_to(
+            &mut scene,
+            Handle::Start,
+            DVec2::new(-5.0, 10.0),
+            0.0
+        ));
         assert_eq!(scene, before);
 
         assert!(add_point_obstacle(&mut scene, DVec2::new(100.0, 100.0)));
         assert!(!add_point_obstacle(&mut scene, goal));
         assert_eq!(scene.obstacles.len(), 4);
+    }
+
+    #[test]
+    fn a_moving_body_is_grabbed_and_moved_where_it_is_shown() {
+        let mut scene = Scene::builtin("sarog-moving").unwrap();
+        let t = 2.0;
+        // Obstacle 2 is at (230, 230) then, at the end of its first leg.
+        let shown = scene.at(t).obstacles[1].centroid();
+        assert_eq!(hit(&scene.at(t), shown, 1.0), Some(Handle::Obstacle(1)));
+        let to = shown + DVec2::new(-10.0, 5.0);
+        assert!(move_to(&mut scene, Handle::Obstacle(1), to, t));
+        assert!((scene.at(t).obstacles[1].centroid() - to).length() < 1e-9);
+        // Its whole path moved: at another time it is shifted the same.
+        let later = Scene::builtin("sarog-moving").unwrap().at(5.0).obstacles[1].centroid();
+        let shift = scene.at(5.0).obstacles[1].centroid() - later;
+        assert!((shift - DVec2::new(-10.0, 5.0)).length() < 1e-9);
     }
 }

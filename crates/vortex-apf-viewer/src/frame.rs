@@ -50,9 +50,11 @@ pub fn draw_list(
     width: u32,
     height: u32,
 ) -> Result<DrawList, RenderError> {
-    let scene = &state.scene;
-    let plans = std::slice::from_ref(&state.plan);
-    let mut figure = scene_figure(grid, scene, plans, &state.style);
+    // A moving scene as it stands at the time shown, with its robot as far as it has got.
+    let now = state.now();
+    let scene = &*now;
+    let plans = [state.plan_now()];
+    let mut figure = scene_figure(grid, scene, &plans, &state.style);
     if let Some(map) = basins {
         add_basins(&mut figure, scene, map);
     }
@@ -79,8 +81,12 @@ fn add_status(list: &mut DrawList, state: &ViewerState) {
         ),
         "? keys   t hide this box".to_string(),
     ];
+    if state.scene.moves() {
+        lines.insert(2, state.clock.describe());
+    }
     // The watched file's error stays on screen, over the last scene that loaded, until the
     // file is fixed.
+    let notice_line = lines.len();
     let notice = state.notice.as_ref();
     lines.extend(notice.map(|n| format!("not reloaded: {n}")));
     let size = 13.0;
@@ -111,7 +117,7 @@ fn add_status(list: &mut DrawList, state: &ViewerState) {
             HAlign::Left,
             VAlign::Top,
         );
-        if i == 3 {
+        if i == notice_line {
             text.color = NOTICE_COLOR;
         }
         list.texts.push(text);

@@ -8,6 +8,7 @@
 //! Main types: [`state::ViewerState`], [`input::Input`], [`camera::Camera`].
 
 pub mod camera;
+pub mod clock;
 pub mod edit;
 pub mod frame;
 pub mod input;

@@ -2,7 +2,10 @@
 
 use glam::DVec2;
 
+use std::borrow::Cow;
+
 use super::camera::Camera;
+use super::clock::Clock;
 use super::edit::{self, Handle};
 use super::input::Input;
 use vortex_apf_model::planner::{plan, PlanResult};
@@ -52,6 +55,8 @@ pub struct ViewerState {
     pub plan: PlanResult,
     /// A one-line message for the outcome box: why the watched scene file did not load.
     pub notice: Option<String>,
+    /// The time shown of a scene that moves.
+    pub clock: Clock,
     cursor: DVec2,
     drag: Option<Drag>,
 }
@@ -66,6 +71,7 @@ impl ViewerState {
         let plan = plan(&scene);
         ViewerState {
             camera: Camera::fit(scene.bounds),
+            clock: Clock::new(scene.time, scene.moves()),
             scene,
             style,
             show_help: false,
@@ -126,9 +132,32 @@ impl ViewerState {
             self.style = style;
         }
         self.plan = plan(&scene);
+        if scene.moves() != self.scene.moves() || scene.time != self.scene.time {
+            self.clock = Clock::new(scene.time, scene.moves());
+        }
         self.scene = scene;
         self.drag = None;
         self.notice = None;
+    }
+
+    /// The scene as it stands at the time shown: itself when nothing moves.
+    pub fn now(&self) -> Cow<'_, Scene> {
+        if self.scene.moves() {
+            Cow::Owned(self.scene.at(self.clock.time))
+        } else {
+            Cow::Borrowed(&self.scene)
+        }
+    }
+
+    /// Moves a moving scene's clock on by `seconds` of wall-clock time; true when the field
+    /// shown changed and must be computed again.
+    pub fn tick(&mut self, seconds: f64) -> bool {
+        self.scene.moves() && self.clock.tick(seconds)
+    }
+
+    /// The plan as far as it has got at the time shown.
+    pub fn plan_now(&self) -> PlanResult {
+        self.plan.until(self.clock.time)
     }
 
     /// Whether the pointer is dragging a handle or the view.
@@ -146,10 +175,11 @@ impl ViewerState {
             return edit::add_point_obstacle(&mut self.scene, at);
         }
         let tolerance = GRAB_PIXELS * self.camera.units_per_pixel(plot);
-        self.drag = Some(match edit::hit(&self.scene, at, tolerance) {
+        let now = self.now();
+        self.drag = Some(match edit::hit(&now, at, tolerance) {
             Some(handle) => Drag::Handle {
                 handle,
-                offset: edit::position(&self.scene, handle) - at,
+                offset: edit::position(&now, handle) - at,
             },
             None => Drag::Pan { last: self.cursor },
         });
@@ -161,7 +191,7 @@ impl ViewerState {
         match self.drag {
             Some(Drag::Handle { handle, offset }) => {
                 let to = self.camera.to_world(plot, px) + offset;
-                edit::move_to(&mut self.scene, handle, to)
+                edit::move_to(&mut self.scene, handle, to, self.clock.time)
             }
             Some(Drag::Pan { last }) => {
                 self.camera.pan(plot, px - last);
@@ -175,7 +205,8 @@ impl ViewerState {
 
     fn remove_under_cursor(&mut self, plot: Rect) -> bool {
         let tolerance = GRAB_PIXELS * self.camera.units_per_pixel(plot);
-        match edit::hit(&self.scene, self.world_cursor(plot), tolerance) {
+        let hit = edit::hit(&self.now(), self.world_cursor(plot), tolerance);
+        match hit {
             Some(Handle::Obstacle(i)) => {
                 self.scene.obstacles.remove(i);
                 true
@@ -195,8 +226,24 @@ impl ViewerState {
         self.scene.field.mode = next(&modes, self.scene.field.mode);
     }
 
+    /// Space plays or pauses a moving scene, `[` and `]` halve and double its speed; true when
+    /// the key was one of these.
+    fn clock_key(&mut self, key: char, response: &mut Response) -> bool {
+        match key {
+            ' ' => self.clock.toggle(),
+            '[' => self.clock.slower(),
+            ']' => self.clock.faster(),
+            _ => return false,
+        }
+        response.redraw = true;
+        true
+    }
+
     fn key(&mut self, key: char, plot: Rect, response: &mut Response) -> bool {
         let cursor = self.world_cursor(plot);
+        if self.clock_key(key, response) {
+            return false;
+        }
         match key {
             'm' => self.next_mode(),
             'e' => self.scene.planner.escape = next(&Escape::ALL, self.scene.planner.escape),
@@ -236,6 +283,7 @@ impl ViewerState {
             }
             'r' => {
                 self.camera = Camera::fit(self.scene.bounds);
+                self.clock.rewind();
                 response.field_changed = true;
                 return false;
             }
@@ -370,5 +418,59 @@ mod tests {
         assert_eq!(state.scene.obstacles.len(), 4);
         state.handle(Input::Delete, plot());
         assert_eq!(state.scene.obstacles.len(), 3);
+    }
+
+    #[test]
+    fn a_moving_scene_plays_pauses_and_rewinds_and_shows_its_instant() {
+        let scene = Scene::builtin("crossing").unwrap();
+        let mut state = ViewerState::new(scene, Style::default());
+        assert!(state.clock.playing);
+        let disc = |s: &ViewerState| s.now().obstacles[0].centroid();
+        assert_eq!(disc(&state), DVec2::new(200.0, 50.0));
+        assert!(state.tick(2.5));
+        assert_eq!(disc(&state), DVec2::new(200.0, 100.0));
+        // The robot is shown as far as it has got: 2.5 s at 20 units a second.
+        assert_eq!(state.plan_now().path.len(), 51);
+        state.handle(Input::Key(' '), plot());
+        assert!(!state.tick(1.0));
+        state.handle(Input::Key(' '), plot());
+        state.handle(Input::Key(']'), plot());
+        assert!(state.tick(0.25));
+        assert_eq!(state.clock.time, 3.0);
+        state.handle(Input::Key('r'), plot());
+        assert_eq!(state.clock.time, 0.0);
+        // A still scene has no clock to move.
+        let mut still = ViewerState::new(Scene::default_scene(), Style::default());
+        assert!(!still.tick(1.0));
+    }
+
+    #[test]
+    fn a_moving_body_is_dragged_where_it_is_shown() {
+        let scene = Scene::builtin("crossing").unwrap();
+        let mut state = ViewerState::new(scene, Style::default());
+        state.tick(2.5);
+        // The disc is at (200, 100) at 2.5 s, not at (200, 50) where the file puts it.
+        state.handle(Input::CursorMoved(px(200.0, 100.0)), plot());
+        state.handle(
+            Input::Button {
+                pressed: true,
+                modifier: false,
+            },
+            plot(),
+        );
+        state.handle(Input::CursorMoved(px(220.0, 100.0)), plot());
+        state.handle(
+            Input::Button {
+                pressed: false,
+                modifier: false,
+            },
+            plot(),
+        );
+        let moved = state.now().obstacles[0].centroid();
+        assert!(
+            (moved - DVec2::new(220.0, 100.0)).length() < 1e-9,
+            "{moved}"
+        );
+        assert!((state.scene.obstacles[0].centroid() - DVec2::new(220.0, 50.0)).length() < 1e-9);
     }
 }

@@ -135,6 +135,21 @@ impl PlanResult {
             .reduce(f64::min)
     }
 
+    /// The run as far as it got by time `t`: its path up to then, its trap only once it has
+    /// stopped. A still scene's run has no clock and is itself at every time.
+    pub fn until(&self, t: f64) -> PlanResult {
+        let Some(timing) = &self.timing else {
+            return self.clone();
+        };
+        let upto = timing.times.partition_point(|&time| time <= t).max(1);
+        let mut cut = self.clone();
+        cut.path.truncate(upto);
+        if upto < self.path.len() {
+            cut.trap = None;
+        }
+        cut
+    }
+
     /// The `k` geometric obstacles the path came closest to, as (index, clearance), nearest
     /// first (ties by index): what a summary prints instead of one number per obstacle.
     pub fn closest(&self, k: usize) -> Vec<(usize, f64)> {

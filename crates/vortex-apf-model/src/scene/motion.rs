@@ -166,6 +166,18 @@ impl Motion {
         }
     }
 
+    /// The same motion for a thing moved by `shift`: a path's waypoints move with it; a velocity
+    /// carries the moved thing as it did the thing.
+    pub fn translated(&self, shift: DVec2) -> Motion {
+        match self {
+            Motion::Path(path) => Motion::Path(TimedPath {
+                points: path.points.iter().map(|&(t, p)| (t, p + shift)).collect(),
+                repeat: path.repeat,
+            }),
+            still_or_velocity => still_or_velocity.clone(),
+        }
+    }
+
     /// How far a thing whose reference point is written at `reference` has moved at time `t`.
     pub fn displacement(&self, reference: DVec2, t: f64) -> DVec2 {
         match self {
@@ -218,6 +230,15 @@ impl Obstacle {
     /// How far the body has moved from where the scene writes it, at time `t`.
     pub fn displacement(&self, t: f64) -> DVec2 {
         self.motion.displacement(self.centroid(), t)
+    }
+
+    /// The same body and motion moved by `shift` at every instant.
+    pub fn translated(&self, shift: DVec2) -> Obstacle {
+        Obstacle {
+            shape: self.shape.translated(shift),
+            motion: self.motion.translated(shift),
+            ..self.clone()
+        }
     }
 
     /// The body where it is at time `t`, still.
