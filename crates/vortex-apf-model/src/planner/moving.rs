@@ -180,8 +180,8 @@ impl<'a> Run<'a> {
         })
     }
 
-    /// Takes the step to `next` over [t, t + dt], following every body over the sweep: the
-    /// first body the robot touched on the way, if any.
+    /// Takes the step to `next` over [t, t + dt], following every body over the sweep: a body
+    /// the robot touched on the way (the first in scene order), if any.
     fn advance(&mut self, next: DVec2) -> Option<usize> {
         let (q, t) = (self.q(), self.t());
         let t1 = t + self.dt;
