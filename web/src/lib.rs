@@ -62,6 +62,12 @@ mod start {
             opened.base.clone(),
             opened.size,
         )));
+        if let Some(t) = opened.time {
+            // The instant the link shows, paused there as its author saw it.
+            let mut p = page.borrow_mut();
+            p.state.clock.time = t;
+            p.state.clock.playing = false;
+        }
         controls::wire(&page, &canvas)?;
         scenes.set_value(&opened.base);
         controls::sync_lists(&page.borrow().state.scene);

@@ -1,6 +1,8 @@
-//! The view in the page's address: `#scene=NAME&mode=M&direction=D&escape=E&size=WxH&toml=B64`,
-//! read when the page opens and written back after every change, so a link shows what its author
-//! saw. `escape=` is written only when the planner escapes (so older links read as they did).
+//! The view in the page's address:
+//! `#scene=NAME&mode=M&direction=D&escape=E&size=WxH&time=T&toml=B64`, read when the page opens
+//! and written back after every change, so a link shows what its author saw. `escape=` is
+//! written only when the planner escapes, `time=` (the instant shown, in seconds) only when the
+//! scene moves, so older links read as they did.
 //!
 //! `toml=` carries the whole scene (base64url, no padding) once it has been edited; without it
 //! the scene is the named built-in one, with `mode=`, `direction=` and `escape=` applied on top.
@@ -19,11 +21,13 @@ pub struct Opened {
     /// The built-in scene the view started from (the scene list's selection).
     pub base: String,
     pub size: Option<(u32, u32)>,
+    /// The instant of a moving scene the link shows (the page opens paused there).
+    pub time: Option<f64>,
     pub error: Option<String>,
 }
 
 /// The keys a link may hold, as the error for an unknown one lists them.
-const KEYS: &str = "scene, mode, direction, escape, size, toml";
+const KEYS: &str = "scene, mode, direction, escape, size, time, toml";
 
 /// Reads a location hash (with or without its `#`).
 pub fn open(hash: &str) -> Opened {
@@ -41,6 +45,7 @@ pub fn open(hash: &str) -> Opened {
             "direction" => &mut fields.direction,
             "escape" => &mut fields.escape,
             "size" => &mut fields.size,
+            "time" => &mut fields.time,
             "toml" => &mut fields.toml,
             _ => {
                 errors.push(format!("link: unknown key `{key}=` (expected {KEYS})"));
@@ -54,6 +59,18 @@ pub fn open(hash: &str) -> Opened {
             .map_err(|e| errors.push(e))
             .ok()
     });
+    let time = fields
+        .time
+        .as_deref()
+        .and_then(|text| match text.parse::<f64>() {
+            Ok(t) if t.is_finite() && t >= 0.0 => Some(t),
+            _ => {
+                errors.push(format!(
+                    "link time={text}: expected a number of seconds, 0 or more"
+                ));
+                None
+            }
+        });
     let base = fields.scene.clone().unwrap_or(DEFAULT_SCENE.into());
     let (scene, base) = match fields.scene_of(&base) {
         Ok(scene) => (scene, base),
@@ -66,6 +83,7 @@ pub fn open(hash: &str) -> Opened {
         scene,
         base,
         size,
+        time,
         error: errors.into_iter().next(),
     }
 }
@@ -77,6 +95,7 @@ struct Fields {
     direction: Option<String>,
     escape: Option<String>,
     size: Option<String>,
+    time: Option<String>,
     toml: Option<String>,
 }
 
@@ -127,10 +146,10 @@ fn one_line(message: &str) -> String {
         .to_string()
 }
 
-/// The hash that reproduces `scene` (started from the built-in `base`) at `size`. `toml=` is
-/// left out while the scene is still that built-in one with its mode, direction and escape
-/// changed.
-pub fn hash_of(scene: &Scene, base: &str, size: Option<(u32, u32)>) -> String {
+/// The hash that reproduces `scene` (started from the built-in `base`) at `size`, showing
+/// `time` when the scene moves. `toml=` is left out while the scene is still that built-in one
+/// with its mode, direction and escape changed.
+pub fn hash_of(scene: &Scene, base: &str, size: Option<(u32, u32)>, time: f64) -> String {
     let field = &scene.field;
     let mut hash = format!(
         "#scene={base}&mode={}&direction={}",
@@ -143,6 +162,9 @@ pub fn hash_of(scene: &Scene, base: &str, size: Option<(u32, u32)>) -> String {
     }
     if let Some((w, h)) = size {
         hash += &format!("&size={w}x{h}");
+    }
+    if scene.moves() {
+        hash += &format!("&time={time:.2}");
     }
     let unchanged = Scene::builtin(base).is_ok_and(|mut b| {
         b.field.mode = field.mode;
@@ -170,7 +192,7 @@ mod tests {
         assert_eq!(opened.scene.field.direction, Direction::Ccw);
         assert_eq!(opened.size, Some((640, 480)));
         assert_eq!(
-            hash_of(&opened.scene, &opened.base, opened.size),
+            hash_of(&opened.scene, &opened.base, opened.size, 0.0),
             "#scene=sarog&mode=conventional&direction=ccw&size=640x480"
         );
     }
@@ -181,7 +203,7 @@ mod tests {
         assert_eq!(opened.error, None);
         assert_eq!(opened.scene.planner.escape, Escape::Guided);
         assert_eq!(
-            hash_of(&opened.scene, &opened.base, None),
+            hash_of(&opened.scene, &opened.base, None, 0.0),
             "#scene=u-trap&mode=conventional&direction=auto&escape=guided"
         );
         let bad = open("#scene=u-trap&escape=teleport").error.unwrap();
@@ -194,7 +216,7 @@ mod tests {
         scene.obstacles[1].shape = vortex_apf_model::scene::Shape::Point {
             center: glam::DVec2::new(231.5, 244.25),
         };
-        let hash = hash_of(&scene, "sarog", None);
+        let hash = hash_of(&scene, "sarog", None, 0.0);
         assert!(hash.contains("&toml="), "{hash}");
         let opened = open(&hash);
         assert_eq!(opened.error, None);
@@ -221,5 +243,22 @@ mod tests {
         let opened = open("#scene=u-trap&colour=red");
         assert!(opened.error.unwrap().contains("unknown key `colour=`"));
         assert_eq!(opened.base, "u-trap");
+    }
+
+    #[test]
+    fn a_moving_scenes_link_holds_the_instant_shown() {
+        let opened = open("#scene=crossing&time=2.5");
+        assert_eq!(opened.error, None);
+        assert_eq!(opened.time, Some(2.5));
+        assert_eq!(
+            hash_of(&opened.scene, &opened.base, None, 2.5),
+            "#scene=crossing&mode=vortex&direction=auto&time=2.50"
+        );
+        // A still scene's link has no time, whatever the clock says.
+        let still = open("#scene=sarog");
+        assert!(!hash_of(&still.scene, &still.base, None, 3.0).contains("time="));
+        let bad = open("#scene=crossing&time=-1");
+        assert!(bad.error.unwrap().starts_with("link time=-1"));
+        assert_eq!(bad.time, None);
     }
 }

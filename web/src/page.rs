@@ -129,7 +129,12 @@ impl Page {
     }
 
     pub fn link(&self) -> String {
-        link::hash_of(&self.state.scene, &self.base, self.pinned_size)
+        link::hash_of(
+            &self.state.scene,
+            &self.base,
+            self.pinned_size,
+            self.state.clock.time,
+        )
     }
 
     /// The field grid (and basin grid, when shown) this frame needs, if the field is stale.

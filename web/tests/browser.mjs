@@ -207,6 +207,19 @@ async function dragFrees(context, base) {
   await page.close();
 }
 
+/// A moving scene's link opens paused at its instant and keeps it; space plays on and the
+/// instant in the link moves with the clock.
+async function playsTime(context, base) {
+  const page = await open(context, base, "#scene=crossing&time=7.5");
+  const time = async () => Number(new URLSearchParams((await page.evaluate(() => location.hash)).slice(1)).get("time"));
+  expect((await time()) === 7.5, `a link at time=7.5 shows time=${await time()}`);
+  await nextFrame(page, () => page.keyboard.press(" "));
+  await page.waitForFunction(() => Number(new URLSearchParams(location.hash.slice(1)).get("time")) > 7.6, null, {
+    timeout: READY_MS,
+  });
+  await page.close();
+}
+
 /// A scene file dropped on the page opens; `w` offers the scene back as TOML.
 async function dropAndSave(context, base) {
   const page = await open(context, base, "#scene=sarog&mode=conventional");
@@ -296,6 +309,7 @@ for (const [backend, webgpu] of [["webgpu", true], ["webgl2", false]]) {
         ["drag frees the robot, link holds it", () => dragFrees(context, base)],
         ["broken links fall back", () => brokenLinks(context, base)],
         ["dropped scene opens, scene saves", () => dropAndSave(context, base)],
+        ["a moving scene plays, its link holds the time", () => playsTime(context, base)],
       ];
   for (const [name, check] of checks) {
     const began = Date.now();
