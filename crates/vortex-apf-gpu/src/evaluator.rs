@@ -273,7 +273,7 @@ impl Evaluator {
         if scene.field.mode.is_solved() {
             self.solved(scene)?;
         }
-        if scene.planner.escape != Escape::None || scene.moves() {
+        if scene.planner.escape != Escape::None || scene.in_time() {
             return Ok(self.basins_on_cpu(scene, spec));
         }
         self.either(

@@ -81,6 +81,7 @@ impl RandomSceneSpec {
             rho_min: DEFAULT_RHO_MIN,
             ge_cui_n: DEFAULT_GE_CUI_N,
             nav_k: DEFAULT_NAV_K,
+            k_v: 0.0,
         };
         let mut obstacles = Vec::with_capacity(self.obstacles);
         while obstacles.len() < self.obstacles {

@@ -212,6 +212,10 @@ fn bad_motion_is_refused_naming_the_key() {
             "key `planner.speed`: must be greater than 0",
         ),
         (vec!["time=-1.0"], "key `time`: must be 0 or more"),
+        (
+            vec!["gains.k_v=-1.0"],
+            "key `gains.k_v`: must not be negative, got -1",
+        ),
         (vec!["time=nan"], "key `time`: must be a finite number"),
         (
             vec![
@@ -246,4 +250,49 @@ fn a_start_inside_a_body_at_the_start_time_is_refused() {
         "{message}"
     );
     assert!(Scene::load(Some("crossing"), &["start=[200.0, 200.0]".into()]).is_ok());
+}
+
+#[test]
+fn the_velocity_term_pushes_only_while_the_robot_closes_in() {
+    use vortex_apf_model::planner::velocity_repulsion;
+    let away = DVec2::X;
+    let closing = DVec2::new(-3.0, 0.0);
+    let push = velocity_repulsion(2.0, (10.0, away), 50.0, closing);
+    assert!(push.x > 0.0 && push.y == 0.0);
+    // Twice the closing speed, twice the push; none moving away, along, or beyond ρ0.
+    let faster = velocity_repulsion(2.0, (10.0, away), 50.0, 2.0 * closing);
+    assert!((faster.x - 2.0 * push.x).abs() < 1e-12);
+    assert_eq!(
+        velocity_repulsion(2.0, (10.0, away), 50.0, -closing),
+        DVec2::ZERO
+    );
+    assert_eq!(
+        velocity_repulsion(2.0, (10.0, away), 50.0, DVec2::Y),
+        DVec2::ZERO
+    );
+    assert_eq!(
+        velocity_repulsion(2.0, (60.0, away), 50.0, closing),
+        DVec2::ZERO
+    );
+    assert_eq!(
+        velocity_repulsion(0.0, (10.0, away), 50.0, closing),
+        DVec2::ZERO
+    );
+}
+
+#[test]
+fn velocity_aware_repulsion_keeps_farther_from_the_head_on_disc() {
+    let mut plain = Scene::builtin("head-on").unwrap();
+    plain.field.mode = FieldMode::Conventional;
+    let mut aware = plain.clone();
+    aware.gains.k_v = 1000.0;
+    assert!(aware.in_time());
+    let closest = |s: &Scene| plan(s).timing.unwrap().clearance.unwrap();
+    let (p, a) = (closest(&plain), closest(&aware));
+    assert!(a > p + 10.0, "velocity-aware {a}, plain {p}");
+    // A still scene with the term is planned in time too: the term needs the robot's velocity.
+    let mut still = Scene::default_scene();
+    still.gains.k_v = 1000.0;
+    assert!(plan(&still).timing.is_some());
+    assert!(plan(&Scene::default_scene()).timing.is_none());
 }

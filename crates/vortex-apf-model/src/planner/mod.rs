@@ -29,7 +29,7 @@ use crate::field::StationaryKind;
 use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Direction, Escape, FieldMode, Scene};
 pub use guide::Guide;
-pub use moving::behind_sign;
+pub use moving::{behind_sign, velocity_repulsion};
 use trace::trace;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -249,18 +249,19 @@ pub fn plan_from(scene: &Scene, start: DVec2) -> PlanResult {
     plan_with(&Prepared::new(scene), start)
 }
 
-/// [`plan_from`] on a prepared scene. A scene where something moves is planned in time
-/// (`moving`): its iterations see the world as it is then. A solved field cannot follow the
+/// [`plan_from`] on a prepared scene. A scene where something moves, or whose repulsion
+/// depends on the robot's velocity, is planned in time (`moving`): its iterations see the world
+/// as it is then. A solved field cannot follow the
 /// motion (it would need a solve every step), so in a solved mode a moving scene is planned in
 /// its still snapshot at its start time; [`Scene::check_mode`] refuses that combination for
 /// the command line and Python.
 pub fn plan_with(prepared: &Prepared, start: DVec2) -> PlanResult {
     let scene = prepared.index.scene();
-    if scene.moves() {
-        if scene.field.mode.is_solved() {
-            return plan_from(&scene.at(scene.time), start);
-        }
+    if scene.in_time() && !scene.field.mode.is_solved() {
         return moving::plan_moving(scene, start);
+    }
+    if scene.moves() {
+        return plan_from(&scene.at(scene.time), start);
     }
     trace(prepared, start, true).finish()
 }
@@ -268,7 +269,7 @@ pub fn plan_with(prepared: &Prepared, start: DVec2) -> PlanResult {
 /// The outcome, step count and end of [`plan_with`]'s run, without its clearances (the basin map
 /// starts a robot in every cell and keeps only these).
 pub fn run_from(prepared: &Prepared, start: DVec2) -> RunEnd {
-    if prepared.index.scene().moves() {
+    if prepared.index.scene().in_time() {
         let r = plan_with(prepared, start);
         return RunEnd {
             outcome: r.outcome,

@@ -15,7 +15,7 @@ use glam::DVec2;
 
 use super::{Outcome, PlanResult, Timing, Trap, STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE};
 use crate::field::{self, CCW, CW};
-use crate::geometry::signed_distance;
+use crate::geometry::{distance_and_normal, signed_distance};
 use crate::scene::{Direction, Escape, Scene};
 
 /// How close to parallel the tangent and the relative velocity may be for [`behind_sign`] to
@@ -40,6 +40,24 @@ pub fn behind_sign(centre: DVec2, body_velocity: DVec2, q: DVec2, goal: DVec2) -
     } else {
         CCW
     }
+}
+
+/// The repulsion that grows with the robot's approach speed toward a body, after Ge & Cui
+/// ("Dynamic motion planning for mobile robots using potential field method", Autonomous
+/// Robots 13, 2002), in a simplified form: k_v · s · (1/ρ − 1/ρ0) along `away` (the unit vector
+/// from the body to the robot), s the speed at which the robot closes on the body (its velocity
+/// relative to the body, against `away`). Zero beyond ρ0 and while the robot moves away.
+pub fn velocity_repulsion(
+    k_v: f64,
+    (distance, away): (f64, DVec2),
+    rho0: f64,
+    relative_velocity: DVec2,
+) -> DVec2 {
+    let closing = -relative_velocity.dot(away);
+    if k_v == 0.0 || distance >= rho0 || closing <= 0.0 {
+        return DVec2::ZERO;
+    }
+    k_v * closing * (1.0 / distance - 1.0 / rho0) * away
 }
 
 /// The least signed distance from a point moving linearly from `a` to `b` to a body that moves
@@ -172,12 +190,36 @@ impl<'a> Run<'a> {
     }
 
     fn force(&self, now: &Scene, q: DVec2) -> field::Sample {
-        field::evaluate_with_signs(now, q, |i, centre| {
+        let mut sample = field::evaluate_with_signs(now, q, |i, centre| {
             self.signs
                 .get(&i)
                 .copied()
                 .unwrap_or_else(|| field::direction_sign(now.field.direction, centre, now.goal, q))
-        })
+        });
+        sample.f_t += self.velocity_term(now, q);
+        sample
+    }
+
+    /// The velocity-aware repulsion of every geometric body at `q` ([`velocity_repulsion`]),
+    /// with the robot's velocity over its last step (none before the first).
+    fn velocity_term(&self, now: &Scene, q: DVec2) -> DVec2 {
+        let k_v = now.gains.k_v;
+        let n = self.path.len();
+        if k_v == 0.0 || n < 2 {
+            return DVec2::ZERO;
+        }
+        let robot = (self.path[n - 1] - self.path[n - 2]) / self.dt;
+        let t = self.t();
+        now.obstacles
+            .iter()
+            .zip(&self.scene.obstacles)
+            .map(|(o, moving)| {
+                let (distance, away) = distance_and_normal(&o.shape, q);
+                let distance = distance.max(now.gains.rho_min);
+                let relative = robot - moving.motion.velocity(t);
+                velocity_repulsion(k_v, (distance, away), o.rho0, relative)
+            })
+            .sum()
     }
 
     /// Takes the step to `next` over [t, t + dt], following every body over the sweep: a body

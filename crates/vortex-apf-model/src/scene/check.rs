@@ -141,6 +141,11 @@ impl Check<'_> {
         if nav_k < 1.0 {
             return Err(self.invalid("gains.nav_k", format!("must be at least 1, got {nav_k}")));
         }
+        let k_v = g.k_v.unwrap_or(0.0);
+        self.finite("gains.k_v", &[k_v])?;
+        if k_v < 0.0 {
+            return Err(self.invalid("gains.k_v", format!("must not be negative, got {k_v}")));
+        }
         Ok(Gains {
             k_a: g.k_a,
             k_r: g.k_r,
@@ -150,6 +155,7 @@ impl Check<'_> {
             rho_min,
             ge_cui_n,
             nav_k,
+            k_v,
         })
     }
 

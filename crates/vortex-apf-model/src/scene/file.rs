@@ -141,6 +141,7 @@ impl Scene {
                 rho_min: Some(self.gains.rho_min),
                 ge_cui_n: Some(self.gains.ge_cui_n),
                 nav_k: Some(self.gains.nav_k),
+                k_v: (self.gains.k_v != 0.0).then_some(self.gains.k_v),
             },
             field: check::raw_field(&self.field),
             planner: raw::Planner {

@@ -257,6 +257,12 @@ impl Scene {
         !self.goal_motion.is_still() || self.obstacles.iter().any(|o| !o.motion.is_still())
     }
 
+    /// Whether the scene is planned in time: something moves, or the repulsion depends on the
+    /// robot's velocity (`gains.k_v`), which only a run in time has.
+    pub fn in_time(&self) -> bool {
+        self.moves() || self.gains.k_v > 0.0
+    }
+
     /// Where the goal is at time `t`.
     pub fn goal_at(&self, t: f64) -> DVec2 {
         self.goal + self.goal_motion.displacement(self.goal, t)

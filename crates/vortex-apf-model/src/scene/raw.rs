@@ -65,6 +65,8 @@ pub struct Gains {
     pub ge_cui_n: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nav_k: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_v: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -258,6 +258,9 @@ pub struct Gains {
     pub ge_cui_n: f64,
     /// The navigation function's exponent k (`navigation` mode), ≥ 1.
     pub nav_k: f64,
+    /// The gain of the repulsion that grows with the robot's approach speed toward a body
+    /// (`planner::velocity_repulsion`), ≥ 0; 0 leaves it out.
+    pub k_v: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
