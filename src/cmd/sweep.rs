@@ -153,7 +153,7 @@ fn check_speeds(speeds: &[f64], sharded: bool) -> Result<(), UsageError> {
 
 /// `sweep --moving`: the study, its two files and its table.
 fn run_moving(cfg: MovingConfig, out_dir: &std::path::Path) -> Result<()> {
-    let total = (cfg.sweep.scenes * cfg.sweep.obstacle_counts.len()) as u64;
+    let total = sweep::scene_count(&cfg.sweep) as u64;
     let bar = super::progress::study_bar(total, "scenes");
     let started = std::time::Instant::now();
     let runs = moving::run_moving(&cfg, || bar.inc(1));

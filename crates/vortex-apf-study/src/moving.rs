@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use glam::DVec2;
 
 use crate::stats::{median, quantile};
-use crate::sweep::{SweepConfig, Variant};
+use crate::sweep::{scene_obstacle_counts, SweepConfig, Variant};
 use vortex_apf_model::planner::{plan, Outcome};
 use vortex_apf_model::random_scene::RandomSceneSpec;
 use vortex_apf_model::rng::Rng;
@@ -41,15 +41,6 @@ pub struct MovingRun {
     pub clearance: Option<f64>,
     /// Arrival time over the straight-line time, for reached runs.
     pub time_ratio: Option<f64>,
-}
-
-/// The study's scenes in order (obstacle count major, as the sweep's): the obstacle count of
-/// each.
-fn scene_counts(cfg: &SweepConfig) -> Vec<usize> {
-    cfg.obstacle_counts
-        .iter()
-        .flat_map(|&count| std::iter::repeat_n(count, cfg.scenes))
-        .collect()
 }
 
 /// The scene `scene_seed` draws, every obstacle moving at `speed` times the robot's speed in
@@ -104,7 +95,7 @@ fn run_scene(cfg: &MovingConfig, index: usize, count: usize) -> Vec<MovingRun> {
 /// Plans every scene at every speed with every variant, in order; `progress` is called once per
 /// finished scene.
 pub fn run_moving(cfg: &MovingConfig, progress: impl Fn() + Sync) -> Vec<MovingRun> {
-    let counts = scene_counts(&cfg.sweep);
+    let counts = scene_obstacle_counts(&cfg.sweep);
     let scenes: Vec<usize> = (0..counts.len()).collect();
     vortex_apf_model::par::map_slice(&scenes, |&i| {
         let runs = run_scene(cfg, i, counts[i]);

@@ -58,7 +58,7 @@ impl Run {
 }
 
 /// The study's scenes, obstacle count major: the obstacle count of each.
-fn scene_obstacle_counts(cfg: &SweepConfig) -> Vec<usize> {
+pub(crate) fn scene_obstacle_counts(cfg: &SweepConfig) -> Vec<usize> {
     cfg.obstacle_counts
         .iter()
         .flat_map(|&count| std::iter::repeat_n(count, cfg.scenes))

@@ -18,6 +18,8 @@
 //! after the run, from the whole path
 //! (`closest_approaches`).
 
+use std::collections::HashMap;
+
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -25,7 +27,7 @@ mod guide;
 mod moving;
 mod trace;
 
-use crate::field::StationaryKind;
+use crate::field::{self, StationaryKind};
 use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Direction, Escape, FieldMode, Scene};
 pub use guide::Guide;
@@ -204,6 +206,47 @@ pub fn along_crease(last: DVec2, force: DVec2) -> DVec2 {
 /// How close to opposite two unit headings are (their sum's squared length) for
 /// [`along_crease`] to take them as exactly opposite (mirrored in basins.wgsl).
 pub const OPPOSITE: f64 = 1e-12;
+
+/// The centre of the last `window` + 1 positions of `path` when their net displacement is below
+/// [`STALL_DISPLACEMENT_IN_STEPS`] steps: where a robot that hops on the spot stalled. Positions
+/// before index `from` (the end of an escape's walk) do not count.
+pub(crate) fn stall_centre(path: &[DVec2], from: usize, window: usize, step: f64) -> Option<DVec2> {
+    let n = path.len();
+    if n <= window + from {
+        return None;
+    }
+    let recent = &path[n - 1 - window..];
+    let displacement = recent[window].distance(recent[0]);
+    (displacement < STALL_DISPLACEMENT_IN_STEPS * step)
+        .then(|| recent.iter().copied().sum::<DVec2>() / recent.len() as f64)
+}
+
+/// Latches the `auto` turn of every map component within ρ0 of `q` that has none yet, by the
+/// still side rule toward `scene`'s goal (map cells never move). Body `obstacles.len() + c` is
+/// component c, as the field numbers them.
+pub(crate) fn latch_map_signs(scene: &Scene, q: DVec2, signs: &mut HashMap<usize, f64>) {
+    let Some(map) = &scene.map else {
+        return;
+    };
+    let first = scene.obstacles.len();
+    map.bodies.near(q, scene.gains.rho0, |c, _, _| {
+        let centre = map.bodies.components[c].centroid;
+        signs
+            .entry(first + c)
+            .or_insert_with(|| field::side_sign(centre, scene.goal, q));
+    });
+}
+
+/// The trap at `position` of a robot that follows `force`: what kind of stationary point holds
+/// it there, from the force's Jacobian (differences of a ten-thousandth of a `step`).
+pub(crate) fn trap_of(force: impl Fn(DVec2) -> DVec2, position: DVec2, step: f64) -> Trap {
+    let stationary = field::classify(field::jacobian(force, position, 1e-4 * step));
+    Trap {
+        position,
+        kind: stationary.kind,
+        spirals: stationary.spirals,
+    }
+}
 
 /// How a run ended, without the path and its per-obstacle metrics: what a basin map keeps of
 /// each robot.

@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use glam::DVec2;
 
-use super::{Outcome, PlanResult, Timing, Trap, STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE};
+use super::{Outcome, PlanResult, Timing, Trap, VANISHED_FORCE};
 use crate::field::{self, CCW, CW};
 use crate::geometry::{distance_and_normal, signed_distance};
 use crate::scene::{Direction, Escape, Scene};
@@ -177,16 +177,7 @@ impl<'a> Run<'a> {
                     .or_insert_with(|| behind_sign(o.centroid(), body_velocity, q, now.goal));
             }
         }
-        if let Some(map) = &now.map {
-            let first = now.obstacles.len();
-            let signs = &mut self.signs;
-            map.bodies.near(q, now.gains.rho0, |c, _, _| {
-                let centre = map.bodies.components[c].centroid;
-                signs
-                    .entry(first + c)
-                    .or_insert_with(|| field::side_sign(centre, now.goal, q));
-            });
-        }
+        super::latch_map_signs(now, q, &mut self.signs);
     }
 
     fn force(&self, now: &Scene, q: DVec2) -> field::Sample {
@@ -256,26 +247,17 @@ impl<'a> Run<'a> {
 
     /// The centre of the last window of positions when their net displacement is too small.
     fn stalled(&self) -> Option<DVec2> {
-        let window = self.scene.planner.stall_window;
-        let n = self.path.len();
-        if n <= window {
-            return None;
-        }
-        let recent = &self.path[n - 1 - window..];
-        let displacement = recent[window].distance(recent[0]);
-        (displacement < STALL_DISPLACEMENT_IN_STEPS * self.scene.planner.step)
-            .then(|| recent.iter().copied().sum::<DVec2>() / recent.len() as f64)
+        let cfg = &self.scene.planner;
+        super::stall_centre(&self.path, 0, cfg.stall_window, cfg.step)
     }
 
     fn trap_at(&mut self, now: &Scene, position: DVec2) {
-        let h = 1e-4 * self.scene.planner.step;
-        let j = field::jacobian(|p| self.force(now, p).f_t, position, h);
-        let stationary = field::classify(j);
-        self.trap = Some(Trap {
+        let trap = super::trap_of(
+            |p| self.force(now, p).f_t,
             position,
-            kind: stationary.kind,
-            spirals: stationary.spirals,
-        });
+            self.scene.planner.step,
+        );
+        self.trap = Some(trap);
     }
 
     /// The step loop: what ended the run.

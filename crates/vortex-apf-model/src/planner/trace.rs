@@ -5,9 +5,7 @@ use std::collections::HashMap;
 
 use glam::DVec2;
 
-use super::{
-    Guide, Outcome, PlanResult, Prepared, Trap, STALL_DISPLACEMENT_IN_STEPS, VANISHED_FORCE,
-};
+use super::{Guide, Outcome, PlanResult, Prepared, Trap, VANISHED_FORCE};
 use crate::field;
 use crate::geometry::signed_distance;
 use crate::obstacle_index::{closest_approaches, ObstacleIndex};
@@ -159,12 +157,7 @@ impl<'a> Tracer<'a> {
                 latch(i, o.centroid());
             }
         }
-        if let Some(map) = &scene.map {
-            let first = scene.obstacles.len();
-            map.bodies.near(q, scene.gains.rho0, |c, _, _| {
-                latch(first + c, map.bodies.components[c].centroid);
-            });
-        }
+        super::latch_map_signs(scene, q, &mut self.signs);
     }
 
     fn sample(&self, q: DVec2) -> field::Sample {
@@ -278,27 +271,14 @@ impl<'a> Tracer<'a> {
 
     /// The centre of the last window of positions when their net displacement is too small.
     fn stalled(&self) -> Option<DVec2> {
-        let window = self.scene.planner.stall_window;
-        let n = self.path.len();
-        if n <= window + self.stall_from {
-            return None;
-        }
-        let recent = &self.path[n - 1 - window..];
-        let displacement = recent[window].distance(recent[0]);
-        (displacement < STALL_DISPLACEMENT_IN_STEPS * self.scene.planner.step)
-            .then(|| recent.iter().copied().sum::<DVec2>() / recent.len() as f64)
+        let cfg = &self.scene.planner;
+        super::stall_centre(&self.path, self.stall_from, cfg.stall_window, cfg.step)
     }
 
     /// Records where the robot stopped and what kind of stationary point holds it there.
     fn trap_at(&mut self, position: DVec2) {
-        let h = 1e-4 * self.scene.planner.step;
-        let j = field::jacobian(|p| self.force(p).0, position, h);
-        let stationary = field::classify(j);
-        self.trap = Some(Trap {
-            position,
-            kind: stationary.kind,
-            spirals: stationary.spirals,
-        });
+        let trap = super::trap_of(|p| self.force(p).0, position, self.scene.planner.step);
+        self.trap = Some(trap);
     }
 
     pub(super) fn finish(self) -> PlanResult {
