@@ -75,8 +75,8 @@ enum Command {
     /// Run every planner variant on a Moving AI benchmark map's scenarios and compare the paths
     /// with the optimal lengths (checked by our own grid A*).
     Movingai(movingai::MovingaiArgs),
-    /// Put the shards of a `sweep` or `movingai` study (run with `--shard K/N`) back together
-    /// into what the unsharded run writes.
+    /// Put the shards of a `sweep`, `sweep --moving` or `movingai` study (run with `--shard K/N`)
+    /// back together into what the unsharded run writes.
     Merge(merge::MergeArgs),
     /// Count the stationary points that attract a robot, and the share of starts trapped, for
     /// each mode over seeded random convex scenes (apart and overlapping) and the non-convex

@@ -1,7 +1,7 @@
-//! Sharded studies: `sweep` and `movingai` split N ways with `--shard K/N` (or `auto`, from a
-//! Slurm array task's variables) and put back together by `merge` give byte for byte the files
-//! of the unsharded run; `merge` refuses missing, doubled and foreign shards by name, exit 2,
-//! with nothing written.
+//! Sharded studies: `sweep`, `sweep --moving` and `movingai` split N ways with `--shard K/N` (or
+//! `auto`, from a Slurm array task's variables) and put back together by `merge` give byte for
+//! byte the files of the unsharded run; `merge` refuses missing, doubled and foreign shards by
+//! name, exit 2, with nothing written.
 
 mod common;
 
@@ -67,6 +67,47 @@ fn sweep(extra: &[&str], out: &Path) -> Output {
         .unwrap()
 }
 
+/// The sweep of the moving study's tests: 4 scenes, 2 variants.
+const SMALL_SCENES: [&str; 9] = [
+    "sweep",
+    "--scenes",
+    "2",
+    "--obstacles",
+    "3,6",
+    "--seed",
+    "3",
+    "--modes",
+    "conventional,vortex-auto",
+];
+
+/// A small moving-obstacle study (4 scenes, 2 speeds, 2 variants) of seed 3, or of `--moving`
+/// in `extra`.
+fn moving(extra: &[&str], out: &Path) -> Output {
+    let speeds = extra.contains(&"--moving");
+    cli()
+        .args(SMALL_SCENES)
+        .args(if speeds {
+            &[][..]
+        } else {
+            &["--moving", "0,1"][..]
+        })
+        .args(extra)
+        .arg("--out-dir")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+/// The names of the files in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
 fn movingai(extra: &[&str], out: &Path) -> Output {
     let (map, scen) = arena();
     cli()
@@ -91,8 +132,31 @@ fn merge(shards: &Path, out: &Path) -> Output {
         .unwrap()
 }
 
+/// Merges `dir/shards`, which must hold three shard files and nothing else (a shard writes no
+/// study files of its own), into `dir/merged`; merge must say it merged `study`.
+fn merge_three(dir: &Path, study: &str) {
+    assert_eq!(
+        listing(&dir.join("shards")),
+        [
+            "shard-0-of-3.json",
+            "shard-1-of-3.json",
+            "shard-2-of-3.json"
+        ]
+    );
+    let out = ok(merge(&dir.join("shards"), &dir.join("merged")));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        said.contains(&format!("merged 3 shards of {study}")),
+        "{said}"
+    );
+}
+
 fn assert_same_files(whole: &Path, merged: &Path) {
-    for name in STUDY_FILES {
+    assert_same(whole, merged, &STUDY_FILES);
+}
+
+fn assert_same(whole: &Path, merged: &Path, files: &[&str]) {
+    for &name in files {
         let a = std::fs::read(whole.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         let b = std::fs::read(merged.join(name)).unwrap_or_else(|e| panic!("merged {name}: {e}"));
         assert!(a == b, "merged {name} differs from the unsharded run's");
@@ -106,24 +170,95 @@ fn a_sweep_in_three_shards_merges_into_the_unsharded_files() {
     for k in 0..3 {
         ok(sweep(&["--shard", &format!("{k}/3")], &dir.join("shards")));
     }
-    // Only the shard files: a shard writes no study files of its own.
-    let mut names: Vec<String> = std::fs::read_dir(dir.join("shards"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(
-        names,
-        [
-            "shard-0-of-3.json",
-            "shard-1-of-3.json",
-            "shard-2-of-3.json"
-        ]
-    );
-    let out = ok(merge(&dir.join("shards"), &dir.join("merged")));
-    assert!(String::from_utf8_lossy(&out.stdout)
-        .contains("merged 3 shards of a sweep study (10 scenes)"));
+    merge_three(&dir, "a sweep study (10 scenes)");
     assert_same_files(&dir.join("whole"), &dir.join("merged"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_moving_study_in_three_shards_merges_into_the_unsharded_files() {
+    let dir = scratch("moving");
+    ok(moving(&[], &dir.join("whole")));
+    // Shard 1 of 3 holds scene 1 of the 4 (scene i is shard i mod 3's).
+    for k in [2, 0, 1] {
+        let out = ok(moving(&["--shard", &format!("{k}/3")], &dir.join("shards")));
+        let said = String::from_utf8_lossy(&out.stdout).into_owned();
+        let scenes = if k == 0 { 2 } else { 1 };
+        let line = format!("shard {k}/3: {scenes} of 4 scenes x 2 speeds x 2 variants");
+        assert!(said.contains(&line), "{said}");
+    }
+    merge_three(&dir, "a moving study (4 scenes)");
+    // The moving study's two files, and not the still sweep's.
+    assert_eq!(listing(&dir.join("whole")), ["moving.csv", "moving.md"]);
+    assert_eq!(listing(&dir.join("merged")), ["moving.csv", "moving.md"]);
+    assert_same(
+        &dir.join("whole"),
+        &dir.join("merged"),
+        &["moving.csv", "moving.md"],
+    );
+    // 4 scenes x 2 speeds x 2 variants, and the header.
+    let csv = std::fs::read_to_string(dir.join("merged/moving.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4 * 2 * 2, "{csv}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn merge_refuses_moving_shards_of_other_studies_speeds_and_splits() {
+    let dir = scratch("moving-refusals");
+    let shards = dir.join("shards");
+    let out = dir.join("out");
+    ok(moving(&["--shard", "0/2"], &shards));
+    refused(
+        merge(&shards, &out),
+        &["1 of 2 shards missing: shard-1-of-2.json"],
+    );
+    // The still sweep of the same scenes and variants, standing in for shard 1.
+    let still = dir.join("still");
+    ok(cli()
+        .args(SMALL_SCENES)
+        .args(["--shard", "1/2"])
+        .arg("--out-dir")
+        .arg(&still)
+        .output()
+        .unwrap());
+    let stand_in = |from: &Path| {
+        std::fs::copy(
+            from.join("shard-1-of-2.json"),
+            shards.join("shard-1-of-2.json"),
+        )
+        .unwrap();
+    };
+    stand_in(&still);
+    refused(
+        merge(&shards, &out),
+        &[
+            "shard-1-of-2.json",
+            "from a different study",
+            "study.command is",
+        ],
+    );
+    // The same scenes at other speeds.
+    let faster = dir.join("faster");
+    ok(moving(&["--moving", "0,2", "--shard", "1/2"], &faster));
+    stand_in(&faster);
+    refused(
+        merge(&shards, &out),
+        &["shard-1-of-2.json", "study.speeds is"],
+    );
+    ok(moving(&["--shard", "1/2"], &shards));
+    let copy = shards.join("shard-1-of-2 (copy).json");
+    std::fs::copy(shards.join("shard-1-of-2.json"), &copy).unwrap();
+    refused(
+        merge(&shards, &out),
+        &["shard 1/2 twice", "shard-1-of-2.json", "(copy)"],
+    );
+    std::fs::remove_file(&copy).unwrap();
+    // A shard of another split of the same study.
+    ok(moving(&["--shard", "0/3"], &shards));
+    refused(merge(&shards, &out), &["shards is"]);
+    assert!(!out.exists(), "a refused merge writes nothing");
+    std::fs::remove_file(shards.join("shard-0-of-3.json")).unwrap();
+    ok(merge(&shards, &out));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -6,7 +6,8 @@
 #   assets/slurm/submit.sh 4 arena-shards arena movingai \
 #       tests/data/maps/movingai_arena/arena.map tests/data/maps/movingai_arena/arena.map.scen
 #
-# COMMAND is `sweep` or `movingai` with its arguments (not --shard or --out-dir). Relative
+# COMMAND is `sweep` (with or without --moving) or `movingai` with its arguments (not --shard
+# or --out-dir). Relative
 # paths are read from the folder you submit from, where the jobs run and write their logs.
 # VORTEX_APF names the binary (default: vortex-apf on PATH). Partition, account, time limit and
 # the like come from sbatch's own variables (SBATCH_PARTITION, SBATCH_ACCOUNT,

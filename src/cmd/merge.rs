@@ -1,4 +1,4 @@
-//! `merge`: the shards of one `sweep` or `movingai` study, put back together.
+//! `merge`: the shards of one `sweep`, `sweep --moving` or `movingai` study, put back together.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -14,8 +14,8 @@ pub struct MergeArgs {
     /// The folder the shards wrote to (`--shard K/N --out-dir DIR`): every shard-K-of-N.json in
     /// it is read, and all of them must be the shards of one study.
     dir: PathBuf,
-    /// Folder for runs.csv, summary.md and success.png (created if missing): what the study
-    /// writes when it runs unsharded.
+    /// Folder for what the study writes when it runs unsharded (created if missing): runs.csv,
+    /// summary.md and success.png, or for `sweep --moving` moving.csv and moving.md.
     #[arg(long, value_name = "OUT")]
     out_dir: PathBuf,
 }
@@ -27,12 +27,7 @@ pub fn run(args: MergeArgs) -> Result<()> {
     let merged = shard_file::merge(&args.dir, &shards)?;
     prepare_output_dir(&args.out_dir)?;
     super::write_study(&args.out_dir, &charts::merged_files(&merged))?;
-    let (command, items) = merged.describe();
-    let what = if command == "sweep" {
-        "scenes"
-    } else {
-        "scenarios"
-    };
+    let (command, items, what) = merged.describe();
     let parts = match shards.len() {
         1 => "the one shard".to_string(),
         n => format!("{n} shards"),

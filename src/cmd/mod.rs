@@ -159,12 +159,17 @@ pub fn parse_shard(text: &str) -> Result<Shard, String> {
     shard.map_err(|e| e.to_string())
 }
 
-/// Writes a study's `runs.csv`, `summary.md` and `success.png` into `dir`, each atomically.
+/// Writes a study's files into `dir`, each atomically: its tables (`runs.csv` and `summary.md`,
+/// or `moving.csv` and `moving.md`) and, where it has a chart, `success.png`.
 pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
-    write_atomic(&dir.join("runs.csv"), files.runs_csv.as_bytes())?;
-    write_atomic(&dir.join("summary.md"), files.summary_md.as_bytes())?;
+    for (name, text) in &files.texts {
+        write_atomic(&dir.join(name), text.as_bytes())?;
+    }
+    let Some(chart) = &files.chart else {
+        return Ok(());
+    };
     // The plot needs a GPU adapter; without one the tables are still the study's result.
-    match vortex_apf_render::render_line_chart(&files.chart, 1000, 640) {
+    match vortex_apf_render::render_line_chart(chart, 1000, 640) {
         Ok(image) => vortex_apf_render::write_png_atomic(&image, &dir.join("success.png"))?,
         Err(e) => eprintln!("warning: success.png not drawn: {e}"),
     }
@@ -172,19 +177,20 @@ pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
 }
 
 /// Writes shard `shard`'s file into `dir` and says what it ran: `done` of the study's `total`
-/// items (scenes, scenarios), with `variants` planner variants each, in `seconds`.
+/// items (scenes, scenarios), each planned `each` way (`5 variants`, `2 speeds x 5 variants`),
+/// in `seconds`.
 pub fn write_shard(
     dir: &Path,
     shard: Shard,
     file: &ShardFile,
     (done, total, items): (usize, usize, &str),
-    variants: usize,
+    each: &str,
     seconds: f64,
 ) -> Result<()> {
     let path = dir.join(shard.file_name());
     write_atomic(&path, file.to_json().as_bytes())?;
     outln!(
-        "shard {shard}: {done} of {total} {items} x {variants} variants in {seconds:.1} s; wrote {}",
+        "shard {shard}: {done} of {total} {items} x {each} in {seconds:.1} s; wrote {}",
         path.display()
     )?;
     Ok(())

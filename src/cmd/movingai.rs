@@ -106,7 +106,8 @@ pub fn run(global: &GlobalArgs, args: MovingaiArgs) -> Result<()> {
         );
         let file = ShardFile::movingai(study, shard, &results);
         let items = (count, inputs.scenarios.len(), "scenarios");
-        return super::write_shard(dir, shard, &file, items, variants.len(), seconds);
+        let each = format!("{} variants", variants.len());
+        return super::write_shard(dir, shard, &file, items, &each, seconds);
     }
     let summary = benchmark::summarise(&map, &scen, &results, &variants);
     if let Some(dir) = &args.out_dir {

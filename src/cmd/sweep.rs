@@ -1,16 +1,17 @@
 //! `sweep`: the planner study.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::figures::charts;
+use vortex_apf::figures::charts::{self, StudyFiles};
 use vortex_apf::moving::{self, MovingConfig};
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
 use vortex_apf::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::random_scene::ShapeKind;
-use vortex_apf_render::output::{prepare_output_dir, write_atomic};
+use vortex_apf_render::output::prepare_output_dir;
 
 use super::UsageError;
 
@@ -31,12 +32,13 @@ pub struct SweepArgs {
     /// Obstacle shapes to draw from: points, discs, polygons (comma-separated).
     #[arg(long, value_delimiter = ',', default_value = "points,discs,polygons", value_parser = parse_shape)]
     shapes: Vec<ShapeKind>,
-    /// Folder for runs.csv, summary.md and success.png (created if missing); with --shard, for
-    /// the shard's file, shard-K-of-N.json.
+    /// Folder for runs.csv, summary.md and success.png (created if missing); with --moving, for
+    /// moving.csv and moving.md; with --shard, for the shard's file, shard-K-of-N.json, alone.
     #[arg(long, value_name = "DIR")]
     out_dir: PathBuf,
-    /// Run only shard K of N (K from 0; scene i is shard i mod N's) and write its results to
-    /// DIR/shard-K-of-N.json, for `vortex-apf merge`. `auto`: the Slurm array task's shard
+    /// Run only shard K of N (K from 0; scene i is shard i mod N's, every speed of it with
+    /// --moving) and write its results to DIR/shard-K-of-N.json, for `vortex-apf merge`, which
+    /// writes what the unsharded run does. `auto`: the Slurm array task's shard
     /// (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT).
     #[arg(long, value_name = "K/N|auto", value_parser = super::parse_shard)]
     shard: Option<Shard>,
@@ -49,7 +51,8 @@ pub struct SweepArgs {
     /// heading at each of these speeds, as multiples of the robot's (comma-separated, e.g.
     /// 0,0.25,0.5,1,1.5). Writes moving.csv and moving.md: per speed and variant, how runs
     /// ended, the closest approach to any body (median, 5th percentile) and the arrival time
-    /// over the straight-line time.
+    /// over the straight-line time. With --shard it runs its part of the scenes, and `merge`
+    /// of all the parts writes the same two files.
     #[arg(
         long,
         value_name = "SPEEDS",
@@ -78,7 +81,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         );
     }
     if let Some(speeds) = &args.moving {
-        check_speeds(speeds, args.shard.is_some())?;
+        check_speeds(speeds)?;
     }
     prepare_output_dir(&args.out_dir)?;
     let cfg = SweepConfig {
@@ -91,36 +94,86 @@ pub fn run(args: SweepArgs) -> Result<()> {
             .modes
             .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0),
     };
-    if let Some(speeds) = args.moving {
-        return run_moving(MovingConfig { sweep: cfg, speeds }, &args.out_dir);
+    match args.moving {
+        Some(speeds) => run_moving(
+            &MovingConfig { sweep: cfg, speeds },
+            args.shard,
+            &args.out_dir,
+        ),
+        None => run_still(&cfg, args.shard, &args.out_dir),
     }
-    let shard = args.shard.unwrap_or(Shard::WHOLE);
-    let total = shard.items(sweep::scene_count(&cfg)).count() as u64;
-    let bar = super::progress::study_bar(total, "scenes");
-    let started = std::time::Instant::now();
-    let runs = sweep::run_sweep(&cfg, shard, || bar.inc(1));
+}
+
+/// What one study's part ran: its scenes, of the study's, and how long it took.
+struct Ran {
+    scenes: usize,
+    of: usize,
+    seconds: f64,
+}
+
+/// Runs `work` on `shard`'s scenes of the sweep `cfg` under a progress bar (`work` ticks it once
+/// a scene).
+fn run_part<T>(
+    cfg: &SweepConfig,
+    shard: Shard,
+    work: impl FnOnce(&(dyn Fn() + Sync)) -> T,
+) -> (T, Ran) {
+    let of = sweep::scene_count(cfg);
+    let scenes = shard.items(of).count();
+    let bar = super::progress::study_bar(scenes as u64, "scenes");
+    let started = Instant::now();
+    let result = work(&|| bar.inc(1));
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
-    if args.shard.is_some() {
-        let file = ShardFile::sweep(&cfg, shard, &runs);
-        let items = (total as usize, sweep::scene_count(&cfg), "scenes");
-        return super::write_shard(
-            &args.out_dir,
-            shard,
-            &file,
-            items,
-            cfg.variants.len(),
+    (
+        result,
+        Ran {
+            scenes,
+            of,
             seconds,
-        );
+        },
+    )
+}
+
+/// Writes what a part of the study ran and says so: with `shard`, its shard file (`file`);
+/// without, the study's files (`files`), which it returns for the caller's table.
+fn write_results(
+    out_dir: &Path,
+    (shard, ran, each): (Option<Shard>, &Ran, &str),
+    file: impl FnOnce(Shard) -> ShardFile,
+    files: impl FnOnce() -> StudyFiles,
+) -> Result<Option<StudyFiles>> {
+    if let Some(shard) = shard {
+        let items = (ran.scenes, ran.of, "scenes");
+        super::write_shard(out_dir, shard, &file(shard), items, each, ran.seconds)?;
+        return Ok(None);
     }
-    super::write_study(&args.out_dir, &charts::sweep_files(&cfg, &runs))?;
+    let files = files();
+    super::write_study(out_dir, &files)?;
     outln!(
-        "{} scenes x {} variants in {seconds:.1} s; wrote {}",
-        total,
-        cfg.variants.len(),
-        args.out_dir.display()
+        "{} scenes x {each} in {:.1} s; wrote {}",
+        ran.scenes,
+        ran.seconds,
+        out_dir.display()
     )?;
-    let cells = sweep::summarise(&cfg, &runs);
+    Ok(Some(files))
+}
+
+/// `sweep`: the study of still scenes, its files and its table, or with `shard` its shard file.
+fn run_still(cfg: &SweepConfig, shard: Option<Shard>, out_dir: &Path) -> Result<()> {
+    let part = shard.unwrap_or(Shard::WHOLE);
+    let (runs, ran) = run_part(cfg, part, |tick| sweep::run_sweep(cfg, part, tick));
+    let each = format!("{} variants", cfg.variants.len());
+    let written = write_results(
+        out_dir,
+        (shard, &ran, &each),
+        |shard| ShardFile::sweep(cfg, shard, &runs),
+        || charts::sweep_files(cfg, &runs),
+    )?;
+    if written.is_none() {
+        return Ok(());
+    }
+    let cells = sweep::summarise(cfg, &runs);
     outln!("{:>9}  {:<14} {:>8}", "obstacles", "variant", "success")?;
     for c in &cells {
         outln!(
@@ -133,8 +186,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// `--moving`'s speeds: at least one, each finite and 0 or more; the study runs whole.
-fn check_speeds(speeds: &[f64], sharded: bool) -> Result<(), UsageError> {
+/// `--moving`'s speeds: at least one, each finite and 0 or more.
+fn check_speeds(speeds: &[f64]) -> Result<(), UsageError> {
     if speeds.is_empty() {
         return Err(UsageError("--moving needs at least one speed".into()));
     }
@@ -143,35 +196,27 @@ fn check_speeds(speeds: &[f64], sharded: bool) -> Result<(), UsageError> {
             "--moving {s}: a speed is a finite multiple of the robot's, 0 or more"
         )));
     }
-    if sharded {
-        return Err(UsageError(
-            "--moving runs whole: it does not take --shard".into(),
-        ));
-    }
     Ok(())
 }
 
-/// `sweep --moving`: the study, its two files and its table.
-fn run_moving(cfg: MovingConfig, out_dir: &std::path::Path) -> Result<()> {
-    let total = sweep::scene_count(&cfg.sweep) as u64;
-    let bar = super::progress::study_bar(total, "scenes");
-    let started = std::time::Instant::now();
-    let runs = moving::run_moving(&cfg, || bar.inc(1));
-    bar.finish_and_clear();
-    let seconds = started.elapsed().as_secs_f64();
-    let cells = moving::summarise_moving(&cfg, &runs);
-    let table = moving::moving_markdown(&cfg, &cells);
-    write_atomic(
-        &out_dir.join("moving.csv"),
-        moving::moving_csv(&cfg, &runs).as_bytes(),
-    )?;
-    write_atomic(&out_dir.join("moving.md"), table.as_bytes())?;
-    outln!(
-        "{total} scenes x {} speeds x {} variants in {seconds:.1} s; wrote {}",
+/// `sweep --moving`: the study, its two files and its table, or with `shard` its shard file
+/// (which `merge` turns into the same two files).
+fn run_moving(cfg: &MovingConfig, shard: Option<Shard>, out_dir: &Path) -> Result<()> {
+    let part = shard.unwrap_or(Shard::WHOLE);
+    let (runs, ran) = run_part(&cfg.sweep, part, |tick| moving::run_moving(cfg, part, tick));
+    let each = format!(
+        "{} speeds x {} variants",
         cfg.speeds.len(),
-        cfg.sweep.variants.len(),
-        out_dir.display()
+        cfg.sweep.variants.len()
+    );
+    let written = write_results(
+        out_dir,
+        (shard, &ran, &each),
+        |shard| ShardFile::moving(cfg, shard, &runs),
+        || charts::moving_files(cfg, &runs),
     )?;
-    out!("{table}")?;
+    if let Some(files) = written {
+        out!("{}", files.text("moving.md").unwrap_or_default())?;
+    }
     Ok(())
 }

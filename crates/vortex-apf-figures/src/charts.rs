@@ -1,29 +1,43 @@
-//! The studies' output files with their charts: what `sweep`, `movingai` and `merge` write to an
-//! output folder, built in one place so that a run in one process and a run merged from shards
-//! write the same bytes. The numbers come from the study crate; this module adds the chart of
-//! success that `success.png` draws.
+//! The studies' output files with their charts: what `sweep`, `sweep --moving`, `movingai` and
+//! `merge` write to an output folder, built in one place so that a run in one process and a run
+//! merged from shards write the same bytes. The numbers come from the study crate; this module
+//! adds the chart of success that `success.png` draws.
 
 use vortex_apf_render::figure::LineChart;
 use vortex_apf_study::benchmark::{self, ScenarioResult, Summary};
+use vortex_apf_study::moving::{self, MovingConfig, MovingRun};
 use vortex_apf_study::shard_file::Merged;
 use vortex_apf_study::sweep::{self, Cell, Run, SweepConfig};
 
 /// What a study writes to its output folder.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyFiles {
-    pub runs_csv: String,
-    pub summary_md: String,
-    /// Drawn to `success.png` where there is a GPU adapter to draw it.
-    pub chart: LineChart,
+    /// Each text file's name in the folder and its text, in the order they are written.
+    pub texts: Vec<(&'static str, String)>,
+    /// Drawn to `success.png` where there is a GPU adapter to draw it; the moving study has no
+    /// chart (its table holds speeds against variants, with no axis of success to draw).
+    pub chart: Option<LineChart>,
+}
+
+impl StudyFiles {
+    /// The text of the file `name`, if the study writes one by that name.
+    pub fn text(&self, name: &str) -> Option<&str> {
+        self.texts
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, text)| text.as_str())
+    }
 }
 
 /// The sweep's output files for `runs`, the runs of every scene of the study in order.
 pub fn sweep_files(cfg: &SweepConfig, runs: &[Run]) -> StudyFiles {
     let cells = sweep::summarise(cfg, runs);
     StudyFiles {
-        runs_csv: sweep::runs_csv(cfg, runs),
-        summary_md: sweep::summary_markdown(cfg, &cells),
-        chart: sweep_chart(cfg, &cells),
+        texts: vec![
+            ("runs.csv", sweep::runs_csv(cfg, runs)),
+            ("summary.md", sweep::summary_markdown(cfg, &cells)),
+        ],
+        chart: Some(sweep_chart(cfg, &cells)),
     }
 }
 
@@ -31,9 +45,24 @@ pub fn sweep_files(cfg: &SweepConfig, runs: &[Run]) -> StudyFiles {
 /// scenario of the study in file order, summarised as `summary`.
 pub fn movingai_files(summary: &Summary, results: &[ScenarioResult]) -> StudyFiles {
     StudyFiles {
-        runs_csv: benchmark::runs_csv(results),
-        summary_md: benchmark::summary_markdown(summary),
-        chart: movingai_chart(summary),
+        texts: vec![
+            ("runs.csv", benchmark::runs_csv(results)),
+            ("summary.md", benchmark::summary_markdown(summary)),
+        ],
+        chart: Some(movingai_chart(summary)),
+    }
+}
+
+/// The moving-obstacle study's files for `runs`, the runs of every scene of the study in order:
+/// moving.csv (every run) and moving.md (its table).
+pub fn moving_files(cfg: &MovingConfig, runs: &[MovingRun]) -> StudyFiles {
+    let cells = moving::summarise_moving(cfg, runs);
+    StudyFiles {
+        texts: vec![
+            ("moving.csv", moving::moving_csv(cfg, runs)),
+            ("moving.md", moving::moving_markdown(cfg, &cells)),
+        ],
+        chart: None,
     }
 }
 
@@ -42,6 +71,7 @@ pub fn merged_files(merged: &Merged) -> StudyFiles {
     match merged {
         Merged::Sweep { cfg, runs } => sweep_files(cfg, runs),
         Merged::Movingai { summary, results } => movingai_files(summary, results),
+        Merged::Moving { cfg, runs } => moving_files(cfg, runs),
     }
 }
 

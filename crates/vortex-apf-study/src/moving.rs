@@ -5,13 +5,15 @@
 //! over the straight-line time.
 //!
 //! A scene's headings are drawn once, so its speeds differ in speed only, and they are seeded
-//! per scene like the sweep's scenes: the result depends on neither the thread count nor the
-//! order of the work.
+//! per scene like the sweep's scenes: the result depends on neither the thread count, nor the
+//! order of the work, nor how the study is split into shards (scene i is shard i mod N's, as in
+//! the sweep).
 
 use std::fmt::Write as _;
 
 use glam::DVec2;
 
+use crate::shard::Shard;
 use crate::stats::{median, quantile};
 use crate::sweep::{scene_obstacle_counts, SweepConfig, Variant};
 use vortex_apf_model::planner::{plan, Outcome};
@@ -92,11 +94,11 @@ fn run_scene(cfg: &MovingConfig, index: usize, count: usize) -> Vec<MovingRun> {
     runs
 }
 
-/// Plans every scene at every speed with every variant, in order; `progress` is called once per
-/// finished scene.
-pub fn run_moving(cfg: &MovingConfig, progress: impl Fn() + Sync) -> Vec<MovingRun> {
+/// Plans every scene of `shard` ([`Shard::WHOLE`] for the whole study) at every speed with every
+/// variant, in order; `progress` is called once per finished scene.
+pub fn run_moving(cfg: &MovingConfig, shard: Shard, progress: impl Fn() + Sync) -> Vec<MovingRun> {
     let counts = scene_obstacle_counts(&cfg.sweep);
-    let scenes: Vec<usize> = (0..counts.len()).collect();
+    let scenes: Vec<usize> = shard.items(counts.len()).collect();
     vortex_apf_model::par::map_slice(&scenes, |&i| {
         let runs = run_scene(cfg, i, counts[i]);
         progress();
@@ -205,7 +207,6 @@ pub fn moving_markdown(cfg: &MovingConfig, cells: &[MovingCell]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shard::Shard;
     use crate::sweep::run_sweep;
     use vortex_apf_model::random_scene::ShapeKind;
     use vortex_apf_model::scene::{Direction, FieldMode};
@@ -230,7 +231,7 @@ mod tests {
     #[test]
     fn at_speed_zero_the_study_is_the_sweep_of_the_same_scenes() {
         let cfg = config(vec![0.0, 1.0]);
-        let moving = run_moving(&cfg, || {});
+        let moving = run_moving(&cfg, Shard::WHOLE, || {});
         let still = run_sweep(&cfg.sweep, Shard::WHOLE, || {});
         let at_zero: Vec<&MovingRun> = moving.iter().filter(|r| r.speed == 0.0).collect();
         assert_eq!(at_zero.len(), still.len());
@@ -258,7 +259,7 @@ mod tests {
             assert!((vb - 3.0 * va).length() < 1e-12);
             assert_eq!(a.shape, b.shape);
         }
-        let cells = summarise_moving(&cfg, &run_moving(&cfg, || {}));
+        let cells = summarise_moving(&cfg, &run_moving(&cfg, Shard::WHOLE, || {}));
         assert_eq!(cells.len(), 4);
         assert!(cells.iter().all(|c| c.runs == 6));
     }

@@ -6,8 +6,10 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::{fail, MergeError, Results, ScenarioRecord, ShardFile, Study};
+use super::moving::MovingRecord;
+use super::{fail, MergeError, Results, ScenarioRecord, ShardFile, Study, SweepRecord, SweepStudy};
 use crate::benchmark::{self, ScenarioResult};
+use crate::moving::{MovingConfig, MovingRun};
 use crate::shard::Shard;
 use crate::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::map::movingai::Scenario;
@@ -48,14 +50,20 @@ pub enum Merged {
         summary: benchmark::Summary,
         results: Vec<ScenarioResult>,
     },
+    Moving {
+        cfg: MovingConfig,
+        runs: Vec<MovingRun>,
+    },
 }
 
 impl Merged {
-    /// "sweep" or "movingai", and how many items (scenes, scenarios) the study holds.
-    pub fn describe(&self) -> (&'static str, usize) {
+    /// "sweep", "movingai" or "moving", how many items the study holds, and what they are
+    /// ("scenes", "scenarios").
+    pub fn describe(&self) -> (&'static str, usize, &'static str) {
         match self {
-            Merged::Sweep { cfg, .. } => ("sweep", sweep::scene_count(cfg)),
-            Merged::Movingai { results, .. } => ("movingai", results.len()),
+            Merged::Sweep { cfg, .. } => ("sweep", sweep::scene_count(cfg), "scenes"),
+            Merged::Movingai { results, .. } => ("movingai", results.len(), "scenarios"),
+            Merged::Moving { cfg, .. } => ("moving", sweep::scene_count(&cfg.sweep), "scenes"),
         }
     }
 }
@@ -65,45 +73,36 @@ impl Merged {
 pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
     check_complete(dir, shards)?;
     let (first_path, first) = &shards[0];
-    let variant_of = |name: &String| variant(first_path, name);
     match &first.study {
-        Study::Sweep {
-            scenes,
-            seed,
-            obstacles,
-            aligned,
-            shapes,
-            variants,
-        } => {
-            let cfg = SweepConfig {
-                variants: variants.iter().map(variant_of).collect::<Result<_, _>>()?,
-                scenes: *scenes,
-                seed: *seed,
-                obstacle_counts: obstacles.clone(),
-                aligned: *aligned,
-                shapes: shapes
-                    .iter()
-                    .map(|s| {
-                        ShapeKind::parse(s)
-                            .ok_or_else(|| fail(first_path, format!("unknown shape `{s}`")))
-                    })
-                    .collect::<Result<_, _>>()?,
+        Study::Sweep(study) => merge_sweep(sweep_config(first_path, study)?, shards),
+        Study::Moving { sweep, speeds } => {
+            let cfg = MovingConfig {
+                sweep: sweep_config(first_path, sweep)?,
+                speeds: speeds.clone(),
             };
-            merge_sweep(cfg, shards)
+            merge_moving(cfg, shards)
         }
         Study::Movingai {
             map,
             scen,
             variants,
             ..
-        } => {
-            let variants = variants
-                .iter()
-                .map(variant_of)
-                .collect::<Result<Vec<_>, _>>()?;
-            merge_movingai(map, scen, &variants, shards)
-        }
+        } => merge_movingai(map, scen, &variant_list(first_path, variants)?, shards),
     }
+}
+
+/// The sweep `study` describes (as the shard `path` records it).
+fn sweep_config(path: &Path, study: &SweepStudy) -> Result<SweepConfig, MergeError> {
+    let shape =
+        |s: &String| ShapeKind::parse(s).ok_or_else(|| fail(path, format!("unknown shape `{s}`")));
+    Ok(SweepConfig {
+        variants: variant_list(path, &study.variants)?,
+        scenes: study.scenes,
+        seed: study.seed,
+        obstacle_counts: study.obstacles.clone(),
+        aligned: study.aligned,
+        shapes: study.shapes.iter().map(shape).collect::<Result<_, _>>()?,
+    })
 }
 
 /// Every shard of one study is here, once: the same identity as the first file, no shard twice,
@@ -163,29 +162,33 @@ fn variant(path: &Path, name: &str) -> Result<Variant, MergeError> {
     Variant::parse(name).map_err(|e| fail(path, e))
 }
 
-/// Every shard's records of one kind (`pick` finds them), each with its file; a shard holding
-/// the other kind is refused as `wrong`.
-fn records<'a, T>(
-    shards: &'a [(PathBuf, ShardFile)],
-    pick: fn(&Results) -> Option<&Vec<T>>,
+fn variant_list(path: &Path, names: &[String]) -> Result<Vec<Variant>, MergeError> {
+    names.iter().map(|name| variant(path, name)).collect()
+}
+
+/// Every shard's records of one kind (`pick` finds them; a shard holding another kind is
+/// refused as `wrong`), each read back by `read`, in the study's order of `item`. The sort is
+/// stable, so a scene's runs keep their order (variant within speed) as one process wrote them.
+fn read_back<R, T>(
+    shards: &[(PathBuf, ShardFile)],
+    pick: fn(&Results) -> Option<&Vec<R>>,
     wrong: &str,
-) -> Result<Vec<(&'a Path, &'a T)>, MergeError> {
+    read: impl Fn(&Path, &R) -> Result<T, MergeError>,
+    item: impl Fn(&T) -> usize,
+) -> Result<Vec<T>, MergeError> {
     let mut all = Vec::new();
     for (path, file) in shards {
         let records = pick(&file.results).ok_or_else(|| fail(path, wrong))?;
-        all.extend(records.iter().map(|r| (path.as_path(), r)));
+        for r in records {
+            all.push(read(path, r)?);
+        }
     }
+    all.sort_by_key(item);
     Ok(all)
 }
 
 fn merge_sweep(cfg: SweepConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
-    let mut runs = records(
-        shards,
-        Results::sweep,
-        "holds benchmark results in a sweep study",
-    )?
-    .into_iter()
-    .map(|(path, r)| {
+    let read = |path: &Path, r: &SweepRecord| {
         Ok(sweep::Run {
             scene: r.scene,
             scene_seed: r.scene_seed,
@@ -199,11 +202,27 @@ fn merge_sweep(cfg: SweepConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merg
             min_clearance: r.min_clearance,
             turning: r.turning,
         })
-    })
-    .collect::<Result<Vec<_>, MergeError>>()?;
-    // Stable: each scene's runs keep their variant order.
-    runs.sort_by_key(|r| r.scene);
+    };
+    let runs = read_back(
+        shards,
+        Results::sweep,
+        "holds benchmark results in a sweep study",
+        read,
+        |r| r.scene,
+    )?;
     Ok(Merged::Sweep { cfg, runs })
+}
+
+fn merge_moving(cfg: MovingConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
+    let read = |path: &Path, r: &MovingRecord| Ok(r.run(variant(path, &r.variant)?));
+    let runs = read_back(
+        shards,
+        Results::moving,
+        "holds other results in a moving-obstacle study",
+        read,
+        |r| r.scene,
+    )?;
+    Ok(Merged::Moving { cfg, runs })
 }
 
 fn merge_movingai(
@@ -212,15 +231,14 @@ fn merge_movingai(
     variants: &[Variant],
     shards: &[(PathBuf, ShardFile)],
 ) -> Result<Merged, MergeError> {
-    let mut results = records(
+    let read = |path: &Path, r: &ScenarioRecord| scenario_result(path, r, variants);
+    let results = read_back(
         shards,
         Results::movingai,
         "holds sweep results in a benchmark study",
-    )?
-    .into_iter()
-    .map(|(path, r)| scenario_result(path, r, variants))
-    .collect::<Result<Vec<_>, _>>()?;
-    results.sort_by_key(|r| r.index);
+        read,
+        |r| r.index,
+    )?;
     let summary = benchmark::summarise(map, scen, &results, variants);
     Ok(Merged::Movingai { summary, results })
 }

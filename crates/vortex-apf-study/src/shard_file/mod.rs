@@ -1,6 +1,6 @@
-//! A shard's results, as `sweep --shard` and `movingai --shard` write them (one JSON file per
-//! shard, [`Shard::file_name`]), and `merge`, which puts the shards of one study back together
-//! into exactly what the unsharded run writes.
+//! A shard's results, as `sweep --shard`, `sweep --moving --shard` and `movingai --shard` write
+//! them (one JSON file per shard, [`Shard::file_name`]), and `merge`, which puts the shards of one
+//! study back together into exactly what the unsharded run writes.
 //!
 //! Each file records the study it belongs to (the program's version and every input that changes
 //! a result: seed, scenes, map and scenario files by name and content, gains and planner
@@ -14,10 +14,12 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 mod merge;
+mod moving;
 
 pub use merge::{merge, Merged};
 
 use crate::benchmark::ScenarioResult;
+use crate::moving::MovingConfig;
 use crate::shard::Shard;
 use crate::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::planner::Outcome;
@@ -41,20 +43,39 @@ fn fail(path: &Path, message: impl Into<String>) -> MergeError {
     }
 }
 
+/// The inputs that make a sweep's scenes and its runs on them: shared by the still sweep and the
+/// moving-obstacle study, which plans the same scenes set moving.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepStudy {
+    pub scenes: usize,
+    pub seed: u64,
+    pub obstacles: Vec<usize>,
+    pub aligned: bool,
+    pub shapes: Vec<String>,
+    /// The variants' labels; a shard from before `--modes` planned the default study's.
+    #[serde(default = "study_variant_labels")]
+    pub variants: Vec<String>,
+}
+
+impl SweepStudy {
+    pub fn new(cfg: &SweepConfig) -> SweepStudy {
+        SweepStudy {
+            scenes: cfg.scenes,
+            seed: cfg.seed,
+            obstacles: cfg.obstacle_counts.clone(),
+            aligned: cfg.aligned,
+            shapes: cfg.shapes.iter().map(|s| s.name().to_string()).collect(),
+            variants: cfg.variants.iter().map(|v| v.label()).collect(),
+        }
+    }
+}
+
 /// The inputs that make a study what it is: two shards merge only when these are equal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "command", rename_all = "lowercase")]
 pub enum Study {
-    Sweep {
-        scenes: usize,
-        seed: u64,
-        obstacles: Vec<usize>,
-        aligned: bool,
-        shapes: Vec<String>,
-        /// The variants' labels; a shard from before `--modes` planned the default study's.
-        #[serde(default = "study_variant_labels")]
-        variants: Vec<String>,
-    },
+    /// Its fields sit beside `command`, as they did before the moving study shared them.
+    Sweep(SweepStudy),
     Movingai {
         /// The files as the user named them (the summary prints these names).
         map: String,
@@ -68,17 +89,24 @@ pub enum Study {
         /// The map scene the scenarios are planned on (gains, field, planner), as its TOML reads.
         scene: Value,
     },
+    /// `sweep --moving`: the sweep's scenes, flattened so that a difference names `study.seed`
+    /// as a sweep's does, and the speeds they are set moving at.
+    Moving {
+        #[serde(flatten)]
+        sweep: SweepStudy,
+        speeds: Vec<f64>,
+    },
 }
 
 impl Study {
     pub fn sweep(cfg: &SweepConfig) -> Study {
-        Study::Sweep {
-            scenes: cfg.scenes,
-            seed: cfg.seed,
-            obstacles: cfg.obstacle_counts.clone(),
-            aligned: cfg.aligned,
-            shapes: cfg.shapes.iter().map(|s| s.name().to_string()).collect(),
-            variants: cfg.variants.iter().map(|v| v.label()).collect(),
+        Study::Sweep(SweepStudy::new(cfg))
+    }
+
+    pub fn moving(cfg: &MovingConfig) -> Study {
+        Study::Moving {
+            sweep: SweepStudy::new(&cfg.sweep),
+            speeds: cfg.speeds.clone(),
         }
     }
 
@@ -104,12 +132,10 @@ impl Study {
         }
     }
 
-    /// Items in the whole study: scenes of a sweep, scenarios of a benchmark.
+    /// Items in the whole study: scenes of a sweep or a moving study, scenarios of a benchmark.
     fn items(&self) -> usize {
         match self {
-            Study::Sweep {
-                scenes, obstacles, ..
-            } => scenes * obstacles.len(),
+            Study::Sweep(s) | Study::Moving { sweep: s, .. } => s.scenes * s.obstacles.len(),
             Study::Movingai { scenarios, .. } => *scenarios,
         }
     }
@@ -145,14 +171,39 @@ mod float {
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        match Text::deserialize(d)? {
-            Text::Number(x) => Ok(x),
-            Text::Word(w) => match w.as_str() {
-                "inf" => Ok(f64::INFINITY),
-                "-inf" => Ok(f64::NEG_INFINITY),
-                "nan" => Ok(f64::NAN),
-                _ => Err(serde::de::Error::custom(format!("`{w}` is not a number"))),
-            },
+        Text::deserialize(d)?.value()
+    }
+
+    impl Text {
+        fn value<E: serde::de::Error>(self) -> Result<f64, E> {
+            match self {
+                Text::Number(x) => Ok(x),
+                Text::Word(w) => match w.as_str() {
+                    "inf" => Ok(f64::INFINITY),
+                    "-inf" => Ok(f64::NEG_INFINITY),
+                    "nan" => Ok(f64::NAN),
+                    _ => Err(E::custom(format!("`{w}` is not a number"))),
+                },
+            }
+        }
+    }
+
+    /// An `Option<f64>` the same way, `null` for `None`: serde_json alone writes an infinite
+    /// `Some` as `null`, which would read back as `None`.
+    pub mod option {
+        use serde::{Deserialize, Deserializer, Serializer};
+
+        pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+            match x {
+                Some(x) => super::serialize(x, s),
+                None => s.serialize_none(),
+            }
+        }
+
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+            Option::<super::Text>::deserialize(d)?
+                .map(super::Text::value)
+                .transpose()
         }
     }
 }
@@ -220,20 +271,28 @@ struct BenchmarkRecord {
 enum Results {
     Sweep(Vec<SweepRecord>),
     Movingai(Vec<ScenarioRecord>),
+    Moving(Vec<moving::MovingRecord>),
 }
 
 impl Results {
     fn sweep(&self) -> Option<&Vec<SweepRecord>> {
         match self {
             Results::Sweep(runs) => Some(runs),
-            Results::Movingai(_) => None,
+            _ => None,
         }
     }
 
     fn movingai(&self) -> Option<&Vec<ScenarioRecord>> {
         match self {
             Results::Movingai(scenarios) => Some(scenarios),
-            Results::Sweep(_) => None,
+            _ => None,
+        }
+    }
+
+    fn moving(&self) -> Option<&Vec<moving::MovingRecord>> {
+        match self {
+            Results::Moving(runs) => Some(runs),
+            _ => None,
         }
     }
 }
@@ -355,12 +414,15 @@ impl ShardFile {
 
     /// The study's item (scene or scenario) index of each of this shard's records, in order.
     fn item_indices(&self) -> Vec<usize> {
+        // A scene's runs lie together, one per variant (and speed): each scene once.
+        fn scenes(runs: impl Iterator<Item = usize>) -> Vec<usize> {
+            let mut scenes: Vec<usize> = runs.collect();
+            scenes.dedup();
+            scenes
+        }
         match &self.results {
-            Results::Sweep(runs) => {
-                let mut scenes: Vec<usize> = runs.iter().map(|r| r.scene).collect();
-                scenes.dedup();
-                scenes
-            }
+            Results::Sweep(runs) => scenes(runs.iter().map(|r| r.scene)),
+            Results::Moving(runs) => scenes(runs.iter().map(|r| r.scene)),
             Results::Movingai(scenarios) => scenarios.iter().map(|s| s.index).collect(),
         }
     }
@@ -402,6 +464,27 @@ fn study_variant_labels() -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_studys_inputs_sit_beside_its_command_as_before_the_moving_study() {
+        // A sweep shard as written before `--modes` and before the moving study.
+        let old = r#"{"command":"sweep","scenes":4,"seed":1,"obstacles":[5],"aligned":false,"shapes":["discs"]}"#;
+        let study: Study = serde_json::from_str(old).unwrap();
+        let Study::Sweep(sweep) = &study else {
+            panic!("{study:?}")
+        };
+        assert_eq!(sweep.variants, study_variant_labels());
+        let moving = Study::Moving {
+            sweep: sweep.clone(),
+            speeds: vec![0.0, 1.5],
+        };
+        let value = serde_json::to_value(&moving).unwrap();
+        assert_eq!(value["command"], "moving");
+        assert_eq!(value["seed"], 1);
+        assert_eq!(value["speeds"][1], 1.5);
+        assert_eq!(serde_json::from_value::<Study>(value).unwrap(), moving);
+        assert_eq!(moving.items(), 4);
+    }
 
     #[test]
     fn an_infinite_clearance_survives_the_file() {
