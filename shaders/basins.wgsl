@@ -2,7 +2,11 @@
 // stepped exactly as the planner's plan_from() steps it, until it reaches the goal, is trapped,
 // collides or runs out of iterations (or, in a solved field, starts where the solve never
 // reached). The model is model.wgsl, prepended by Rust; a solved (harmonic) field is descended
-// on its grid, bound at 7 (solved_sample()), with the model's bodies for the collisions.
+// on its grid, bound at 7 (solved_sample()), with the model's bodies for the collisions. A scene
+// in time is stepped in lockstep with its bodies (crates/vortex-apf-gpu/src/basins_lockstep.rs):
+// each dispatch is one step of every robot at the instant the model was uploaded for, binding 7
+// holds how the bodies move over that step, and the step is swept against them as
+// planner/moving.rs sweeps it.
 //
 // One dispatch runs one round of one band of `rows` full rows from `row0`: each robot of the band
 // takes at most `round_steps` steps, then saves what it needs to go on (its position, step count
@@ -44,6 +48,15 @@ struct Run {
     solved_height: u32,
     // Parts each step is taken in: planner::sub_steps(), 1 in a closed-form field.
     sub_steps: u32,
+    // In a scene in time (MOVING) this dispatch is the one step from the instant the model holds,
+    // and `aux` says how the geometric obstacles, records 0 .. moving_bodies, move over it.
+    moving_bodies: u32,
+    // gains.k_v, and the step's duration (planner.step / planner.speed).
+    k_v: f32,
+    dt: f32,
+    _pad0: u32,
+    // The goal at the end of this step, relative to the local origin.
+    goal_after: vec2<f32>,
 }
 
 struct CellResult {
@@ -58,10 +71,12 @@ struct CellResult {
 @group(0) @binding(4) var<uniform> run: Run;
 @group(0) @binding(5) var<storage, read_write> results: array<CellResult>;
 @group(0) @binding(6) var<storage, read_write> saved: array<u32>;
-// A solved field's grid, per padded cell (the blocked ring included, row-major from the bottom):
-// the value the robot descends in x, 1 in y where the solve reached the cell (HarmonicField's
-// padded_descent() and padded_reached()). Other modes bind one unused element.
-@group(0) @binding(7) var<storage, read> solved: array<vec2<f32>>;
+// What the step needs besides the model. In a solved field, its grid per padded cell (the blocked
+// ring included, row-major from the bottom): the value the robot descends in x, 1 in y where the
+// solve reached the cell (HarmonicField's padded_descent() and padded_reached()). In a scene in
+// time, how the bodies move over this step (body_velocity(), swept_collision()). Otherwise one
+// unused element.
+@group(0) @binding(7) var<storage, read> aux: array<vec2<f32>>;
 
 // Outcome codes, named as Outcome::name in capitals: src/gpu/mirror.rs declares the same and
 // its test checks them.
@@ -144,6 +159,17 @@ fn latch_slot(table: u32, key: u32) -> u32 {
     return probe(table, first, 7u, key, slot);
 }
 
+// The turn body b latches when the robot at q comes within its ρ0: in a scene in time, a
+// geometric body's is the one that passes behind it (behind_sign()); otherwise, and for map
+// components, which never move, the direction's. Elsewhere it is what the direction says, and
+// beyond ρ0 it adds nothing.
+fn turn_at(b: Body, q: vec2<f32>) -> f32 {
+    if MOVING && b.index < run.moving_bodies && b.dn.distance <= b.rho0 {
+        return behind_sign(b, q);
+    }
+    return direction_sign(b.centre, q);
+}
+
 // latched_sign() in the bitsets.
 fn latched_bit(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
     let word = b.index / 32u;
@@ -151,7 +177,7 @@ fn latched_bit(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
     if ((*latches).latched[word] & bit) != 0u {
         return select(CW, CCW, ((*latches).ccw[word] & bit) != 0u);
     }
-    let sign = direction_sign(b.centre, q);
+    let sign = turn_at(b, q);
     if b.dn.distance <= b.rho0 {
         (*latches).latched[word] |= bit;
         if sign == CCW {
@@ -173,7 +199,7 @@ fn latched_sign(latches: ptr<function, Latches>, b: Body, q: vec2<f32>) -> f32 {
     if slot != NO_SLOT && saved[at] != 0u {
         return select(CW, CCW, (saved[at] & 1u) != 0u);
     }
-    let sign = direction_sign(b.centre, q);
+    let sign = turn_at(b, q);
     if b.dn.distance <= b.rho0 {
         if slot == NO_SLOT {
             (*latches).overflowed = true;
@@ -296,10 +322,10 @@ fn solved_corners(q: vec2<f32>) -> SolvedCorners {
 fn solved_sample(q: vec2<f32>) -> Sample {
     let c = solved_corners(q);
     let t = c.t;
-    let d00 = solved[c.k].x;
-    let d10 = solved[c.k + 1u].x;
-    let d01 = solved[c.above].x;
-    let d11 = solved[c.above + 1u].x;
+    let d00 = aux[c.k].x;
+    let d10 = aux[c.k + 1u].x;
+    let d01 = aux[c.above].x;
+    let d11 = aux[c.above + 1u].x;
     let v = (1.0 - t.y) * ((1.0 - t.x) * d00 + t.x * d10) + t.y * ((1.0 - t.x) * d01 + t.x * d11);
     let dx = (1.0 - t.y) * (d10 - d00) + t.y * (d11 - d01);
     let dy = (1.0 - t.x) * (d01 - d00) + t.x * (d11 - d10);
@@ -315,7 +341,7 @@ fn solved_sample(q: vec2<f32>) -> Sample {
 // HarmonicField::reaches(): one of the four corners is a cell the solve reached.
 fn solved_reaches(q: vec2<f32>) -> bool {
     let c = solved_corners(q);
-    let reached = solved[c.k].y + solved[c.k + 1u].y + solved[c.above].y + solved[c.above + 1u].y;
+    let reached = aux[c.k].y + aux[c.k + 1u].y + aux[c.above].y + aux[c.above + 1u].y;
     return reached > 0.0;
 }
 
@@ -360,6 +386,122 @@ fn along_crease(last: vec2<f32>, force: vec2<f32>) -> vec2<f32> {
 
 // The ring of recent positions of one robot.
 alias Ring = array<vec2<f32>, RING>;
+
+// ---- planner/moving.rs: a step in a scene in time ----
+//
+// `aux` in a moving step: per geometric body i, at 2i its velocity at the step's start and at
+// 2i + 1 where its pieces start in `aux` and how many there are (as f32 integers); each piece
+// boundary then takes two entries, (the fraction of the step it falls at, 0) and the body's
+// displacement there since the step's start. Between two boundaries the body moves linearly.
+
+fn body_velocity(i: u32) -> vec2<f32> {
+    return aux[2u * i];
+}
+
+// planner::moving::HEAD_ON.
+const HEAD_ON: f32 = 1e-9;
+
+// planner::moving::behind_sign(): the turn whose tangent at q runs against the body's own
+// velocity; the still side rule for a still body or one moving along the line to the robot.
+fn behind_sign(b: Body, q: vec2<f32>) -> f32 {
+    let v = body_velocity(b.index);
+    let r = q - b.centre;
+    let tangent = vec2<f32>(-r.y, r.x);
+    let along = dot(tangent, v);
+    if abs(along) <= HEAD_ON * length(tangent) * length(v) {
+        return side_sign(b.centre, q);
+    }
+    return select(CCW, CW, along > 0.0);
+}
+
+// planner::moving velocity_term(): the velocity-aware push of every geometric body within its ρ0
+// of q (listed in q's bin), the robot having moved at `robot` over its last step.
+fn velocity_force(q: vec2<f32>, robot: vec2<f32>) -> vec2<f32> {
+    var f = vec2<f32>(0.0);
+    let v = visit(q);
+    for (var k = v.first; k < v.end; k++) {
+        let i = visited_obstacle(v, k);
+        let o = obstacles[i];
+        // A bin lists its records in order: map cells after every geometric body.
+        if o.shape == SHAPE_CELL {
+            break;
+        }
+        let dn = distance_and_normal(o, q);
+        let d = max(dn.distance, model.rho_min);
+        let closing = -dot(robot - body_velocity(i), dn.normal);
+        if d < o.rho0 && closing > 0.0 {
+            f += run.k_v * closing * (1.0 / d - 1.0 / o.rho0) * dn.normal;
+        }
+    }
+    return f;
+}
+
+// The velocity-aware push at q, the robot's `steps`-th position, from the ring (none before its
+// first step, or with k_v = 0).
+fn moving_force(q: vec2<f32>, steps: u32, ring: ptr<function, Ring>) -> vec2<f32> {
+    if run.k_v == 0.0 || steps == 0u {
+        return vec2<f32>(0.0);
+    }
+    let before = (*ring)[(steps - 1u) % (run.stall_window + 1u)];
+    return velocity_force(q, (q - before) / run.dt);
+}
+
+// Golden-section iterations of least_distance(): f32 has converged after about 32.
+const GOLDEN_ITERATIONS: u32 = 32u;
+const GOLDEN_RATIO: f32 = 0.618034;
+
+// planner::moving least_distance(): the least distance from body o to a point moving linearly
+// from a to b in the body's frame (convex along the line, so a golden-section search finds it).
+fn least_distance(o: Obstacle, a: vec2<f32>, b: vec2<f32>) -> f32 {
+    var lo = 0.0;
+    var hi = 1.0;
+    for (var k = 0u; k < GOLDEN_ITERATIONS; k++) {
+        let m1 = hi - GOLDEN_RATIO * (hi - lo);
+        let m2 = lo + GOLDEN_RATIO * (hi - lo);
+        let d1 = distance_and_normal(o, mix(a, b, m1)).distance;
+        let d2 = distance_and_normal(o, mix(a, b, m2)).distance;
+        if d1 <= d2 {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    let ends = min(distance_and_normal(o, a).distance, distance_and_normal(o, b).distance);
+    return min(ends, distance_and_normal(o, mix(a, b, 0.5 * (lo + hi))).distance);
+}
+
+// planner::moving advance(): whether the step from `start` to `next` touches a geometric body
+// as both move over the step's pieces, or ends on a blocked map cell (cells never move).
+fn swept_collision(start: vec2<f32>, next: vec2<f32>) -> bool {
+    for (var i = 0u; i < run.moving_bodies; i++) {
+        let o = obstacles[i];
+        let pieces = aux[2u * i + 1u];
+        let first = u32(pieces.x);
+        for (var p = 0u; p < u32(pieces.y); p++) {
+            let at = first + 2u * p;
+            let a = mix(start, next, aux[at].x) - aux[at + 1u];
+            let b = mix(start, next, aux[at + 2u].x) - aux[at + 3u];
+            if least_distance(o, a, b) < body_margin(o) {
+                return true;
+            }
+        }
+    }
+    return MAP && body_at(next) != NO_BODY;
+}
+
+// The step in a scene in time: the whole step along f_t, swept against the moving bodies.
+fn moving_step(start: vec2<f32>, f_t: vec2<f32>) -> Moved {
+    let next = start + run.step * (f_t * (1.0 / length(f_t)));
+    return Moved(next, swept_collision(start, next));
+}
+
+// The goal the robot's position is checked against after its last step.
+fn goal_after_step() -> vec2<f32> {
+    if MOVING {
+        return run.goal_after;
+    }
+    return model.goal;
+}
 
 // Keeps a robot's ring and latch bits in `saved` from u32 `at` on, for its next round (a latch
 // table lives there).
@@ -435,12 +577,20 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
             outcome = LATCH_OVERFLOW;
             break;
         }
-        let f_t = total_force(s);
+        var f_t = total_force(s);
+        if MOVING {
+            f_t += moving_force(q, steps, &ring);
+        }
         if length(f_t) <= VANISHED_FORCE * length(s.f_a) {
             outcome = TRAPPED;
             break;
         }
-        let moved = step_from(q, f_t, &latches);
+        var moved: Moved;
+        if MOVING {
+            moved = moving_step(q, f_t);
+        } else {
+            moved = step_from(q, f_t, &latches);
+        }
         q = moved.q;
         steps += 1u;
         ring[steps % (window + 1u)] = q;
@@ -459,7 +609,8 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     if outcome == UNDECIDED && steps == run.max_iterations {
-        outcome = select(ITERATION_LIMIT, REACHED, distance(q, model.goal) <= run.goal_tolerance);
+        let reached = distance(q, goal_after_step()) <= run.goal_tolerance;
+        outcome = select(ITERATION_LIMIT, REACHED, reached);
     }
     results[index] = CellResult(q, outcome, steps);
     if outcome == UNDECIDED {

@@ -25,6 +25,10 @@ override DIRECTION: u32;
 override POLYGONS: bool;
 // Whether the scene has a map (otherwise the map code is compiled out).
 override MAP: bool;
+// Whether the scene is planned in time (only basins.wgsl reads it: its lockstep step is compiled
+// out of every still scene's kernel, as the masked lanes of a software driver would otherwise
+// run its loops and spend the invocation's loop budget).
+override MOVING: bool;
 
 struct Model {
     goal: vec2<f32>,

@@ -12,6 +12,9 @@ mod common;
 
 use std::sync::OnceLock;
 
+use common::basin_agreement::{
+    assert_agrees, check_against_cpu_map, iterations_close, Agreement, MAX_DISAGREEMENT,
+};
 use common::shared_gpu;
 use glam::DVec2;
 use vortex_apf::basins::{basins_cpu, BasinMap};
@@ -26,9 +29,7 @@ use vortex_apf::random_scene::{RandomSceneSpec, ShapeKind};
 use vortex_apf::rng::Rng;
 use vortex_apf::scene::{Direction, FieldMode, Scene};
 
-/// Largest share of sampled cells whose outcome may differ between f32 and f64.
-const MAX_DISAGREEMENT: f64 = 0.02;
-/// The same for the navigation function, measured at 2.05% on `sarog` (lavapipe). The cells that
+/// Largest share of cells whose outcome may differ on the navigation function, measured at 2.05% on `sarog` (lavapipe). The cells that
 /// part are the ones on the line through obstacle 2 and the goal, which runs through cell centres
 /// on the diagonal: a start exactly on it is on the stable line of the saddle behind obstacle 2,
 /// so the f64 robot, whose steps keep it exactly collinear, stops at the saddle, while f32's
@@ -43,25 +44,12 @@ fn max_disagreement(mode: FieldMode) -> f64 {
         _ => MAX_DISAGREEMENT,
     }
 }
-/// Share of agreeing cells whose iteration counts must be within [`iterations_close`].
-const MIN_CLOSE_ITERATIONS: f64 = 0.9;
 
 /// The basin pipeline on the shared device, built once (panics, as the device does, without an
 /// adapter).
 fn pipeline() -> &'static BasinPipeline {
     static PIPELINE: OnceLock<BasinPipeline> = OnceLock::new();
     PIPELINE.get_or_init(|| BasinPipeline::new(shared_gpu()))
-}
-
-fn iterations_close(gpu: u32, cpu: u32) -> bool {
-    gpu.abs_diff(cpu) as f64 <= 2.0 + 0.02 * cpu as f64
-}
-
-#[derive(Debug, Default)]
-struct Agreement {
-    sampled: usize,
-    disagreeing: usize,
-    agreeing_close: usize,
 }
 
 /// Plans with the f64 planner from every `stride`-th cell of the GPU map and compares.
@@ -103,31 +91,6 @@ fn check(scene: &Scene, size: u32, stride: usize) {
         scene.name, scene.field.mode, scene.field.direction
     );
     assert_agrees(&what, &a, map.shares(), max_disagreement(scene.field.mode));
-}
-
-/// Few outcomes differ, and most agreeing cells have close iteration counts.
-fn assert_agrees(what: &str, a: &Agreement, shares: [f64; Outcome::ALL.len()], limit: f64) {
-    let disagreement = a.disagreeing as f64 / a.sampled as f64;
-    let agreeing = a.sampled - a.disagreeing;
-    eprintln!(
-        "{what}: {} of {} compared cells disagree ({:.2}%), {} of {agreeing} agreeing have close \
-         iteration counts; shares {shares:?}",
-        a.disagreeing,
-        a.sampled,
-        100.0 * disagreement,
-        a.agreeing_close,
-    );
-    assert!(
-        disagreement <= limit,
-        "{what}: {:.2}% of outcomes disagree (limit {:.1}%)",
-        100.0 * disagreement,
-        100.0 * limit
-    );
-    assert!(
-        a.agreeing_close as f64 >= MIN_CLOSE_ITERATIONS * agreeing as f64,
-        "{what}: only {} of {agreeing} agreeing cells have close iteration counts",
-        a.agreeing_close
-    );
 }
 
 /// `base` in every mode it allows (navigation takes discs and points only: the paper's scene
@@ -214,23 +177,6 @@ fn long_runs_in_busy_bins_agree_with_the_planner() {
     for scene in in_every_mode(&base, &[Direction::Auto, Direction::Ccw]) {
         check(&scene, 24, 1);
     }
-}
-
-/// Compares a GPU map with the CPU reference map cell by cell, bounded as [`check`] bounds a
-/// sample.
-fn check_against_cpu_map(what: &str, gpu: &BasinMap, cpu: &BasinMap) {
-    assert_eq!(gpu.spec, cpu.spec);
-    assert!(gpu.ends.iter().all(|e| e.is_finite()), "{what}");
-    let cells = cpu.outcomes.len();
-    let agreeing = (0..cells).filter(|&k| gpu.outcomes[k] == cpu.outcomes[k]);
-    let a = Agreement {
-        sampled: cells,
-        disagreeing: cells - agreeing.clone().count(),
-        agreeing_close: agreeing
-            .filter(|&k| iterations_close(gpu.iterations[k], cpu.iterations[k]))
-            .count(),
-    };
-    assert_agrees(what, &a, gpu.shares(), MAX_DISAGREEMENT);
 }
 
 /// `u-trap` with its U closed by a fourth wall, in harmonic mode: the box's inside is free space

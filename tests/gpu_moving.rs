@@ -1,18 +1,20 @@
 //! Moving scenes on the GPU: the field kernel at several instants against the f64 reference of
-//! the same snapshot, and the basin map of a moving scene (which the evaluator runs on the
-//! CPU, the basin kernel having no clock) against the planner run from each start.
+//! the same snapshot, and the basin kernel, its robots stepped in lockstep with the bodies,
+//! against the CPU's basin map of the same scene and start time.
 //!
 //! These tests need an adapter; with none they fail, saying how to get one.
 
 mod common;
 
+use common::basin_agreement::check_against_cpu_map;
 use common::shared_gpu;
-use vortex_apf::basins::outcome_index;
+use glam::DVec2;
+use vortex_apf::basins::{basins_cpu, BasinMap};
 use vortex_apf::evaluator::{Backend, Evaluator};
-use vortex_apf::geometry::signed_distance;
+use vortex_apf::geometry::{signed_distance, Shape};
 use vortex_apf::grid::{FieldGrid, GridSpec};
-use vortex_apf::planner::plan_from;
-use vortex_apf::scene::Scene;
+use vortex_apf::planner::Outcome;
+use vortex_apf::scene::{Motion, Scene};
 
 /// Largest relative error of U_t and of each force component, as in tests/gpu_field.rs.
 const TOLERANCE: f64 = 1e-4;
@@ -84,20 +86,54 @@ fn the_gpu_field_of_a_moving_scene_is_the_cpu_field_of_its_snapshot() {
     }
 }
 
-#[test]
-fn a_moving_scenes_basin_map_is_the_planner_from_every_start() {
+/// A moving scene's basin map on the GPU (every robot in lockstep with the bodies) against the
+/// CPU's, cell by cell.
+fn check_moving_basins(scene: &Scene, size: u32) -> BasinMap {
     let gpu = Evaluator::on(shared_gpu(), Backend::Gpu);
-    let mut scene = Scene::builtin("crossing").unwrap();
-    scene.time = 3.0;
-    let spec = GridSpec::new(scene.bounds, 12, 12).unwrap();
-    let map = gpu.basins(&scene, spec).unwrap();
-    for i in 0..spec.cells() {
-        let r = plan_from(&scene, cell_centre(spec, i));
-        assert_eq!(
-            outcome_index(map.outcomes[i]),
-            outcome_index(r.outcome),
-            "cell {i}"
-        );
-        assert_eq!(map.iterations[i] as usize, r.iterations, "cell {i}");
+    let spec = GridSpec::new(scene.bounds, size, size).unwrap();
+    let map = gpu.basins(scene, spec).unwrap();
+    let what = format!(
+        "{} at {} s (k_v = {})",
+        scene.name, scene.time, scene.gains.k_v
+    );
+    check_against_cpu_map(&what, &map, &basins_cpu(scene, spec));
+    map
+}
+
+#[test]
+fn moving_scenes_basin_maps_on_the_gpu_are_the_cpus_at_several_times() {
+    for name in ["crossing", "head-on", "overtake", "chase", "sarog-moving"] {
+        for time in [0.0, 3.0] {
+            let mut scene = Scene::builtin(name).unwrap();
+            scene.time = time;
+            check_moving_basins(&scene, 20);
+        }
     }
+    let mut aware = Scene::builtin("head-on").unwrap();
+    aware.gains.k_v = 2.0e5;
+    check_moving_basins(&aware, 20);
+}
+
+/// A disc far faster than the robots sweeps across the map within one step: a robot it passes
+/// over between two iterations has collided, though the disc is never where the robot is at an
+/// iteration's instant.
+#[test]
+fn a_body_that_sweeps_over_robots_between_steps_collides_with_them_on_the_gpu() {
+    let mut scene = Scene::builtin("crossing").unwrap();
+    scene.planner.speed = 1.0;
+    scene.obstacles[0].motion = Motion::Velocity(DVec2::new(0.0, 1000.0));
+    scene.obstacles[0].shape = Shape::Circle {
+        center: DVec2::new(210.0, -600.0),
+        radius: 5.0,
+    };
+    let map = check_moving_basins(&scene, 20);
+    let collided = map
+        .outcomes
+        .iter()
+        .filter(|&&o| o == Outcome::Collided)
+        .count();
+    assert!(
+        collided >= 20,
+        "the disc crosses a column of starts in its first step; {collided} collided"
+    );
 }

@@ -6,6 +6,7 @@
 //! Each test binary uses only some of these helpers, so unused ones are not warned about.
 #![allow(dead_code)]
 
+pub mod basin_agreement;
 pub mod maps;
 
 use std::path::PathBuf;

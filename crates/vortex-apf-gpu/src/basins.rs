@@ -16,6 +16,9 @@
 //! with its own code, and the host plans exactly those robots again with the f64 planner
 //! ([`vortex_apf_model::planner::run_from`]): every cell of the map is either the kernel's or the
 //! reference's own result.
+//!
+//! A scene in time (one whose bodies or goal move, or whose repulsion reads the robot's
+//! velocity) is stepped in lockstep with its bodies, one dispatch per step (`basins_lockstep.rs`).
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, Vec2};
@@ -99,6 +102,15 @@ pub struct GpuRun {
     pub solved_height: u32,
     /// Parts each step is taken in ([`vortex_apf_model::planner::sub_steps`]).
     pub sub_steps: u32,
+    /// In a scene in time, where each dispatch is one lockstep step (`basins_lockstep.rs`): the
+    /// geometric obstacles, whose motion over the step binding 7 holds.
+    pub moving_bodies: u32,
+    /// `gains.k_v`, and the step's duration in seconds.
+    pub k_v: f32,
+    pub dt: f32,
+    pub _pad0: u32,
+    /// The goal at the step's end, relative to the local origin.
+    pub goal_after: [f32; 2],
 }
 
 /// Mirrors `CellResult` in basins.wgsl.
@@ -216,7 +228,7 @@ impl BasinPipeline {
             ),
         }
         let device = &ctx.device;
-        let Some((layout, pipelines)) = &self.kernel else {
+        let Some(kernel) = &self.kernel else {
             return Err(GpuError::Unsupported(format!(
                 "the GPU basin map binds {} storage buffers in one shader stage; the adapter \
                  allows {}",
@@ -224,6 +236,9 @@ impl BasinPipeline {
                 device.limits().max_storage_buffers_per_shader_stage
             )));
         };
+        if scene.in_time() {
+            return lockstep::lockstep_async(kernel, ctx, scene, spec, store).await;
+        }
         let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
         let data = SceneData::new(scene, &spec.bounds)?;
         let solved = SolvedGrid::of(scene, data.origin);
@@ -234,6 +249,7 @@ impl BasinPipeline {
             (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
         let solved_bytes = solved.as_ref().map_or(0, SolvedGrid::bytes);
         check_fits(spec, [bytes, saved_bytes, solved_bytes], &device.limits())?;
+        let (layout, pipelines) = kernel;
         let pipeline = pipelines.get(device, "basins", Variant::of(scene));
         let runs = band_runs(scene, spec, &data, rounds, rows, solved.as_ref());
         let (run_uniforms, stride) = model::dynamic_uniforms(device, "basin runs", &runs);
@@ -441,6 +457,7 @@ fn band_runs(
                 solved_width: solved.map_or(0, |s| s.width),
                 solved_height: solved.map_or(0, |s| s.height),
                 sub_steps: rounds.sub_steps,
+                ..GpuRun::zeroed()
             };
             [
                 run,
@@ -524,6 +541,9 @@ fn plan_on_cpu(scene: &Scene, map: &mut BasinMap, cells: &[usize]) {
         map.ends[index] = run.end;
     }
 }
+
+#[path = "basins_lockstep.rs"]
+mod lockstep;
 
 #[cfg(test)]
 #[path = "basins_tests.rs"]

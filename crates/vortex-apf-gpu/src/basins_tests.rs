@@ -30,7 +30,12 @@ fn shader_parses_validates_and_matches_the_rust_layout() {
             solved_cell,
             solved_width,
             solved_height,
-            sub_steps
+            sub_steps,
+            moving_bodies,
+            k_v,
+            dt,
+            _pad0,
+            goal_after
         )
     );
     assert_eq!(

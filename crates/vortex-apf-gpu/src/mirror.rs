@@ -44,8 +44,8 @@ pub const COLLIDED: u32 = 2;
 pub const ITERATION_LIMIT: u32 = 3;
 /// A start whose region the solve never reached (a solved field only).
 pub const UNREACHABLE: u32 = 4;
-/// The kernel's "still running": never written to a result, so only the tests need it here.
-#[cfg(test)]
+/// The kernel's "still running": a robot's result between two rounds, never left in a finished
+/// map.
 pub const UNDECIDED: u32 = 5;
 /// A robot that stopped with no free slot in its table of latched vortex signs, for the host to
 /// plan again on the CPU: never left in a finished map.

@@ -37,6 +37,7 @@ pub struct Variant {
     direction: u32,
     polygons: bool,
     map: bool,
+    moving: bool,
 }
 
 impl Variant {
@@ -55,10 +56,11 @@ impl Variant {
                 .iter()
                 .any(|o| matches!(o.shape, Shape::Polygon { .. })),
             map: scene.map.is_some(),
+            moving: scene.in_time(),
         }
     }
 
-    pub fn constants(&self) -> [(&'static str, f64); 5] {
+    pub fn constants(&self) -> [(&'static str, f64); 6] {
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
         [
             ("MODE", self.mode as f64),
@@ -66,6 +68,7 @@ impl Variant {
             ("DIRECTION", self.direction as f64),
             ("POLYGONS", flag(self.polygons)),
             ("MAP", flag(self.map)),
+            ("MOVING", flag(self.moving)),
         ]
     }
 }
