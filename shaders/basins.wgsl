@@ -55,8 +55,12 @@ struct Run {
     k_v: f32,
     dt: f32,
     _pad0: u32,
-    // The goal at the end of this step, relative to the local origin.
+    // The goal at the end of this step, relative to the local origin, and its velocity at the
+    // step's start; gains.k_av.
     goal_after: vec2<f32>,
+    goal_velocity: vec2<f32>,
+    k_av: f32,
+    _pad1: u32,
 }
 
 struct CellResult {
@@ -436,14 +440,16 @@ fn velocity_force(q: vec2<f32>, robot: vec2<f32>) -> vec2<f32> {
     return f;
 }
 
-// The velocity-aware push at q, the robot's `steps`-th position, from the ring (none before its
-// first step, or with k_v = 0).
+// The velocity terms at q, the robot's `steps`-th position (planner::moving velocity_term()):
+// the bodies' velocity-aware push and the goal's velocity attraction, the robot's velocity read
+// from the ring; none before its first step, or with both gains 0.
 fn moving_force(q: vec2<f32>, steps: u32, ring: ptr<function, Ring>) -> vec2<f32> {
-    if run.k_v == 0.0 || steps == 0u {
+    if (run.k_v == 0.0 && run.k_av == 0.0) || steps == 0u {
         return vec2<f32>(0.0);
     }
     let before = (*ring)[(steps - 1u) % (run.stall_window + 1u)];
-    return velocity_force(q, (q - before) / run.dt);
+    let robot = (q - before) / run.dt;
+    return velocity_force(q, robot) + run.k_av * (run.goal_velocity - robot);
 }
 
 // Golden-section iterations of least_distance(): f32 has converged after about 32.

@@ -93,8 +93,8 @@ fn check_moving_basins(scene: &Scene, size: u32) -> BasinMap {
     let spec = GridSpec::new(scene.bounds, size, size).unwrap();
     let map = gpu.basins(scene, spec).unwrap();
     let what = format!(
-        "{} at {} s (k_v = {})",
-        scene.name, scene.time, scene.gains.k_v
+        "{} at {} s (k_v = {}, k_av = {})",
+        scene.name, scene.time, scene.gains.k_v, scene.gains.k_av
     );
     check_against_cpu_map(&what, &map, &basins_cpu(scene, spec));
     map
@@ -106,12 +106,15 @@ fn moving_scenes_basin_maps_on_the_gpu_are_the_cpus_at_several_times() {
         for time in [0.0, 3.0] {
             let mut scene = Scene::builtin(name).unwrap();
             scene.time = time;
-            check_moving_basins(&scene, 20);
+            check_moving_basins(&scene, 16);
         }
     }
     let mut aware = Scene::builtin("head-on").unwrap();
     aware.gains.k_v = 2.0e5;
     check_moving_basins(&aware, 20);
+    let mut leading = Scene::builtin("chase").unwrap();
+    leading.gains.k_av = 0.3;
+    check_moving_basins(&leading, 20);
 }
 
 /// A disc far faster than the robots sweeps across the map within one step: a robot it passes

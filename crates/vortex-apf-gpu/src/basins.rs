@@ -109,8 +109,12 @@ pub struct GpuRun {
     pub k_v: f32,
     pub dt: f32,
     pub _pad0: u32,
-    /// The goal at the step's end, relative to the local origin.
+    /// The goal at the step's end, relative to the local origin, and its velocity at the step's
+    /// start; `gains.k_av`.
     pub goal_after: [f32; 2],
+    pub goal_velocity: [f32; 2],
+    pub k_av: f32,
+    pub _pad1: u32,
 }
 
 /// Mirrors `CellResult` in basins.wgsl.

@@ -113,6 +113,8 @@ impl Stepper<'_> {
             k_v: self.scene.gains.k_v as f32,
             dt: self.dt as f32,
             goal_after: data.relative(self.scene.goal_at(t + self.dt)),
+            goal_velocity: self.scene.goal_motion.velocity(t).as_vec2().to_array(),
+            k_av: self.scene.gains.k_av as f32,
             ..first
         };
         let (uniform, _) = model::dynamic_uniforms(device, "basin step", &[run]);

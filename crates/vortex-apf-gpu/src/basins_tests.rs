@@ -35,7 +35,10 @@ fn shader_parses_validates_and_matches_the_rust_layout() {
             k_v,
             dt,
             _pad0,
-            goal_after
+            goal_after,
+            goal_velocity,
+            k_av,
+            _pad1
         )
     );
     assert_eq!(

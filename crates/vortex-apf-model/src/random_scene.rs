@@ -82,6 +82,7 @@ impl RandomSceneSpec {
             ge_cui_n: DEFAULT_GE_CUI_N,
             nav_k: DEFAULT_NAV_K,
             k_v: 0.0,
+            k_av: 0.0,
         };
         let mut obstacles = Vec::with_capacity(self.obstacles);
         while obstacles.len() < self.obstacles {

@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 use vortex_apf_model::field;
-use vortex_apf_model::planner::{plan, Outcome};
+use vortex_apf_model::planner::{plan, velocity_attraction, Outcome};
 use vortex_apf_model::scene::{FieldMode, Motion, Scene};
 
 fn scene(text: &str) -> Scene {
@@ -216,6 +216,10 @@ fn bad_motion_is_refused_naming_the_key() {
             vec!["gains.k_v=-1.0"],
             "key `gains.k_v`: must not be negative, got -1",
         ),
+        (
+            vec!["gains.k_av=-0.5"],
+            "key `gains.k_av`: must not be negative, got -0.5",
+        ),
         (vec!["time=nan"], "key `time`: must be a finite number"),
         (
             vec![
@@ -295,4 +299,26 @@ fn velocity_aware_repulsion_keeps_farther_from_the_head_on_disc() {
     still.gains.k_v = 1000.0;
     assert!(plan(&still).timing.is_some());
     assert!(plan(&Scene::default_scene()).timing.is_none());
+}
+
+#[test]
+fn the_goal_velocity_attraction_leads_a_moving_goal() {
+    let f = velocity_attraction(2.0, DVec2::new(0.0, 8.0), DVec2::new(20.0, 0.0));
+    assert_eq!(f, DVec2::new(-40.0, 16.0));
+    let plain = Scene::builtin("chase").unwrap();
+    let mut leading = plain.clone();
+    leading.gains.k_av = 0.05;
+    let arrival = |s: &Scene| plan(s).timing.unwrap().arrival_time.unwrap();
+    assert!(
+        arrival(&leading) < arrival(&plain),
+        "leading the goal arrives sooner: {} against {}",
+        arrival(&leading),
+        arrival(&plain)
+    );
+    // Too strong, it turns the robot round the goal before it gets there.
+    leading.gains.k_av = 0.3;
+    assert!(arrival(&leading) > arrival(&plain) + 5.0);
+    let mut still = Scene::default_scene();
+    still.gains.k_av = 0.05;
+    assert!(still.in_time(), "the term needs the robot's velocity");
 }

@@ -60,6 +60,14 @@ pub fn velocity_repulsion(
     k_v * closing * (1.0 / distance - 1.0 / rho0) * away
 }
 
+/// The attraction toward the goal's velocity, after Ge & Cui's attractive potential in the
+/// relative velocity (their quadratic case, its factor 2 folded into the gain):
+/// k_av · (v_goal − v_robot). It turns the robot to match a moving goal's velocity, leading the
+/// goal rather than trailing it; with a still goal it only damps the robot's own velocity.
+pub fn velocity_attraction(k_av: f64, goal_velocity: DVec2, robot_velocity: DVec2) -> DVec2 {
+    k_av * (goal_velocity - robot_velocity)
+}
+
 /// The least signed distance from a point moving linearly from `a` to `b` to a body that moves
 /// linearly by `da` to `db` over the same time, and where on the way (0 to 1) it falls. The
 /// signed distance to a convex body is convex along a line, so a golden-section search finds it.
@@ -191,26 +199,30 @@ impl<'a> Run<'a> {
         sample
     }
 
-    /// The velocity-aware repulsion of every geometric body at `q` ([`velocity_repulsion`]),
+    /// The velocity terms at `q`: every geometric body's velocity-aware repulsion
+    /// ([`velocity_repulsion`]) and the goal's velocity attraction ([`velocity_attraction`]),
     /// with the robot's velocity over its last step (none before the first).
     fn velocity_term(&self, now: &Scene, q: DVec2) -> DVec2 {
-        let k_v = now.gains.k_v;
+        let g = &now.gains;
         let n = self.path.len();
-        if k_v == 0.0 || n < 2 {
+        if (g.k_v == 0.0 && g.k_av == 0.0) || n < 2 {
             return DVec2::ZERO;
         }
         let robot = (self.path[n - 1] - self.path[n - 2]) / self.dt;
         let t = self.t();
-        now.obstacles
+        let repulsion: DVec2 = now
+            .obstacles
             .iter()
             .zip(&self.scene.obstacles)
             .map(|(o, moving)| {
                 let (distance, away) = distance_and_normal(&o.shape, q);
-                let distance = distance.max(now.gains.rho_min);
+                let distance = distance.max(g.rho_min);
                 let relative = robot - moving.motion.velocity(t);
-                velocity_repulsion(k_v, (distance, away), o.rho0, relative)
+                velocity_repulsion(g.k_v, (distance, away), o.rho0, relative)
             })
-            .sum()
+            .sum();
+        let goal_velocity = self.scene.goal_motion.velocity(t);
+        repulsion + velocity_attraction(g.k_av, goal_velocity, robot)
     }
 
     /// Takes the step to `next` over [t, t + dt], following every body over the sweep: a body

@@ -141,11 +141,8 @@ impl Check<'_> {
         if nav_k < 1.0 {
             return Err(self.invalid("gains.nav_k", format!("must be at least 1, got {nav_k}")));
         }
-        let k_v = g.k_v.unwrap_or(0.0);
-        self.finite("gains.k_v", &[k_v])?;
-        if k_v < 0.0 {
-            return Err(self.invalid("gains.k_v", format!("must not be negative, got {k_v}")));
-        }
+        let k_v = self.velocity_gain("gains.k_v", g.k_v)?;
+        let k_av = self.velocity_gain("gains.k_av", g.k_av)?;
         Ok(Gains {
             k_a: g.k_a,
             k_r: g.k_r,
@@ -156,7 +153,18 @@ impl Check<'_> {
             ge_cui_n,
             nav_k,
             k_v,
+            k_av,
         })
+    }
+
+    /// A velocity term's gain: finite and not negative, 0 (off) when not given.
+    fn velocity_gain(&self, key: &str, gain: Option<f64>) -> Result<f64, SceneError> {
+        let gain = gain.unwrap_or(0.0);
+        self.finite(key, &[gain])?;
+        if gain < 0.0 {
+            return Err(self.invalid(key, format!("must not be negative, got {gain}")));
+        }
+        Ok(gain)
     }
 
     /// `[planner]`: positive step and tolerance, at least one iteration, a window of two.

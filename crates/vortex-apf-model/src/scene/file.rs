@@ -142,6 +142,7 @@ impl Scene {
                 ge_cui_n: Some(self.gains.ge_cui_n),
                 nav_k: Some(self.gains.nav_k),
                 k_v: (self.gains.k_v != 0.0).then_some(self.gains.k_v),
+                k_av: (self.gains.k_av != 0.0).then_some(self.gains.k_av),
             },
             field: check::raw_field(&self.field),
             planner: raw::Planner {

@@ -67,6 +67,8 @@ pub struct Gains {
     pub nav_k: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub k_v: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_av: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

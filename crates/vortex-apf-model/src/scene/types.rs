@@ -261,6 +261,9 @@ pub struct Gains {
     /// The gain of the repulsion that grows with the robot's approach speed toward a body
     /// (`planner::velocity_repulsion`), ≥ 0; 0 leaves it out.
     pub k_v: f64,
+    /// The gain of the attraction toward the goal's velocity (`planner::velocity_attraction`),
+    /// ≥ 0; 0 leaves it out.
+    pub k_av: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
