@@ -263,6 +263,43 @@ fn merge_refuses_moving_shards_of_other_studies_speeds_and_splits() {
 }
 
 #[test]
+fn a_velocity_aware_study_merges_only_with_shards_of_its_own_gain() {
+    let dir = scratch("moving-k-v");
+    let (shards, out) = (dir.join("shards"), dir.join("out"));
+    let gain = ["--k-v", "2000"];
+    ok(moving(&gain, &dir.join("whole")));
+    ok(moving(&[&gain[..], &["--shard", "0/2"]].concat(), &shards));
+    // Shard 1 of the same scenes with another gain, and with none.
+    let stand_in = |extra: &[&str], name: &str| {
+        let from = dir.join(name);
+        ok(moving(&[extra, &["--shard", "1/2"]].concat(), &from));
+        std::fs::copy(
+            from.join("shard-1-of-2.json"),
+            shards.join("shard-1-of-2.json"),
+        )
+        .unwrap();
+    };
+    stand_in(&["--k-v", "500"], "other-gain");
+    refused(
+        merge(&shards, &out),
+        &["shard-1-of-2.json", "study.k_v is 500.0 here, 2000.0 there"],
+    );
+    stand_in(&[], "no-gain");
+    refused(
+        merge(&shards, &out),
+        &["shard-1-of-2.json", "study.k_v is 0.0 here, 2000.0 there"],
+    );
+    assert!(!out.exists(), "a refused merge writes nothing");
+    // With its own gain it merges into the unsharded run's files, twins and all.
+    stand_in(&gain, "same-gain");
+    ok(merge(&shards, &out));
+    assert_same(&dir.join("whole"), &out, &["moving.csv", "moving.md"]);
+    let csv = std::fs::read_to_string(out.join("moving.csv")).unwrap();
+    assert_eq!(csv.matches("+velocity,").count(), 4 * 2 * 2, "{csv}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn a_benchmark_from_slurm_task_ids_merges_into_the_unsharded_files() {
     let dir = scratch("movingai");
     ok(movingai(&[], &dir.join("whole")));

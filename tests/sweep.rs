@@ -78,3 +78,100 @@ fn vortex_auto_beats_conventional_on_aligned_scenes() {
     }
     assert!(runs.iter().any(|r| r.outcome == Outcome::Trapped));
 }
+
+/// `vortex-apf sweep ARGS --out-dir OUT`.
+fn sweep_cli(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    assert_cmd::Command::cargo_bin("vortex-apf")
+        .unwrap()
+        .arg("sweep")
+        .args(args)
+        .arg("--out-dir")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("vortex-apf-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A moving study of 3 scenes of 10 obstacles at speed 1, conventional and vortex-cw, with
+/// `extra`; its moving.csv and moving.md.
+fn small_moving_study(extra: &[&str], out: &std::path::Path) -> (String, String) {
+    let mut args = vec!["--scenes", "3", "--obstacles", "10", "--seed", "5"];
+    args.extend(["--modes", "conventional,vortex-cw", "--moving", "1"]);
+    args.extend(extra);
+    let output = sweep_cli(&args, out);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
+    (read("moving.csv"), read("moving.md"))
+}
+
+#[test]
+fn a_moving_study_with_k_v_adds_a_velocity_twin_that_plans_otherwise() {
+    let dir = scratch("k-v");
+    let (plain_csv, _) = small_moving_study(&[], &dir.join("plain"));
+    let (csv, md) = small_moving_study(&["--k-v", "2000"], &dir.join("k-v"));
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert_eq!(
+        header,
+        plain_csv.lines().next().unwrap(),
+        "the same columns"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3 * 2 * 2, "{csv}");
+    assert!(rows.iter().all(|r| r.len() == header.split(',').count()));
+    // Every variant's twin right after it, on the same scene and speed.
+    let variant = header.split(',').position(|c| c == "variant").unwrap();
+    for pair in rows.chunks(2) {
+        assert_eq!(pair[1][variant], format!("{}+velocity", pair[0][variant]));
+        assert_eq!(pair[0][..variant], pair[1][..variant]);
+    }
+    // The plain runs are the study without the term, and the term changes some run's ending,
+    // length or closest approach.
+    let plain: Vec<&str> = csv.lines().skip(1).step_by(2).collect();
+    assert_eq!(plain, plain_csv.lines().skip(1).collect::<Vec<_>>());
+    assert!(
+        rows.chunks(2)
+            .any(|p| p[0][variant + 1..] != p[1][variant + 1..]),
+        "k_v changed nothing: {csv}"
+    );
+    for label in ["| conventional+velocity |", "| vortex-cw+velocity |"] {
+        assert!(md.contains(label), "{md}");
+    }
+    assert!(md.contains("k_v = 2000"), "{md}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_bad_k_v_is_refused_in_one_line_with_nothing_written() {
+    let out = scratch("bad-k-v");
+    let moving = ["--scenes", "2", "--obstacles", "3", "--moving", "0,1"];
+    let cases: [(&[&str], &str); 4] = [
+        (&["--scenes", "2", "--k-v", "100"], "needs --moving"),
+        (&["--k-v", "-1"], "--k-v -1"),
+        (&["--k-v", "inf"], "--k-v inf"),
+        (&["--k-v", "NaN"], "--k-v NaN"),
+    ];
+    for (i, (args, said)) in cases.into_iter().enumerate() {
+        let args: Vec<&str> = if i == 0 {
+            args.to_vec()
+        } else {
+            moving.iter().chain(args).copied().collect()
+        };
+        let output = sweep_cli(&args, &out);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+        assert_eq!(errors.len(), 1, "{stderr}");
+        assert!(errors[0].contains(said), "`{said}` not in {stderr}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}

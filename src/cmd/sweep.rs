@@ -60,6 +60,16 @@ pub struct SweepArgs {
         allow_negative_numbers = true
     )]
     moving: Option<Vec<f64>>,
+    /// With --moving, also study the velocity-aware repulsion (gains.k_v, after Ge & Cui): K
+    /// is its gain, a push of K·s·(1/ρ − 1/ρ0) away from a body that the robot closes on at
+    /// speed s from ρ away. With K > 0 every variant is run twice on each scene and speed, as
+    /// it is and with gains.k_v = K, the second labelled VARIANT+velocity in moving.csv and
+    /// moving.md; 0 (the default) runs no twins. Suggested for the random scenes (k_r = 1e5,
+    /// ρ0 = 25, robot speed 1): 2000, at which closing at the robot's own speed doubles the
+    /// repulsion 7 from a body (the term is K·s·ρ²/k_r of it) and pushes further out than it;
+    /// at 10000 the trapped share doubles or more.
+    #[arg(long = "k-v", value_name = "K", allow_negative_numbers = true)]
+    k_v: Option<f64>,
 }
 
 fn parse_variant_list(list: &str) -> Result<super::VariantList, String> {
@@ -83,6 +93,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
     if let Some(speeds) = &args.moving {
         check_speeds(speeds)?;
     }
+    if let Some(k_v) = args.k_v {
+        check_k_v(k_v, args.moving.is_some())?;
+    }
     prepare_output_dir(&args.out_dir)?;
     let cfg = SweepConfig {
         scenes: args.scenes,
@@ -95,11 +108,15 @@ pub fn run(args: SweepArgs) -> Result<()> {
             .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0),
     };
     match args.moving {
-        Some(speeds) => run_moving(
-            &MovingConfig { sweep: cfg, speeds },
-            args.shard,
-            &args.out_dir,
-        ),
+        Some(speeds) => {
+            let k_v = args.k_v.unwrap_or(0.0);
+            let cfg = MovingConfig {
+                sweep: cfg,
+                speeds,
+                k_v,
+            };
+            run_moving(&cfg, args.shard, &args.out_dir)
+        }
         None => run_still(&cfg, args.shard, &args.out_dir),
     }
 }
@@ -199,16 +216,34 @@ fn check_speeds(speeds: &[f64]) -> Result<(), UsageError> {
     Ok(())
 }
 
+/// `--k-v`: with `--moving` only, finite and 0 or more.
+fn check_k_v(k_v: f64, moving: bool) -> Result<(), UsageError> {
+    if !moving {
+        return Err(UsageError(
+            "--k-v is the velocity-aware gain of the moving study: it needs --moving SPEEDS".into(),
+        ));
+    }
+    if !(k_v.is_finite() && k_v >= 0.0) {
+        return Err(UsageError(format!(
+            "--k-v {k_v}: the velocity-aware gain is a finite number, 0 or more"
+        )));
+    }
+    Ok(())
+}
+
 /// `sweep --moving`: the study, its two files and its table, or with `shard` its shard file
 /// (which `merge` turns into the same two files).
 fn run_moving(cfg: &MovingConfig, shard: Option<Shard>, out_dir: &Path) -> Result<()> {
     let part = shard.unwrap_or(Shard::WHOLE);
     let (runs, ran) = run_part(&cfg.sweep, part, |tick| moving::run_moving(cfg, part, tick));
-    let each = format!(
+    let mut each = format!(
         "{} speeds x {} variants",
         cfg.speeds.len(),
         cfg.sweep.variants.len()
     );
+    if cfg.k_v > 0.0 {
+        each += &format!(" x 2 (plain, +velocity with k_v = {})", cfg.k_v);
+    }
     let written = write_results(
         out_dir,
         (shard, &ran, &each),

@@ -4,6 +4,17 @@
 //! reports the closest approach to any body (median and 5th percentile) and the arrival time
 //! over the straight-line time.
 //!
+//! With a velocity-aware gain ([`MovingConfig::k_v`] > 0) every variant is planned twice on each
+//! scene and speed: as it is (`gains.k_v` = 0, the random scenes' own) and with `gains.k_v` set
+//! to the gain ([`velocity_repulsion`](vortex_apf_model::planner::velocity_repulsion)), the
+//! second labelled `VARIANT+velocity`, right after its plain twin.
+//!
+//! moving.csv has one row per run, its columns: `seed` (the study's), `scene` (its index in the
+//! study), `scene_seed`, `obstacles`, `speed` (the bodies' over the robot's), `variant` (its
+//! label, `+velocity` for the twin with the velocity-aware term), `outcome`, `iterations`,
+//! `clearance` (the least distance to any body at any instant; empty if none) and `time_ratio`
+//! (arrival time over the straight-line time; empty unless it reached).
+//!
 //! A scene's headings are drawn once, so its speeds differ in speed only, and they are seeded
 //! per scene like the sweep's scenes: the result depends on neither the thread count, nor the
 //! order of the work, nor how the study is split into shards (scene i is shard i mod N's, as in
@@ -26,6 +37,33 @@ use vortex_apf_model::scene::{Motion, Scene};
 pub struct MovingConfig {
     pub sweep: SweepConfig,
     pub speeds: Vec<f64>,
+    /// The velocity-aware repulsion's gain of each variant's `+velocity` twin; 0 plans no twins.
+    pub k_v: f64,
+}
+
+impl MovingConfig {
+    /// The runs of a scene at a speed, in order: each variant plain (`false`), then, when there
+    /// is a gain, with the velocity-aware term (`true`).
+    pub fn planned(&self) -> impl Iterator<Item = (Variant, bool)> + '_ {
+        let twins: &[bool] = if self.k_v > 0.0 {
+            &[false, true]
+        } else {
+            &[false]
+        };
+        let variants = self.sweep.variants.iter();
+        variants.flat_map(move |&v| twins.iter().map(move |&velocity| (v, velocity)))
+    }
+}
+
+/// A variant's label in the study: `VARIANT`, or `VARIANT+velocity` for its twin planned with
+/// the velocity-aware term.
+pub fn label(variant: Variant, velocity: bool) -> String {
+    let label = variant.label();
+    if velocity {
+        format!("{label}+velocity")
+    } else {
+        label
+    }
 }
 
 /// One scene at one speed, planned with one variant.
@@ -37,6 +75,8 @@ pub struct MovingRun {
     /// Obstacle speed over the robot's.
     pub speed: f64,
     pub variant: Variant,
+    /// Planned with `gains.k_v` = the study's [`MovingConfig::k_v`] (the `+velocity` twin).
+    pub velocity: bool,
     pub outcome: Outcome,
     pub iterations: usize,
     /// The least distance to any body over the run (at any instant).
@@ -65,11 +105,12 @@ fn run_scene(cfg: &MovingConfig, index: usize, count: usize) -> Vec<MovingRun> {
     for &speed in &cfg.speeds {
         let mut scene = moving_scene(&cfg.sweep, count, scene_seed, speed);
         let straight = scene.start.distance(scene.goal) / scene.planner.speed;
-        for &variant in &cfg.sweep.variants {
+        for (variant, velocity) in cfg.planned() {
             if scene.check_mode(variant.mode, &scene.name).is_err() {
                 continue;
             }
             variant.apply_to(&mut scene);
+            scene.gains.k_v = if velocity { cfg.k_v } else { 0.0 };
             let r = plan(&scene);
             let timing = r.timing.as_ref();
             // A still run (speed 0) has no clock: it takes its steps at the robot's speed.
@@ -84,6 +125,7 @@ fn run_scene(cfg: &MovingConfig, index: usize, count: usize) -> Vec<MovingRun> {
                 obstacles: count,
                 speed,
                 variant,
+                velocity,
                 outcome: r.outcome,
                 iterations: r.iterations,
                 clearance: timing.map_or_else(|| r.clearance(), |t| t.clearance),
@@ -109,11 +151,12 @@ pub fn run_moving(cfg: &MovingConfig, shard: Shard, progress: impl Fn() + Sync) 
     .collect()
 }
 
-/// One speed and variant, summarised.
+/// One speed and variant (or its `+velocity` twin), summarised.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MovingCell {
     pub speed: f64,
     pub variant: Variant,
+    pub velocity: bool,
     pub runs: usize,
     pub reached: usize,
     pub collided: usize,
@@ -127,16 +170,17 @@ pub struct MovingCell {
 pub fn summarise_moving(cfg: &MovingConfig, runs: &[MovingRun]) -> Vec<MovingCell> {
     let mut cells = Vec::new();
     for &speed in &cfg.speeds {
-        for &variant in &cfg.sweep.variants {
+        for (variant, velocity) in cfg.planned() {
             let these: Vec<&MovingRun> = runs
                 .iter()
-                .filter(|r| r.speed == speed && r.variant == variant)
+                .filter(|r| r.speed == speed && r.variant == variant && r.velocity == velocity)
                 .collect();
             let count = |o: Outcome| these.iter().filter(|r| r.outcome == o).count();
             let clearances: Vec<f64> = these.iter().filter_map(|r| r.clearance).collect();
             cells.push(MovingCell {
                 speed,
                 variant,
+                velocity,
                 runs: these.len(),
                 reached: count(Outcome::Reached),
                 collided: count(Outcome::Collided),
@@ -150,7 +194,8 @@ pub fn summarise_moving(cfg: &MovingConfig, runs: &[MovingRun]) -> Vec<MovingCel
     cells
 }
 
-/// moving.csv: one row per scene, speed and variant.
+/// moving.csv: one row per scene, speed and variant (and `+velocity` twin); the columns are in
+/// the module's documentation.
 pub fn moving_csv(cfg: &MovingConfig, runs: &[MovingRun]) -> String {
     let mut out = String::from(
         "seed,scene,scene_seed,obstacles,speed,variant,outcome,iterations,clearance,time_ratio\n",
@@ -165,7 +210,7 @@ pub fn moving_csv(cfg: &MovingConfig, runs: &[MovingRun]) -> String {
             r.scene_seed,
             r.obstacles,
             r.speed,
-            r.variant.label(),
+            label(r.variant, r.velocity),
             r.outcome.name(),
             r.iterations,
             opt(r.clearance),
@@ -178,8 +223,16 @@ pub fn moving_csv(cfg: &MovingConfig, runs: &[MovingRun]) -> String {
 /// moving.md: the table of [`summarise_moving`].
 pub fn moving_markdown(cfg: &MovingConfig, cells: &[MovingCell]) -> String {
     let s = &cfg.sweep;
+    let twins = if cfg.k_v > 0.0 {
+        format!(
+            ", each variant also with the velocity-aware term (+velocity, k_v = {})",
+            cfg.k_v
+        )
+    } else {
+        String::new()
+    };
     let mut out = format!(
-        "# Moving obstacles: {} scenes per count ({:?} obstacles), seed {}\n\n\
+        "# Moving obstacles: {} scenes per count ({:?} obstacles), seed {}{twins}\n\n\
          | speed | variant | runs | reached | collided | trapped | clearance median | clearance 5% | time / straight |\n\
          |---|---|---|---|---|---|---|---|---|\n",
         s.scenes, s.obstacle_counts, s.seed
@@ -191,7 +244,7 @@ pub fn moving_markdown(cfg: &MovingConfig, cells: &[MovingCell]) -> String {
             out,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             c.speed,
-            c.variant.label(),
+            label(c.variant, c.velocity),
             c.runs,
             pct(c.reached, c.runs),
             pct(c.collided, c.runs),
@@ -225,6 +278,7 @@ mod tests {
                 ],
             },
             speeds,
+            k_v: 0.0,
         }
     }
 
@@ -247,6 +301,46 @@ mod tests {
         assert!(at_one
             .zip(&still)
             .any(|(m, s)| m.iterations != s.iterations));
+    }
+
+    #[test]
+    fn a_gain_adds_a_velocity_twin_after_each_variant_and_leaves_the_plain_runs_alone() {
+        let plain = config(vec![1.0]);
+        let twinned = MovingConfig {
+            k_v: 2000.0,
+            ..plain.clone()
+        };
+        let without = run_moving(&plain, Shard::WHOLE, || {});
+        let with = run_moving(&twinned, Shard::WHOLE, || {});
+        assert_eq!(with.len(), 2 * without.len());
+        let (twins, plains): (Vec<&MovingRun>, Vec<&MovingRun>) =
+            with.iter().partition(|r| r.velocity);
+        assert!(plains.iter().copied().eq(without.iter()));
+        // Each twin follows its plain run, and the term changes some run.
+        for pair in with.chunks(2) {
+            assert_eq!(
+                (pair[0].scene, pair[0].variant),
+                (pair[1].scene, pair[1].variant)
+            );
+            assert!(!pair[0].velocity && pair[1].velocity);
+        }
+        assert!(twins
+            .iter()
+            .zip(&plains)
+            .any(|(t, p)| t.iterations != p.iterations || t.clearance != p.clearance));
+        let labels: Vec<String> = summarise_moving(&twinned, &with)
+            .iter()
+            .map(|c| label(c.variant, c.velocity))
+            .collect();
+        assert_eq!(
+            labels,
+            [
+                "conventional",
+                "conventional+velocity",
+                "vortex-auto",
+                "vortex-auto+velocity"
+            ]
+        );
     }
 
     #[test]

@@ -75,10 +75,11 @@ pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, Merg
     let (first_path, first) = &shards[0];
     match &first.study {
         Study::Sweep(study) => merge_sweep(sweep_config(first_path, study)?, shards),
-        Study::Moving { sweep, speeds } => {
+        Study::Moving { sweep, speeds, k_v } => {
             let cfg = MovingConfig {
                 sweep: sweep_config(first_path, sweep)?,
                 speeds: speeds.clone(),
+                k_v: *k_v,
             };
             merge_moving(cfg, shards)
         }

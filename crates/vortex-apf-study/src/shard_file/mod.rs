@@ -90,11 +90,14 @@ pub enum Study {
         scene: Value,
     },
     /// `sweep --moving`: the sweep's scenes, flattened so that a difference names `study.seed`
-    /// as a sweep's does, and the speeds they are set moving at.
+    /// as a sweep's does, the speeds they are set moving at, and the gain of the variants'
+    /// velocity-aware twins (`--k-v`; 0, none, is left out of the file, as before there was one).
     Moving {
         #[serde(flatten)]
         sweep: SweepStudy,
         speeds: Vec<f64>,
+        #[serde(default, skip_serializing_if = "is_zero")]
+        k_v: f64,
     },
 }
 
@@ -107,6 +110,7 @@ impl Study {
         Study::Moving {
             sweep: SweepStudy::new(&cfg.sweep),
             speeds: cfg.speeds.clone(),
+            k_v: cfg.k_v,
         }
     }
 
@@ -139,6 +143,10 @@ impl Study {
             Study::Movingai { scenarios, .. } => *scenarios,
         }
     }
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// FNV-1a, 64 bits, in hex: enough to tell two versions of a file apart, with no dependency.
@@ -403,12 +411,17 @@ impl ShardFile {
         }
     }
 
-    /// What two shards must share to be merged.
+    /// What two shards must share to be merged. A moving study's `k_v` is there even when the
+    /// file leaves it out (0), so that a difference reads `study.k_v is 0.0 here, 300.0 there`.
     fn identity(&self) -> Value {
+        let mut study = serde_json::to_value(&self.study).expect("a study always serialises");
+        if let Study::Moving { k_v, .. } = self.study {
+            study["k_v"] = k_v.into();
+        }
         serde_json::json!({
             "version": self.version,
             "shards": self.shards,
-            "study": self.study,
+            "study": study,
         })
     }
 
@@ -477,9 +490,11 @@ mod tests {
         let moving = Study::Moving {
             sweep: sweep.clone(),
             speeds: vec![0.0, 1.5],
+            k_v: 0.0,
         };
         let value = serde_json::to_value(&moving).unwrap();
         assert_eq!(value["command"], "moving");
+        assert!(value.get("k_v").is_none(), "no gain, no key: {value}");
         assert_eq!(value["seed"], 1);
         assert_eq!(value["speeds"][1], 1.5);
         assert_eq!(serde_json::from_value::<Study>(value).unwrap(), moving);

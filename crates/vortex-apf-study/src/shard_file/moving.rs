@@ -1,6 +1,8 @@
 //! The moving-obstacle study's runs in a shard file (`sweep --moving --shard`): one record per
 //! scene, speed and variant, every number at full precision so the merged moving.csv and
-//! moving.md are the unsharded run's to the last byte.
+//! moving.md are the unsharded run's to the last byte. A `+velocity` twin's record says
+//! `"velocity": true` beside its plain variant's label; a plain run's has no such field, so a
+//! study without the velocity-aware term writes the files it wrote before there was one.
 
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +20,9 @@ pub(super) struct MovingRecord {
     obstacles: usize,
     speed: f64,
     pub(super) variant: String,
+    /// Planned with the study's `k_v` (the `+velocity` twin).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    velocity: bool,
     outcome: Outcome,
     iterations: usize,
     #[serde(with = "float::option")]
@@ -34,6 +39,7 @@ impl MovingRecord {
             obstacles: r.obstacles,
             speed: r.speed,
             variant: r.variant.label(),
+            velocity: r.velocity,
             outcome: r.outcome,
             iterations: r.iterations,
             clearance: r.clearance,
@@ -49,6 +55,7 @@ impl MovingRecord {
             obstacles: self.obstacles,
             speed: self.speed,
             variant,
+            velocity: self.velocity,
             outcome: self.outcome,
             iterations: self.iterations,
             clearance: self.clearance,
@@ -79,14 +86,26 @@ mod tests {
             obstacles: 10,
             speed: 0.1 + 0.2,
             variant: Variant::plain(FieldMode::Vortex, Direction::Auto),
+            velocity: false,
             outcome: Outcome::Collided,
             iterations: 17,
             clearance: Some(f64::INFINITY),
             time_ratio: Some(1.0 / 3.0),
         };
         let text = serde_json::to_string(&MovingRecord::new(&run)).unwrap();
+        assert!(
+            !text.contains("velocity"),
+            "a plain run's record as before: {text}"
+        );
         let back: MovingRecord = serde_json::from_str(&text).unwrap();
         assert_eq!(back.run(run.variant), run);
+        let twin = MovingRun {
+            velocity: true,
+            ..run.clone()
+        };
+        let text = serde_json::to_string(&MovingRecord::new(&twin)).unwrap();
+        let back: MovingRecord = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.run(twin.variant), twin);
         let none = MovingRun {
             clearance: None,
             time_ratio: None,
