@@ -345,13 +345,22 @@ fn every_key_the_loader_takes_is_in_the_table() {
         .map(|row| unquote(&row[0]).to_string())
         .collect();
     // The sections are tables of keys, not keys: their own keys are listed below.
-    let sections = ["gains", "field", "planner", "obstacles", "render", "map"];
+    let sections = [
+        "gains",
+        "field",
+        "planner",
+        "obstacles",
+        "render",
+        "map",
+        "robot",
+    ];
     let mut keys = loader_keys("sarog", "");
     for section in ["gains", "field", "planner", "render"] {
         keys.extend(loader_keys("sarog", &format!("{section}.")));
     }
     keys.extend(loader_keys("tb3-world", "map."));
     keys.extend(loader_keys("sarog", "obstacles.0."));
+    keys.extend(loader_keys("sarog", "robot."));
     let missing: Vec<&String> = keys
         .iter()
         .filter(|k| !sections.contains(&k.as_str()) && !documented.contains(k))

@@ -156,8 +156,16 @@ fn write_timing(out: &mut impl Write, timing: &Timing) -> std::io::Result<()> {
         "in time: started at t = {:.2} s, {:.3} s an iteration, {arrival}",
         timing.start_time, timing.step_time
     )?;
-    match (timing.clearance, timing.min_clearance_time) {
-        (Some(c), Some(t)) => writeln!(out, "closest to any body: {c:.3} at t = {t:.2} s"),
-        _ => Ok(()),
+    if let (Some(c), Some(t)) = (timing.clearance, timing.min_clearance_time) {
+        writeln!(out, "closest to any body: {c:.3} at t = {t:.2} s")?;
+    }
+    match &timing.drive {
+        Some(d) => writeln!(
+            out,
+            "unicycle: largest turn rate {:.3} rad/s, acceleration {:.3}, angular acceleration \
+             {:.3} rad/s²",
+            d.max_turn_rate, d.max_acceleration, d.max_angular_acceleration
+        ),
+        None => Ok(()),
     }
 }

@@ -60,6 +60,18 @@ pub enum LatchStore {
 }
 
 impl LatchStore {
+    /// Panics unless the store can hold `scene`'s latches: bitsets for at most
+    /// [`MAX_BITSET_BODIES`] bodies, a table of a power of two slots up to [`LATCH_SLOTS`].
+    fn check(self, scene: &Scene) {
+        match self {
+            LatchStore::Bits => assert!(scene.body_count() <= MAX_BITSET_BODIES),
+            LatchStore::Table(slots) => assert!(
+                slots.is_power_of_two() && slots <= LATCH_SLOTS,
+                "a latch table has a power of two slots, at most {LATCH_SLOTS}"
+            ),
+        }
+    }
+
     /// Bitsets for a scene that fits them, else a table.
     pub fn for_scene(scene: &Scene) -> LatchStore {
         if scene.body_count() <= MAX_BITSET_BODIES {
@@ -224,13 +236,7 @@ impl BasinPipeline {
         store: LatchStore,
     ) -> Result<GpuBasins, GpuError> {
         check_supported(scene)?;
-        match store {
-            LatchStore::Bits => assert!(scene.body_count() <= MAX_BITSET_BODIES),
-            LatchStore::Table(slots) => assert!(
-                slots.is_power_of_two() && slots <= LATCH_SLOTS,
-                "a latch table has a power of two slots, at most {LATCH_SLOTS}"
-            ),
-        }
+        store.check(scene);
         let device = &ctx.device;
         let Some(kernel) = &self.kernel else {
             return Err(GpuError::Unsupported(format!(
@@ -474,9 +480,15 @@ fn band_runs(
         .collect()
 }
 
-/// What the shader cannot do, said before any work: a window longer than its ring, or a step
-/// count beyond 32 bits.
+/// What the shader cannot do, said before any work: a unicycle, a window longer than its ring,
+/// or a step count beyond 32 bits.
 fn check_supported(scene: &Scene) -> Result<(), GpuError> {
+    if scene.robot.is_unicycle() {
+        return Err(GpuError::Unsupported(
+            "the GPU basin map steps point robots; a unicycle's (robot.model) is mapped on the CPU"
+                .into(),
+        ));
+    }
     let planner = &scene.planner;
     if planner.stall_window > MAX_STALL_WINDOW {
         return Err(GpuError::Unsupported(format!(

@@ -7,7 +7,7 @@ use crate::geometry::{convex_ccw, signed_distance};
 use crate::rng::Rng;
 use crate::scene::{
     AttractiveLaw, Bounds, Direction, FieldConfig, FieldMode, Gains, Obstacle, PlannerConfig,
-    Scene, Shape, DEFAULT_GE_CUI_N, DEFAULT_NAV_K, DEFAULT_RHO_MIN,
+    Robot, Scene, Shape, DEFAULT_GE_CUI_N, DEFAULT_NAV_K, DEFAULT_RHO_MIN,
 };
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -105,6 +105,7 @@ impl RandomSceneSpec {
                 });
             }
         }
+        let planner = PlannerConfig::plain(1.0, (5.0 * w) as usize, 1.0, gains.rho0);
         Scene {
             name: format!("random-{}", self.obstacles),
             bounds: Bounds {
@@ -122,7 +123,8 @@ impl RandomSceneSpec {
                 direction: Direction::Auto,
                 world: None,
             },
-            planner: PlannerConfig::plain(1.0, (5.0 * w) as usize, 1.0, gains.rho0),
+            robot: Robot::point(planner.speed, planner.step),
+            planner,
             obstacles,
             render: Default::default(),
             map: None,

@@ -23,6 +23,7 @@ use std::collections::HashMap;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+pub mod drive;
 mod guide;
 mod moving;
 mod trace;
@@ -124,6 +125,9 @@ pub struct Timing {
     pub min_clearance_time: Option<f64>,
     /// The time of every path point, in order.
     pub times: Vec<f64>,
+    /// A unicycle's heading, speed and turn rate at every path point.
+    #[serde(flatten)]
+    pub drive: Option<drive::DriveTrace>,
 }
 
 impl PlanResult {

@@ -13,6 +13,7 @@ use std::collections::HashMap;
 
 use glam::DVec2;
 
+use super::drive::{self, DriveTrace};
 use super::{Outcome, PlanResult, Timing, Trap, VANISHED_FORCE};
 use crate::field::{self, CCW, CW};
 use crate::geometry::{distance_and_normal, signed_distance};
@@ -115,6 +116,8 @@ struct Run<'a> {
     closest: Option<(f64, f64)>,
     collided_with: Option<usize>,
     trap: Option<Trap>,
+    /// A unicycle's state along the path; `None` for the point robot.
+    drive: Option<DriveTrace>,
 }
 
 impl<'a> Run<'a> {
@@ -127,9 +130,18 @@ impl<'a> Run<'a> {
             .map(|o| signed_distance(&o.shape, start))
             .collect();
         let closest = clearance.iter().copied().reduce(f64::min).map(|d| (d, t0));
+        let robot = &scene.robot;
+        let drive = robot.is_unicycle().then(|| {
+            let toward_goal = (now.goal - start).to_angle();
+            DriveTrace::starting(start, robot.drive.heading.unwrap_or(toward_goal))
+        });
+        let dt = match drive {
+            Some(_) => robot.drive.dt,
+            None => scene.planner.step / scene.planner.speed,
+        };
         let mut run = Run {
             scene,
-            dt: scene.planner.step / scene.planner.speed,
+            dt,
             path: vec![start],
             times: vec![t0],
             signs: HashMap::new(),
@@ -137,6 +149,7 @@ impl<'a> Run<'a> {
             closest,
             collided_with: now.obstacle_containing(start),
             trap: None,
+            drive,
         };
         run.follow_map(start, t0);
         run
@@ -257,10 +270,40 @@ impl<'a> Run<'a> {
         })
     }
 
-    /// The centre of the last window of positions when their net displacement is too small.
+    /// Where the robot is at the end of this period: a step along `force` for the point robot;
+    /// for a unicycle, the arc its next commands drive ([`drive::command`]).
+    fn next_position(&mut self, now: &Scene, force: DVec2) -> DVec2 {
+        let q = self.q();
+        let Some(trace) = &mut self.drive else {
+            return q + self.scene.planner.step * force.normalize();
+        };
+        let limits = &self.scene.robot.drive;
+        let command = drive::command(limits, trace.last(), force, q.distance(now.goal));
+        let (next, heading) = drive::integrate(q, command.heading, (command.v, command.w), self.dt);
+        trace.push(command, heading, self.dt);
+        if command.v > 0.0 {
+            trace.driven.push(next);
+        }
+        next
+    }
+
+    /// The centre of the last window of positions when their net displacement is too small. A
+    /// unicycle's window counts the periods it drove, not those it turned in place (a robot
+    /// that only turns runs to the iteration limit), and is longer by the periods a start from
+    /// rest takes; its step is its full speed's period.
     fn stalled(&self) -> Option<DVec2> {
         let cfg = &self.scene.planner;
-        super::stall_centre(&self.path, 0, cfg.stall_window, cfg.step)
+        let Some(trace) = &self.drive else {
+            return super::stall_centre(&self.path, 0, cfg.stall_window, cfg.step);
+        };
+        let d = &self.scene.robot.drive;
+        let starting = (d.v_max / (d.a_max * d.dt)).ceil() as usize;
+        super::stall_centre(
+            &trace.driven,
+            0,
+            cfg.stall_window + starting,
+            d.v_max * d.dt,
+        )
     }
 
     fn trap_at(&mut self, now: &Scene, position: DVec2) {
@@ -290,7 +333,8 @@ impl<'a> Run<'a> {
                 self.trap_at(&now, q);
                 return Outcome::Trapped;
             }
-            if let Some(i) = self.advance(q + cfg.step * sample.f_t.normalize()) {
+            let next = self.next_position(&now, sample.f_t);
+            if let Some(i) = self.advance(next) {
                 self.collided_with = Some(i);
                 return Outcome::Collided;
             }
@@ -310,11 +354,14 @@ impl<'a> Run<'a> {
     fn finish(self, outcome: Outcome) -> PlanResult {
         let end = self.q();
         let t = self.t();
-        let turning = self
+        // A unicycle turning in place has steps of length 0, which turn nowhere.
+        let steps: Vec<DVec2> = self
             .path
-            .windows(3)
-            .map(|w| (w[1] - w[0]).angle_to(w[2] - w[1]).abs())
-            .sum();
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|s| *s != DVec2::ZERO)
+            .collect();
+        let turning = steps.windows(2).map(|w| w[0].angle_to(w[1]).abs()).sum();
         PlanResult {
             outcome,
             mode: self.scene.field.mode,
@@ -336,6 +383,7 @@ impl<'a> Run<'a> {
                 clearance: self.closest.map(|(d, _)| d),
                 min_clearance_time: self.closest.map(|(_, t)| t),
                 times: self.times,
+                drive: self.drive,
             }),
             path: self.path,
         }

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use super::builtin::builtin_source_name;
 use super::check_motion::{raw_motion, MotionKeys};
+use super::check_robot;
 use super::overrides::apply_override;
 use super::syntax::syntax_error;
 use super::{
@@ -164,6 +165,7 @@ impl Scene {
                 unknown: (m.bodies.unknown != UnknownAs::default())
                     .then(|| m.bodies.unknown.name().to_string()),
             }),
+            robot: check_robot::raw_robot(&self.robot, &self.planner),
         }
     }
 
@@ -194,6 +196,7 @@ impl Scene {
         let harmonic = check.harmonic(&raw.field)?;
         let planner = check.planner(&raw.planner, gains.rho0)?;
         let world = check.world(raw.field.world)?;
+        let robot = check.robot(raw.robot.as_ref(), &planner)?;
         let obstacles = raw
             .obstacles
             .iter()
@@ -218,6 +221,7 @@ impl Scene {
             obstacles,
             render: Look::default(),
             map,
+            robot,
         };
         let now = scene.snapshot();
         for (key, p) in [("start", start), ("goal", now.goal)] {

@@ -9,6 +9,7 @@ use glam::DVec2;
 mod builtin;
 mod check;
 mod check_motion;
+mod check_robot;
 mod file;
 pub mod harmonic_settings;
 mod maps;
@@ -18,6 +19,7 @@ mod raw;
 mod remedies;
 #[cfg(test)]
 mod render_tests;
+mod robot;
 mod syntax;
 mod types;
 mod variant;
@@ -28,6 +30,7 @@ use crate::look::Look;
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 pub use motion::{Motion, Repeat, TimedPath};
+pub use robot::{DriveLimits, Robot, RobotModel};
 pub use types::{
     listed, parse_mode_list, AttractiveLaw, Direction, Escape, FieldConfig, FieldMode, Gains,
     Obstacle, PlannerConfig, DEFAULT_RHO_MIN, DEFAULT_SPEED,
@@ -56,6 +59,8 @@ pub struct Scene {
     pub render: Look,
     /// An occupancy grid whose blocked components are obstacles too, after `obstacles`.
     pub map: Option<SceneMap>,
+    /// How the robot moves: `[robot]`, or the point robot.
+    pub robot: Robot,
 }
 
 /// What went wrong while reading a scene. `Display` gives the one-line message users see.

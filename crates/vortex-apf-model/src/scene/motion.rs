@@ -257,10 +257,11 @@ impl Scene {
         !self.goal_motion.is_still() || self.obstacles.iter().any(|o| !o.motion.is_still())
     }
 
-    /// Whether the scene is planned in time: something moves, or the force depends on the
-    /// robot's velocity (`gains.k_v`, `gains.k_av`), which only a run in time has.
+    /// Whether the scene is planned in time: something moves, the force depends on the robot's
+    /// velocity (`gains.k_v`, `gains.k_av`), which only a run in time has, or the robot is a
+    /// unicycle, whose state carries from one control period to the next.
     pub fn in_time(&self) -> bool {
-        self.moves() || self.gains.k_v > 0.0 || self.gains.k_av > 0.0
+        self.moves() || self.gains.k_v > 0.0 || self.gains.k_av > 0.0 || self.robot.is_unicycle()
     }
 
     /// Where the goal is at time `t`.

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AttractiveLaw, Direction, Escape, FieldMode, Repeat};
+use super::{AttractiveLaw, Direction, Escape, FieldMode, Repeat, RobotModel};
 use crate::look::LookText;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -35,6 +35,27 @@ pub struct Scene {
     pub render: LookText,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map: Option<Map>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<Robot>,
+}
+
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    #[serde(default)]
+    pub model: RobotModel,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub w_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -43,11 +43,16 @@ impl Scene {
     }
 
     /// A moving scene is planned step by step in its snapshots: a solved field (harmonic) would
-    /// need a solve every step, and the escapes plan in a still world.
+    /// need a solve every step, and the escapes plan in a still world. A unicycle is driven by
+    /// the same loop, in time, and takes neither either.
     fn check_motion(&self, mode: FieldMode, source_name: &str) -> Result<(), SceneError> {
-        if !self.moves() {
+        let why = if self.moves() {
+            "this one moves"
+        } else if self.robot.is_unicycle() {
+            "a unicycle (robot.model) is driven in time"
+        } else {
             return Ok(());
-        }
+        };
         let invalid = |key: &str, message: String| SceneError::Invalid {
             source_name: source_name.to_string(),
             key: key.to_string(),
@@ -56,14 +61,14 @@ impl Scene {
         if mode.is_solved() {
             return Err(invalid(
                 "field.mode",
-                format!("mode `{mode}` solves a still scene, and this one moves: use a closed-form mode"),
+                format!("mode `{mode}` solves a still scene, and {why}: use a closed-form mode"),
             ));
         }
         if self.planner.escape != Escape::None {
             return Err(invalid(
                 "planner.escape",
                 format!(
-                    "escape `{}` plans in a still scene, and this one moves",
+                    "escape `{}` plans in a still scene, and {why}",
                     self.planner.escape
                 ),
             ));
