@@ -119,15 +119,46 @@ fn coverage(frag: vec4<f32>) -> f32 {
 
 // Over the heatmap: the colours below are multiplied by this (the pipeline blends by the
 // destination colour), darkening them along the streaks; by 1 (no change) inside bodies.
-@fragment
-fn fs_tint(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+fn tint(frag: vec4<f32>) -> vec4<f32> {
     let f = mix(1.0, 0.42 + 0.58 * lic_value(frag), coverage(frag));
     return output(vec4<f32>(f, f, f, 1.0));
 }
 
 // Alone: the texture in grey, clear inside bodies.
-@fragment
-fn fs_grey(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+fn grey(frag: vec4<f32>) -> vec4<f32> {
     let g = 0.12 + 0.82 * lic_value(frag);
     return output(vec4<f32>(g, g, g, coverage(frag)));
+}
+
+@fragment
+fn fs_tint(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return tint(frag);
+}
+
+@fragment
+fn fs_grey(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return grey(frag);
+}
+
+// An animation keeps its texture from frame to frame (crates/vortex-apf-render/src/lic_kept.rs):
+// fs_tint_kept or fs_grey_kept draws into a figure-sized texture where the field changed, and
+// every frame composites that texture with fs_kept, blended as fs_tint or fs_grey blends. The
+// texels hold the bits of what those two output (a 32-bit integer texture: every adapter
+// renders to one, not every one to 32-bit floats), so a frame gets the pixels it would get from
+// them directly.
+@group(1) @binding(3) var kept: texture_2d<u32>;
+
+@fragment
+fn fs_tint_kept(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<u32> {
+    return bitcast<vec4<u32>>(tint(frag));
+}
+
+@fragment
+fn fs_grey_kept(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<u32> {
+    return bitcast<vec4<u32>>(grey(frag));
+}
+
+@fragment
+fn fs_kept(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return bitcast<vec4<f32>>(textureLoad(kept, vec2<i32>(frag.xy + viewport.origin), 0));
 }

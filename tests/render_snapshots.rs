@@ -355,3 +355,43 @@ fn the_unknown_area_of_a_map_is_one_colour_at_any_size() {
         "flow is drawn on free unknown cells"
     );
 }
+
+/// An animation keeps its LIC texture from frame to frame and redraws it only where the field
+/// changed (`FigureRenderer::prepare_kept`): each frame of the crossing disc, tinting the
+/// heatmap or grey alone, is the pixels that drawing the frame afresh gives, whether the field
+/// changed near the disc, not at all, or everywhere (another streak length).
+#[test]
+fn a_kept_lic_texture_draws_the_pixels_drawn_afresh() {
+    use vortex_apf::render::{field_draw_list, offscreen, FigureRenderer, DEFAULT_TILE};
+    let ctx = gpu();
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    let scene = Scene::builtin("crossing").unwrap();
+    let (w, h) = (400, 300);
+    for layers in [
+        Layers::default().with(Layer::Lic),
+        Layers::default().with(Layer::Lic).without(Layer::Heatmap),
+    ] {
+        let mut kept = renderer.keep_lic(&ctx.device, w, h).unwrap();
+        for (time, length) in [(2.0, None), (2.2, None), (2.2, None), (2.2, Some(0.5))] {
+            let now = scene.at(time);
+            let grid = grid_of(&now, 200, 200);
+            let mut fig = FieldFigure::new(&grid);
+            fig.obstacles = &now.obstacles;
+            fig.goal = Some(now.goal);
+            let style = Style {
+                layers,
+                lic_length: length,
+                ..Style::default()
+            };
+            let list = field_draw_list(&fig, &style, w, h).unwrap();
+            let draw = |frame| offscreen::render_tiled(&ctx, &renderer, &frame, DEFAULT_TILE);
+            let fresh = draw(renderer.prepare(&ctx.device, &ctx.queue, &list).unwrap());
+            let kept_frame = renderer.prepare_kept(&ctx.device, &ctx.queue, &list, &mut kept);
+            let from_kept = draw(kept_frame.unwrap());
+            assert!(
+                fresh.unwrap() == from_kept.unwrap(),
+                "{layers:?} at t = {time}, length {length:?}: the kept texture drew other pixels"
+            );
+        }
+    }
+}

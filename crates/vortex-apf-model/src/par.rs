@@ -6,7 +6,7 @@
 use rayon::prelude::*;
 
 /// `f(i)` for every `i` in `0..n`, in order.
-pub(crate) fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+pub fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     #[cfg(feature = "native")]
     return (0..n).into_par_iter().map(f).collect();
     #[cfg(not(feature = "native"))]
@@ -19,6 +19,24 @@ pub fn map_slice<S: Sync, T: Send>(items: &[S], f: impl Fn(&S) -> T + Sync + Sen
     return items.par_iter().map(f).collect();
     #[cfg(not(feature = "native"))]
     return items.iter().map(f).collect();
+}
+
+/// `f(j, row)` for each row `j` of a row-major `plane` of `width`, which may change the row.
+pub fn for_each_row<T: Send>(
+    width: usize,
+    plane: &mut [T],
+    f: impl Fn(usize, &mut [T]) + Sync + Send,
+) {
+    #[cfg(feature = "native")]
+    plane
+        .par_chunks_mut(width)
+        .enumerate()
+        .for_each(|(j, row)| f(j, row));
+    #[cfg(not(feature = "native"))]
+    plane
+        .chunks_mut(width)
+        .enumerate()
+        .for_each(|(j, row)| f(j, row));
 }
 
 /// `f(j, a_row, b_row, c_row)` for each row `j` of three equal row-major planes of `width`.
@@ -79,6 +97,13 @@ mod tests {
     fn results_keep_the_input_order() {
         assert_eq!(map_indices(5, |i| i * i), [0, 1, 4, 9, 16]);
         assert_eq!(map_slice(&[3, 1, 2], |x| x + 1), [4, 2, 3]);
+        let mut plane = vec![0; 6];
+        for_each_row(2, &mut plane, |j, row| {
+            row.iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = 10 * j + i)
+        });
+        assert_eq!(plane, [0, 1, 10, 11, 20, 21]);
         let (mut a, mut b, mut c) = (vec![0; 6], vec![0; 6], vec![0; 6]);
         for_each_row3(3, [&mut a, &mut b, &mut c], |j, a, b, c| {
             for i in 0..3 {

@@ -45,6 +45,7 @@ mod image_pass;
 mod instances;
 pub mod layout;
 pub mod lic;
+mod lic_kept;
 mod lic_pass;
 pub mod motion;
 pub mod offscreen;
@@ -68,6 +69,7 @@ pub use draw_list::DrawList;
 pub use figure::{
     chart_draw_list, field_draw_list, FieldFigure, LineChart, Marker, MarkerKind, PathOverlay,
 };
+pub use lic_kept::KeptLic;
 pub use png::write_png_atomic;
 pub use renderer::FigureRenderer;
 pub use style::{Colormap, Layer, Layers, Limits, Rgba, Scale, Style, SERIES_COLORS};

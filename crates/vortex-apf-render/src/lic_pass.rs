@@ -1,8 +1,10 @@
 //! The LIC pipeline: one quad over the plot whose fragment shader (shaders/lic.wgsl) integrates
 //! each pixel's streamline. Over the heatmap it multiplies the colours below (a blend by the
-//! destination colour); alone it draws grey.
+//! destination colour); alone it draws grey. An animation may instead keep the texture from
+//! frame to frame and composite it (`lic_kept`), with the same blends.
 
 use bytemuck::{Pod, Zeroable};
+use half::slice::HalfFloatSliceExt;
 use wgpu::util::DeviceExt;
 
 use super::instances::InstanceChunks;
@@ -55,6 +57,10 @@ const MULTIPLY: wgpu::BlendState = wgpu::BlendState {
     },
 };
 
+/// How a tinting layer's texture is blended into the figure, then a grey one's.
+pub(crate) const BLENDS: [wgpu::BlendState; 2] =
+    [MULTIPLY, wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING];
+
 pub struct LicPass {
     /// Tinting, then grey.
     pipelines: Vec<wgpu::RenderPipeline>,
@@ -62,10 +68,41 @@ pub struct LicPass {
     sampler: wgpu::Sampler,
 }
 
+/// A LIC layer ready to draw: the pipeline, its bind group and the plot's quad.
 pub struct LicFrame {
-    tint: bool,
+    pipeline: wgpu::RenderPipeline,
     group: wgpu::BindGroup,
     quad: InstanceChunks,
+}
+
+/// Pipelines drawing the plot's quad with shaders/lic.wgsl's fragment entry points `entries`,
+/// each with its blend, into targets of `format`, with the bind groups `group` lays out.
+pub(crate) fn lic_pipelines(
+    device: &wgpu::Device,
+    viewport: &wgpu::BindGroupLayout,
+    group: &wgpu::BindGroupLayout,
+    format: wgpu::TextureFormat,
+    entries: &[(&str, Option<wgpu::BlendState>)],
+) -> Vec<wgpu::RenderPipeline> {
+    let instance = wgpu::VertexBufferLayout {
+        array_stride: size_of::<LicQuad>() as u64,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &ATTRIBUTES,
+    };
+    blended_quad_pipelines(
+        device,
+        "lic",
+        SHADER,
+        &[Some(viewport), Some(group)],
+        instance,
+        format,
+        entries,
+    )
+}
+
+/// The index of a layer's pipeline in a tinting-then-grey pair.
+pub(crate) fn look_index(layer: &LicLayer) -> usize {
+    usize::from(!layer.tint)
 }
 
 impl LicPass {
@@ -82,28 +119,18 @@ impl LicPass {
                 sampler_entry(2),
             ],
         });
-        let instance = wgpu::VertexBufferLayout {
-            array_stride: size_of::<LicQuad>() as u64,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &ATTRIBUTES,
-        };
-        let pipelines = blended_quad_pipelines(
-            device,
-            "lic",
-            SHADER,
-            &[Some(viewport), Some(&layout)],
-            instance,
-            format,
-            &[
-                ("fs_tint", MULTIPLY),
-                ("fs_grey", wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-            ],
-        );
+        let [tint, grey] = BLENDS.map(Some);
+        let entries = [("fs_tint", tint), ("fs_grey", grey)];
         LicPass {
-            pipelines,
+            pipelines: lic_pipelines(device, viewport, &layout, format, &entries),
             layout,
             sampler: linear_sampler(device, "lic"),
         }
+    }
+
+    /// The layout of the bind group [`LicPass::prepare`] makes, for pipelines of another target.
+    pub(crate) fn layout(&self) -> &wgpu::BindGroupLayout {
+        &self.layout
     }
 
     /// Uploads the layer's directions, weights and coverage (half floats, which every adapter
@@ -115,6 +142,19 @@ impl LicPass {
         layer: &LicLayer,
         chunk_bytes: u64,
     ) -> Result<LicFrame, RenderError> {
+        let pipeline = &self.pipelines[look_index(layer)];
+        self.prepare_for(device, queue, layer, pipeline, chunk_bytes)
+    }
+
+    /// [`LicPass::prepare`] for drawing with `pipeline`, which binds what this pass binds.
+    pub(crate) fn prepare_for(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layer: &LicLayer,
+        pipeline: &wgpu::RenderPipeline,
+        chunk_bytes: u64,
+    ) -> Result<LicFrame, RenderError> {
         let cells = layer.width as usize * layer.height as usize;
         if layer.texels.len() != cells || cells == 0 {
             return Err(RenderError::BadInput(format!(
@@ -124,12 +164,9 @@ impl LicPass {
                 layer.texels.len()
             )));
         }
-        let halves: Vec<u16> = layer
-            .texels
-            .iter()
-            .flatten()
-            .map(|&v| half::f16::from_f32(v).to_bits())
-            .collect();
+        // A whole slice at once: the conversion runs four values to an instruction.
+        let mut halves = vec![half::f16::ZERO; 4 * cells];
+        halves.convert_from_f32_slice(bytemuck::cast_slice(&layer.texels));
         let texture = texture_with_data(
             device,
             queue,
@@ -137,7 +174,7 @@ impl LicPass {
             wgpu::TextureFormat::Rgba16Float,
             [layer.width, layer.height],
             8,
-            bytemuck::cast_slice(&halves),
+            bytemuck::cast_slice(halves.reinterpret_cast()),
         )?;
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("lic"),
@@ -163,6 +200,19 @@ impl LicPass {
                 },
             ],
         });
+        LicFrame::new(device, pipeline.clone(), group, layer, chunk_bytes)
+    }
+}
+
+impl LicFrame {
+    /// `layer`'s plot drawn by `pipeline` with `group` as its second bind group.
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        pipeline: wgpu::RenderPipeline,
+        group: wgpu::BindGroup,
+        layer: &LicLayer,
+        chunk_bytes: u64,
+    ) -> Result<LicFrame, RenderError> {
         let r = layer.to_px.rect;
         let corners = [LicQuad {
             min: [r.x, r.y],
@@ -171,17 +221,16 @@ impl LicPass {
         let quad = InstanceChunks::upload(device, "lic quad", &corners, chunk_bytes)
             .ok_or_else(|| RenderError::BadInput("a LIC layer with no plot".into()))?;
         Ok(LicFrame {
-            tint: layer.tint,
+            pipeline,
             group,
             quad,
         })
     }
 
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &LicFrame) {
-        let pipeline = if frame.tint { 0 } else { 1 };
-        pass.set_pipeline(&self.pipelines[pipeline]);
-        pass.set_bind_group(1, &frame.group, &[]);
-        frame.quad.draw(pass, frame.quad.all());
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(1, &self.group, &[]);
+        self.quad.draw(pass, self.quad.all());
     }
 }
 

@@ -102,9 +102,9 @@ pub(crate) fn quad_pipelines(
     format: wgpu::TextureFormat,
     fragment_entries: &[&str],
 ) -> Vec<wgpu::RenderPipeline> {
-    let premultiplied: Vec<(&str, wgpu::BlendState)> = fragment_entries
+    let premultiplied: Vec<(&str, Option<wgpu::BlendState>)> = fragment_entries
         .iter()
-        .map(|&e| (e, wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING))
+        .map(|&e| (e, Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING)))
         .collect();
     blended_quad_pipelines(
         device,
@@ -117,7 +117,8 @@ pub(crate) fn quad_pipelines(
     )
 }
 
-/// [`quad_pipelines`] with a blend of each entry point's own.
+/// [`quad_pipelines`] with a blend of each entry point's own (`None`: the output replaces the
+/// target's texel).
 pub(crate) fn blended_quad_pipelines(
     device: &wgpu::Device,
     label: &str,
@@ -125,7 +126,7 @@ pub(crate) fn blended_quad_pipelines(
     layouts: &[Option<&wgpu::BindGroupLayout>],
     instance: wgpu::VertexBufferLayout,
     format: wgpu::TextureFormat,
-    fragment_entries: &[(&str, wgpu::BlendState)],
+    fragment_entries: &[(&str, Option<wgpu::BlendState>)],
 ) -> Vec<wgpu::RenderPipeline> {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
@@ -158,7 +159,7 @@ pub(crate) fn blended_quad_pipelines(
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: Some(blend),
+                        blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),

@@ -1,12 +1,15 @@
 //! The figure renderer: five pipelines (heatmap, LIC, images, shapes, text) drawing a [`DrawList`] into any
 //! colour target — an offscreen texture ([`super::offscreen`]) or, for a viewer, a window's
 //! surface texture. Pipelines are made once per target format; each frame is uploaded with
-//! [`FigureRenderer::prepare`] and drawn, a tile at a time, with [`FigureRenderer::draw`].
+//! [`FigureRenderer::prepare`] (or, in an animation, [`FigureRenderer::prepare_kept`]) and
+//! drawn, a tile at a time, with [`FigureRenderer::draw`].
 
 use super::draw_list::{DrawList, HeatQuad, HeatmapLayer};
 use super::heatmap_pass::{HeatmapFrame, HeatmapPass};
 use super::image_pass::{ImageFrame, ImagePass};
 use super::instances::device_chunk_bytes;
+use super::lic::LicLayer;
+use super::lic_kept::KeptLic;
 use super::lic_pass::{LicFrame, LicPass};
 use super::pipelines::{uniform_entry, Viewport};
 use super::shape_pass::{ShapeFrame, ShapePass};
@@ -17,6 +20,7 @@ pub struct FigureRenderer {
     format: wgpu::TextureFormat,
     /// Largest instance buffer uploaded at once; longer lists go in several.
     chunk_bytes: u64,
+    viewport_layout: wgpu::BindGroupLayout,
     viewport_buffer: wgpu::Buffer,
     viewport_group: wgpu::BindGroup,
     heatmap: HeatmapPass,
@@ -68,6 +72,7 @@ impl FigureRenderer {
             images: ImagePass::new(device, &viewport_layout, format),
             shapes: ShapePass::new(device, &viewport_layout, format),
             text: TextPass::new(device, &viewport_layout, format),
+            viewport_layout,
             viewport_buffer,
             viewport_group,
         }
@@ -88,6 +93,48 @@ impl FigureRenderer {
         queue: &wgpu::Queue,
         list: &DrawList,
     ) -> Result<PreparedFrame, RenderError> {
+        self.prepare_with(device, queue, list, |layer| {
+            self.lic.prepare(device, queue, layer, self.chunk_bytes)
+        })
+    }
+
+    /// A texture in which an animation's frames of `width`×`height` keep their LIC layer, for
+    /// [`FigureRenderer::prepare_kept`]; `None` for a figure too large to keep one for.
+    pub fn keep_lic(&self, device: &wgpu::Device, width: u32, height: u32) -> Option<KeptLic> {
+        let size = [width, height];
+        KeptLic::new(device, &self.lic, &self.viewport_layout, self.format, size)
+    }
+
+    /// [`FigureRenderer::prepare`] for the next frame of an animation: its LIC layer is drawn
+    /// into `kept` only where it differs from the frame before's, and composited from there.
+    /// The frame's pixels are those `prepare` gives.
+    pub fn prepare_kept(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        list: &DrawList,
+        kept: &mut KeptLic,
+    ) -> Result<PreparedFrame, RenderError> {
+        let [w, h] = kept.size();
+        if [w, h] != [list.width, list.height] {
+            return Err(RenderError::BadInput(format!(
+                "a LIC texture kept for {w}x{h} figures cannot draw a {}x{} one",
+                list.width, list.height
+            )));
+        }
+        self.prepare_with(device, queue, list, |layer| {
+            kept.update(device, queue, &self.lic, layer, self.chunk_bytes)
+        })
+    }
+
+    /// Uploads a frame, its LIC layer (if any) through `lic`.
+    fn prepare_with(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        list: &DrawList,
+        lic: impl FnOnce(&LicLayer) -> Result<LicFrame, RenderError>,
+    ) -> Result<PreparedFrame, RenderError> {
         let heatmap = match &list.heatmap {
             Some(layer) if !list.heat_quads.is_empty() => Some(self.heatmap.prepare(
                 device,
@@ -98,33 +145,12 @@ impl FigureRenderer {
             )?),
             _ => None,
         };
-        let [r, g, b, a] = list.background.map(f64::from);
-        let background = if self.format.is_srgb() {
-            let lin = |c: f64| {
-                if c <= 0.04045 {
-                    c / 12.92
-                } else {
-                    ((c + 0.055) / 1.055).powf(2.4)
-                }
-            };
-            wgpu::Color {
-                r: lin(r),
-                g: lin(g),
-                b: lin(b),
-                a,
-            }
-        } else {
-            wgpu::Color { r, g, b, a }
-        };
         Ok(PreparedFrame {
             width: list.width,
             height: list.height,
-            background,
+            background: self.background(list),
             heatmap,
-            lic: match &list.lic {
-                Some(layer) => Some(self.lic.prepare(device, queue, layer, self.chunk_bytes)?),
-                None => None,
-            },
+            lic: list.lic.as_ref().map(lic).transpose()?,
             images: self
                 .images
                 .prepare(device, queue, &list.images, self.chunk_bytes)?,
@@ -133,6 +159,27 @@ impl FigureRenderer {
                 .text
                 .prepare(device, queue, &list.texts, self.chunk_bytes)?,
         })
+    }
+
+    /// The list's background as the target stores it: decoded to linear for an sRGB target.
+    fn background(&self, list: &DrawList) -> wgpu::Color {
+        let [r, g, b, a] = list.background.map(f64::from);
+        if !self.format.is_srgb() {
+            return wgpu::Color { r, g, b, a };
+        }
+        let lin = |c: f64| {
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        wgpu::Color {
+            r: lin(r),
+            g: lin(g),
+            b: lin(b),
+            a,
+        }
     }
 
     /// Swaps the frame's heatmap values for `layer`'s (same figure, another window of cells), so
@@ -223,7 +270,7 @@ impl FigureRenderer {
             self.heatmap.draw(&mut pass, h);
         }
         if let Some(l) = &frame.lic {
-            self.lic.draw(&mut pass, l);
+            l.draw(&mut pass);
         }
         if let Some(i) = &frame.images {
             self.images.draw(&mut pass, i);

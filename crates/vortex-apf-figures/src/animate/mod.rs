@@ -1,8 +1,9 @@
 //! Animations of a scene (`vortex-apf animate`): each planner's robot moving along its path at a
 //! common speed ([`timeline`]), optionally with tracers carried by the field ([`tracers`]), over
 //! the field figure `render` draws. The still part (heatmap, LIC, obstacles, axes, colorbar) is
-//! drawn once; each frame draws what moves over it on the GPU, reads it back and hands it to the
-//! GIF or APNG encoder, which keeps only the frame before it.
+//! drawn once, or for a moving scene once a frame, keeping the LIC texture where the field did
+//! not change; each frame draws what moves over it on the GPU, reads it back and hands it to
+//! the GIF or APNG encoder, which keeps only the frame before it.
 
 pub mod timeline;
 pub mod tracers;
@@ -26,7 +27,8 @@ use vortex_apf_render::layout::WorldToPixel;
 use vortex_apf_render::motion::{motion_draw_list, trail_color, Backdrop, Motion};
 use vortex_apf_render::png::check_output_path;
 use vortex_apf_render::{
-    check_size, offscreen, FigureRenderer, Layer, Layers, RenderError, Rgba, Style, DEFAULT_TILE,
+    check_size, offscreen, FigureRenderer, KeptLic, Layer, Layers, RenderError, Rgba, Style,
+    DEFAULT_TILE,
 };
 use vortex_apf_viewer::overlays::{plan_modes, scene_figure};
 
@@ -232,6 +234,9 @@ struct Backdrops<'a> {
     request: &'a AnimationRequest,
     timeline: &'a Timeline,
     current: Backdrop,
+    /// A moving scene's LIC texture, redrawn each frame only where its field changed: a body
+    /// moves the field near it alone, and the LIC pass is most of a frame's drawing.
+    kept: Option<KeptLic>,
     /// Time spent computing and drawing backdrops.
     spent: Duration,
 }
@@ -245,7 +250,18 @@ impl<'a> Backdrops<'a> {
         timeline: &'a Timeline,
     ) -> Result<Self, RenderError> {
         let started = Instant::now();
-        let current = draw_backdrop(ctx, renderer, &scene.snapshot(), request, timeline)?;
+        let mut kept = scene
+            .moves()
+            .then(|| renderer.keep_lic(&ctx.device, request.width, request.height))
+            .flatten();
+        let current = draw_backdrop(
+            ctx,
+            renderer,
+            &scene.snapshot(),
+            request,
+            timeline,
+            kept.as_mut(),
+        )?;
         Ok(Backdrops {
             ctx,
             renderer,
@@ -253,6 +269,7 @@ impl<'a> Backdrops<'a> {
             request,
             timeline,
             current,
+            kept,
             spent: started.elapsed(),
         })
     }
@@ -264,20 +281,29 @@ impl<'a> Backdrops<'a> {
         }
         let started = Instant::now();
         let now = self.scene.at(scene_time(self.scene, self.timeline, t));
-        self.current = draw_backdrop(self.ctx, self.renderer, &now, self.request, self.timeline)?;
+        self.current = draw_backdrop(
+            self.ctx,
+            self.renderer,
+            &now,
+            self.request,
+            self.timeline,
+            self.kept.as_mut(),
+        )?;
         self.spent += started.elapsed();
         Ok((&self.current, Cow::Owned(now)))
     }
 }
 
 /// The still part of every frame: the scene's field figure with the request's layers, less
-/// what moves (paths, traps) and the legend, which each frame draws itself.
+/// what moves (paths, traps) and the legend, which each frame draws itself. Its LIC layer is
+/// drawn through `kept` where given.
 fn draw_backdrop(
     ctx: &GpuContext,
     renderer: &FigureRenderer,
     scene: &Scene,
     request: &AnimationRequest,
     timeline: &Timeline,
+    kept: Option<&mut KeptLic>,
 ) -> Result<Backdrop, RenderError> {
     let evaluator = Evaluator::on(ctx, request.backend);
     let grid = evaluator.field(
@@ -293,7 +319,10 @@ fn draw_backdrop(
     figure.title = format!("Scene {} — {}", scene.name, names.join(" vs "));
     figure.markers.retain(|m| m.kind != MarkerKind::Trap);
     let list = field_draw_list(&figure, &style, request.width, request.height)?;
-    let prepared = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
+    let prepared = match kept {
+        Some(kept) => renderer.prepare_kept(&ctx.device, &ctx.queue, &list, kept)?,
+        None => renderer.prepare(&ctx.device, &ctx.queue, &list)?,
+    };
     let image = offscreen::render_tiled(ctx, renderer, &prepared, DEFAULT_TILE)?;
     let to_px = WorldToPixel {
         world_min: scene.bounds.min,
