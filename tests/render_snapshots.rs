@@ -34,6 +34,7 @@ fn figure_of<'a>(scene: &'a Scene, grid: &'a FieldGrid, modes: &[FieldMode]) -> 
             label: format!("{mode}: {}", result.outcome.name()),
             points: result.path,
             color: SERIES_COLORS[i],
+            body: None,
         });
         if let Some(trap) = result.trap {
             fig.markers.push(Marker {
@@ -94,6 +95,32 @@ fn polygons_and_circles_without_heatmap() {
     };
     let image = render_field(&gpu(), &fig, &style, 400, 400).unwrap();
     check_snapshot("configuration_space_u_trap", &image);
+}
+
+/// A unicycle that starts facing away from the goal and turns round: its heading chevrons and
+/// its body at both ends, through the bridge `render` and the figures draw plans with.
+#[test]
+fn unicycle_headings_and_bodies() {
+    let overrides = [
+        "robot.model=unicycle",
+        "robot.w_max=0.1",
+        "robot.heading=3.0",
+    ];
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let scene = Scene::load(Some("sarog"), &overrides).unwrap();
+    let grid = grid_of(&scene, 160, 160);
+    let style = Style {
+        layers: Layers::parse("heatmap,obstacles,endpoints,paths,legend,title").unwrap(),
+        ..Style::default()
+    };
+    let plans = [plan(&scene)];
+    let fig = vortex_apf::overlays::scene_figure(&grid, &scene, &plans, &style);
+    assert!(
+        fig.paths[0].body.is_some(),
+        "a unicycle's path carries its headings"
+    );
+    let image = render_field(&gpu(), &fig, &style, 400, 400).unwrap();
+    check_snapshot("field_unicycle", &image);
 }
 
 #[test]

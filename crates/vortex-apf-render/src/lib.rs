@@ -67,7 +67,8 @@ use image::RgbaImage;
 pub use compare::{compare_images, Comparison};
 pub use draw_list::DrawList;
 pub use figure::{
-    chart_draw_list, field_draw_list, FieldFigure, LineChart, Marker, MarkerKind, PathOverlay,
+    chart_draw_list, field_draw_list, FieldFigure, LineChart, Marker, MarkerKind, OrientedBody,
+    PathOverlay,
 };
 pub use lic_kept::KeptLic;
 pub use png::write_png_atomic;

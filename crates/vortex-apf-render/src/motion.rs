@@ -7,7 +7,9 @@ use glam::DVec2;
 use image::RgbaImage;
 
 use super::draw_list::{CellWindow, DrawList, HeatCells, HeatQuad, HeatmapLayer, MarkerShape};
-use super::figure::{draw_legend, LegendEntry, MarkerKind, INK};
+use super::figure::{
+    draw_body, draw_legend, pixel_direction, BodyLook, LegendEntry, MarkerKind, INK,
+};
 use super::layout::{Metrics, Rect, WorldToPixel};
 use super::style::{Colormap, Rgba};
 
@@ -56,6 +58,11 @@ pub struct Mover {
     pub trail: Vec<DVec2>,
     /// Stuck for good: a trap marker is drawn on it.
     pub trapped: bool,
+    /// Where it faces (radians from +x), for a robot with a heading (a unicycle): drawn as a
+    /// body with a line along the heading instead of a dot.
+    pub heading: Option<f64>,
+    /// Its body's radius in world units, drawn to scale when larger than the dot.
+    pub radius: Option<f64>,
 }
 
 /// What moves in one frame.
@@ -121,9 +128,9 @@ pub fn trail_color(color: Rgba) -> Rgba {
     [light(color[0]), light(color[1]), light(color[2]), 1.0]
 }
 
-/// A trail tapering away behind the mover, the mover as a white-rimmed disc, and a trap marker
-/// on it when it is stuck. The trail thins rather than fades: opaque, its colour is one a GIF's
-/// palette can hold exactly.
+/// A trail tapering away behind the mover, the mover as a white-rimmed disc (with a line along
+/// its heading when it has one), and a trap marker on it when it is stuck. The trail thins
+/// rather than fades: opaque, its colour is one a GIF's palette can hold exactly.
 fn draw_mover(list: &mut DrawList, mover: &Mover, to_px: &WorldToPixel, m: &Metrics) {
     let points: Vec<[f32; 2]> = mover.trail.iter().map(|&p| to_px.map(p)).collect();
     let n = points.len().saturating_sub(1).max(1) as f32;
@@ -133,11 +140,38 @@ fn draw_mover(list: &mut DrawList, mover: &Mover, to_px: &WorldToPixel, m: &Metr
         list.segment(seg[0], seg[1], 3.2 * m.line * taper, wake, true);
     }
     let at = to_px.map(mover.position);
-    list.marker(MarkerShape::Disc, at, mover_size(m), mover.color, [1.0; 4]);
+    match mover.heading {
+        Some(heading) => draw_oriented(list, mover, heading, to_px, m),
+        None => list.marker(MarkerShape::Disc, at, mover_size(m), mover.color, [1.0; 4]),
+    }
     if mover.trapped {
         let (shape, color) = MarkerKind::Trap.look();
         list.marker(shape, at, 0.9 * m.font, color, INK);
     }
+}
+
+/// A robot with a heading: a disc in its colour with a white rim, as the dot is drawn, at least
+/// the dot's size, and a white line from its centre to the rim along the heading.
+fn draw_oriented(
+    list: &mut DrawList,
+    mover: &Mover,
+    heading: f64,
+    to_px: &WorldToPixel,
+    m: &Metrics,
+) {
+    let dot = 0.5 * mover_size(m);
+    let radius = mover
+        .radius
+        .map_or(dot, |r| (r as f32 * to_px.scale_x()).max(dot));
+    let look = BodyLook {
+        fill: mover.color,
+        rim: [1.0; 4],
+        rim_width: (mover_size(m) / 9.0).max(1.0),
+        heading: [1.0; 4],
+        heading_width: 1.6 * m.line,
+    };
+    let u = pixel_direction(to_px, heading);
+    draw_body(list, to_px.map(mover.position), u, radius, &look);
 }
 
 /// Each tracer as a small white dot with a short fading tail: every tail first, then every
@@ -164,6 +198,57 @@ fn draw_tracers(list: &mut DrawList, tracers: &[Vec<DVec2>], to_px: &WorldToPixe
             [1.0; 4],
             0.0,
             [0.0; 4],
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::draw_list::{CIRCLE, SEGMENT};
+
+    fn frame(heading: Option<f64>) -> DrawList {
+        let image = RgbaImage::new(200, 200);
+        let to_px = WorldToPixel {
+            world_min: DVec2::ZERO,
+            world_max: DVec2::splat(10.0),
+            rect: Rect {
+                x: 0.0,
+                y: 0.0,
+                w: 200.0,
+                h: 200.0,
+            },
+        };
+        let mover = Mover {
+            label: "r".into(),
+            color: [1.0, 0.0, 0.0, 1.0],
+            position: DVec2::splat(5.0),
+            trail: Vec::new(),
+            trapped: false,
+            heading,
+            radius: None,
+        };
+        let motion = Motion {
+            movers: vec![mover],
+            tracers: Vec::new(),
+        };
+        motion_draw_list(&Backdrop::new(&image, to_px, false), &motion)
+    }
+
+    #[test]
+    fn a_robot_with_a_heading_is_a_disc_with_a_line_along_it() {
+        let dot = frame(None).shapes;
+        assert_eq!(dot.len(), 1);
+        let body = frame(Some(std::f64::consts::PI)).shapes;
+        let [disc, line] = &body[..] else {
+            panic!("{body:?}")
+        };
+        assert_eq!((disc.kind, disc.fill), (CIRCLE, dot[0].fill));
+        assert_eq!(disc.size[0], dot[0].size[0], "as large as the dot");
+        // Facing −x: from the centre (100, 100) to the rim on the left.
+        assert_eq!((line.kind, line.p0), (SEGMENT, [100.0, 100.0]));
+        assert!(
+            (line.p1[0] - (100.0 - disc.size[0])).abs() < 1e-3 && (line.p1[1] - 100.0).abs() < 1e-3
         );
     }
 }

@@ -13,7 +13,9 @@ use vortex_apf_model::planner::Outcome;
 use vortex_apf_model::planner::{self, PlanResult};
 use vortex_apf_model::scene::{Direction, FieldMode, Scene};
 use vortex_apf_render::cells::CellOverlay;
-use vortex_apf_render::figure::{FieldFigure, Marker, MarkerKind, PathOverlay, Raster};
+use vortex_apf_render::figure::{
+    FieldFigure, Marker, MarkerKind, OrientedBody, PathOverlay, Raster,
+};
 use vortex_apf_render::style::{Layer, Rgba, Scale, Style, SERIES_COLORS};
 
 /// Each planner set-up keeps its colour in every figure, whichever others are shown with it.
@@ -87,6 +89,8 @@ pub fn scene_figure<'a>(
             label: plan_label(result),
             points: result.path.clone(),
             color: plan_color(result.mode, result.direction),
+            // The body is drawn a few pixels across until the robot has a radius.
+            body: oriented_body(result, None),
         });
         if let Some(trap) = result.trap {
             figure.markers.push(Marker {
@@ -97,6 +101,16 @@ pub fn scene_figure<'a>(
         }
     }
     figure
+}
+
+/// A unicycle's heading at every path point, for its chevrons and its body of `radius` (world
+/// units; `None` leaves the size to the figure); `None` for a point robot.
+pub fn oriented_body(result: &PlanResult, radius: Option<f64>) -> Option<OrientedBody> {
+    let drive = result.timing.as_ref()?.drive.as_ref()?;
+    Some(OrientedBody {
+        headings: drive.headings.clone(),
+        radius,
+    })
 }
 
 /// Saddles and non-goal minima of the drawn field (maxima sit on point obstacles, which are

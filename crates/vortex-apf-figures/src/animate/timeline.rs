@@ -26,6 +26,8 @@ pub struct Track {
     pub path: Vec<DVec2>,
     /// Distance along the path to each point.
     arc: Vec<f64>,
+    /// Where the robot faced at each point (radians from +x), for a robot with a heading.
+    headings: Option<Vec<f64>>,
 }
 
 impl Track {
@@ -49,6 +51,11 @@ impl Track {
             outcome: plan.outcome,
             path: plan.path.clone(),
             arc,
+            headings: plan
+                .timing
+                .as_ref()
+                .and_then(|t| t.drive.as_ref())
+                .map(|d| d.headings.clone()),
         }
     }
 
@@ -61,8 +68,17 @@ impl Track {
         let Some(&last) = self.path.last() else {
             return (DVec2::ZERO, 0);
         };
+        match self.segment(s) {
+            Some((i, t)) => (self.path[i].lerp(self.path[i + 1], t), i),
+            None => (last, self.path.len() - 1),
+        }
+    }
+
+    /// The point `s` along the path as the segment it lies on, from point `i` to `i + 1`, and
+    /// how far along that segment (0 to 1); `None` at or past the path's end.
+    fn segment(&self, s: f64) -> Option<(usize, f64)> {
         if s >= self.length() {
-            return (last, self.path.len() - 1);
+            return None;
         }
         // The last point at or before s.
         let i = self.arc.partition_point(|&a| a <= s).saturating_sub(1);
@@ -72,7 +88,21 @@ impl Track {
         } else {
             0.0
         };
-        (self.path[i].lerp(self.path[i + 1], t), i)
+        Some((i, t))
+    }
+
+    /// Where the robot faces `s` along the path, turning the short way between the headings
+    /// of the points either side; `None` for a robot without a heading.
+    pub fn heading_at(&self, s: f64) -> Option<f64> {
+        let headings = self.headings.as_deref()?;
+        let last = *headings.last()?;
+        let Some((i, t)) = self.segment(s).filter(|&(i, _)| i + 1 < headings.len()) else {
+            return Some(last);
+        };
+        let (a, b) = (headings[i], headings[i + 1]);
+        let turn =
+            (b - a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        Some(a + t * turn)
     }
 
     /// The path from `from` to `to` along it: the points between and both ends.
@@ -138,6 +168,8 @@ impl Timeline {
             position,
             trail: track.stretch(s - self.trail, s),
             trapped: arrived && track.outcome == Outcome::Trapped,
+            heading: track.heading_at(s),
+            radius: None,
         }
     }
 }
@@ -180,14 +212,52 @@ mod tests {
     }
 
     #[test]
-    fn points_along_a_path_are_measured_by_length() {
+    fn a_unicycle_faces_its_headings_and_turns_the_short_way_between_them() {
+        let mut scene = Scene::default_scene();
+        scene.robot.model = vortex_apf_model::scene::RobotModel::Unicycle;
+        let plan = plan_modes(&scene, &[FieldMode::Vortex]).remove(0);
+        let headings = &plan
+            .timing
+            .as_ref()
+            .unwrap()
+            .drive
+            .as_ref()
+            .unwrap()
+            .headings;
+        let timeline = Timeline::new(std::slice::from_ref(&plan), 6.0);
+        assert_eq!(timeline.mover(0, 0.0).heading, Some(headings[0]));
+        assert_eq!(timeline.mover(0, 6.0).heading, headings.last().copied());
+        let point = Timeline::new(
+            &plan_modes(&Scene::default_scene(), &[FieldMode::Vortex]),
+            6.0,
+        );
+        assert_eq!(point.mover(0, 1.0).heading, None);
+        // Across ±π, halfway from just below π to just above −π is π itself.
         let track = Track {
+            headings: Some(vec![3.0, -3.0]),
+            ..points_track(vec![DVec2::ZERO, DVec2::X], vec![0.0, 1.0])
+        };
+        let halfway = track.heading_at(0.5).unwrap();
+        assert!((halfway.rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    fn points_track(path: Vec<DVec2>, arc: Vec<f64>) -> Track {
+        Track {
             name: "t".into(),
             color: [1.0; 4],
             outcome: Outcome::Reached,
-            path: vec![DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 3.0)],
-            arc: vec![0.0, 1.0, 4.0],
-        };
+            path,
+            arc,
+            headings: None,
+        }
+    }
+
+    #[test]
+    fn points_along_a_path_are_measured_by_length() {
+        let track = points_track(
+            vec![DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 3.0)],
+            vec![0.0, 1.0, 4.0],
+        );
         assert_eq!(track.at(0.5), (DVec2::new(0.5, 0.0), 0));
         assert_eq!(track.at(2.5), (DVec2::new(1.0, 1.5), 1));
         assert_eq!(track.at(9.0), (DVec2::new(1.0, 3.0), 2));

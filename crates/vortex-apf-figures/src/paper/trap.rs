@@ -39,6 +39,7 @@ pub(crate) fn sarog(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaIma
         label: "conventional path".into(),
         points: plan.path.clone(),
         color: plan_color(FieldMode::Conventional, direction),
+        body: None,
     });
     left.markers.extend(trap.clone());
     let left = p.surface(&left, o.size)?;
@@ -78,6 +79,7 @@ pub(crate) fn sarog(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaIma
         label: "start–goal line".into(),
         points: vec![scene.start, scene.goal],
         color: GUIDE,
+        body: None,
     };
     top.paths.extend(clip_line(&guide, &window.bounds));
     top.markers.extend(trap);
@@ -161,6 +163,7 @@ mod tests {
             label: "l".into(),
             points: vec![DVec2::new(-10.0, 5.0), DVec2::new(20.0, 5.0)],
             color: GUIDE,
+            body: None,
         };
         let window = square_around(DVec2::new(5.0, 5.0), 5.0);
         let cut = clip_line(&line, &window).unwrap();

@@ -6,6 +6,7 @@ mod axes;
 mod bodies;
 mod chart;
 mod legend;
+mod robot;
 
 use glam::DVec2;
 
@@ -34,6 +35,8 @@ use bodies::*;
 pub use chart::{chart_draw_list, LineChart};
 pub(crate) use legend::{draw_legend, endpoint_entries, LegendEntry};
 use legend::{field_legend_entries, field_occupied};
+pub(crate) use robot::{draw_body, pixel_direction, BodyLook};
+pub use robot::{OrientedBody, TICK_SPACING_PX};
 
 pub(super) const INK: Rgba = [0.12, 0.12, 0.12, 1.0];
 const BODY: Rgba = rgb8(0x2b, 0x2b, 0x2b);
@@ -47,6 +50,9 @@ pub struct PathOverlay {
     pub label: String,
     pub points: Vec<DVec2>,
     pub color: Rgba,
+    /// A robot that faces one way at each point (a unicycle): heading chevrons along the path
+    /// and its body at both ends. `None` for a point robot, which is drawn as a line alone.
+    pub body: Option<OrientedBody>,
 }
 
 /// What a point marker stands for, which picks its shape and colour.
@@ -256,6 +262,9 @@ pub fn field_draw_list_in_range(
         draw_paths(&mut list, fig, &frame);
     }
     draw_points(&mut list, fig, layers, &frame);
+    if layers.contains(Layer::Paths) {
+        robot::draw_robots(&mut list, fig, &frame);
+    }
     if frame.axes {
         let (x_ticks, y_ticks) = (&frame.x_ticks, &frame.y_ticks);
         draw_axes(
