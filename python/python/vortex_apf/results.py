@@ -62,7 +62,10 @@ class Plan:
     trap's kind (``minimum``, ``saddle``, ``maximum``) when ``outcome == "trapped"``. In a
     moving scene ``times`` is every path point's time (an ``(N,)`` array), ``arrival_time``
     when the goal was reached and ``min_clearance_time`` when the robot came closest to a body;
-    all three are ``None`` in a still scene.
+    all three are ``None`` in a still scene. A unicycle (``robot.model = "unicycle"``) has, like
+    ``times``, one entry per path point in ``headings`` (radians from +x), ``speeds`` (units per
+    second) and ``turn_rates`` (radians per second), ``(N,)`` arrays; they are ``None`` for a
+    point robot.
     """
 
     def __init__(self, data: Dict[str, Any]):
@@ -79,8 +82,10 @@ class Plan:
         self.trap: Optional[Dict[str, Any]] = data.get("trap")
         self.collided_with: Optional[int] = data.get("collided_with")
         self.path = np.asarray(data["path"], dtype=float).reshape(-1, 2)
-        times = data.get("times")
-        self.times = None if times is None else np.asarray(times, dtype=float)
+        self.times = _array(data, "times")
+        self.headings = _array(data, "headings")
+        self.speeds = _array(data, "speeds")
+        self.turn_rates = _array(data, "turn_rates")
         self.arrival_time: Optional[float] = data.get("arrival_time")
         self.min_clearance_time: Optional[float] = data.get("min_clearance_time")
 
@@ -113,6 +118,12 @@ class Plan:
             f"Plan({self.mode}/{self.direction}: {self.outcome}{trap} after {self.steps} steps, "
             f"length {self.length:.2f})"
         )
+
+
+def _array(data: Dict[str, Any], key: str) -> Optional[np.ndarray]:
+    """``data[key]`` as a float array, or ``None`` when the plan has no such key."""
+    values = data.get(key)
+    return None if values is None else np.asarray(values, dtype=float)
 
 
 class Figure:
