@@ -67,7 +67,7 @@ struct Model {
 struct Obstacle {
     // The obstacle's centroid (the centre of a point or disc), relative to the local origin.
     center: vec2<f32>,
-    // Disc radius; 0 for points and polygons.
+    // Disc radius; 0 for points; a polygon's rounding (the robot's radius it is grown by).
     radius: f32,
     rho0: f32,
     // 0 point, 1 circle, 2 polygon (vertices[first_vertex .. first_vertex + vertex_count], ccw),
@@ -124,7 +124,9 @@ struct DistanceNormal {
 
 fn distance_and_normal(o: Obstacle, q: vec2<f32>) -> DistanceNormal {
     if POLYGONS && o.shape == SHAPE_POLYGON {
-        return polygon(o.first_vertex, o.vertex_count, q);
+        var dn = polygon(o.first_vertex, o.vertex_count, q);
+        dn.distance -= o.radius;
+        return dn;
     }
     // A point is a disc of radius 0: r − 0 is r exactly, as the CPU's radial(q, c, 0.0).
     return radial(q, o.center, o.radius);

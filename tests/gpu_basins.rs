@@ -195,6 +195,7 @@ fn a_walled_in_region_is_unreachable_on_the_gpu_as_on_the_cpu() {
         ]
         .map(|(x, y)| DVec2::new(x, y))
         .to_vec(),
+        rounding: 0.0,
     };
     scene.obstacles.push(closing);
     scene.field.mode = FieldMode::Harmonic;
@@ -306,4 +307,17 @@ fn robots_whose_latch_table_overflows_are_planned_on_the_cpu() {
         assert_eq!(tiny.map.iterations[k], full.map.iterations[k], "cell {k}");
     }
     check_against_cpu_map("one latch slot", &tiny.map, &cpu);
+}
+
+/// A robot with a radius on `narrow-gap` (wider than the gap) and on `tb3-world` (its map's
+/// cells grown): the GPU map of the grown bodies is the CPU's.
+#[test]
+fn a_robot_with_a_radius_maps_on_the_gpu_as_on_the_cpu() {
+    for (name, radius) in [("narrow-gap", "16"), ("tb3-world", "0.105")] {
+        let scene = Scene::load(Some(name), &[format!("robot.radius={radius}")]).unwrap();
+        let spec = GridSpec::new(scene.bounds, 48, 36).unwrap();
+        let gpu = pipeline().compute(shared_gpu(), &scene, spec).unwrap();
+        let what = format!("{name}, robot radius {radius}");
+        check_against_cpu_map(&what, &gpu, &basins_cpu(&scene, spec));
+    }
 }

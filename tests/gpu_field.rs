@@ -315,6 +315,31 @@ fn gpu_matches_cpu_on_random_scenes() {
     );
 }
 
+/// A robot with a radius: every body grown by it (points become discs, polygons rounded), the
+/// GPU field equals the CPU's as for bodies as written.
+#[test]
+fn gpu_matches_cpu_with_every_body_grown_by_a_robot_radius() {
+    let mut rounded = 0;
+    for seed in 1..=3 {
+        let mut scene = random_scene(seed);
+        let r = 0.02 * scene.bounds.size().max_element();
+        scene.robot.radius = r;
+        for o in &mut scene.obstacles {
+            o.shape = o.shape.grown(r);
+        }
+        rounded += scene
+            .obstacles
+            .iter()
+            .filter(|o| matches!(o.shape, Shape::Polygon { rounding, .. } if rounding > 0.0))
+            .count();
+        let spec = GridSpec::new(scene.bounds, 97, 83).unwrap();
+        for kernel in [Kernel::Binned, Kernel::AllPairs] {
+            check(&scene, spec, kernel);
+        }
+    }
+    assert!(rounded > 0, "no rounded polygon was compared");
+}
+
 /// The navigation function (which takes discs and points only, so the scenes above never show
 /// it) and Ge & Cui's repulsion on sphere worlds, with both kernels: the log form keeps f32 as
 /// close to the f64 model as the sums of the other modes.

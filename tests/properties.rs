@@ -37,7 +37,7 @@ fn awkward_points(scene: &Scene, seed: u64) -> Vec<DVec2> {
     let mut points = vec![scene.goal, scene.start, scene.bounds.min, scene.bounds.max];
     for o in &scene.obstacles {
         points.push(o.centroid());
-        if let Shape::Polygon { vertices } = &o.shape {
+        if let Shape::Polygon { vertices, .. } = &o.shape {
             points.extend(vertices);
         }
     }

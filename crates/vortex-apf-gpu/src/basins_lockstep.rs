@@ -190,7 +190,7 @@ fn step_motion(scene: &Scene, t: f64, dt: f64) -> StepMotion {
         }
         // The golden section's loop, and a polygon's edge loop at each of its distances.
         let vertices = match &o.shape {
-            Shape::Polygon { vertices } => vertices.len() as u64,
+            Shape::Polygon { vertices, .. } => vertices.len() as u64,
             _ => 0,
         };
         let per_piece = 1 + GOLDEN_ITERATIONS + (2 * GOLDEN_ITERATIONS + 3) * vertices;

@@ -404,7 +404,7 @@ mod tests {
             ];
             for o in &scene.obstacles {
                 points.push(o.centroid());
-                if let Shape::Polygon { vertices } = &o.shape {
+                if let Shape::Polygon { vertices, .. } = &o.shape {
                     points.extend(vertices.iter().copied());
                 }
             }

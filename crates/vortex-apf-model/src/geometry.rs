@@ -34,9 +34,12 @@ pub enum Shape {
         center: DVec2,
         radius: f64,
     },
-    /// Convex, vertices in counter-clockwise order (validation reorders clockwise input).
+    /// Convex, vertices in counter-clockwise order (validation reorders clockwise input), grown
+    /// by `rounding`: every point within that distance of the polygon, as a robot of radius
+    /// `rounding` sees the polygon (0 for a polygon as written).
     Polygon {
         vertices: Vec<DVec2>,
+        rounding: f64,
     },
 }
 
@@ -47,7 +50,10 @@ pub fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
     match shape {
         Shape::Point { center } => radial(q, *center, 0.0),
         Shape::Circle { center, radius } => radial(q, *center, *radius),
-        Shape::Polygon { vertices } => polygon(vertices, q),
+        Shape::Polygon { vertices, rounding } => {
+            let (d, normal) = polygon(vertices, q);
+            (d - rounding, normal)
+        }
     }
 }
 
@@ -115,7 +121,8 @@ pub fn influence_outline(shape: &Shape, rho0: f64) -> Vec<DVec2> {
     match shape {
         Shape::Point { center } => circle(*center, rho0),
         Shape::Circle { center, radius } => circle(*center, radius + rho0),
-        Shape::Polygon { vertices } => {
+        Shape::Polygon { vertices, rounding } => {
+            let rho0 = rho0 + rounding;
             let n = vertices.len();
             // Counter-clockwise vertices: the outward normal of edge a→b is (b − a) turned clockwise.
             let normal = |i: usize| {
@@ -196,6 +203,7 @@ mod tests {
                 DVec2::new(2.0, 2.0),
                 DVec2::new(0.0, 2.0),
             ],
+            rounding: 0.0,
         }
     }
 
@@ -214,6 +222,7 @@ mod tests {
     fn influence_outline_of_a_square_keeps_its_distance() {
         let square = Shape::Polygon {
             vertices: vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y],
+            rounding: 0.0,
         };
         for p in influence_outline(&square, 0.5) {
             let d = signed_distance(&square, p);

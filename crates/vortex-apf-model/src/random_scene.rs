@@ -157,6 +157,7 @@ fn random_shape(kind: ShapeKind, centre: DVec2, rng: &mut Rng) -> Shape {
             let mean = ccw.iter().copied().sum::<DVec2>() / n as f64;
             Shape::Polygon {
                 vertices: ccw.into_iter().map(|v| v - mean + centre).collect(),
+                rounding: 0.0,
             }
         }
     }

@@ -103,7 +103,10 @@ fn reach(shape: &Shape, c: DVec2) -> f64 {
     match shape {
         Shape::Point { center } => center.distance(c),
         Shape::Circle { center, radius } => center.distance(c) + radius,
-        Shape::Polygon { vertices } => vertices.iter().map(|v| v.distance(c)).fold(0.0, f64::max),
+        Shape::Polygon { vertices, rounding } => {
+            let corners = vertices.iter().map(|v| v.distance(c)).fold(0.0, f64::max);
+            corners + rounding
+        }
     }
 }
 

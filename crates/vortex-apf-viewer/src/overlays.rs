@@ -75,6 +75,7 @@ pub fn scene_figure<'a>(
 ) -> FieldFigure<'a> {
     let mut figure = FieldFigure::new(grid);
     figure.obstacles = &scene.obstacles;
+    figure.robot_radius = scene.robot.radius;
     figure.start = Some(scene.start);
     figure.goal = Some(scene.goal);
     figure.title = format!("Total potential Uₜ — scene {}", scene.name);
@@ -90,7 +91,10 @@ pub fn scene_figure<'a>(
             points: result.path.clone(),
             color: plan_color(result.mode, result.direction),
             // The body is drawn a few pixels across until the robot has a radius.
-            body: oriented_body(result, None),
+            body: oriented_body(
+                result,
+                (scene.robot.radius > 0.0).then_some(scene.robot.radius),
+            ),
         });
         if let Some(trap) = result.trap {
             figure.markers.push(Marker {
@@ -146,6 +150,7 @@ pub fn basin_figure<'a>(
 ) -> FieldFigure<'a> {
     let mut figure = FieldFigure::new(extent);
     figure.obstacles = &scene.obstacles;
+    figure.robot_radius = scene.robot.radius;
     figure.goal = Some(scene.goal);
     figure.cells = scene.map.as_ref().map(|m| map_cells(&m.bodies.grid));
     let setup = if scene.field.mode.has_vortex() {

@@ -36,6 +36,7 @@ pub(crate) fn vortex_direction(
         let grid = p.grid(&scene, o.grid)?;
         let mut fig = FieldFigure::new(&grid);
         fig.obstacles = &scene.obstacles;
+        fig.robot_radius = scene.robot.radius;
         fig.title = format!("Vortex field around obstacle {}, {words}", index + 1);
         fig.colorbar_label = "Uᵣ (log scale)".into();
         panels.push(p.field(&fig, &style, panel_of_two(o.size))?);
@@ -63,6 +64,7 @@ pub(crate) fn configuration(
     let grid = p.grid(scene, 16)?;
     let mut fig = FieldFigure::new(&grid);
     fig.obstacles = &scene.obstacles;
+    fig.robot_radius = scene.robot.radius;
     fig.start = Some(scene.start);
     fig.goal = Some(scene.goal);
     fig.title = format!("Configuration space — scene {}", scene.name);

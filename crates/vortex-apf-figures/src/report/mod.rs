@@ -215,12 +215,12 @@ fn scene_section(page: &mut String, scene: &Scene) {
         "</table>\n<table>\n<tr><th>obstacle</th><th>shape</th><th>ρ<sub>0</sub></th></tr>\n",
     );
     for (i, o) in scene.obstacles.iter().enumerate() {
-        let shape = match &o.shape {
+        let shape = match &o.shape.as_written(scene.robot.radius) {
             Shape::Point { center } => format!("point at ({}, {})", center.x, center.y),
             Shape::Circle { center, radius } => {
                 format!("disc at ({}, {}), radius {radius}", center.x, center.y)
             }
-            Shape::Polygon { vertices } => {
+            Shape::Polygon { vertices, .. } => {
                 let v: Vec<String> = vertices
                     .iter()
                     .map(|v| format!("({}, {})", v.x, v.y))

@@ -100,10 +100,13 @@ fn geometric_records(
             let (radius, first_vertex, vertex_count) = match &o.shape {
                 Shape::Point { .. } => (0.0, 0, 0),
                 Shape::Circle { radius, .. } => (*radius as f32, 0, 0),
-                Shape::Polygon { vertices: vs } => {
+                Shape::Polygon {
+                    vertices: vs,
+                    rounding,
+                } => {
                     let first = vertices.len() as u32;
                     vertices.extend(vs.iter().map(|&v| rel(v)));
-                    (0.0, first, vs.len() as u32)
+                    (*rounding as f32, first, vs.len() as u32)
                 }
             };
             GpuObstacle {

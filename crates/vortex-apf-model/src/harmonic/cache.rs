@@ -101,7 +101,10 @@ fn key(scene: &Scene, settings: &HarmonicSettings) -> u64 {
                 bits(&mut h, *center);
                 radius.to_bits().hash(&mut h);
             }
-            Shape::Polygon { vertices } => vertices.iter().for_each(|&v| bits(&mut h, v)),
+            Shape::Polygon { vertices, rounding } => {
+                vertices.iter().for_each(|&v| bits(&mut h, v));
+                rounding.to_bits().hash(&mut h);
+            }
         }
         0xffu8.hash(&mut h);
     }

@@ -299,7 +299,10 @@ impl Check<'_> {
                 let pts: Vec<DVec2> = vs.iter().map(|v| DVec2::from_array(*v)).collect();
                 let ccw =
                     geometry::convex_ccw(&pts).map_err(|m| self.invalid(&key("vertices"), m))?;
-                Shape::Polygon { vertices: ccw }
+                Shape::Polygon {
+                    vertices: ccw,
+                    rounding: 0.0,
+                }
             }
             (None, Some(_), _) => {
                 return Err(self.invalid(&key("radius"), "needs a `center`".into()))

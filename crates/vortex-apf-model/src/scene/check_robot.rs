@@ -17,6 +17,16 @@ impl Check<'_> {
             return Ok(robot);
         };
         robot.model = r.model;
+        if let Some(radius) = r.radius {
+            self.finite("robot.radius", &[radius])?;
+            if radius < 0.0 {
+                return Err(self.invalid(
+                    "robot.radius",
+                    format!("must not be negative, got {radius}"),
+                ));
+            }
+            robot.radius = radius;
+        }
         let d = &mut robot.drive;
         let limits = [
             ("robot.v_max", r.v_max, &mut d.v_max),
@@ -55,12 +65,13 @@ impl Check<'_> {
 /// `[robot]` as written, or nothing for the point robot with no keys of its own.
 pub(super) fn raw_robot(robot: &Robot, planner: &PlannerConfig) -> Option<raw::Robot> {
     let default = DriveLimits::unlimited(planner.speed, planner.step);
-    if !robot.is_unicycle() && robot.drive == default {
+    if !robot.is_unicycle() && robot.drive == default && robot.radius == 0.0 {
         return None;
     }
     let d = &robot.drive;
     let given = |value: f64, default: f64| (value != default).then_some(value);
     Some(raw::Robot {
+        radius: (robot.radius != 0.0).then_some(robot.radius),
         model: robot.model,
         v_max: given(d.v_max, default.v_max),
         w_max: given(d.w_max, default.w_max),

@@ -105,13 +105,13 @@ impl Scene {
                     repeat,
                     ..Default::default()
                 };
-                match &o.shape {
+                match &o.shape.as_written(self.robot.radius) {
                     Shape::Point { center } => r.center = Some(center.to_array()),
                     Shape::Circle { center, radius } => {
                         r.center = Some(center.to_array());
                         r.radius = Some(*radius);
                     }
-                    Shape::Polygon { vertices } => {
+                    Shape::Polygon { vertices, .. } => {
                         r.vertices = Some(vertices.iter().map(|v| v.to_array()).collect())
                     }
                 }
@@ -223,25 +223,41 @@ impl Scene {
             map,
             robot,
         };
-        let now = scene.snapshot();
-        for (key, p) in [("start", start), ("goal", now.goal)] {
-            if let Some(i) = now.obstacle_containing(p) {
-                let body = match i.checked_sub(scene.obstacles.len()) {
-                    None => format!("inside the body of obstacles[{i}]"),
-                    Some(c) => format!("on a blocked cell of the map (its obstacle {c})"),
-                };
-                let when = match scene.moves() {
-                    true => format!(" at time {}", scene.time),
-                    false => String::new(),
-                };
-                let message = format!("{:?} lies {body}{when}", p.to_array());
-                return Err(check.invalid(key, message));
-            }
-        }
+        scene.grow_bodies();
+        check_endpoints_clear(&scene, &check)?;
         // Checked last: a file with other faults too is still refused for those first.
         scene.render = Look::parse(&raw.render)
             .map_err(|e| check.invalid(&format!("render.{}", e.key), e.error.to_string()))?;
         scene.check_mode(scene.field.mode, source_name)?;
         Ok(scene)
     }
+}
+
+/// Refuses a start or a goal (where it is at the scene's time) inside a body, or within the
+/// robot's radius of one.
+fn check_endpoints_clear(scene: &Scene, check: &check::Check<'_>) -> Result<(), SceneError> {
+    let now = scene.snapshot();
+    let radius = scene.robot.radius;
+    for (key, p) in [("start", scene.start), ("goal", now.goal)] {
+        let Some(i) = now.obstacle_containing(p) else {
+            continue;
+        };
+        let body = match i.checked_sub(scene.obstacles.len()) {
+            None if radius > 0.0 => {
+                format!("within robot.radius ({radius}) of the body of obstacles[{i}]")
+            }
+            None => format!("inside the body of obstacles[{i}]"),
+            Some(c) if radius > 0.0 => format!(
+                "within robot.radius ({radius}) of a blocked cell of the map (its obstacle {c})"
+            ),
+            Some(c) => format!("on a blocked cell of the map (its obstacle {c})"),
+        };
+        let when = match scene.moves() {
+            true => format!(" at time {}", scene.time),
+            false => String::new(),
+        };
+        let message = format!("{:?} lies {body}{when}", p.to_array());
+        return Err(check.invalid(key, message));
+    }
+    Ok(())
 }

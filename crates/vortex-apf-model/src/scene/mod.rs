@@ -6,6 +6,7 @@
 
 use glam::DVec2;
 
+mod body_space;
 mod builtin;
 mod check;
 mod check_motion;
@@ -160,8 +161,9 @@ impl Scene {
                         center: map(*center),
                         radius: *radius,
                     },
-                    Shape::Polygon { vertices } => Shape::Polygon {
+                    Shape::Polygon { vertices, rounding } => Shape::Polygon {
                         vertices: vertices.iter().copied().map(map).collect(),
+                        rounding: *rounding,
                     },
                 },
                 ..o.clone()

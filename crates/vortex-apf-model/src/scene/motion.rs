@@ -219,8 +219,9 @@ impl Shape {
                 center: *center + d,
                 radius: *radius,
             },
-            Shape::Polygon { vertices } => Shape::Polygon {
+            Shape::Polygon { vertices, rounding } => Shape::Polygon {
                 vertices: vertices.iter().map(|v| *v + d).collect(),
+                rounding: *rounding,
             },
         }
     }

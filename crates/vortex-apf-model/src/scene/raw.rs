@@ -42,6 +42,8 @@ pub struct Scene {
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Robot {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
     #[serde(default)]
     pub model: RobotModel,
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,6 +1,13 @@
-//! How the robot moves: a point that steps along the force (the default, and what a scene
-//! without `[robot]` plans), or a differential drive modelled as a unicycle, which turns and
-//! drives within speed, turn-rate and acceleration limits and cannot slide sideways.
+//! The robot: its body's radius, and how it moves: a point that steps along the force (the
+//! default, and what a scene without `[robot]` plans), or a differential drive modelled as a
+//! unicycle, which turns and drives within speed, turn-rate and acceleration limits and cannot
+//! slide sideways.
+//!
+//! A radius r is the configuration space: the scene holds every body grown by r (a disc's
+//! radius and a polygon's rounding grow by r, a point becomes a disc of radius r, a map's
+//! blocked cells spread to every cell whose centre lies within r of one), so that every
+//! evaluator, kernel and planner measures from the robot's centre to a body's surface less r.
+//! Figures draw the bodies as written, and the file writes them so.
 
 use serde::{Deserialize, Serialize};
 
@@ -52,6 +59,8 @@ pub struct DriveLimits {
 /// The robot as `[robot]` describes it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Robot {
+    /// The body's radius (`robot.radius`), ≥ 0; 0 is a point.
+    pub radius: f64,
     pub model: RobotModel,
     /// The unicycle's limits (read only when `model` is `unicycle`).
     pub drive: DriveLimits,
@@ -61,6 +70,7 @@ impl Robot {
     /// The point robot of a scene without `[robot]`, its would-be drive matching its steps.
     pub fn point(speed: f64, step: f64) -> Robot {
         Robot {
+            radius: 0.0,
             model: RobotModel::Point,
             drive: DriveLimits::unlimited(speed, step),
         }

@@ -226,7 +226,7 @@ impl Obstacle {
     pub fn centroid(&self) -> DVec2 {
         match &self.shape {
             Shape::Point { center } | Shape::Circle { center, .. } => *center,
-            Shape::Polygon { vertices } => {
+            Shape::Polygon { vertices, .. } => {
                 vertices.iter().copied().sum::<DVec2>() / vertices.len() as f64
             }
         }
@@ -237,9 +237,10 @@ impl Obstacle {
         match &self.shape {
             Shape::Point { .. } => 0.0,
             Shape::Circle { radius, .. } => *radius,
-            Shape::Polygon { vertices } => {
+            Shape::Polygon { vertices, rounding } => {
                 let c = self.centroid();
-                vertices.iter().map(|v| v.distance(c)).fold(0.0, f64::max)
+                let corners = vertices.iter().map(|v| v.distance(c)).fold(0.0, f64::max);
+                corners + rounding
             }
         }
     }

@@ -68,10 +68,12 @@ pub(super) fn draw_points(
 }
 
 /// Each obstacle's influence boundary (ρ0) as a dashed ring, then every body over the rings:
-/// points as dots, circles and polygons filled.
+/// points as dots, circles and polygons filled. The obstacles are a scene's, grown by the
+/// robot's radius (`robot_radius`): the rings are where the robot's centre starts to feel them,
+/// and the bodies are drawn as written.
 pub(super) fn draw_obstacles(
     list: &mut DrawList,
-    obstacles: &[Obstacle],
+    (obstacles, robot_radius): (&[Obstacle], f64),
     to_px: &WorldToPixel,
     m: &Metrics,
     ring_ink: Rgba,
@@ -94,7 +96,7 @@ pub(super) fn draw_obstacles(
     // A white rim sets a dot off the heatmap; round dots a pixel or two wide it would bury.
     let rim = if dot < 2.0 { 0.0 } else { m.line };
     for o in obstacles {
-        match &o.shape {
+        match &o.shape.as_written(robot_radius) {
             // A point has no body: a dot big enough to see.
             Shape::Point { center } => {
                 list.circle(to_px.map(*center), dot, BODY, rim, [1.0, 1.0, 1.0, 0.9])
@@ -106,7 +108,7 @@ pub(super) fn draw_obstacles(
                 m.line,
                 [1.0, 1.0, 1.0, 0.9],
             ),
-            Shape::Polygon { vertices } => {
+            Shape::Polygon { vertices, .. } => {
                 let points: Vec<[f32; 2]> = vertices.iter().map(|&v| to_px.map(v)).collect();
                 list.convex_polygon(&points, BODY);
             }

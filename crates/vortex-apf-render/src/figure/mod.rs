@@ -89,7 +89,11 @@ pub struct Marker {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldFigure<'a> {
     pub grid: &'a FieldGrid,
+    /// A scene's obstacles, grown by the robot's radius as the scene holds them.
     pub obstacles: &'a [Obstacle],
+    /// The robot's radius the obstacles are grown by (`robot.radius`): they are drawn as
+    /// written.
+    pub robot_radius: f64,
     pub start: Option<DVec2>,
     pub goal: Option<DVec2>,
     pub paths: Vec<PathOverlay>,
@@ -127,6 +131,7 @@ impl<'a> FieldFigure<'a> {
         FieldFigure {
             grid,
             obstacles: &[],
+            robot_radius: 0.0,
             start: None,
             goal: None,
             paths: Vec::new(),
@@ -256,7 +261,8 @@ pub fn field_draw_list_in_range(
     }
     draw_flow(&mut list, fig, style, &frame);
     if layers.contains(Layer::Obstacles) {
-        draw_obstacles(&mut list, fig.obstacles, &frame.to_px, m, frame.ink_on_plot);
+        let bodies = (fig.obstacles, fig.robot_radius);
+        draw_obstacles(&mut list, bodies, &frame.to_px, m, frame.ink_on_plot);
     }
     if layers.contains(Layer::Paths) {
         draw_paths(&mut list, fig, &frame);
