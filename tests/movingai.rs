@@ -283,6 +283,68 @@ fn bad_input_is_one_line_and_exit_2_with_nothing_written() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The global `--set robot.*` overrides reach the scene every scenario is planned on: a
+/// unicycle's runs are not the point robot's, and a bad robot key is refused before any work.
+#[test]
+fn a_robot_set_on_the_command_line_plans_every_scenario() {
+    let (map, scen) = arena();
+    let dir = scratch("robot");
+    let runs = |sets: &[&str], name: &str| {
+        let out_dir = dir.join(name);
+        let out = cli()
+            .args(sets)
+            .arg("movingai")
+            .arg(&map)
+            .arg(&scen)
+            .args(["--limit", "20", "--out-dir"])
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        common::assert_succeeded(&out);
+        std::fs::read_to_string(out_dir.join("runs.csv")).unwrap()
+    };
+    let unicycle = [
+        "--set",
+        "robot.model=unicycle",
+        "--set",
+        "robot.radius=0.4",
+        "--set",
+        "robot.w_max=2.84",
+    ];
+    let point = runs(&[], "point");
+    let driven = runs(&unicycle, "unicycle");
+    assert_eq!(point.lines().count(), driven.lines().count());
+    // Field 12 is the iteration count: a turn-rate-limited robot takes other steps.
+    let iterations = |csv: &str| -> Vec<String> {
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(12).unwrap().to_string())
+            .collect()
+    };
+    assert_ne!(iterations(&point), iterations(&driven));
+
+    for (set, expected) in [
+        ("robot.bogus=1", "robot.bogus"),
+        ("robot.radius=-1", "robot.radius"),
+    ] {
+        let out_dir = dir.join("bad");
+        let out = cli()
+            .args(["--set", set, "movingai"])
+            .arg(&map)
+            .arg(&scen)
+            .arg("--out-dir")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{set}: {stderr}");
+        assert!(stderr.contains(expected), "{set}: {stderr}");
+        assert!(!out_dir.exists(), "{set}: nothing may be written");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// The harmonic field has no minimum but the goal: every one of the arena's 160 scenarios is
 /// reached, by a path close to the octile optimum.
 #[test]
