@@ -28,6 +28,7 @@ pub(crate) const KEYMAP: &[(&str, &str)] = &[
     ("x, delete", "remove the obstacle under the cursor"),
     ("m", "next field mode (each the scene allows)"),
     ("e", "next planner escape (none, random walk, guided)"),
+    ("u", "robot: point or unicycle (the scene's [robot] limits)"),
     ("d", "next direction (cw, ccw, auto)"),
     ("c / s", "next colormap / scale"),
     (

@@ -9,7 +9,7 @@ use super::clock::Clock;
 use super::edit::{self, Handle};
 use super::input::Input;
 use vortex_apf_model::planner::{plan, PlanResult};
-use vortex_apf_model::scene::{Direction, Escape, FieldMode, Scene};
+use vortex_apf_model::scene::{Direction, Escape, FieldMode, RobotModel, Scene};
 use vortex_apf_render::layout::Rect;
 use vortex_apf_render::style::{Colormap, Layer, Scale, Style};
 
@@ -157,6 +157,10 @@ impl ViewerState {
 
     /// The plan as far as it has got at the time shown.
     pub fn plan_now(&self) -> PlanResult {
+        // A still scene planned in time (a unicycle, a velocity term) has no clock to follow.
+        if !self.scene.moves() {
+            return self.plan.clone();
+        }
         self.plan.until(self.clock.time)
     }
 
@@ -226,6 +230,20 @@ impl ViewerState {
         self.scene.field.mode = next(&modes, self.scene.field.mode);
     }
 
+    /// The next robot model: the point, or a unicycle with the scene's `[robot]` limits. A
+    /// unicycle is driven in time, which takes no escape and no solved field: those fall back
+    /// to none and to the vortex.
+    fn next_robot(&mut self) {
+        let robot = &mut self.scene.robot;
+        robot.model = next(&RobotModel::ALL, robot.model);
+        if robot.is_unicycle() {
+            self.scene.planner.escape = Escape::None;
+            if self.scene.field.mode.is_solved() {
+                self.scene.field.mode = FieldMode::Vortex;
+            }
+        }
+    }
+
     /// Space plays or pauses a moving scene, `[` and `]` halve and double its speed; true when
     /// the key was one of these.
     fn clock_key(&mut self, key: char, response: &mut Response) -> bool {
@@ -247,6 +265,7 @@ impl ViewerState {
         match key {
             'm' => self.next_mode(),
             'e' => self.scene.planner.escape = next(&Escape::ALL, self.scene.planner.escape),
+            'u' => self.next_robot(),
             'd' => {
                 let field = &mut self.scene.field;
                 field.direction = next(&Direction::ALL, field.direction)
@@ -375,6 +394,25 @@ mod tests {
                 < 1e-9
         );
         assert_eq!(state.plan.outcome, Outcome::Reached);
+    }
+
+    #[test]
+    fn u_switches_the_robot_between_a_point_and_a_unicycle() {
+        let mut state = ViewerState::new(Scene::default_scene(), Style::default());
+        state.scene.planner.escape = Escape::RandomWalk;
+        state.handle(Input::Key('u'), plot());
+        assert!(state.scene.robot.is_unicycle());
+        assert_eq!(state.scene.planner.escape, Escape::None);
+        let shown = state.plan_now();
+        assert!(shown.timing.as_ref().unwrap().drive.is_some());
+        assert_eq!(
+            shown.path.len(),
+            state.plan.path.len(),
+            "the whole path is shown"
+        );
+        state.handle(Input::Key('u'), plot());
+        assert!(!state.scene.robot.is_unicycle());
+        assert!(state.plan.timing.is_none());
     }
 
     #[test]
