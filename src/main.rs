@@ -184,7 +184,10 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Plan(args) => plan::run(global, args),
         Command::Scenes(args) => scenes::run(args),
-        Command::Sweep(args) => sweep::run(args),
+        Command::Sweep(args) => {
+            cmd::refuse_scene_keys(global, "sweep")?;
+            sweep::run(args)
+        }
         Command::View(args) => view::run(global, args),
         Command::Basins(args) => basins::run(global, args),
         Command::Info(args) => info::run(args),
@@ -197,6 +200,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare::run(args),
         Command::Movingai(args) => movingai::run(global, args),
         Command::Merge(args) => merge::run(args),
-        Command::Traps(args) => traps::run(args),
+        Command::Traps(args) => {
+            cmd::refuse_scene_keys(global, "traps")?;
+            traps::run(args)
+        }
     }
 }

@@ -175,3 +175,18 @@ fn a_bad_k_v_is_refused_in_one_line_with_nothing_written() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
+
+/// `sweep` plans the scenes it generates: `--set` would reach none of them, so it is refused
+/// rather than ignored.
+#[test]
+fn scene_keys_are_refused_where_they_would_reach_no_scene() {
+    let out = scratch("set-refused");
+    let output = sweep_cli(&["--set", "robot.radius=2", "--scenes", "2"], &out);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--set robot.radius=2: `sweep` plans the scenes it generates"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "wrote {}", out.display());
+}

@@ -109,6 +109,19 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
     }
 }
 
+/// Refuses `--set` for a command that plans scenes it generates itself (`sweep`, `traps`):
+/// the keys would reach none of them, and a study run without them would look like one run
+/// with them.
+pub fn refuse_scene_keys(global: &GlobalArgs, command: &str) -> Result<(), UsageError> {
+    match global.overrides.first() {
+        Some(first) => Err(UsageError(format!(
+            "--set {first}: `{command}` plans the scenes it generates, and --set reaches none \
+             of them"
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// The scene `--scene`, `--set` and `--time` describe, checked whole (its `[render]` table
 /// included).
 pub fn load_scene(global: &GlobalArgs) -> Result<Scene> {
