@@ -46,6 +46,9 @@ pub enum Shape {
 /// Signed distance from `q` to the body's boundary (negative inside) and the unit vector along
 /// which that distance grows fastest. At a point obstacle's exact centre the direction is zero:
 /// the repulsion has no defined direction there, and a zero keeps every force finite.
+///
+/// Inlined: it is the innermost call of every field evaluation and planner step.
+#[inline]
 pub fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
     match shape {
         Shape::Point { center } => radial(q, *center, 0.0),
@@ -57,10 +60,12 @@ pub fn distance_and_normal(shape: &Shape, q: DVec2) -> (f64, DVec2) {
     }
 }
 
+#[inline]
 pub fn signed_distance(shape: &Shape, q: DVec2) -> f64 {
     distance_and_normal(shape, q).0
 }
 
+#[inline]
 fn radial(q: DVec2, center: DVec2, radius: f64) -> (f64, DVec2) {
     let offset = q - center;
     let r = offset.length();
