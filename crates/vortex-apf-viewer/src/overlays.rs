@@ -107,14 +107,33 @@ pub fn scene_figure<'a>(
     figure
 }
 
-/// A unicycle's heading at every path point, for its chevrons and its body of `radius` (world
-/// units; `None` leaves the size to the figure); `None` for a point robot.
+/// A robot's body of `radius` (world units; `None` leaves the size to the figure) and its
+/// heading at every path point, for its chevrons: a unicycle's own headings, or for a point
+/// robot with a radius the way it steps. `None` for a point robot without one.
 pub fn oriented_body(result: &PlanResult, radius: Option<f64>) -> Option<OrientedBody> {
-    let drive = result.timing.as_ref()?.drive.as_ref()?;
-    Some(OrientedBody {
-        headings: drive.headings.clone(),
-        radius,
-    })
+    let headings = match result.timing.as_ref().and_then(|t| t.drive.as_ref()) {
+        Some(drive) => drive.headings.clone(),
+        None if radius.is_some() => travel_headings(&result.path),
+        None => return None,
+    };
+    Some(OrientedBody { headings, radius })
+}
+
+/// The direction of the step out of every path point (into it, at the end); a point that does
+/// not move keeps the heading before it.
+fn travel_headings(path: &[DVec2]) -> Vec<f64> {
+    let mut heading = 0.0;
+    let mut headings: Vec<f64> = path
+        .windows(2)
+        .map(|w| {
+            if w[1] != w[0] {
+                heading = (w[1] - w[0]).to_angle();
+            }
+            heading
+        })
+        .collect();
+    headings.push(heading);
+    headings
 }
 
 /// Saddles and non-goal minima of the drawn field (maxima sit on point obstacles, which are
@@ -299,6 +318,18 @@ pub fn map_cells(grid: &OccupancyGrid) -> CellOverlay {
 mod tests {
     use super::*;
     use vortex_apf_model::basins::basins_cpu;
+
+    #[test]
+    fn a_point_robot_with_a_body_heads_the_way_it_steps() {
+        let mut scene = Scene::load(Some("narrow-gap"), &["robot.radius=10".into()]).unwrap();
+        let result = planner::plan(&scene);
+        let body = oriented_body(&result, Some(10.0)).unwrap();
+        assert_eq!(body.headings.len(), result.path.len());
+        // narrow-gap runs along +x through its gap.
+        assert!(body.headings[0].abs() < 1e-9, "{}", body.headings[0]);
+        scene.robot.radius = 0.0;
+        assert!(oriented_body(&planner::plan(&scene), None).is_none());
+    }
     use vortex_apf_model::grid::GridSpec;
 
     #[test]
