@@ -364,7 +364,7 @@ fn plan_rounds(
         LatchStore::Table(slots) => (0, slots as u32),
     };
     let visit = data.bin_visit_cost;
-    let per_round = visit + 2 * (window as u64 + 1) + 2 * latch_words as u64 + 16;
+    let per_round = round_overhead(scene, data, latch_words);
     let per_step = (2 * visit + 1) * sub_steps as u64;
     let steps = kernel::MAX_LOOP_ITERATIONS.saturating_sub(per_round) / per_step;
     if steps == 0 {
@@ -383,6 +383,13 @@ fn plan_rounds(
         latch_words,
         sub_steps,
     })
+}
+
+/// The loop iterations a round costs one robot besides its steps: testing its start (a visit of
+/// its bin), restoring and saving its ring of positions and its latch bits.
+fn round_overhead(scene: &Scene, data: &SceneData, latch_words: u32) -> u64 {
+    let window = scene.planner.stall_window as u64;
+    data.bin_visit_cost + 2 * (window + 1) + 2 * latch_words as u64 + 16
 }
 
 /// Rows per band: a band holds at most `CELLS_PER_SUBMISSION` cells, and no more robots than

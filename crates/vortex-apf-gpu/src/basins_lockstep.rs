@@ -203,8 +203,7 @@ fn step_motion(scene: &Scene, t: f64, dt: f64) -> StepMotion {
 /// velocity term: two visits of a bin), would run one invocation past
 /// [`kernel::MAX_LOOP_ITERATIONS`].
 fn check_budget(scene: &Scene, data: &SceneData, run: GpuRun, sweep: u64) -> Result<(), GpuError> {
-    let window = scene.planner.stall_window as u64;
-    let round = data.bin_visit_cost + 2 * (window + 1) + 2 * run.latch_words as u64 + 16;
+    let round = super::round_overhead(scene, data, run.latch_words);
     let cost = round + 2 * data.bin_visit_cost + 1 + sweep;
     if cost > kernel::MAX_LOOP_ITERATIONS {
         return Err(GpuError::Unsupported(format!(

@@ -8,7 +8,7 @@
 
 use glam::DVec2;
 
-use super::{Occupancy, OccupancyGrid, UnknownAs};
+use super::{OccupancyGrid, UnknownAs};
 
 /// Cells a side of one index bin.
 const BIN_CELLS: u32 = 8;
@@ -40,14 +40,7 @@ pub struct MapBodies {
 
 impl MapBodies {
     pub fn new(grid: OccupancyGrid, unknown: UnknownAs) -> MapBodies {
-        let blocked: Vec<bool> = grid
-            .cells
-            .iter()
-            .map(|&c| {
-                c == Occupancy::Occupied
-                    || (c == Occupancy::Unknown && unknown == UnknownAs::Obstacle)
-            })
-            .collect();
+        let blocked: Vec<bool> = grid.cells.iter().map(|&c| unknown.blocks(c)).collect();
         let (labels, components) = label_components(&grid, &blocked);
         let bins_x = grid.width.div_ceil(BIN_CELLS);
         let bins_y = grid.height.div_ceil(BIN_CELLS);
@@ -207,6 +200,7 @@ fn label_components(grid: &OccupancyGrid, blocked: &[bool]) -> (Vec<u32>, Vec<Co
 mod tests {
     use super::*;
     use crate::map::movingai::parse_map;
+    use crate::map::Occupancy;
 
     fn bodies(rows: &str) -> MapBodies {
         let h = rows.lines().count();

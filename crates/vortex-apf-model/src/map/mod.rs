@@ -48,6 +48,12 @@ impl UnknownAs {
             .into_iter()
             .find(|u| u.name() == name)
     }
+
+    /// Whether a cell of this occupancy blocks the robot: an occupied one, and an unknown one
+    /// unless unknown cells count as free.
+    pub fn blocks(self, cell: Occupancy) -> bool {
+        cell == Occupancy::Occupied || (cell == Occupancy::Unknown && self == UnknownAs::Obstacle)
+    }
 }
 
 /// A map's cells, rows from the bottom (row 0 at the lowest y), as every grid in the crate.

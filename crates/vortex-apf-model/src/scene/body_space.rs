@@ -69,11 +69,9 @@ impl Scene {
 }
 
 /// `grid` with every free cell whose centre lies within `r` of a blocked cell's square blocked
-/// too (unknown cells count as `unknown` says).
+/// too (unknown cells count as `unknown` says, [`UnknownAs::blocks`]).
 fn dilated(grid: &OccupancyGrid, unknown: UnknownAs, r: f64) -> OccupancyGrid {
-    let blocked = |c: Occupancy| {
-        c == Occupancy::Occupied || (c == Occupancy::Unknown && unknown == UnknownAs::Obstacle)
-    };
+    let blocked = |c: Occupancy| unknown.blocks(c);
     let res = grid.resolution;
     let reach = (r / res).ceil() as i64;
     let mut out = grid.clone();
