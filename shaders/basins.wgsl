@@ -60,6 +60,18 @@ struct Run {
     goal_after: vec2<f32>,
     goal_velocity: vec2<f32>,
     k_av: f32,
+    // 1 for a unicycle (planner/drive.rs), stepped in lockstep (MOVING) with these limits, each
+    // negative where there is none, from this heading (or toward the goal); 0 for a point robot.
+    unicycle: u32,
+    v_max: f32,
+    w_max: f32,
+    a_max: f32,
+    alpha_max: f32,
+    heading: f32,
+    heading_to_goal: u32,
+    // The step the stall rule measures a window's displacement in (planner::stall_rule()): a
+    // unicycle's ring holds the positions it drove to, stall_window + 1 of them.
+    stall_step: f32,
     _pad1: u32,
 }
 
@@ -441,13 +453,12 @@ fn velocity_force(q: vec2<f32>, robot: vec2<f32>) -> vec2<f32> {
 }
 
 // The velocity terms at q, the robot's `steps`-th position (planner::moving velocity_term()):
-// the bodies' velocity-aware push and the goal's velocity attraction, the robot's velocity read
-// from the ring; none before its first step, or with both gains 0.
-fn moving_force(q: vec2<f32>, steps: u32, ring: ptr<function, Ring>) -> vec2<f32> {
+// the bodies' velocity-aware push and the goal's velocity attraction, the robot's velocity that
+// of its last step, from `before`; none before its first step, or with both gains 0.
+fn moving_force(q: vec2<f32>, steps: u32, before: vec2<f32>) -> vec2<f32> {
     if (run.k_v == 0.0 && run.k_av == 0.0) || steps == 0u {
         return vec2<f32>(0.0);
     }
-    let before = (*ring)[(steps - 1u) % (run.stall_window + 1u)];
     let robot = (q - before) / run.dt;
     return velocity_force(q, robot) + run.k_av * (run.goal_velocity - robot);
 }
@@ -501,6 +512,115 @@ fn moving_step(start: vec2<f32>, f_t: vec2<f32>) -> Moved {
     return Moved(next, swept_collision(start, next));
 }
 
+// ---- planner/drive.rs: a unicycle, stepped in lockstep (MOVING) like a robot in time ----
+
+// What a unicycle keeps from period to period: its heading, the speed and turn rate it last
+// held, where it was before its last period (its velocity for the velocity terms) and how many
+// periods it drove rather than turned in place (its stall ring's count).
+struct Drive {
+    heading: f32,
+    v: f32,
+    w: f32,
+    before: vec2<f32>,
+    driven: u32,
+}
+
+// u32s a Drive takes in `saved`, after the ring (DRIVE_WORDS in src/gpu/basins.rs).
+const DRIVE_WORDS: u32 = 6u;
+const PI: f32 = 3.14159265;
+const TAU: f32 = 6.28318531;
+
+// drive::wrap(): an angle in (−π, π].
+fn wrap(angle: f32) -> f32 {
+    let a = angle - TAU * floor((angle + PI) / TAU);
+    return select(a, PI, a <= -PI);
+}
+
+// A unicycle at q at its start: still, facing the goal unless the scene gives a heading.
+fn start_drive(q: vec2<f32>) -> Drive {
+    var heading = run.heading;
+    if run.heading_to_goal != 0u {
+        let to_goal = model.goal - q;
+        heading = atan2(to_goal.y, to_goal.x);
+    }
+    return Drive(heading, 0.0, 0.0, q, 0u);
+}
+
+// drive::stopping_speed(): the fastest speed from which braking at a_max still stops within d.
+fn stopping_speed(d: f32) -> f32 {
+    let dt = run.dt;
+    if run.a_max < 0.0 {
+        return d / dt;
+    }
+    let a = run.a_max;
+    return sqrt(a * a * dt * dt + 2.0 * a * d) - a * dt;
+}
+
+// drive::command(): the next period's (v, ω) toward the force, within the limits (a negative
+// limit is none).
+fn drive_command(d: Drive, force: vec2<f32>, to_goal: f32) -> vec2<f32> {
+    let dt = run.dt;
+    let error = wrap(atan2(force.y, force.x) - d.heading);
+    var w = error / dt;
+    if run.w_max >= 0.0 {
+        w = clamp(w, -run.w_max, run.w_max);
+    }
+    if run.alpha_max >= 0.0 {
+        w = clamp(w, d.w - run.alpha_max * dt, d.w + run.alpha_max * dt);
+    }
+    var v = min(run.v_max * max(0.0, cos(error)), stopping_speed(to_goal));
+    if run.a_max >= 0.0 {
+        v = clamp(v, d.v - run.a_max * dt, d.v + run.a_max * dt);
+    }
+    return vec2<f32>(clamp(v, 0.0, run.v_max), w);
+}
+
+// One period of a unicycle: drive::integrate()'s arc, written as its chord (length
+// v·dt·sinc(turn/2), along the heading half-way round the turn), which f32 evaluates without
+// the cancellation of the circle's form at small turns; swept against the bodies as a step is.
+fn drive_step(q: vec2<f32>, f_t: vec2<f32>, d: ptr<function, Drive>) -> Moved {
+    let c = drive_command(*d, f_t, distance(q, model.goal));
+    let turn = c.y * run.dt;
+    let half = 0.5 * turn;
+    var sinc = 1.0 - half * half / 6.0;
+    if abs(half) > 1e-2 {
+        sinc = sin(half) / half;
+    }
+    let along = (*d).heading + half;
+    let next = q + c.x * run.dt * sinc * vec2<f32>(cos(along), sin(along));
+    *d = Drive(wrap((*d).heading + turn), c.x, c.y, q, (*d).driven);
+    return Moved(next, swept_collision(q, next));
+}
+
+// The robot's position before its last step, `steps` steps in: a unicycle's own, a point
+// robot's from its ring.
+fn position_before(steps: u32, ring: ptr<function, Ring>, d: Drive) -> vec2<f32> {
+    if run.unicycle != 0u {
+        return d.before;
+    }
+    return (*ring)[(steps - 1u) % (run.stall_window + 1u)];
+}
+
+fn save_drive(at: u32, d: Drive) {
+    saved[at] = bitcast<u32>(d.heading);
+    saved[at + 1u] = bitcast<u32>(d.v);
+    saved[at + 2u] = bitcast<u32>(d.w);
+    saved[at + 3u] = bitcast<u32>(d.before.x);
+    saved[at + 4u] = bitcast<u32>(d.before.y);
+    saved[at + 5u] = d.driven;
+}
+
+fn restore_drive(at: u32) -> Drive {
+    let before = vec2<f32>(bitcast<f32>(saved[at + 3u]), bitcast<f32>(saved[at + 4u]));
+    return Drive(
+        bitcast<f32>(saved[at]),
+        bitcast<f32>(saved[at + 1u]),
+        bitcast<f32>(saved[at + 2u]),
+        before,
+        saved[at + 5u],
+    );
+}
+
 // The goal the robot's position is checked against after its last step.
 fn goal_after_step() -> vec2<f32> {
     if MOVING {
@@ -543,9 +663,12 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     let index = row * run.width + id.x;
     let at = (id.y * run.width + id.x) * run.saved_stride;
     let window = run.stall_window;
+    // A robot's saved state: its ring, a unicycle's drive, then its latches.
+    let drive_at = at + 2u * (window + 1u);
     var latches: Latches;
-    latches.table = at + 2u * (window + 1u);
+    latches.table = drive_at + run.unicycle * DRIVE_WORDS;
     var ring: Ring;
+    var drive: Drive;
     var q: vec2<f32>;
     var steps = 0u;
     if run.first_round != 0u {
@@ -561,6 +684,7 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
             return;
         }
         ring[0] = q;
+        drive = start_drive(q);
     } else {
         let before = results[index];
         if before.outcome != UNDECIDED {
@@ -569,6 +693,9 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
         q = before.end;
         steps = before.iterations;
         restore(at, &ring, &latches);
+        if run.unicycle != 0u {
+            drive = restore_drive(drive_at);
+        }
     }
     // plan_from()'s loop, for this round's steps.
     let last = steps + min(run.round_steps, run.max_iterations - steps);
@@ -585,30 +712,41 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         var f_t = total_force(s);
         if MOVING {
-            f_t += moving_force(q, steps, &ring);
+            f_t += moving_force(q, steps, position_before(steps, &ring, drive));
         }
         if length(f_t) <= VANISHED_FORCE * length(s.f_a) {
             outcome = TRAPPED;
             break;
         }
         var moved: Moved;
-        if MOVING {
+        if MOVING && run.unicycle != 0u {
+            moved = drive_step(q, f_t, &drive);
+        } else if MOVING {
             moved = moving_step(q, f_t);
         } else {
             moved = step_from(q, f_t, &latches);
         }
         q = moved.q;
         steps += 1u;
-        ring[steps % (window + 1u)] = q;
         if moved.collided {
             outcome = COLLIDED;
             break;
         }
-        // Tracer::stalled(): the path holds steps + 1 positions; compare with the one `window`
-        // steps back.
-        if steps >= window {
-            let back = ring[(steps - window) % (window + 1u)];
-            if distance(q, back) < STALL_DISPLACEMENT_IN_STEPS * run.step {
+        // The ring holds a point robot's every position, a unicycle's only those it drove to.
+        var counted = steps;
+        if MOVING && run.unicycle != 0u {
+            if drive.v <= 0.0 {
+                continue;
+            }
+            drive.driven += 1u;
+            counted = drive.driven;
+        }
+        ring[counted % (window + 1u)] = q;
+        // Tracer::stalled(): the ring's last `counted` + 1 positions; compare with the one
+        // `window` back.
+        if counted >= window {
+            let back = ring[(counted - window) % (window + 1u)];
+            if distance(q, back) < STALL_DISPLACEMENT_IN_STEPS * run.stall_step {
                 outcome = TRAPPED;
                 break;
             }
@@ -621,5 +759,8 @@ fn basins(@builtin(global_invocation_id) id: vec3<u32>) {
     results[index] = CellResult(q, outcome, steps);
     if outcome == UNDECIDED {
         save(at, &ring, &latches);
+        if run.unicycle != 0u {
+            save_drive(drive_at, drive);
+        }
     }
 }

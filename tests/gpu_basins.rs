@@ -321,3 +321,40 @@ fn a_robot_with_a_radius_maps_on_the_gpu_as_on_the_cpu() {
         check_against_cpu_map(&what, &gpu, &basins_cpu(&scene, spec));
     }
 }
+
+/// Unicycles (`robot.model`) stepped in lockstep by the kernel's drive: with no limits but the
+/// speed, with turn and acceleration limits and a heading away from the goal, with a body wider
+/// than `narrow-gap`'s gap, and with TurtleBot3's numbers on its map (for fewer periods): the GPU
+/// map is the CPU's.
+#[test]
+fn a_unicycle_maps_on_the_gpu_as_on_the_cpu() {
+    let unicycle = |name: &str, keys: &[&str]| {
+        let mut sets = vec!["robot.model=unicycle".to_string()];
+        sets.extend(keys.iter().map(|k| k.to_string()));
+        (name.to_string(), Scene::load(Some(name), &sets).unwrap())
+    };
+    let cases = [
+        unicycle("sarog", &[]),
+        unicycle(
+            "sarog",
+            &["robot.w_max=1.5", "robot.a_max=40", "robot.heading=3.0"],
+        ),
+        unicycle("narrow-gap", &["robot.radius=16", "robot.alpha_max=20"]),
+        unicycle(
+            "tb3-world",
+            // A dispatch a period: a software adapter takes a minute over the whole 3072.
+            &[
+                "robot.radius=0.105",
+                "robot.v_max=0.22",
+                "robot.w_max=2.84",
+                "planner.max_iterations=600",
+            ],
+        ),
+    ];
+    for (name, scene) in cases {
+        let spec = GridSpec::new(scene.bounds, 20, 16).unwrap();
+        let gpu = pipeline().compute(shared_gpu(), &scene, spec).unwrap();
+        let what = format!("{name}, unicycle {:?}", scene.robot.drive);
+        check_against_cpu_map(&what, &gpu, &basins_cpu(&scene, spec));
+    }
+}

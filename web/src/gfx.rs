@@ -118,14 +118,12 @@ impl Gfx {
         }
     }
 
-    /// The basin map over `spec`, on the same path as the field; a unicycle's on the CPU, the
-    /// kernel stepping point robots only.
+    /// The basin map over `spec`, on the same path as the field (the kernel steps a unicycle's
+    /// robots in lockstep, as a moving scene's).
     pub async fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
         match &self.kernels {
-            Some(k) if !scene.robot.is_unicycle() => {
-                k.basins.compute_async(&self.ctx, scene, spec).await
-            }
-            _ => Ok(basins_cpu(scene, spec)),
+            Some(k) => k.basins.compute_async(&self.ctx, scene, spec).await,
+            None => Ok(basins_cpu(scene, spec)),
         }
     }
 

@@ -31,7 +31,7 @@ use super::{GpuContext, GpuError};
 use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::GridSpec;
 
-use vortex_apf_model::planner::{run_from, Outcome, Prepared};
+use vortex_apf_model::planner::{run_from, stall_rule, Outcome, Prepared};
 use vortex_apf_model::scene::{Direction, Scene};
 
 pub const SHADER: &str = include_str!("../../../shaders/basins.wgsl");
@@ -126,6 +126,17 @@ pub struct GpuRun {
     pub goal_after: [f32; 2],
     pub goal_velocity: [f32; 2],
     pub k_av: f32,
+    /// 1 for a unicycle (`robot.model`), stepped in lockstep with its drive limits below
+    /// (negative: no limit), its initial heading (unless `heading_to_goal`) and the step the
+    /// stall rule measures in ([`vortex_apf_model::planner::stall_rule`]); 0 for a point robot.
+    pub unicycle: u32,
+    pub v_max: f32,
+    pub w_max: f32,
+    pub a_max: f32,
+    pub alpha_max: f32,
+    pub heading: f32,
+    pub heading_to_goal: u32,
+    pub stall_step: f32,
     pub _pad1: u32,
 }
 
@@ -356,7 +367,7 @@ fn plan_rounds(
     store: LatchStore,
     sub_steps: u32,
 ) -> Result<Rounds, GpuError> {
-    let window = scene.planner.stall_window as u32;
+    let window = stall_rule(scene).0 as u32;
     let latches = scene.field.mode.has_vortex() && scene.field.direction == Direction::Auto;
     let (latch_words, latch_slots) = match store {
         _ if !latches => (0, 0),
@@ -378,17 +389,30 @@ fn plan_rounds(
     Ok(Rounds {
         steps,
         count: (scene.planner.max_iterations as u32).div_ceil(steps).max(1),
-        saved_stride: 2 * (window + 1) + 2 * latch_words + latch_slots,
+        saved_stride: 2 * (window + 1) + drive_words(scene) + 2 * latch_words + latch_slots,
         latch_slots,
         latch_words,
         sub_steps,
     })
 }
 
+/// The u32s a robot saves of its drive between rounds: a unicycle's heading, speed, turn rate,
+/// last position and count of driven periods (`Drive` in basins.wgsl); none for a point robot.
+fn drive_words(scene: &Scene) -> u32 {
+    if scene.robot.is_unicycle() {
+        DRIVE_WORDS
+    } else {
+        0
+    }
+}
+
+/// `DRIVE_WORDS` in basins.wgsl.
+const DRIVE_WORDS: u32 = 6;
+
 /// The loop iterations a round costs one robot besides its steps: testing its start (a visit of
 /// its bin), restoring and saving its ring of positions and its latch bits.
 fn round_overhead(scene: &Scene, data: &SceneData, latch_words: u32) -> u64 {
-    let window = scene.planner.stall_window as u64;
+    let window = stall_rule(scene).0 as u64;
     data.bin_visit_cost + 2 * (window + 1) + 2 * latch_words as u64 + 16
 }
 
@@ -461,7 +485,7 @@ fn band_runs(
                 rows,
                 row0,
                 max_iterations: planner.max_iterations as u32,
-                stall_window: planner.stall_window as u32,
+                stall_window: stall_rule(scene).0 as u32,
                 step: planner.step as f32,
                 goal_tolerance: planner.goal_tolerance as f32,
                 round_steps: rounds.steps,
@@ -474,7 +498,7 @@ fn band_runs(
                 solved_width: solved.map_or(0, |s| s.width),
                 solved_height: solved.map_or(0, |s| s.height),
                 sub_steps: rounds.sub_steps,
-                ..GpuRun::zeroed()
+                ..drive_run(scene)
             };
             [
                 run,
@@ -487,20 +511,50 @@ fn band_runs(
         .collect()
 }
 
-/// What the shader cannot do, said before any work: a unicycle, a window longer than its ring,
-/// or a step count beyond 32 bits.
-fn check_supported(scene: &Scene) -> Result<(), GpuError> {
-    if scene.robot.is_unicycle() {
-        return Err(GpuError::Unsupported(
-            "the GPU basin map steps point robots; a unicycle's (robot.model) is mapped on the CPU"
-                .into(),
-        ));
+/// A run that holds only the robot's drive: its stall rule's step, and for a unicycle its limits
+/// (a missing limit negative) and initial heading.
+fn drive_run(scene: &Scene) -> GpuRun {
+    let stall_step = stall_rule(scene).1 as f32;
+    let robot = &scene.robot;
+    if !robot.is_unicycle() {
+        return GpuRun {
+            stall_step,
+            ..GpuRun::zeroed()
+        };
     }
+    let d = &robot.drive;
+    let limit = |x: f64| if x.is_finite() { x as f32 } else { -1.0 };
+    GpuRun {
+        unicycle: 1,
+        v_max: d.v_max as f32,
+        w_max: limit(d.w_max),
+        a_max: limit(d.a_max),
+        alpha_max: limit(d.alpha_max),
+        heading: d.heading.unwrap_or(0.0) as f32,
+        heading_to_goal: d.heading.is_none() as u32,
+        stall_step,
+        ..GpuRun::zeroed()
+    }
+}
+
+/// What the shader cannot do, said before any work: a stall window longer than its ring (a
+/// unicycle's counts its periods from rest too), or a step count beyond 32 bits.
+fn check_supported(scene: &Scene) -> Result<(), GpuError> {
     let planner = &scene.planner;
-    if planner.stall_window > MAX_STALL_WINDOW {
+    let window = stall_rule(scene).0;
+    if window > MAX_STALL_WINDOW {
+        let starting = window - planner.stall_window;
+        let from_rest = if starting > 0 {
+            format!(
+                " ({} and the unicycle's {starting} periods from rest)",
+                planner.stall_window
+            )
+        } else {
+            String::new()
+        };
         return Err(GpuError::Unsupported(format!(
-            "the GPU basin map handles planner.stall_window up to {MAX_STALL_WINDOW}, got {}",
-            planner.stall_window
+            "the GPU basin map handles planner.stall_window up to {MAX_STALL_WINDOW}, got \
+             {window}{from_rest}"
         )));
     }
     if planner.max_iterations > u32::MAX as usize {

@@ -45,13 +45,27 @@ pub(super) async fn lockstep_async(
     let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
     let saved_bytes = (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
     super::check_fits(spec, [bytes, saved_bytes, 0], &device.limits())?;
+    let dt = vortex_apf_model::planner::period(scene);
+    // A still scene stepped in time (a unicycle's, or one with velocity terms) is one snapshot
+    // for every step: uploaded once.
+    let still = match scene.moves() {
+        false => Some(Snapshot::new(
+            ctx,
+            scene,
+            spec,
+            (scene.time, dt),
+            rounds.latch_words,
+        )?),
+        true => None,
+    };
     let stepper = Stepper {
         ctx,
         layout,
         pipeline: pipelines.get(device, "basins", Variant::of(scene)),
         scene,
         spec,
-        dt: scene.planner.step / scene.planner.speed,
+        dt,
+        still,
         results: kernel::output_buffer(device, "basin results", bytes),
         saved: device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("basin robots between steps"),
@@ -77,6 +91,8 @@ struct Stepper<'a> {
     scene: &'a Scene,
     spec: GridSpec,
     dt: f64,
+    /// The one snapshot of a scene whose bodies and goal stand still.
+    still: Option<Snapshot>,
     results: wgpu::Buffer,
     saved: wgpu::Buffer,
     staging: wgpu::Buffer,
@@ -104,9 +120,21 @@ impl Stepper<'_> {
     fn step(&self, first: GpuRun, k: usize) -> Result<(), GpuError> {
         let device = &self.ctx.device;
         let t = self.scene.time + k as f64 * self.dt;
-        let data = SceneData::new(&self.scene.at(t), &self.spec.bounds)?;
-        let motion = step_motion(self.scene, t, self.dt);
-        check_budget(self.scene, &data, first, motion.loop_cost)?;
+        let moving;
+        let snapshot = match &self.still {
+            Some(still) => still,
+            None => {
+                moving = Snapshot::new(
+                    self.ctx,
+                    self.scene,
+                    self.spec,
+                    (t, self.dt),
+                    first.latch_words,
+                )?;
+                &moving
+            }
+        };
+        let data = &snapshot.data;
         let run = GpuRun {
             first_round: (k == 0) as u32,
             moving_bodies: self.scene.obstacles.len() as u32,
@@ -118,18 +146,12 @@ impl Stepper<'_> {
             ..first
         };
         let (uniform, _) = model::dynamic_uniforms(device, "basin step", &[run]);
-        let scene_buffers = data.upload(device)?;
-        let aux = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("basin step motion"),
-            contents: bytemuck::cast_slice(&motion.aux),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
         let bindings = KernelBindings {
-            scene: &scene_buffers,
+            scene: &snapshot.buffers,
             bands: &uniform,
             band_size: size_of::<GpuRun>(),
             outputs: &[&self.results, &self.saved],
-            inputs: &[&aux],
+            inputs: &[&snapshot.motion],
         };
         let bind_group = kernel::bind_group(device, self.layout, "basin step", &bindings);
         let band = Band {
@@ -166,6 +188,43 @@ impl Stepper<'_> {
     }
 }
 
+/// The scene as one step starts, uploaded: its model, and how its bodies move over the step.
+struct Snapshot {
+    data: SceneData,
+    buffers: [wgpu::Buffer; 4],
+    /// Binding 7 ([`step_motion`]).
+    motion: wgpu::Buffer,
+}
+
+impl Snapshot {
+    /// The snapshot of the step from `t` to `t + dt`, refused where its sweep would pass an
+    /// invocation's loop budget (with `latch_words` of latch bits to save and restore).
+    fn new(
+        ctx: &GpuContext,
+        scene: &Scene,
+        spec: GridSpec,
+        (t, dt): (f64, f64),
+        latch_words: u32,
+    ) -> Result<Snapshot, GpuError> {
+        let data = SceneData::new(&scene.at(t), &spec.bounds)?;
+        let motion = step_motion(scene, t, dt);
+        check_budget(scene, &data, latch_words, motion.loop_cost)?;
+        let buffers = data.upload(&ctx.device)?;
+        let motion = ctx
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("basin step motion"),
+                contents: bytemuck::cast_slice(&motion.aux),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+        Ok(Snapshot {
+            data,
+            buffers,
+            motion,
+        })
+    }
+}
+
 /// Binding 7 for one step (its layout is described in basins.wgsl's moving section), and the
 /// loop iterations its sweep costs one robot.
 struct StepMotion {
@@ -196,14 +255,24 @@ fn step_motion(scene: &Scene, t: f64, dt: f64) -> StepMotion {
         let per_piece = 1 + GOLDEN_ITERATIONS + (2 * GOLDEN_ITERATIONS + 3) * vertices;
         loop_cost += 1 + count as u64 * per_piece;
     }
+    // A storage binding cannot be empty: a scene of map cells alone (a unicycle's) binds one
+    // unused element.
+    if aux.is_empty() {
+        aux.push([0.0; 2]);
+    }
     StepMotion { aux, loop_cost }
 }
 
 /// Refuses a step whose sweep, on top of a round's and a step's usual loops (the force, the
 /// velocity term: two visits of a bin), would run one invocation past
 /// [`kernel::MAX_LOOP_ITERATIONS`].
-fn check_budget(scene: &Scene, data: &SceneData, run: GpuRun, sweep: u64) -> Result<(), GpuError> {
-    let round = super::round_overhead(scene, data, run.latch_words);
+fn check_budget(
+    scene: &Scene,
+    data: &SceneData,
+    latch_words: u32,
+    sweep: u64,
+) -> Result<(), GpuError> {
+    let round = super::round_overhead(scene, data, latch_words);
     let cost = round + 2 * data.bin_visit_cost + 1 + sweep;
     if cost > kernel::MAX_LOOP_ITERATIONS {
         return Err(GpuError::Unsupported(format!(

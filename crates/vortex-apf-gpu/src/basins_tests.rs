@@ -38,6 +38,14 @@ fn shader_parses_validates_and_matches_the_rust_layout() {
             goal_after,
             goal_velocity,
             k_av,
+            unicycle,
+            v_max,
+            w_max,
+            a_max,
+            alpha_max,
+            heading,
+            heading_to_goal,
+            stall_step,
             _pad1
         )
     );
@@ -50,6 +58,7 @@ fn shader_parses_validates_and_matches_the_rust_layout() {
     assert_eq!(constant("LATCH_SLOTS"), LATCH_SLOTS);
     assert_eq!(constant("LATCH_PROBES"), LATCH_PROBES);
     assert_eq!(constant("LATCH_WORDS") * 32, MAX_BITSET_BODIES);
+    assert_eq!(constant("DRIVE_WORDS"), DRIVE_WORDS as usize);
     // latch_slot() writes out eight probes.
     assert_eq!(LATCH_PROBES, 8);
 }

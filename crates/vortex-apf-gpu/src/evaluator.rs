@@ -266,15 +266,15 @@ impl Evaluator {
 
     /// A robot started at every cell centre of `spec`, each run to its outcome. A solved field
     /// is solved by the rule above first, then descended by the same rule (the basin kernel
-    /// reads the solved grid); a scene in time steps every robot in lockstep with its bodies. A
-    /// planner escape (`planner.escape`) and a unicycle (`robot.model`) run on the CPU whatever
-    /// the backend: the basin kernel has no random walks, no guide and no drive, and a map
-    /// without them would not be the planner's.
+    /// reads the solved grid); a scene in time, and a unicycle (`robot.model`), step every robot
+    /// in lockstep with the bodies. A planner escape (`planner.escape`) runs on the CPU whatever
+    /// the backend: the basin kernel has no random walks and no guide, and a map without them
+    /// would not be the planner's.
     pub fn basins(&self, scene: &Scene, spec: GridSpec) -> Result<BasinMap, GpuError> {
         if scene.field.mode.is_solved() {
             self.solved(scene)?;
         }
-        if scene.planner.escape != Escape::None || scene.robot.is_unicycle() {
+        if scene.planner.escape != Escape::None {
             return Ok(self.basins_on_cpu(scene, spec));
         }
         self.either(

@@ -32,7 +32,7 @@ use crate::field::{self, StationaryKind};
 use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Direction, Escape, FieldMode, Scene};
 pub use guide::Guide;
-pub use moving::{behind_sign, velocity_attraction, velocity_repulsion};
+pub use moving::{behind_sign, period, stall_rule, velocity_attraction, velocity_repulsion};
 use trace::trace;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -114,6 +114,8 @@ struct Run<'a> {
     clearance: Vec<f64>,
     /// The least distance to any body and when, once there is a body.
     closest: Option<(f64, f64)>,
+    /// The least distance to a blocked map cell, within ρ0.
+    map_clearance: Option<f64>,
     collided_with: Option<usize>,
     trap: Option<Trap>,
     /// A unicycle's state along the path; `None` for the point robot.
@@ -135,18 +137,15 @@ impl<'a> Run<'a> {
             let toward_goal = (now.goal - start).to_angle();
             DriveTrace::starting(start, robot.drive.heading.unwrap_or(toward_goal))
         });
-        let dt = match drive {
-            Some(_) => robot.drive.dt,
-            None => scene.planner.step / scene.planner.speed,
-        };
         let mut run = Run {
             scene,
-            dt,
+            dt: period(scene),
             path: vec![start],
             times: vec![t0],
             signs: HashMap::new(),
             clearance,
             closest,
+            map_clearance: None,
             collided_with: now.obstacle_containing(start),
             trap: None,
             drive,
@@ -167,6 +166,7 @@ impl<'a> Run<'a> {
         });
         if let Some(d) = least {
             self.note_clearance(d, t);
+            self.map_clearance = Some(self.map_clearance.map_or(d, |m| m.min(d)));
         }
     }
 
@@ -287,23 +287,15 @@ impl<'a> Run<'a> {
         next
     }
 
-    /// The centre of the last window of positions when their net displacement is too small. A
-    /// unicycle's window counts the periods it drove, not those it turned in place (a robot
-    /// that only turns runs to the iteration limit), and is longer by the periods a start from
-    /// rest takes; its step is its full speed's period.
+    /// The centre of the last window of positions when their net displacement is too small
+    /// ([`stall_rule`]; a unicycle's positions are those it drove to).
     fn stalled(&self) -> Option<DVec2> {
-        let cfg = &self.scene.planner;
-        let Some(trace) = &self.drive else {
-            return super::stall_centre(&self.path, 0, cfg.stall_window, cfg.step);
-        };
-        let d = &self.scene.robot.drive;
-        let starting = (d.v_max / (d.a_max * d.dt)).ceil() as usize;
-        super::stall_centre(
-            &trace.driven,
-            0,
-            cfg.stall_window + starting,
-            d.v_max * d.dt,
-        )
+        let (window, step) = stall_rule(self.scene);
+        let positions = self
+            .drive
+            .as_ref()
+            .map_or(&self.path, |trace| &trace.driven);
+        super::stall_centre(positions, 0, window, step)
     }
 
     fn trap_at(&mut self, now: &Scene, position: DVec2) {
@@ -372,7 +364,7 @@ impl<'a> Run<'a> {
             path_length: self.path.windows(2).map(|w| w[0].distance(w[1])).sum(),
             distance_to_goal: end.distance(self.scene.goal_at(t)),
             min_clearance: self.clearance,
-            map_clearance: None,
+            map_clearance: self.map_clearance,
             turning,
             trap: self.trap,
             collided_with: self.collided_with,
@@ -388,6 +380,30 @@ impl<'a> Run<'a> {
             path: self.path,
         }
     }
+}
+
+/// How long one iteration of a run in time lasts: a unicycle's control period, else
+/// `planner.step / planner.speed`.
+pub fn period(scene: &Scene) -> f64 {
+    if scene.robot.is_unicycle() {
+        scene.robot.drive.dt
+    } else {
+        scene.planner.step / scene.planner.speed
+    }
+}
+
+/// The stall window of a run in time, in positions, and the step its net displacement is
+/// measured in: the planner's for the point robot. A unicycle's window counts the periods it
+/// drove, not those it turned in place (a robot that only turns runs to the iteration limit),
+/// and is longer by the periods a start from rest takes; its step is its full speed's period.
+pub fn stall_rule(scene: &Scene) -> (usize, f64) {
+    let cfg = &scene.planner;
+    if !scene.robot.is_unicycle() {
+        return (cfg.stall_window, cfg.step);
+    }
+    let d = &scene.robot.drive;
+    let starting = (d.v_max / (d.a_max * d.dt)).ceil() as usize;
+    (cfg.stall_window + starting, d.v_max * d.dt)
 }
 
 /// Plans from `start` in a scene where something moves.
