@@ -134,9 +134,7 @@ fn write_summary(out: &mut impl Write, scene: &Scene, r: &PlanResult) -> std::io
     }
     match r.map_clearance {
         Some(c) => writeln!(out, "closest to a blocked map cell: {c:.3}")?,
-        None if scene.map.is_some() && r.timing.is_none() => {
-            writeln!(out, "never within rho0 of a blocked map cell")?
-        }
+        None if scene.map.is_some() => writeln!(out, "never within rho0 of a blocked map cell")?,
         None => {}
     }
     match &r.timing {
