@@ -43,6 +43,9 @@ enum Command {
     /// List the built-in scenes, or print one as TOML.
     Scenes(scenes::ScenesArgs),
     /// Plan seeded random scenes with every mode and direction and compare them with A*.
+    ///
+    /// `--set robot.KEY=VALUE` (only robot keys) puts that robot in every scene generated, e.g.
+    /// `--set robot.model=unicycle --set robot.radius=2`.
     Sweep(sweep::SweepArgs),
     /// Print the GPU adapter, backend, driver and the limits that matter.
     Info(info::InfoArgs),
@@ -184,10 +187,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Plan(args) => plan::run(global, args),
         Command::Scenes(args) => scenes::run(args),
-        Command::Sweep(args) => {
-            cmd::refuse_scene_keys(global, "sweep")?;
-            sweep::run(args)
-        }
+        Command::Sweep(args) => sweep::run(global, args),
         Command::View(args) => view::run(global, args),
         Command::Basins(args) => basins::run(global, args),
         Command::Info(args) => info::run(args),

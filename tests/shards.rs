@@ -446,3 +446,39 @@ fn bad_shard_values_are_refused_before_any_work() {
     assert!(!out.exists(), "nothing written");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--set robot.*` reaches every scene a sweep generates, and its shards merge only with parts
+/// planned for the same robot; other keys are refused, as a misspelt robot key is.
+#[test]
+fn a_sweep_for_a_robot_merges_only_with_shards_of_the_same_robot() {
+    let dir = scratch("sweep-robot");
+    let (shards, out) = (dir.join("shards"), dir.join("out"));
+    let robot = ["--set", "robot.model=unicycle", "--set", "robot.radius=2"];
+    ok(sweep(&robot, &dir.join("whole")));
+    ok(sweep(&[&robot[..], &["--shard", "0/2"]].concat(), &shards));
+    let point = dir.join("point");
+    ok(sweep(&["--shard", "1/2"], &point));
+    std::fs::copy(
+        point.join("shard-1-of-2.json"),
+        shards.join("shard-1-of-2.json"),
+    )
+    .unwrap();
+    refused(merge(&shards, &out), &["shard-1-of-2.json", "study.robot"]);
+    ok(sweep(&[&robot[..], &["--shard", "1/2"]].concat(), &shards));
+    ok(merge(&shards, &out));
+    assert_same(&dir.join("whole"), &out, &["runs.csv", "summary.md"]);
+    let whole = std::fs::read_to_string(dir.join("whole/runs.csv")).unwrap();
+    ok(sweep(&[], &dir.join("plain")));
+    let plain = std::fs::read_to_string(dir.join("plain/runs.csv")).unwrap();
+    assert_ne!(whole, plain, "the robot changed no run");
+    refused(
+        sweep(&["--set", "gains.rho0=3"], &dir.join("bad")),
+        &["gains.rho0", "only robot.* keys"],
+    );
+    refused(
+        sweep(&["--set", "robot.model=wheel"], &dir.join("bad")),
+        &["robot.model", "wheel"],
+    );
+    assert!(!dir.join("bad").exists(), "a refused study writes nothing");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -14,6 +14,7 @@ fn config(scenes: usize, aligned: bool) -> SweepConfig {
         aligned,
         shapes: ShapeKind::ALL.to_vec(),
         variants: Variant::STUDY.to_vec(),
+        robot: Default::default(),
     }
 }
 
@@ -176,17 +177,37 @@ fn a_bad_k_v_is_refused_in_one_line_with_nothing_written() {
     }
 }
 
-/// `sweep` plans the scenes it generates: `--set` would reach none of them, so it is refused
-/// rather than ignored.
+/// `sweep` plans the scenes it generates: a `--set` key other than the robot's would reach none
+/// of them, so it is refused rather than ignored.
 #[test]
 fn scene_keys_are_refused_where_they_would_reach_no_scene() {
     let out = scratch("set-refused");
-    let output = sweep_cli(&["--set", "robot.radius=2", "--scenes", "2"], &out);
+    let output = sweep_cli(&["--set", "gains.rho0=40", "--scenes", "2"], &out);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("--set robot.radius=2: `sweep` plans the scenes it generates"),
+        stderr.contains("--set gains.rho0=40: a study generates its scenes, and only robot.*"),
         "{stderr}"
     );
     assert!(!out.exists(), "wrote {}", out.display());
+}
+
+/// A study's robot is in every scene it generates: the bodies grown by its radius, the drive a
+/// unicycle's. Reached runs keep their body clear of every obstacle as written.
+#[test]
+fn a_studys_robot_is_planned_in_every_scene() {
+    let keys = ["robot.model=unicycle", "robot.radius=3", "robot.w_max=1"].map(String::from);
+    let robot = vortex_apf::study_robot::StudyRobot::from_keys(&keys).unwrap();
+    let cfg = SweepConfig {
+        robot,
+        ..config(6, false)
+    };
+    let plain = run_sweep(&config(6, false), Shard::WHOLE, || {});
+    let driven = run_sweep(&cfg, Shard::WHOLE, || {});
+    assert_eq!(plain.len(), driven.len());
+    assert!(plain.iter().zip(&driven).any(|(a, b)| a != b));
+    for r in driven.iter().filter(|r| r.outcome == Outcome::Reached) {
+        // Clearances are to the grown bodies: the robot's surface to the bodies as written.
+        assert!(r.min_clearance >= 0.0, "{r:?}");
+    }
 }

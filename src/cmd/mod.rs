@@ -109,9 +109,8 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
     }
 }
 
-/// Refuses `--set` for a command that plans scenes it generates itself (`sweep`, `traps`):
-/// the keys would reach none of them, and a study run without them would look like one run
-/// with them.
+/// Refuses `--set` for a command that plans scenes it generates itself (`traps`): the keys
+/// would reach none of them, and a study run without them would look like one run with them.
 pub fn refuse_scene_keys(global: &GlobalArgs, command: &str) -> Result<(), UsageError> {
     match global.overrides.first() {
         Some(first) => Err(UsageError(format!(

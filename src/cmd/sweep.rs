@@ -9,6 +9,7 @@ use vortex_apf::figures::charts::{self, StudyFiles};
 use vortex_apf::moving::{self, MovingConfig};
 use vortex_apf::shard::Shard;
 use vortex_apf::shard_file::ShardFile;
+use vortex_apf::study_robot::StudyRobot;
 use vortex_apf::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::random_scene::ShapeKind;
 use vortex_apf_render::output::prepare_output_dir;
@@ -81,7 +82,8 @@ fn parse_shape(s: &str) -> Result<ShapeKind, String> {
         .ok_or_else(|| format!("unknown shape `{s}` (expected points, discs or polygons)"))
 }
 
-pub fn run(args: SweepArgs) -> Result<()> {
+pub fn run(global: &super::GlobalArgs, args: SweepArgs) -> Result<()> {
+    let robot = StudyRobot::from_keys(&global.overrides)?;
     if args.scenes == 0 {
         return Err(UsageError("--scenes must be at least 1".into()).into());
     }
@@ -106,6 +108,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         variants: args
             .modes
             .map_or_else(|| Variant::STUDY.to_vec(), |list| list.0),
+        robot,
     };
     match args.moving {
         Some(speeds) => {

@@ -12,6 +12,7 @@
 //!   parts merged back into the files one run writes ([`shard::Shard`], [`shard_file::ShardFile`],
 //!   [`shard_file::merge`]).
 //! - [`stats`]: the medians and intervals the studies report.
+//! - [`study_robot`]: the robot (`--set robot.*`) a study puts in every scene it generates.
 //!
 //! It depends on the model crate and on serde alone: no GPU, no renderer, no terminal. Progress
 //! is reported through a callback the caller passes (the CLI draws a bar with it, Python ignores
@@ -23,5 +24,6 @@ pub mod moving;
 pub mod shard;
 pub mod shard_file;
 pub mod stats;
+pub mod study_robot;
 pub mod sweep;
 pub mod traps;

@@ -96,7 +96,7 @@ pub fn moving_scene(cfg: &SweepConfig, count: usize, scene_seed: u64, speed: f64
         let heading = DVec2::from_angle(rng.range(0.0, std::f64::consts::TAU));
         o.motion = Motion::Velocity(speed * robot * heading);
     }
-    scene
+    cfg.robot.put_in(scene)
 }
 
 fn run_scene(cfg: &MovingConfig, index: usize, count: usize) -> Vec<MovingRun> {
@@ -276,6 +276,7 @@ mod tests {
                     Variant::plain(FieldMode::Conventional, Direction::Auto),
                     Variant::plain(FieldMode::Vortex, Direction::Auto),
                 ],
+                robot: Default::default(),
             },
             speeds,
             k_v: 0.0,

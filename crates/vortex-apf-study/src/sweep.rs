@@ -5,6 +5,7 @@ use crate::stats::median;
 use std::fmt::Write as _;
 
 use crate::shard::Shard;
+use crate::study_robot::StudyRobot;
 use vortex_apf_model::astar::{reference_length, AstarConfig};
 use vortex_apf_model::planner::{plan, Outcome};
 use vortex_apf_model::random_scene::{RandomSceneSpec, ShapeKind};
@@ -23,6 +24,8 @@ pub struct SweepConfig {
     pub shapes: Vec<ShapeKind>,
     /// The set-ups planned on every scene, in this order ([`Variant::STUDY`] by default).
     pub variants: Vec<Variant>,
+    /// The robot in every scene: the point robot by default.
+    pub robot: StudyRobot,
 }
 
 /// One scene planned with one variant.
@@ -76,7 +79,7 @@ pub fn run_sweep(cfg: &SweepConfig, shard: Shard, progress: impl Fn() + Sync) ->
         let count = counts[scene_index];
         let scene_seed = Rng::for_item(cfg.seed, scene_index as u64).next_u64();
         let spec = RandomSceneSpec::new(count, cfg.shapes.clone(), cfg.aligned);
-        let mut scene = spec.generate(&mut Rng::new(scene_seed));
+        let mut scene = cfg.robot.put_in(spec.generate(&mut Rng::new(scene_seed)));
         let astar_length = reference_length(&scene, AstarConfig::default());
         // The navigation function takes sphere worlds only: a scene with a polygon has no
         // navigation run, and its summary counts the scenes it could plan.

@@ -51,6 +51,18 @@ impl Shape {
 }
 
 impl Scene {
+    /// The scene planned for `robot` instead of its own point robot: its bodies, as written,
+    /// grown by the robot's radius. (A study puts one robot in every scene it generates.)
+    pub fn with_robot(mut self, robot: &super::Robot) -> Scene {
+        assert_eq!(
+            self.robot.radius, 0.0,
+            "the scene's bodies are grown already"
+        );
+        self.robot = robot.clone();
+        self.grow_bodies();
+        self
+    }
+
     /// Grows every body by `robot.radius` (nothing to do at 0): what a scene with a robot
     /// radius holds once read.
     pub(super) fn grow_bodies(&mut self) {

@@ -11,6 +11,7 @@ use super::{fail, MergeError, Results, ScenarioRecord, ShardFile, Study, SweepRe
 use crate::benchmark::{self, ScenarioResult};
 use crate::moving::{MovingConfig, MovingRun};
 use crate::shard::Shard;
+use crate::study_robot::StudyRobot;
 use crate::sweep::{self, SweepConfig, Variant};
 use vortex_apf_model::map::movingai::Scenario;
 use vortex_apf_model::random_scene::ShapeKind;
@@ -103,6 +104,7 @@ fn sweep_config(path: &Path, study: &SweepStudy) -> Result<SweepConfig, MergeErr
         obstacle_counts: study.obstacles.clone(),
         aligned: study.aligned,
         shapes: study.shapes.iter().map(shape).collect::<Result<_, _>>()?,
+        robot: StudyRobot::from_keys(&study.robot).map_err(|e| fail(path, e.to_string()))?,
     })
 }
 

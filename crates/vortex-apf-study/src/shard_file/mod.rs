@@ -55,6 +55,10 @@ pub struct SweepStudy {
     /// The variants' labels; a shard from before `--modes` planned the default study's.
     #[serde(default = "study_variant_labels")]
     pub variants: Vec<String>,
+    /// The robot's `--set robot.*` keys; none (the point robot) is left out of the file, as
+    /// before a study took a robot.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robot: Vec<String>,
 }
 
 impl SweepStudy {
@@ -66,6 +70,7 @@ impl SweepStudy {
             aligned: cfg.aligned,
             shapes: cfg.shapes.iter().map(|s| s.name().to_string()).collect(),
             variants: cfg.variants.iter().map(|v| v.label()).collect(),
+            robot: cfg.robot.keys.clone(),
         }
     }
 }
