@@ -149,7 +149,8 @@ pub fn write_animation(
     let ctx = GpuContext::headless()?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
     let plans = plan_modes(scene, &request.modes);
-    let timeline = Timeline::new(&plans, request.seconds);
+    let radius = scene.robot.radius;
+    let timeline = Timeline::new(&plans, request.seconds, (radius > 0.0).then_some(radius));
     let mut backdrops = Backdrops::new(&ctx, &renderer, scene, request, &timeline)?;
     // A still scene's tracers move in one index; a moving scene's in each frame's snapshot.
     let still_index = (!scene.moves()).then(|| ObstacleIndex::new(scene));

@@ -8,7 +8,7 @@ use glam::DVec2;
 use vortex_apf_model::planner::{Outcome, PlanResult};
 use vortex_apf_render::motion::Mover;
 use vortex_apf_render::Rgba;
-use vortex_apf_viewer::overlays::plan_color;
+use vortex_apf_viewer::overlays::{oriented_body, plan_color};
 
 /// The share of the animation by which the longest ending path is done.
 pub const ARRIVAL_SHARE: f64 = 0.85;
@@ -28,10 +28,14 @@ pub struct Track {
     arc: Vec<f64>,
     /// Where the robot faced at each point (radians from +x), for a robot with a heading.
     headings: Option<Vec<f64>>,
+    /// Its body's radius in world units, when it has one.
+    radius: Option<f64>,
 }
 
 impl Track {
-    fn new(plan: &PlanResult) -> Track {
+    /// The track of `plan`, for a robot of `radius` (world units) if it has one: a unicycle
+    /// faces its own headings, a point robot with a body the way it steps.
+    fn new(plan: &PlanResult, radius: Option<f64>) -> Track {
         let name = if plan.mode.has_vortex() {
             format!("{} ({})", plan.mode, plan.direction)
         } else {
@@ -51,11 +55,8 @@ impl Track {
             outcome: plan.outcome,
             path: plan.path.clone(),
             arc,
-            headings: plan
-                .timing
-                .as_ref()
-                .and_then(|t| t.drive.as_ref())
-                .map(|d| d.headings.clone()),
+            headings: oriented_body(plan, radius).map(|body| body.headings),
+            radius,
         }
     }
 
@@ -126,8 +127,10 @@ pub struct Timeline {
 }
 
 impl Timeline {
-    pub fn new(plans: &[PlanResult], seconds: f64) -> Timeline {
-        let tracks: Vec<Track> = plans.iter().map(Track::new).collect();
+    /// The timeline of `plans` over `seconds`, each robot `radius` wide (world units) when it
+    /// has a body.
+    pub fn new(plans: &[PlanResult], seconds: f64, radius: Option<f64>) -> Timeline {
+        let tracks: Vec<Track> = plans.iter().map(|p| Track::new(p, radius)).collect();
         let longest = |ending: bool| {
             tracks
                 .iter()
@@ -169,7 +172,7 @@ impl Timeline {
             trail: track.stretch(s - self.trail, s),
             trapped: arrived && track.outcome == Outcome::Trapped,
             heading: track.heading_at(s),
-            radius: None,
+            radius: track.radius,
         }
     }
 }
@@ -184,7 +187,7 @@ mod tests {
     fn robots_share_one_speed_and_follow_their_paths() {
         let scene = Scene::default_scene();
         let plans = plan_modes(&scene, &[FieldMode::Conventional, FieldMode::Vortex]);
-        let timeline = Timeline::new(&plans, 6.0);
+        let timeline = Timeline::new(&plans, 6.0, None);
         let longest = timeline
             .tracks
             .iter()
@@ -224,14 +227,26 @@ mod tests {
             .as_ref()
             .unwrap()
             .headings;
-        let timeline = Timeline::new(std::slice::from_ref(&plan), 6.0);
+        let timeline = Timeline::new(std::slice::from_ref(&plan), 6.0, None);
         assert_eq!(timeline.mover(0, 0.0).heading, Some(headings[0]));
         assert_eq!(timeline.mover(0, 6.0).heading, headings.last().copied());
         let point = Timeline::new(
             &plan_modes(&Scene::default_scene(), &[FieldMode::Vortex]),
             6.0,
+            None,
         );
         assert_eq!(point.mover(0, 1.0).heading, None);
+        assert_eq!(point.mover(0, 1.0).radius, None);
+        // A point robot with a body is drawn to scale, facing the way it steps.
+        let wide = Timeline::new(
+            &plan_modes(&Scene::default_scene(), &[FieldMode::Vortex]),
+            6.0,
+            Some(4.0),
+        );
+        let (mover, track) = (wide.mover(0, 0.0), &wide.tracks[0]);
+        assert_eq!(mover.radius, Some(4.0));
+        let first_step = (track.path[1] - track.path[0]).to_angle();
+        assert!((mover.heading.unwrap() - first_step).abs() < 1e-12);
         // Across ±π, halfway from just below π to just above −π is π itself.
         let track = Track {
             headings: Some(vec![3.0, -3.0]),
@@ -249,6 +264,7 @@ mod tests {
             path,
             arc,
             headings: None,
+            radius: None,
         }
     }
 
