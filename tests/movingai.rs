@@ -385,3 +385,35 @@ fn harmonic_goes_through_a_one_cell_door_of_16room_000() {
     assert_eq!(json["scenarios"], 1);
     assert_eq!(harmonic["reached"], 1.0, "{harmonic}");
 }
+
+/// A robot wider than the gap between den312d's first scenario's start and its wall still runs
+/// the study: the map scene is loaded on a scenario with room for it, and each scenario whose
+/// own start has none collides before its first step (its A* finds no path in the grown map,
+/// so it is left out of the success shares).
+#[test]
+fn a_wide_robot_runs_every_scenario_of_a_map_it_fits_somewhere() {
+    let (map, scen) = data_map("movingai_den312d", "den312d");
+    let dir = scratch("wide-robot");
+    let out = cli()
+        .args(["--set", "robot.radius=1.2", "movingai"])
+        .arg(&map)
+        .arg(&scen)
+        .args(["--limit", "40", "--out-dir"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    common::assert_succeeded(&out);
+    let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (outcome, iterations) = (column("outcome"), column("iterations"));
+    let stuck_at_start = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|f| f[outcome] == "collided" && f[iterations] == "0")
+        .count();
+    assert!(stuck_at_start > 0, "the first start has no room: {csv}");
+    assert_eq!(csv.lines().count(), 1 + 40 * VARIANTS.len());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -8,7 +8,7 @@ use std::path::Path;
 use super::endpoint_overrides;
 use crate::sweep::Variant;
 use vortex_apf_model::map::movingai::{parse_map, parse_scen, Scenario};
-use vortex_apf_model::map::MapError;
+use vortex_apf_model::map::{MapError, Occupancy, OccupancyGrid};
 use vortex_apf_model::scene::{Scene, SceneError};
 
 /// Why the study's inputs were refused; each message names the file and the problem. Both are
@@ -25,8 +25,8 @@ pub enum InputError {
 /// The study's inputs, checked before any work starts or any file is written.
 #[derive(Debug, Clone)]
 pub struct MovingaiInputs {
-    /// The map scene: the map's default gains, the caller's `--set` overrides on top, and the
-    /// first scenario's endpoints (each run puts its own in their place).
+    /// The map scene: the map's default gains, the caller's `--set` overrides on top, and one
+    /// scenario's endpoints (each run puts its own in their place).
     pub scene: Scene,
     /// The scenarios in file order, the first `limit` of them when a limit is given.
     pub scenarios: Vec<Scenario>,
@@ -57,12 +57,7 @@ impl MovingaiInputs {
             return Err(MapError::new(&scen_name, "the file holds no scenarios").into());
         }
         scenarios.truncate(limit.map_or(usize::MAX, NonZeroUsize::get));
-        // The scene needs a start and a goal to load; a scenario that goes somewhere is best.
-        let first = scenarios
-            .iter()
-            .find(|s| s.start != s.goal)
-            .unwrap_or(&scenarios[0]);
-        let mut all = endpoint_overrides(&grid, first);
+        let mut all = endpoint_overrides(&grid, loading_scenario(&grid, &scenarios));
         all.extend(overrides.iter().cloned());
         let scene = Scene::load(Some(&map_name), &all)?;
         for v in variants {
@@ -75,6 +70,47 @@ impl MovingaiInputs {
             scen_text,
         })
     }
+}
+
+/// Cells of room around an endpoint beyond which [`loading_scenario`] looks no further.
+const ENOUGH_ROOM: u32 = 4;
+
+/// The scenario whose endpoints the map scene is loaded with (a scene needs a start and a goal;
+/// each run puts its own in their place): the first of those that go somewhere with the most
+/// free cells around both ends, so that a robot with a radius (refused where its endpoints do
+/// not fit) loads wherever some scenario has room for it.
+fn loading_scenario<'a>(grid: &OccupancyGrid, scenarios: &'a [Scenario]) -> &'a Scenario {
+    let room = |s: &Scenario| room_around(grid, s.start).min(room_around(grid, s.goal));
+    let mut best: Option<(&Scenario, u32)> = None;
+    for s in scenarios.iter().filter(|s| s.start != s.goal) {
+        let r = room(s);
+        if best.is_none_or(|(_, most)| r > most) {
+            best = Some((s, r));
+        }
+        if r >= ENOUGH_ROOM {
+            break;
+        }
+    }
+    best.map_or(&scenarios[0], |(s, _)| s)
+}
+
+/// The largest k (at most [`ENOUGH_ROOM`]) for which every cell within k cells of `cell` (x, y
+/// from the top) is free: off the map counts as blocked.
+fn room_around(grid: &OccupancyGrid, (x, y): (u32, u32)) -> u32 {
+    let free = |i: i64, j: i64| {
+        (0..grid.width as i64).contains(&i)
+            && (0..grid.height as i64).contains(&j)
+            && grid.at(i as u32, grid.height - 1 - j as u32) == Occupancy::Free
+    };
+    let (x, y) = (x as i64, y as i64);
+    (1..=ENOUGH_ROOM)
+        .take_while(|&k| {
+            let k = k as i64;
+            (-k..=k).all(|d| free(x + d, y - k) && free(x + d, y + k))
+                && (-k..=k).all(|d| free(x - k, y + d) && free(x + k, y + d))
+        })
+        .last()
+        .unwrap_or(0)
 }
 
 fn read(path: &Path) -> Result<String, MapError> {
