@@ -3,9 +3,10 @@
 //! changed address act on the page directly.
 
 use glam::DVec2;
-use vortex_apf_model::scene::{Direction, Escape, FieldMode};
+use vortex_apf_model::scene::{Direction, Escape, FieldMode, RobotModel};
 use vortex_apf_model::Scene;
 use vortex_apf_viewer::input::Input;
+use vortex_apf_viewer::state::choose_robot;
 use wasm_bindgen::JsCast;
 use web_sys::{
     DragEvent, EventTarget, HtmlCanvasElement, HtmlSelectElement, KeyboardEvent, PointerEvent,
@@ -113,12 +114,14 @@ fn keys(page: &Shared) {
     });
 }
 
-/// The toolbar: scene, mode, direction and escape lists; copy-link, save and help buttons.
+/// The toolbar: scene, mode, direction, escape and robot lists; copy-link, save and help
+/// buttons.
 fn toolbar(page: &Shared) -> Result<(), String> {
     fill_list("scene", &crate::link::scene_names())?;
     fill_list("mode", &FieldMode::ALL.map(FieldMode::name))?;
     fill_list("direction", &Direction::ALL.map(Direction::name))?;
     fill_list("escape", &Escape::ALL.map(Escape::name))?;
+    fill_list("robot", &RobotModel::ALL.map(RobotModel::name))?;
     let p = page.clone();
     on_select("scene", move |name| {
         let mut page = p.borrow_mut();
@@ -137,6 +140,7 @@ fn toolbar(page: &Shared) -> Result<(), String> {
         s.field.direction = d
     })?;
     on_scene_choice(page, "escape", Escape::parse, |s, e| s.planner.escape = e)?;
+    on_scene_choice(page, "robot", RobotModel::parse, choose_robot)?;
     // Every change writes the view into the address, so the address is the link.
     on_click("copy-link", || {
         let href = dom::window().location().href().unwrap_or_default();
@@ -163,12 +167,14 @@ fn fill_list(id: &str, names: &[&str]) -> Result<(), String> {
     Ok(())
 }
 
-/// Puts the mode, direction and escape lists on the scene's values (after a key changed them).
+/// Puts the mode, direction, escape and robot lists on the scene's values (after a key changed
+/// them).
 pub fn sync_lists(scene: &Scene) {
     for (id, value) in [
         ("mode", scene.field.mode.name()),
         ("direction", scene.field.direction.name()),
         ("escape", scene.planner.escape.name()),
+        ("robot", scene.robot.model.name()),
     ] {
         if let Ok(list) = dom::by_id::<HtmlSelectElement>(id) {
             list.set_value(value);
@@ -200,6 +206,8 @@ fn on_scene_choice<T: 'static>(
             let mut page = p.borrow_mut();
             apply(&mut page.state.scene, choice);
             page.scene_edited();
+            // A choice may change another list's (a unicycle takes no escape).
+            sync_lists(&page.state.scene);
         }
     })
 }

@@ -142,6 +142,16 @@ async function outcomes(context, base, backend) {
   expect(chosen === "guided", `the escape list shows ${chosen}, not guided`);
   const left = await text(guided, "#outcome");
   expect(left.startsWith("reached"), `conventional+guided u-trap: #outcome is "${left}"`);
+  // The robot list is the library's too; the unicycle drops the escape it cannot take, and the
+  // edited scene's link carries its model.
+  const models = await guided.evaluate(() => [...document.getElementById("robot").options].map((o) => o.value));
+  expect(models.join(",") === "point,unicycle", `the robot list holds ${models}`);
+  await nextFrame(guided, () => guided.selectOption("#robot", "unicycle"));
+  const escape = await guided.evaluate(() => document.getElementById("escape").value);
+  expect(escape === "none", `with a unicycle the escape list shows ${escape}, not none`);
+  const toml = new URLSearchParams((await guided.evaluate(() => location.hash)).slice(1)).get("toml");
+  const written = Buffer.from(toml ?? "", "base64url").toString("utf8");
+  expect(written.includes('model = "unicycle"'), `the link's scene has no unicycle: ${written}`);
   await guided.close();
 }
 

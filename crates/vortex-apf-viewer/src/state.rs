@@ -230,18 +230,10 @@ impl ViewerState {
         self.scene.field.mode = next(&modes, self.scene.field.mode);
     }
 
-    /// The next robot model: the point, or a unicycle with the scene's `[robot]` limits. A
-    /// unicycle is driven in time, which takes no escape and no solved field: those fall back
-    /// to none and to the vortex.
+    /// The next robot model ([`choose_robot`]).
     fn next_robot(&mut self) {
-        let robot = &mut self.scene.robot;
-        robot.model = next(&RobotModel::ALL, robot.model);
-        if robot.is_unicycle() {
-            self.scene.planner.escape = Escape::None;
-            if self.scene.field.mode.is_solved() {
-                self.scene.field.mode = FieldMode::Vortex;
-            }
-        }
+        let model = next(&RobotModel::ALL, self.scene.robot.model);
+        choose_robot(&mut self.scene, model);
     }
 
     /// Space plays or pauses a moving scene, `[` and `]` halve and double its speed; true when
@@ -343,6 +335,19 @@ impl ViewerState {
 fn next<T: Copy + PartialEq>(options: &[T], current: T) -> T {
     let i = options.iter().position(|&o| o == current).unwrap_or(0);
     options[(i + 1) % options.len()]
+}
+
+/// Plans `scene`'s robot as `model`: the point, or a unicycle with the scene's `[robot]` limits
+/// (the window's `u`, the page's robot list). A unicycle is driven in time, which takes no
+/// escape and no solved field: those fall back to none and to the vortex.
+pub fn choose_robot(scene: &mut Scene, model: RobotModel) {
+    scene.robot.model = model;
+    if scene.robot.is_unicycle() {
+        scene.planner.escape = Escape::None;
+        if scene.field.mode.is_solved() {
+            scene.field.mode = FieldMode::Vortex;
+        }
+    }
 }
 
 #[cfg(test)]

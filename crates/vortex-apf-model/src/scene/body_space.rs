@@ -58,7 +58,7 @@ impl Scene {
             self.robot.radius, 0.0,
             "the scene's bodies are grown already"
         );
-        self.robot = robot.clone();
+        self.robot = *robot;
         self.grow_bodies();
         self
     }

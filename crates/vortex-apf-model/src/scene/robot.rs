@@ -25,6 +25,10 @@ pub enum RobotModel {
 impl RobotModel {
     pub const ALL: [RobotModel; 2] = [RobotModel::Point, RobotModel::Unicycle];
 
+    pub fn parse(name: &str) -> Option<RobotModel> {
+        RobotModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             RobotModel::Point => "point",
