@@ -663,3 +663,6 @@ mod tests {
 
 #[cfg(test)]
 mod escape_tests;
+
+#[cfg(test)]
+mod golden_tests;
