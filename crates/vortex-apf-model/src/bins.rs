@@ -124,7 +124,10 @@ impl BinGrid {
 
     /// The bin holding `q`, or `None` outside the grid (or for a NaN position).
     pub(crate) fn locate(&self, q: DVec2) -> Option<(u32, u32)> {
-        let cell = ((q - self.min) / self.bin_size).floor();
+        // Without floor: for a whole n, 0 <= floor(c) < n exactly when 0 <= c < n, and then the
+        // cast truncates to floor(c). floor is a library call on the baseline x86-64 target,
+        // and every planner step locates its position.
+        let cell = (q - self.min) / self.bin_size;
         let inside = |c: f64, n: u32| c >= 0.0 && c < n as f64;
         (inside(cell.x, self.count[0]) && inside(cell.y, self.count[1]))
             .then_some((cell.x as u32, cell.y as u32))

@@ -154,68 +154,137 @@ pub(crate) fn evaluate_among(
     q: DVec2,
     mut sign: impl FnMut(usize, DVec2) -> f64,
 ) -> Sample {
-    let mode = scene.field.mode;
-    if mode.is_solved() {
-        return solved_sample(&crate::harmonic::field_for(scene), q);
+    if let Some(whole) = whole_field(scene, q) {
+        return whole;
     }
-    if mode == FieldMode::Navigation {
-        // A product over every body, not a sum of local terms: no candidate list applies.
-        let n = remedies::navigation(scene, q);
-        return Sample {
-            u_a: n.phi,
-            u_t: n.phi,
-            f_a: n.f_a,
-            f_r: n.f_r,
-            f_t: n.f_a + n.f_r,
-            ..Sample::default()
-        };
-    }
-    let gains = &scene.gains;
-    // The mode's repulsion law for one body, from its distance and the unit vector away from it.
-    let law = |distance: f64, away: DVec2, rho0: f64| match mode {
-        FieldMode::GeCui => {
-            remedies::ge_cui_repulsion(gains, scene.goal, q, (distance, away), rho0)
-        }
-        _ => repulsion(gains, distance, away, rho0),
-    };
-    let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
-    let mut s = Sample {
-        u_a,
-        f_a,
-        ..Sample::default()
-    };
-    let mut add = |i: usize, centre: DVec2, (u_r, f_r): (f64, DVec2)| {
-        if u_r == 0.0 && f_r == DVec2::ZERO {
-            return;
-        }
-        s.u_r += u_r;
-        s.f_r += f_r;
-        if mode.has_vortex() {
-            s.f_v += vortex(f_r, sign(i, centre));
-        }
-    };
+    let mut sum = BodySum::new(scene, q);
     for i in candidates {
         let obstacle = &scene.obstacles[i];
-        let (distance, away) = distance_and_normal(&obstacle.shape, q);
-        add(i, obstacle.centroid(), law(distance, away, obstacle.rho0));
+        let measured = distance_and_normal(&obstacle.shape, q);
+        sum.add(i, obstacle.centroid(), measured, obstacle.rho0, &mut sign);
     }
     if let Some(map) = &scene.map {
         let first = scene.obstacles.len();
         let rho0 = scene.gains.rho0;
         map.bodies.near(q, rho0, |c, distance, away| {
             let centre = map.bodies.components[c].centroid;
-            add(first + c, centre, law(distance, away, rho0));
+            sum.add(first + c, centre, (distance, away), rho0, &mut sign);
         });
     }
-    s.u_t = s.u_a + s.u_r;
-    s.f_t = s.f_a
-        + match mode {
-            FieldMode::Vortex => s.f_v,
-            FieldMode::Hybrid => s.f_r + s.f_v,
-            FieldMode::Harmonic => unreachable!("a solved field is sampled above"),
-            FieldMode::Conventional | FieldMode::GeCui | FieldMode::Navigation => s.f_r,
+    sum.total()
+}
+
+/// [`evaluate_among`] from bodies already measured at `q`, in the order it would visit them:
+/// each as (body, centre, signed distance, unit normal, ρ0), the geometric obstacles first, then
+/// the map's components within ρ0. The same terms in the same order, so the same sample.
+pub(crate) fn evaluate_measured<'m>(
+    scene: &Scene,
+    measured: impl IntoIterator<Item = &'m Measured>,
+    q: DVec2,
+    mut sign: impl FnMut(usize, DVec2) -> f64,
+) -> Sample {
+    if let Some(whole) = whole_field(scene, q) {
+        return whole;
+    }
+    let mut sum = BodySum::new(scene, q);
+    for m in measured {
+        sum.add(m.body, m.centre, (m.distance, m.away), m.rho0, &mut sign);
+    }
+    sum.total()
+}
+
+/// One body as seen from a position: which body (geometric obstacles first, then map components
+/// after them), its centre for the `auto` side rule, its signed distance and unit normal there,
+/// and its ρ0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Measured {
+    pub body: usize,
+    pub centre: DVec2,
+    pub distance: f64,
+    pub away: DVec2,
+    pub rho0: f64,
+}
+
+/// The sample of a mode that is not a sum over nearby bodies (a solved field, the navigation
+/// function), or `None` for one that is.
+fn whole_field(scene: &Scene, q: DVec2) -> Option<Sample> {
+    let mode = scene.field.mode;
+    if mode.is_solved() {
+        return Some(solved_sample(&crate::harmonic::field_for(scene), q));
+    }
+    if mode == FieldMode::Navigation {
+        // A product over every body, not a sum of local terms: no candidate list applies.
+        let n = remedies::navigation(scene, q);
+        return Some(Sample {
+            u_a: n.phi,
+            u_t: n.phi,
+            f_a: n.f_a,
+            f_r: n.f_r,
+            f_t: n.f_a + n.f_r,
+            ..Sample::default()
+        });
+    }
+    None
+}
+
+/// The sum of eq. 7–10 being taken at one position: the attraction, then each body's term.
+struct BodySum<'a> {
+    scene: &'a Scene,
+    q: DVec2,
+    s: Sample,
+}
+
+impl<'a> BodySum<'a> {
+    fn new(scene: &'a Scene, q: DVec2) -> Self {
+        let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
+        let s = Sample {
+            u_a,
+            f_a,
+            ..Sample::default()
         };
-    s
+        BodySum { scene, q, s }
+    }
+
+    /// Body `i`'s term by the mode's repulsion law, from its distance and the unit vector away
+    /// from it; a body out of reach (a zero term) is skipped.
+    #[inline]
+    fn add(
+        &mut self,
+        i: usize,
+        centre: DVec2,
+        (distance, away): (f64, DVec2),
+        rho0: f64,
+        sign: &mut impl FnMut(usize, DVec2) -> f64,
+    ) {
+        let (scene, mode) = (self.scene, self.scene.field.mode);
+        let (u_r, f_r) = match mode {
+            FieldMode::GeCui => {
+                remedies::ge_cui_repulsion(&scene.gains, scene.goal, self.q, (distance, away), rho0)
+            }
+            _ => repulsion(&scene.gains, distance, away, rho0),
+        };
+        if u_r == 0.0 && f_r == DVec2::ZERO {
+            return;
+        }
+        self.s.u_r += u_r;
+        self.s.f_r += f_r;
+        if mode.has_vortex() {
+            self.s.f_v += vortex(f_r, sign(i, centre));
+        }
+    }
+
+    fn total(self) -> Sample {
+        let mut s = self.s;
+        s.u_t = s.u_a + s.u_r;
+        s.f_t = s.f_a
+            + match self.scene.field.mode {
+                FieldMode::Vortex => s.f_v,
+                FieldMode::Hybrid => s.f_r + s.f_v,
+                FieldMode::Harmonic => unreachable!("a solved field is sampled apart"),
+                FieldMode::Conventional | FieldMode::GeCui | FieldMode::Navigation => s.f_r,
+            };
+        s
+    }
 }
 
 /// A solved field's U and F at `q` as a sample: the whole field is the attraction to the goal,

@@ -73,23 +73,60 @@ fn radial(q: DVec2, center: DVec2, radius: f64) -> (f64, DVec2) {
     (r - radius, normal)
 }
 
+/// One edge a→b of a convex polygon with what a distance to it needs: the edge vector, its
+/// outward unit normal and its squared length. [`PreparedShape`] keeps them from evaluation to
+/// evaluation; made on the fly or kept, they are the same numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    a: DVec2,
+    edge: DVec2,
+    outward: DVec2,
+    length_squared: f64,
+}
+
+impl Edge {
+    #[inline]
+    fn new(a: DVec2, b: DVec2) -> Edge {
+        let edge = b - a;
+        Edge {
+            a,
+            edge,
+            outward: DVec2::new(edge.y, -edge.x).normalize(),
+            length_squared: edge.length_squared(),
+        }
+    }
+}
+
+/// The edges of a polygon's vertices, in order, the last closing it.
+fn edges(vertices: &[DVec2]) -> impl Iterator<Item = Edge> + '_ {
+    (0..vertices.len()).map(|i| Edge::new(vertices[i], vertices[(i + 1) % vertices.len()]))
+}
+
 /// Convex polygon, counter-clockwise. Outside: the distance to the nearest boundary point.
 /// Inside: minus the distance to the nearest edge, with that edge's outward normal.
 fn polygon(vertices: &[DVec2], q: DVec2) -> (f64, DVec2) {
+    polygon_edges(edges(vertices), q)
+}
+
+#[inline]
+fn polygon_edges(edges: impl Iterator<Item = Edge>, q: DVec2) -> (f64, DVec2) {
     let mut inside = true;
     let mut best_outside = f64::INFINITY;
     let mut best_outside_offset = DVec2::ZERO;
     let mut best_inside = f64::INFINITY;
     let mut best_inside_normal = DVec2::ZERO;
-    for (i, &a) in vertices.iter().enumerate() {
-        let b = vertices[(i + 1) % vertices.len()];
-        let edge = b - a;
-        let outward = DVec2::new(edge.y, -edge.x).normalize();
+    for Edge {
+        a,
+        edge,
+        outward,
+        length_squared,
+    } in edges
+    {
         let height = (q - a).dot(outward);
         if height > 0.0 {
             inside = false;
         }
-        let t = ((q - a).dot(edge) / edge.length_squared()).clamp(0.0, 1.0);
+        let t = ((q - a).dot(edge) / length_squared).clamp(0.0, 1.0);
         let offset = q - (a + edge * t);
         let d = offset.length();
         if d < best_outside {
@@ -107,6 +144,45 @@ fn polygon(vertices: &[DVec2], q: DVec2) -> (f64, DVec2) {
         (-best_inside, best_inside_normal)
     } else {
         (best_outside, best_outside_offset / best_outside)
+    }
+}
+
+/// A body's shape with what every distance to it recomputes done once: a polygon's edges. Its
+/// [`PreparedShape::distance_and_normal`] is [`distance_and_normal`] of the shape, bit for bit;
+/// the planner asks it at every step, so a polygon's edge normals are not normalised again.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PreparedShape {
+    Radial { center: DVec2, radius: f64 },
+    Polygon { edges: Vec<Edge>, rounding: f64 },
+}
+
+impl PreparedShape {
+    pub fn new(shape: &Shape) -> PreparedShape {
+        match shape {
+            Shape::Point { center } => PreparedShape::Radial {
+                center: *center,
+                radius: 0.0,
+            },
+            Shape::Circle { center, radius } => PreparedShape::Radial {
+                center: *center,
+                radius: *radius,
+            },
+            Shape::Polygon { vertices, rounding } => PreparedShape::Polygon {
+                edges: edges(vertices).collect(),
+                rounding: *rounding,
+            },
+        }
+    }
+
+    #[inline]
+    pub fn distance_and_normal(&self, q: DVec2) -> (f64, DVec2) {
+        match self {
+            PreparedShape::Radial { center, radius } => radial(q, *center, *radius),
+            PreparedShape::Polygon { edges, rounding } => {
+                let (d, normal) = polygon_edges(edges.iter().copied(), q);
+                (d - rounding, normal)
+            }
+        }
     }
 }
 

@@ -22,8 +22,8 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use crate::bins::BinGrid;
-use crate::field::{self, Sample};
-use crate::geometry::{signed_distance, Bounds};
+use crate::field::{self, Measured, Sample};
+use crate::geometry::{signed_distance, Bounds, PreparedShape};
 use crate::harmonic::{self, HarmonicField};
 use crate::scene::{Obstacle, Scene};
 
@@ -44,6 +44,9 @@ pub struct ObstacleIndex<'a> {
     /// The solved field of a `harmonic` scene (from the solve cache), which every evaluation
     /// samples instead of summing obstacles.
     harmonic: Option<Arc<HarmonicField>>,
+    /// Each obstacle's shape prepared for distances, and its centroid, in scene order.
+    shapes: Vec<PreparedShape>,
+    centroids: Vec<DVec2>,
 }
 
 impl<'a> ObstacleIndex<'a> {
@@ -79,10 +82,9 @@ impl<'a> ObstacleIndex<'a> {
             .unwrap_or(scene.bounds);
         let bins = BinGrid::from_supports(&bounds, &supports, BINS_PER_SUPPORT);
         ObstacleIndex {
-            scene,
             bins: Some(bins),
             all: Vec::new(),
-            harmonic: solved(scene),
+            ..ObstacleIndex::exhaustive(scene)
         }
     }
 
@@ -95,6 +97,12 @@ impl<'a> ObstacleIndex<'a> {
             bins: None,
             all: (0..scene.obstacles.len() as u32).collect(),
             harmonic: solved(scene),
+            shapes: scene
+                .obstacles
+                .iter()
+                .map(|o| PreparedShape::new(&o.shape))
+                .collect(),
+            centroids: scene.obstacles.iter().map(Obstacle::centroid).collect(),
         }
     }
 
@@ -149,13 +157,31 @@ impl<'a> ObstacleIndex<'a> {
         let scene = self.scene;
         self.near(q)
             .find(|&i| {
-                let o = &scene.obstacles[i];
-                signed_distance(&o.shape, q) < scene.body_margin(o)
+                self.shapes[i].distance_and_normal(q).0 < scene.body_margin(&scene.obstacles[i])
             })
-            .or_else(|| {
-                let map = scene.map.as_ref()?;
-                Some(scene.obstacles.len() + map.bodies.component_at(q)?)
-            })
+            .or_else(|| self.map_component_containing(q))
+    }
+
+    /// The body number (after the geometric obstacles) of the map component holding `q`.
+    pub(crate) fn map_component_containing(&self, q: DVec2) -> Option<usize> {
+        let map = self.scene.map.as_ref()?;
+        Some(self.scene.obstacles.len() + map.bodies.component_at(q)?)
+    }
+
+    /// Every candidate of [`ObstacleIndex::near`] at `q`, ascending, measured there: its signed
+    /// distance and normal (as [`crate::geometry::distance_and_normal`] gives them), centroid
+    /// and ρ0, appended to `out`.
+    pub(crate) fn measure(&self, q: DVec2, out: &mut Vec<Measured>) {
+        out.extend(self.near(q).map(|i| {
+            let (distance, away) = self.shapes[i].distance_and_normal(q);
+            Measured {
+                body: i,
+                centre: self.centroids[i],
+                distance,
+                away,
+                rho0: self.scene.obstacles[i].rho0,
+            }
+        }));
     }
 }
 

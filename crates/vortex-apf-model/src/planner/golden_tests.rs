@@ -6,8 +6,7 @@
 
 use glam::DVec2;
 
-use super::{plan_with, run_from, Prepared};
-use crate::basins::outcome_index;
+use super::{plan_with, run_from, Outcome, Prepared};
 use crate::grid::GridSpec;
 use crate::random_scene::{RandomSceneSpec, ShapeKind};
 use crate::rng::Rng;
@@ -31,6 +30,14 @@ impl Digest {
         self.word(p.x.to_bits());
         self.word(p.y.to_bits());
     }
+}
+
+/// An outcome as a number: its place in [`Outcome::ALL`].
+fn outcome_index(outcome: Outcome) -> usize {
+    Outcome::ALL
+        .iter()
+        .position(|&o| o == outcome)
+        .expect("ALL lists every outcome")
 }
 
 const VARIANTS: [Variant; 8] = [

@@ -26,6 +26,8 @@ use serde::{Deserialize, Serialize};
 pub mod drive;
 mod guide;
 mod moving;
+mod probe;
+mod signs;
 mod trace;
 
 use crate::field::{self, StationaryKind};

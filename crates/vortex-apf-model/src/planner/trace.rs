@@ -1,27 +1,30 @@
 //! One run of the robot: the step loop, and the state it carries from step to step (the path,
 //! its metrics, the latched vortex signs, the escape's walks) with the checks that end it.
-
-use std::collections::HashMap;
+//!
+//! Where a step ends, the bodies near the robot are measured once ([`Probe`]): the body test
+//! there, and the next step's latch and force, read the same distances.
 
 use glam::DVec2;
 
+use super::probe::Probe;
+use super::signs::Signs;
 use super::{Guide, Outcome, PlanResult, Prepared, Trap, VANISHED_FORCE};
 use crate::field;
-use crate::geometry::signed_distance;
 use crate::obstacle_index::{closest_approaches, ObstacleIndex};
 use crate::rng::Rng;
 use crate::scene::{Direction, Escape, Scene};
 
-/// Runs the robot from `start` to its outcome; `clearance` says whether to follow the map
-/// clearance on the way (the per-obstacle clearances come from the path in `finish`).
-pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, clearance: bool) -> Tracer<'a> {
+/// Runs the robot from `start` to its outcome; `full` says whether to keep what only a whole
+/// plan reports (path length, turning, the map clearance); the per-obstacle clearances come
+/// from the path in `finish`. A basin map keeps only the outcome, the steps and the end.
+pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, full: bool) -> Tracer<'a> {
     let index = &prepared.index;
     let scene = index.scene();
     let cfg = &scene.planner;
-    let mut tracer = Tracer::new(prepared, start, clearance);
+    let mut tracer = Tracer::new(prepared, start, full);
     let mut q = start;
     let mut outcome = None;
-    if let Some(i) = index.obstacle_containing(start) {
+    if let Some(i) = tracer.here.containing(index) {
         tracer.collided_with = Some(i);
         tracer.outcome = Some(Outcome::Collided);
         return tracer;
@@ -38,8 +41,8 @@ pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, clearance: boo
             outcome = Some(Outcome::Reached);
             break;
         }
-        tracer.latch_signs(q);
-        let (f_t, pull) = tracer.force(q);
+        tracer.latch_signs();
+        let (f_t, pull) = tracer.force();
         let stuck = if f_t.length() <= VANISHED_FORCE * pull {
             Some(q)
         } else {
@@ -56,6 +59,7 @@ pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, clearance: boo
         if let Some(centre) = stuck {
             if tracer.walks_left() {
                 q = tracer.random_walk(q);
+                tracer.here.measure(index, q);
                 continue;
             }
             tracer.trap_at(centre);
@@ -81,12 +85,14 @@ pub(super) struct Tracer<'a> {
     pub(super) path: Vec<DVec2>,
     path_length: f64,
     turning: f64,
-    /// Whether to follow the map clearance (a basin map does not need it).
-    clearance: bool,
+    /// Whether to keep path length, turning and the map clearance (a basin map needs none).
+    full: bool,
     /// Per body, the vortex sign fixed when the robot first came within its ρ0 (`auto` only:
     /// a fixed direction's sign needs no latch). Only bodies met are held, so a run's memory
     /// follows where it went, not the obstacle count.
-    signs: HashMap<usize, f64>,
+    signs: Signs,
+    /// The bodies near the robot's position, measured there.
+    here: Probe,
     /// The least distance to a blocked map cell seen so far, within ρ0.
     map_clearance: Option<f64>,
     trap: Option<Trap>,
@@ -109,7 +115,7 @@ fn start_key(start: DVec2) -> u64 {
 }
 
 impl<'a> Tracer<'a> {
-    fn new(prepared: &'a Prepared<'a>, start: DVec2, clearance: bool) -> Self {
+    fn new(prepared: &'a Prepared<'a>, start: DVec2, full: bool) -> Self {
         let index = &prepared.index;
         let scene = index.scene();
         let mut tracer = Tracer {
@@ -126,8 +132,9 @@ impl<'a> Tracer<'a> {
             path: vec![start],
             path_length: 0.0,
             turning: 0.0,
-            clearance,
-            signs: HashMap::new(),
+            full,
+            signs: Signs::default(),
+            here: Probe::new(index, start),
             map_clearance: None,
             trap: None,
             collided_with: None,
@@ -139,42 +146,54 @@ impl<'a> Tracer<'a> {
 
     /// `auto` decides each obstacle's turn once, on entering its influence, so the robot cannot
     /// flip between sides as it moves across the obstacle–goal line.
-    /// Fixes the vortex sign of every body the robot has just come within ρ0 of.
-    fn latch_signs(&mut self, q: DVec2) {
+    /// Fixes the vortex sign of every body the robot has just come within ρ0 of, at the probe's
+    /// position. A mode without a vortex never reads the signs, and latches none.
+    fn latch_signs(&mut self) {
         let scene = self.scene;
-        if scene.field.direction != Direction::Auto {
+        if scene.field.direction != Direction::Auto || !scene.field.mode.has_vortex() {
             return;
         }
-        let signs = &mut self.signs;
-        let mut latch = |body: usize, centre: DVec2| {
-            signs
-                .entry(body)
-                .or_insert_with(|| field::side_sign(centre, scene.goal, q));
-        };
-        for i in self.index.near(q) {
-            let o = &scene.obstacles[i];
-            if signed_distance(&o.shape, q) <= o.rho0 {
-                latch(i, o.centroid());
-            }
+        let q = self.here.at();
+        for m in self.here.in_reach() {
+            let sign = || field::side_sign(m.centre, scene.goal, q);
+            self.signs.latch(m.body, sign);
         }
-        super::latch_map_signs(scene, q, &mut self.signs);
     }
 
-    fn sample(&self, q: DVec2) -> field::Sample {
+    /// The field at the probe's position with the latched signs.
+    fn sample(&self) -> field::Sample {
         let scene = self.scene;
-        self.index.evaluate_with_signs(q, |i, centre| {
-            self.signs.get(&i).copied().unwrap_or_else(|| {
+        let q = self.here.at();
+        self.here.evaluate(self.index, |i, centre| {
+            self.signs.get(i).unwrap_or_else(|| {
                 field::direction_sign(scene.field.direction, centre, scene.goal, q)
             })
         })
     }
 
-    /// F_t at `q` and the size of the attraction it holds. A `guided` robot's attraction pulls
-    /// toward its guide's aim instead of the goal, with the goal's strength: the aim is never
-    /// more than `lookahead` away, and a pull that shrank with it would lose to the repulsion the
-    /// gains were set against. The rest of the field is the mode's own.
-    fn force(&self, q: DVec2) -> (DVec2, f64) {
-        let sample = self.sample(q);
+    /// F_t at the probe's position and the size of the attraction it holds ([`Tracer::pulled`]).
+    fn force(&self) -> (DVec2, f64) {
+        self.pulled(self.sample(), self.here.at())
+    }
+
+    /// [`Tracer::force`] anywhere: at `q`, through the index (the trap's Jacobian asks it beside
+    /// the robot's position).
+    fn force_at(&self, q: DVec2) -> (DVec2, f64) {
+        let scene = self.scene;
+        let sample = self.index.evaluate_with_signs(q, |i, centre| {
+            self.signs.get(i).unwrap_or_else(|| {
+                field::direction_sign(scene.field.direction, centre, scene.goal, q)
+            })
+        });
+        self.pulled(sample, q)
+    }
+
+    /// F_t of `sample` (taken at `q`) and the size of the attraction it holds. A `guided`
+    /// robot's attraction pulls toward its guide's aim instead of the goal, with the goal's
+    /// strength: the aim is never more than `lookahead` away, and a pull that shrank with it
+    /// would lose to the repulsion the gains were set against. The rest of the field is the
+    /// mode's own.
+    fn pulled(&self, sample: field::Sample, q: DVec2) -> (DVec2, f64) {
         let pull = sample.f_a.length();
         let aim = self
             .guide
@@ -192,22 +211,25 @@ impl<'a> Tracer<'a> {
     /// in, if any: taken in `sub_steps` parts, each along the force where it starts, or along a
     /// crease the last part crossed ([`super::along_crease`]). It ends early at a part inside a
     /// body, or where the force vanishes (the next step's check then traps the robot there).
-    fn step_from(&self, q: DVec2, f_t: DVec2) -> (DVec2, Option<usize>) {
+    /// The probe is left measured where the step ended.
+    fn step_from(&mut self, q: DVec2, f_t: DVec2) -> (DVec2, Option<usize>) {
         let part = self.scene.planner.step / self.sub_steps as f64;
         let mut heading = f_t.normalize();
         let mut p = q + part * heading;
+        self.here.measure(self.index, p);
         for _ in 1..self.sub_steps {
-            if let Some(i) = self.index.obstacle_containing(p) {
+            if let Some(i) = self.here.containing(self.index) {
                 return (p, Some(i));
             }
-            let (f, pull) = self.force(p);
+            let (f, pull) = self.force();
             if f.length() <= VANISHED_FORCE * pull {
                 break;
             }
             heading = super::along_crease(heading, f.normalize());
             p += part * heading;
+            self.here.measure(self.index, p);
         }
-        (p, self.index.obstacle_containing(p))
+        (p, self.here.containing(self.index))
     }
 
     /// Steps taken so far.
@@ -245,20 +267,22 @@ impl<'a> Tracer<'a> {
     }
 
     fn advance(&mut self, q: DVec2) {
-        let n = self.path.len();
-        let previous = self.path[n - 1];
-        self.path_length += q.distance(previous);
-        if n >= 2 {
-            let before = previous - self.path[n - 2];
-            let now = q - previous;
-            self.turning += before.angle_to(now).abs();
+        if self.full {
+            let n = self.path.len();
+            let previous = self.path[n - 1];
+            self.path_length += q.distance(previous);
+            if n >= 2 {
+                let before = previous - self.path[n - 2];
+                let now = q - previous;
+                self.turning += before.angle_to(now).abs();
+            }
+            self.update_clearance(q);
         }
         self.path.push(q);
-        self.update_clearance(q);
     }
 
     fn update_clearance(&mut self, q: DVec2) {
-        if !self.clearance {
+        if !self.full {
             return;
         }
         if let Some(map) = &self.scene.map {
@@ -277,7 +301,7 @@ impl<'a> Tracer<'a> {
 
     /// Records where the robot stopped and what kind of stationary point holds it there.
     fn trap_at(&mut self, position: DVec2) {
-        let trap = super::trap_of(|p| self.force(p).0, position, self.scene.planner.step);
+        let trap = super::trap_of(|p| self.force_at(p).0, position, self.scene.planner.step);
         self.trap = Some(trap);
     }
 
