@@ -230,8 +230,9 @@ fn whole_field(scene: &Scene, q: DVec2) -> Option<Sample> {
 /// The sum of eq. 7–10 being taken at one position: the attraction, then each body's term.
 struct BodySum<'a> {
     scene: &'a Scene,
-    q: DVec2,
     s: Sample,
+    /// What Ge & Cui's law needs of the goal here, in that mode only.
+    goal: Option<remedies::GoalPowers>,
 }
 
 impl<'a> BodySum<'a> {
@@ -242,7 +243,9 @@ impl<'a> BodySum<'a> {
             f_a,
             ..Sample::default()
         };
-        BodySum { scene, q, s }
+        let goal = (scene.field.mode == FieldMode::GeCui)
+            .then(|| remedies::GoalPowers::new(&scene.gains, scene.goal, q));
+        BodySum { scene, s, goal }
     }
 
     /// Body `i`'s term by the mode's repulsion law, from its distance and the unit vector away
@@ -257,11 +260,9 @@ impl<'a> BodySum<'a> {
         sign: &mut impl FnMut(usize, DVec2) -> f64,
     ) {
         let (scene, mode) = (self.scene, self.scene.field.mode);
-        let (u_r, f_r) = match mode {
-            FieldMode::GeCui => {
-                remedies::ge_cui_repulsion(&scene.gains, scene.goal, self.q, (distance, away), rho0)
-            }
-            _ => repulsion(&scene.gains, distance, away, rho0),
+        let (u_r, f_r) = match &self.goal {
+            Some(goal) => remedies::ge_cui_term(&scene.gains, goal, (distance, away), rho0),
+            None => repulsion(&scene.gains, distance, away, rho0),
         };
         if u_r == 0.0 && f_r == DVec2::ZERO {
             return;

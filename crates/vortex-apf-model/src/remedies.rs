@@ -23,6 +23,41 @@ pub fn ge_cui_repulsion(
     gains: &Gains,
     goal: DVec2,
     q: DVec2,
+    body: (f64, DVec2),
+    rho0: f64,
+) -> (f64, DVec2) {
+    ge_cui_term(gains, &GoalPowers::new(gains, goal, q), body, rho0)
+}
+
+/// What Ge & Cui's repulsion needs of the goal at one position, the same for every body: the
+/// unit vector toward the goal, dⁿ and dⁿ⁻¹. Taken once per position, not once per body (the two
+/// powers are the dearest part of the term).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GoalPowers {
+    toward_goal: DVec2,
+    dn: f64,
+    /// dⁿ⁻¹; `None` at the goal itself, where F2 has no direction.
+    dn1: Option<f64>,
+}
+
+impl GoalPowers {
+    pub(crate) fn new(gains: &Gains, goal: DVec2, q: DVec2) -> GoalPowers {
+        let n = gains.ge_cui_n;
+        let to_goal = goal - q;
+        let d = to_goal.length();
+        GoalPowers {
+            toward_goal: if d > 0.0 { to_goal / d } else { DVec2::ZERO },
+            dn: d.powf(n),
+            dn1: (d > 0.0).then(|| d.powf(n - 1.0)),
+        }
+    }
+}
+
+/// [`ge_cui_repulsion`] with the goal's powers at the position taken already.
+#[inline]
+pub(crate) fn ge_cui_term(
+    gains: &Gains,
+    goal: &GoalPowers,
     (distance, away): (f64, DVec2),
     rho0: f64,
 ) -> (f64, DVec2) {
@@ -31,19 +66,14 @@ pub fn ge_cui_repulsion(
         return (0.0, DVec2::ZERO);
     }
     let n = gains.ge_cui_n;
-    let to_goal = goal - q;
-    let d = to_goal.length();
     let excess = 1.0 / rho - 1.0 / rho0;
-    let dn = d.powf(n);
+    let dn = goal.dn;
     let u = 0.5 * gains.k_r * excess * excess * dn;
     let f1 = gains.k_r * excess * dn / (rho * rho);
-    let f2 = if d > 0.0 {
-        0.5 * n * gains.k_r * excess * excess * d.powf(n - 1.0)
-    } else {
-        0.0
-    };
-    let toward_goal = if d > 0.0 { to_goal / d } else { DVec2::ZERO };
-    (u, f1 * away + f2 * toward_goal)
+    let f2 = goal
+        .dn1
+        .map_or(0.0, |dn1| 0.5 * n * gains.k_r * excess * excess * dn1);
+    (u, f1 * away + f2 * goal.toward_goal)
 }
 
 /// One factor of β: its logarithm and the gradient of that logarithm, ∇βⱼ/βⱼ. The free
