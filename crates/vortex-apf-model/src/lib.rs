@@ -57,6 +57,7 @@ pub mod remedies;
 #[cfg(test)]
 mod remedies_tests;
 pub mod rng;
+pub mod roots;
 pub mod scene;
 
 pub use field::{evaluate, Sample};

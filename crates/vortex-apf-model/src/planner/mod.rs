@@ -222,8 +222,8 @@ pub(crate) fn stall_centre(path: &[DVec2], from: usize, window: usize, step: f64
         return None;
     }
     let recent = &path[n - 1 - window..];
-    let displacement = recent[window].distance(recent[0]);
-    (displacement < STALL_DISPLACEMENT_IN_STEPS * step)
+    let displacement_squared = recent[window].distance_squared(recent[0]);
+    crate::roots::sqrt_lt(displacement_squared, STALL_DISPLACEMENT_IN_STEPS * step)
         .then(|| recent.iter().copied().sum::<DVec2>() / recent.len() as f64)
 }
 
@@ -326,12 +326,7 @@ pub fn run_from(prepared: &Prepared, start: DVec2) -> RunEnd {
             end: *r.path.last().expect("the path holds the start"),
         };
     }
-    let tracer = trace(prepared, start, false);
-    RunEnd {
-        outcome: tracer.outcome.expect("a finished trace has an outcome"),
-        iterations: tracer.path.len() - 1,
-        end: *tracer.path.last().expect("the path holds the start"),
-    }
+    trace(prepared, start, false).run_end()
 }
 
 #[cfg(test)]

@@ -12,69 +12,22 @@ use super::{Guide, Outcome, PlanResult, Prepared, Trap, VANISHED_FORCE};
 use crate::field;
 use crate::obstacle_index::{closest_approaches, ObstacleIndex};
 use crate::rng::Rng;
+use crate::roots::{sqrt_le, sqrt_le_scaled};
 use crate::scene::{Direction, Escape, Scene};
 
 /// Runs the robot from `start` to its outcome; `full` says whether to keep what only a whole
 /// plan reports (path length, turning, the map clearance); the per-obstacle clearances come
 /// from the path in `finish`. A basin map keeps only the outcome, the steps and the end.
 pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, full: bool) -> Tracer<'a> {
-    let index = &prepared.index;
-    let scene = index.scene();
-    let cfg = &scene.planner;
-    let mut tracer = Tracer::new(prepared, start, full);
-    let mut q = start;
-    let mut outcome = None;
-    if let Some(i) = tracer.here.containing(index) {
-        tracer.collided_with = Some(i);
-        tracer.outcome = Some(Outcome::Collided);
-        return tracer;
-    }
-    if index
-        .harmonic()
-        .is_some_and(|solved| !solved.reaches(start))
-    {
-        tracer.outcome = Some(Outcome::Unreachable);
-        return tracer;
-    }
-    while tracer.steps() < cfg.max_iterations {
-        if q.distance(scene.goal) <= cfg.goal_tolerance {
-            outcome = Some(Outcome::Reached);
-            break;
-        }
-        tracer.latch_signs();
-        let (f_t, pull) = tracer.force();
-        let stuck = if f_t.length() <= VANISHED_FORCE * pull {
-            Some(q)
-        } else {
-            let (next, collided) = tracer.step_from(q, f_t);
-            q = next;
-            tracer.advance(q);
-            if let Some(i) = collided {
-                tracer.collided_with = Some(i);
-                outcome = Some(Outcome::Collided);
-                break;
-            }
-            tracer.stalled()
-        };
-        if let Some(centre) = stuck {
-            if tracer.walks_left() {
-                q = tracer.random_walk(q);
-                tracer.here.measure(index, q);
-                continue;
-            }
-            tracer.trap_at(centre);
-            outcome = Some(Outcome::Trapped);
-            break;
-        }
-    }
-    tracer.outcome = Some(
-        outcome.unwrap_or(if q.distance(scene.goal) <= cfg.goal_tolerance {
-            Outcome::Reached
-        } else {
-            Outcome::IterationLimit
-        }),
-    );
+    let mut tracer = Tracer::begin(prepared, start, full);
+    while tracer.step() {}
     tracer
+}
+
+/// Whether `f_t` vanished against an attraction of squared size `pull_squared`: |F_t| at most
+/// [`VANISHED_FORCE`] times |F_a|, exactly as the lengths compare.
+fn vanished(f_t: DVec2, pull_squared: f64) -> bool {
+    sqrt_le_scaled(f_t.length_squared(), VANISHED_FORCE, pull_squared)
 }
 
 /// The state of one run: the path so far, its metrics, and the latched vortex signs.
@@ -144,6 +97,75 @@ impl<'a> Tracer<'a> {
         tracer
     }
 
+    /// A run from `start`, its outcome decided already when the start is inside a body or (in a
+    /// solved field) cut off from the goal.
+    pub(super) fn begin(prepared: &'a Prepared<'a>, start: DVec2, full: bool) -> Self {
+        let mut tracer = Tracer::new(prepared, start, full);
+        let index = tracer.index;
+        if let Some(i) = tracer.here.containing(index) {
+            tracer.collided_with = Some(i);
+            tracer.outcome = Some(Outcome::Collided);
+        } else if index.harmonic().is_some_and(|field| !field.reaches(start)) {
+            tracer.outcome = Some(Outcome::Unreachable);
+        }
+        tracer
+    }
+
+    /// One step of the run (a random walk counts as one), or the check that ends it: false once
+    /// the run has its outcome. The robot stands where the probe was measured.
+    pub(super) fn step(&mut self) -> bool {
+        if self.outcome.is_some() {
+            return false;
+        }
+        let cfg = &self.scene.planner;
+        let q = self.here.at();
+        let arrived = sqrt_le(q.distance_squared(self.scene.goal), cfg.goal_tolerance);
+        if arrived || self.steps() >= cfg.max_iterations {
+            let end = if arrived {
+                Outcome::Reached
+            } else {
+                Outcome::IterationLimit
+            };
+            self.outcome = Some(end);
+            return false;
+        }
+        self.latch_signs();
+        let (f_t, pull) = self.force();
+        let stuck = if vanished(f_t, pull) {
+            Some(q)
+        } else {
+            let (next, collided) = self.step_from(q, f_t);
+            self.advance(next);
+            if let Some(i) = collided {
+                self.collided_with = Some(i);
+                self.outcome = Some(Outcome::Collided);
+                return false;
+            }
+            self.stalled()
+        };
+        let Some(centre) = stuck else {
+            return true;
+        };
+        if self.walks_left() {
+            // From where the robot stands now: the stalled step has moved it.
+            let q = self.random_walk(self.here.at());
+            self.here.measure(self.index, q);
+            return true;
+        }
+        self.trap_at(centre);
+        self.outcome = Some(Outcome::Trapped);
+        false
+    }
+
+    /// How the run ended, once [`Tracer::step`] has said it has.
+    pub(super) fn run_end(&self) -> super::RunEnd {
+        super::RunEnd {
+            outcome: self.outcome.expect("a finished trace has an outcome"),
+            iterations: self.steps(),
+            end: *self.path.last().expect("the path holds the start"),
+        }
+    }
+
     /// `auto` decides each obstacle's turn once, on entering its influence, so the robot cannot
     /// flip between sides as it moves across the obstacle–goal line.
     /// Fixes the vortex sign of every body the robot has just come within ρ0 of, at the probe's
@@ -171,7 +193,8 @@ impl<'a> Tracer<'a> {
         })
     }
 
-    /// F_t at the probe's position and the size of the attraction it holds ([`Tracer::pulled`]).
+    /// F_t at the probe's position and the squared size of the attraction it holds
+    /// ([`Tracer::pulled`]).
     fn force(&self) -> (DVec2, f64) {
         self.pulled(self.sample(), self.here.at())
     }
@@ -188,22 +211,23 @@ impl<'a> Tracer<'a> {
         self.pulled(sample, q)
     }
 
-    /// F_t of `sample` (taken at `q`) and the size of the attraction it holds. A `guided`
-    /// robot's attraction pulls toward its guide's aim instead of the goal, with the goal's
-    /// strength: the aim is never more than `lookahead` away, and a pull that shrank with it
-    /// would lose to the repulsion the gains were set against. The rest of the field is the
-    /// mode's own.
+    /// F_t of `sample` (taken at `q`) and the squared size of the attraction it holds (its
+    /// root is taken only where needed: [`vanished`]). A `guided` robot's attraction pulls
+    /// toward its guide's aim instead of the goal, with the goal's strength: the aim is never
+    /// more than `lookahead` away, and a pull that shrank with it would lose to the repulsion
+    /// the gains were set against. The rest of the field is the mode's own.
     fn pulled(&self, sample: field::Sample, q: DVec2) -> (DVec2, f64) {
-        let pull = sample.f_a.length();
+        let pull_squared = sample.f_a.length_squared();
         let aim = self
             .guide
             .and_then(|g| g.aim(q, self.scene.planner.lookahead));
         match aim {
             Some(aim) if aim != self.scene.goal && aim != q => {
                 let toward = (aim - q).normalize();
-                (sample.f_t - sample.f_a + pull * toward, pull)
+                let pull = pull_squared.sqrt();
+                (sample.f_t - sample.f_a + pull * toward, pull_squared)
             }
-            _ => (sample.f_t, pull),
+            _ => (sample.f_t, pull_squared),
         }
     }
 
@@ -222,7 +246,7 @@ impl<'a> Tracer<'a> {
                 return (p, Some(i));
             }
             let (f, pull) = self.force();
-            if f.length() <= VANISHED_FORCE * pull {
+            if vanished(f, pull) {
                 break;
             }
             heading = super::along_crease(heading, f.normalize());

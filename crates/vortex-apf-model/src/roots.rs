@@ -1,0 +1,117 @@
+//! Comparisons of a rounded square root with a bound, decided by squares where the squares leave
+//! no doubt, and by the root itself where they do. The planner asks several such questions every
+//! step (has the robot arrived, has it stalled, has the force vanished), each a comparison of a
+//! length; a square root costs as much as the rest of the comparison many times over. The answer
+//! is always the one `x.sqrt() <= t` gives, bit for bit: squares only decide when x is farther
+//! from t² than any rounding could move it.
+
+/// How far (relatively) x must be from t² for the squares to decide: far beyond the few ulps of
+/// rounding in t·t and in the root, far below any difference a planner threshold cares about.
+const MARGIN: f64 = 1e-12;
+
+/// Squares are used only for a positive t whose square is a normal number and finite: below,
+/// t·t loses bits to underflow; above, it overflows (and a negative t's square says nothing).
+fn squares_apply(t: f64, tt: f64) -> bool {
+    t > 0.0 && tt.is_finite() && tt >= 1e-290
+}
+
+/// `x.sqrt() <= t` for x ≥ 0 (NaN gives false, as the root does).
+#[inline]
+pub fn sqrt_le(x: f64, t: f64) -> bool {
+    let tt = t * t;
+    if squares_apply(t, tt) {
+        if x < tt * (1.0 - MARGIN) {
+            return true;
+        }
+        if x > tt * (1.0 + MARGIN) {
+            return false;
+        }
+    }
+    x.sqrt() <= t
+}
+
+/// `x.sqrt() < t` for x ≥ 0 (NaN gives false, as the root does).
+#[inline]
+pub fn sqrt_lt(x: f64, t: f64) -> bool {
+    let tt = t * t;
+    if squares_apply(t, tt) {
+        if x < tt * (1.0 - MARGIN) {
+            return true;
+        }
+        if x > tt * (1.0 + MARGIN) {
+            return false;
+        }
+    }
+    x.sqrt() < t
+}
+
+/// `x.sqrt() <= c * y.sqrt()` for x, y ≥ 0: a length against a multiple of another length.
+#[inline]
+pub fn sqrt_le_scaled(x: f64, c: f64, y: f64) -> bool {
+    let tt = c * c * y;
+    if squares_apply(c, tt) {
+        if x < tt * (1.0 - MARGIN) {
+            return true;
+        }
+        if x > tt * (1.0 + MARGIN) {
+            return false;
+        }
+    }
+    x.sqrt() <= c * y.sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    /// Values at and next to t², where the squares must hand over to the root.
+    fn near(tt: f64) -> [f64; 5] {
+        let up = f64::from_bits(tt.to_bits() + 1);
+        let down = f64::from_bits(tt.to_bits() - 1);
+        [tt, up, down, tt * (1.0 + 2e-12), tt * (1.0 - 2e-12)]
+    }
+
+    #[test]
+    fn squares_answer_what_the_root_answers() {
+        let mut rng = Rng::new(7);
+        let mut checked = 0;
+        for _ in 0..20_000 {
+            let t = 10f64.powf(rng.range(-160.0, 160.0));
+            let x = (t * rng.range(0.5, 1.5)).powi(2);
+            for x in near(t * t)
+                .into_iter()
+                .chain([x, 0.0, f64::INFINITY, f64::NAN])
+            {
+                assert_eq!(sqrt_le(x, t), x.sqrt() <= t, "{x} against {t}");
+                assert_eq!(sqrt_lt(x, t), x.sqrt() < t, "{x} against {t}");
+                checked += 1;
+            }
+        }
+        for t in [
+            0.0,
+            -1.0,
+            -1e-300,
+            1e-300,
+            f64::MIN_POSITIVE,
+            1e200,
+            f64::INFINITY,
+            f64::NAN,
+        ] {
+            for x in [0.0, 1e-320, 1e-300, 1.0, 1e300, f64::INFINITY] {
+                assert_eq!(sqrt_le(x, t), x.sqrt() <= t, "{x} against {t}");
+                assert_eq!(sqrt_lt(x, t), x.sqrt() < t, "{x} against {t}");
+            }
+        }
+        assert!(checked > 100_000);
+        let c = 1e-9;
+        for _ in 0..20_000 {
+            let y = 10f64.powf(rng.range(-150.0, 150.0));
+            let tt = c * c * y;
+            for x in near(tt).into_iter().chain([0.0, tt * rng.range(0.0, 2.0)]) {
+                let exact = x.sqrt() <= c * y.sqrt();
+                assert_eq!(sqrt_le_scaled(x, c, y), exact, "{x} against {c}·√{y}");
+            }
+        }
+    }
+}
