@@ -174,6 +174,20 @@ impl PreparedShape {
         }
     }
 
+    /// Whether the signed distance from `q` is surely more than `reach` (> 0): a body that far
+    /// neither holds, repels nor turns a robot there. Told from squares, without a square root,
+    /// for a disc or a point (whose distance comes from the same offset); false, not known, for
+    /// a polygon, or where it is close.
+    #[inline]
+    pub fn beyond(&self, q: DVec2, reach: f64) -> bool {
+        match self {
+            PreparedShape::Radial { center, radius } => {
+                crate::roots::sqrt_well_above((q - *center).length_squared(), radius + reach)
+            }
+            PreparedShape::Polygon { .. } => false,
+        }
+    }
+
     #[inline]
     pub fn distance_and_normal(&self, q: DVec2) -> (f64, DVec2) {
         match self {

@@ -44,9 +44,11 @@ pub struct ObstacleIndex<'a> {
     /// The solved field of a `harmonic` scene (from the solve cache), which every evaluation
     /// samples instead of summing obstacles.
     harmonic: Option<Arc<HarmonicField>>,
-    /// Each obstacle's shape prepared for distances, and its centroid, in scene order.
+    /// Each obstacle's shape prepared for distances, its centroid, and how far it can matter
+    /// beyond its body (ρ0, or its body margin if larger), in scene order.
     shapes: Vec<PreparedShape>,
     centroids: Vec<DVec2>,
+    reaches: Vec<f64>,
 }
 
 impl<'a> ObstacleIndex<'a> {
@@ -103,6 +105,11 @@ impl<'a> ObstacleIndex<'a> {
                 .map(|o| PreparedShape::new(&o.shape))
                 .collect(),
             centroids: scene.obstacles.iter().map(Obstacle::centroid).collect(),
+            reaches: scene
+                .obstacles
+                .iter()
+                .map(|o| o.rho0.max(scene.body_margin(o)))
+                .collect(),
         }
     }
 
@@ -168,20 +175,25 @@ impl<'a> ObstacleIndex<'a> {
         Some(self.scene.obstacles.len() + map.bodies.component_at(q)?)
     }
 
-    /// Every candidate of [`ObstacleIndex::near`] at `q`, ascending, measured there: its signed
-    /// distance and normal (as [`crate::geometry::distance_and_normal`] gives them), centroid
-    /// and ρ0, appended to `out`.
+    /// The candidates of [`ObstacleIndex::near`] at `q` that can matter there, ascending,
+    /// measured: each one's signed distance and normal (as
+    /// [`crate::geometry::distance_and_normal`] gives them), centroid and ρ0, appended to `out`.
+    /// A candidate surely beyond its reach ([`PreparedShape::beyond`]) is left out: it would add
+    /// no term to the field, hold no position and latch no turn.
     pub(crate) fn measure(&self, q: DVec2, out: &mut Vec<Measured>) {
-        out.extend(self.near(q).map(|i| {
+        for i in self.near(q) {
+            if self.shapes[i].beyond(q, self.reaches[i]) {
+                continue;
+            }
             let (distance, away) = self.shapes[i].distance_and_normal(q);
-            Measured {
+            out.push(Measured {
                 body: i,
                 centre: self.centroids[i],
                 distance,
                 away,
                 rho0: self.scene.obstacles[i].rho0,
-            }
-        }));
+            });
+        }
     }
 }
 

@@ -45,6 +45,14 @@ pub fn sqrt_lt(x: f64, t: f64) -> bool {
     x.sqrt() < t
 }
 
+/// Whether `x.sqrt() > t` by far more than any rounding (a relative 5e-13 at least): true only
+/// when the squares show it, false when they do not (not known, rather than no).
+#[inline]
+pub fn sqrt_well_above(x: f64, t: f64) -> bool {
+    let tt = t * t;
+    squares_apply(t, tt) && x > tt * (1.0 + MARGIN)
+}
+
 /// `x.sqrt() <= c * y.sqrt()` for x, y ≥ 0: a length against a multiple of another length.
 #[inline]
 pub fn sqrt_le_scaled(x: f64, c: f64, y: f64) -> bool {
@@ -104,6 +112,17 @@ mod tests {
             }
         }
         assert!(checked > 100_000);
+        for _ in 0..20_000 {
+            let t = 10f64.powf(rng.range(-140.0, 140.0));
+            for x in near(t * t)
+                .into_iter()
+                .chain([(t * rng.range(0.9, 1.1)).powi(2)])
+            {
+                if sqrt_well_above(x, t) {
+                    assert!(x.sqrt() > t * (1.0 + 4e-13), "{x} against {t}");
+                }
+            }
+        }
         let c = 1e-9;
         for _ in 0..20_000 {
             let y = 10f64.powf(rng.range(-150.0, 150.0));

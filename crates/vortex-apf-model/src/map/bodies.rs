@@ -107,8 +107,20 @@ impl MapBodies {
     /// `q`. On a body, however deep inside, ρ is 0 and ∇ρ zero: only boundary cells are
     /// indexed, so the body holding `q` is found from `q`'s own cell. Components come in no
     /// particular order.
-    pub fn near(&self, q: DVec2, reach: f64, mut f: impl FnMut(usize, f64, DVec2)) {
-        let mut nearest: Vec<(u32, f64, DVec2)> = Vec::new();
+    pub fn near(&self, q: DVec2, reach: f64, f: impl FnMut(usize, f64, DVec2)) {
+        self.near_with(q, reach, &mut Vec::new(), f);
+    }
+
+    /// [`MapBodies::near`] with `nearest` as its scratch list (emptied first), for a caller that
+    /// asks at every step and keeps one list instead of allocating one each time.
+    pub fn near_with(
+        &self,
+        q: DVec2,
+        reach: f64,
+        nearest: &mut Vec<(u32, f64, DVec2)>,
+        mut f: impl FnMut(usize, f64, DVec2),
+    ) {
+        nearest.clear();
         if let Some(c) = self.component_at(q) {
             nearest.push((c as u32, 0.0, q));
         }
@@ -125,10 +137,13 @@ impl MapBodies {
                 for &(i, j, c) in &self.bins[(by * self.bins_x + bx) as usize] {
                     let min = g.origin + g.resolution * DVec2::new(i as f64, j as f64);
                     let closest = q.clamp(min, min + g.resolution);
-                    let d = q.distance(closest);
-                    if d > reach {
+                    // Out of reach by squares first: most cells of the bins are, and their
+                    // distance is never needed.
+                    let squared = q.distance_squared(closest);
+                    if !crate::roots::sqrt_le(squared, reach) {
                         continue;
                     }
+                    let d = squared.sqrt();
                     match nearest.iter_mut().find(|n| n.0 == c) {
                         Some(n) if d < n.1 => *n = (c, d, closest),
                         Some(_) => {}
@@ -137,7 +152,7 @@ impl MapBodies {
                 }
             }
         }
-        for (c, d, closest) in nearest {
+        for &(c, d, closest) in nearest.iter() {
             let away = if d > 0.0 {
                 (q - closest) / d
             } else {

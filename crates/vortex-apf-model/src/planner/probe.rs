@@ -15,6 +15,8 @@ pub(super) struct Probe {
     at: DVec2,
     obstacles: Vec<Measured>,
     map: Vec<Measured>,
+    /// The map's scratch list of nearest cells per component, kept from step to step.
+    nearest: Vec<(u32, f64, DVec2)>,
     /// Whether the field sums map components (closed-form modes but the navigation function).
     with_map: bool,
 }
@@ -27,6 +29,7 @@ impl Probe {
             at,
             obstacles: Vec::new(),
             map: Vec::new(),
+            nearest: Vec::new(),
             with_map: scene.map.is_some() && !mode.is_solved() && mode != FieldMode::Navigation,
         };
         probe.measure(index, at);
@@ -42,15 +45,16 @@ impl Probe {
         let scene = index.scene();
         if let (true, Some(map)) = (self.with_map, &scene.map) {
             let (first, rho0) = (scene.obstacles.len(), scene.gains.rho0);
-            map.bodies.near(at, rho0, |c, distance, away| {
-                self.map.push(Measured {
-                    body: first + c,
-                    centre: map.bodies.components[c].centroid,
-                    distance,
-                    away,
-                    rho0,
+            map.bodies
+                .near_with(at, rho0, &mut self.nearest, |c, distance, away| {
+                    self.map.push(Measured {
+                        body: first + c,
+                        centre: map.bodies.components[c].centroid,
+                        distance,
+                        away,
+                        rho0,
+                    });
                 });
-            });
         }
     }
 
