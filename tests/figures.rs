@@ -186,7 +186,7 @@ fn remedies_table_holds_every_remedy(page: &str) {
 #[test]
 fn only_draws_the_figures_named() {
     let dir = scratch("only");
-    figures_command(&dir)
+    let output = figures_command(&dir)
         .args([
             "--only",
             "fig6,comparison",
@@ -194,9 +194,20 @@ fn only_draws_the_figures_named() {
             "-30",
             "--clip",
             "p95",
+            "--timings",
         ])
-        .assert()
-        .success();
+        .output()
+        .unwrap();
+    common::assert_succeeded(&output);
+    // --timings names each figure drawn, in the order drawn, with its seconds.
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let timed: Vec<&str> = stderr
+        .lines()
+        .filter(|line| line.contains(" s  "))
+        .filter_map(|line| line.split_whitespace().last())
+        .filter(|name| name.ends_with(".png"))
+        .collect();
+    assert_eq!(timed, ["fig6_configuration.png", "comparison.png"]);
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -2,18 +2,20 @@
 //! starts, drawn under a progress bar.
 
 use std::ops::RangeInclusive;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
 use vortex_apf::animate::{write_animation, AnimationRequest};
 use vortex_apf::figures::study::Study;
-use vortex_apf::figures::{select, write_figure, FigureOptions, Painter};
+use vortex_apf::figures::{
+    draw_figure, select, DrawnFigure, FigureOptions, FigureSpec, Painter, WrittenFigure,
+};
 use vortex_apf::report;
 use vortex_apf_render::output::prepare_output_dir;
 use vortex_apf_render::surface::{Clip, View};
-use vortex_apf_render::{check_size, Scale};
+use vortex_apf_render::{check_size, RenderError, Scale};
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_snapshot, placement_suffix, GlobalArgs, UsageError};
@@ -61,6 +63,11 @@ pub struct FiguresArgs {
     /// scene's longer side).
     #[arg(long, value_name = "LENGTH", allow_negative_numbers = true)]
     pub lic_length: Option<f64>,
+    /// Print how long each figure, the animation and the report took, in the order drawn (a
+    /// figure that shares work with one before it, such as the remedies' basin maps with their
+    /// paths, takes only its own share).
+    #[arg(long)]
+    pub timings: bool,
 }
 
 const GRID_RANGE: RangeInclusive<u32> = 16..=4096;
@@ -103,6 +110,7 @@ fn options(args: &FiguresArgs) -> Result<FigureOptions> {
 /// grids come from `--backend`; the drawing always needs a GPU adapter (a software one will do).
 pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     let started = Instant::now();
+    let mut timings = Timings::default();
     let options = options(&args)?;
     let specs = select(args.only.as_deref())?;
     let scene = load_snapshot(global)?;
@@ -117,18 +125,15 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
             .expect("the progress template is valid")
             .progress_chars("=> "),
     );
-    let mut written = Vec::new();
-    for spec in &specs {
+    timings.lap("(the adapter and the scene)");
+    let figure = |spec: &FigureSpec| {
         bar.set_message(spec.file);
-        written.push(write_figure(
-            &painter,
-            &study,
-            &options,
-            spec,
-            &args.out_dir,
-        )?);
+        let drawn = draw_figure(&painter, &study, &options, spec);
+        timings.lap(spec.file);
         bar.inc(1);
-    }
+        drawn
+    };
+    let written = draw_and_save(&specs, figure, &args.out_dir)?;
     if args.report {
         bar.set_message(report::ANIMATION_FILE);
         let animation = AnimationRequest::preview(
@@ -137,6 +142,7 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
             global.backend,
         );
         write_animation(&scene, &animation, &mut |_| {})?;
+        timings.lap(report::ANIMATION_FILE);
         bar.inc(1);
         bar.set_message(report::FILE_NAME);
         let about = report::About {
@@ -145,9 +151,13 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
             animation: Some(report::ANIMATION_FILE.to_string()),
         };
         report::write(&args.out_dir, &study, &written, &about)?;
+        timings.lap(report::FILE_NAME);
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if args.timings {
+        timings.print();
+    }
     eprintln!(
         "wrote {} figure{}{} to {} in {:.1} s on {} ({}){}",
         written.len(),
@@ -164,4 +174,60 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
         placement_suffix(painter.evaluator.placement())
     );
     Ok(())
+}
+
+/// Draws each of `specs` with `draw` and writes it into `dir`, the PNG of one figure encoded on
+/// a thread of its own while the next is drawn (one at a time, so at most two figures' pixels
+/// are held): encoding is serial work, drawing and planning keep the other core busy. The files
+/// are the same bytes as encoded in turn.
+fn draw_and_save(
+    specs: &[FigureSpec],
+    mut draw: impl FnMut(&FigureSpec) -> Result<DrawnFigure, RenderError>,
+    dir: &Path,
+) -> Result<Vec<WrittenFigure>> {
+    std::thread::scope(|scope| {
+        let mut written = Vec::new();
+        let mut encoding: Option<std::thread::ScopedJoinHandle<_>> = None;
+        for spec in specs {
+            let drawn = draw(spec)?;
+            if let Some(previous) = encoding.take() {
+                previous.join().expect("the PNG encoder does not panic")?;
+            }
+            written.push(drawn.figure.clone());
+            encoding = Some(scope.spawn(move || drawn.save(dir)));
+        }
+        if let Some(last) = encoding {
+            last.join().expect("the PNG encoder does not panic")?;
+        }
+        Ok(written)
+    })
+}
+
+/// Seconds per piece of the figure set, each from the end of the one before.
+struct Timings {
+    last: Instant,
+    laps: Vec<(&'static str, f64)>,
+}
+
+impl Default for Timings {
+    fn default() -> Self {
+        Timings {
+            last: Instant::now(),
+            laps: Vec::new(),
+        }
+    }
+}
+
+impl Timings {
+    fn lap(&mut self, name: &'static str) {
+        let now = Instant::now();
+        self.laps.push((name, (now - self.last).as_secs_f64()));
+        self.last = now;
+    }
+
+    fn print(&self) {
+        for (name, seconds) in &self.laps {
+            eprintln!("{seconds:7.2} s  {name}");
+        }
+    }
 }

@@ -1,7 +1,7 @@
 //! The figures of vortex-apf: everything that turns scenes, plans and studies into pictures and
 //! files a user keeps.
 //!
-//! - The figure set ([`set`]: [`catalog`], [`select`], [`write_figure`]) — the paper's figures
+//! - The figure set ([`set`]: [`catalog`], [`select`], [`draw_figure`]) — the paper's figures
 //!   1–8, the comparison of every planner, the flow, basin maps, a real map, the remedies and a
 //!   moving obstacle ([`moving_figure`]) —
 //!   drawn from one [`study::Study`] of the scene with a [`Painter`], and the self-contained
@@ -38,4 +38,4 @@ mod remedy_figures;
 
 pub use options::FigureOptions;
 pub use painter::Painter;
-pub use set::{catalog, select, write_figure, FigureSpec, Section, WrittenFigure};
+pub use set::{catalog, draw_figure, select, DrawnFigure, FigureSpec, Section, WrittenFigure};

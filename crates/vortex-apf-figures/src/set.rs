@@ -205,15 +205,28 @@ pub struct WrittenFigure {
     pub section: Section,
 }
 
-/// Draws `spec` and writes it into `dir` atomically, compressed well (the
-/// figures are kept and embedded in the report). Errors name the file.
-pub fn write_figure(
+/// A figure drawn and not yet written: its pixels, and what the report says about it.
+pub struct DrawnFigure {
+    image: RgbaImage,
+    pub figure: WrittenFigure,
+}
+
+impl DrawnFigure {
+    /// Writes the figure into `dir` atomically, compressed well (the figures are kept and
+    /// embedded in the report). It needs nothing but the pixels, so a caller may encode one
+    /// figure while it draws the next.
+    pub fn save(&self, dir: &Path) -> Result<(), RenderError> {
+        write_png_compact_atomic(&self.image, &dir.join(self.figure.file))
+    }
+}
+
+/// Draws `spec`. Errors name the file.
+pub fn draw_figure(
     painter: &Painter,
     study: &Study,
     options: &FigureOptions,
     spec: &FigureSpec,
-    dir: &Path,
-) -> Result<WrittenFigure, RenderError> {
+) -> Result<DrawnFigure, RenderError> {
     let name = |e: RenderError| match e {
         RenderError::BadInput(message) => {
             RenderError::BadInput(format!("{}: {message}", spec.file))
@@ -221,13 +234,13 @@ pub fn write_figure(
         other => other,
     };
     let image = (spec.draw)(painter, study, options).map_err(name)?;
-    write_png_compact_atomic(&image, &dir.join(spec.file))?;
-    Ok(WrittenFigure {
+    let figure = WrittenFigure {
         file: spec.file,
         title: spec.title,
         caption: (spec.caption)(study),
         section: spec.section,
-    })
+    };
+    Ok(DrawnFigure { image, figure })
 }
 
 /// The catalog, or the part of it `only` names (`--only`: figure names such as `fig4` or

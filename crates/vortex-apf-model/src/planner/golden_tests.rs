@@ -136,3 +136,30 @@ fn whole_plans_on_random_scenes_are_the_recorded_ones() {
         digest.0
     );
 }
+
+#[test]
+fn a_basin_run_ends_where_the_whole_plan_ends() {
+    // run_from keeps no path metrics; the run itself must be the plan's, step for step.
+    for seed in 20..26u64 {
+        let spec = RandomSceneSpec::new(8, ShapeKind::ALL.to_vec(), seed % 2 == 0);
+        let mut rng = Rng::new(seed);
+        let base = spec.generate(&mut rng);
+        for variant in VARIANTS {
+            let mut scene = base.clone();
+            variant.apply_to(&mut scene);
+            let prepared = Prepared::new(&scene);
+            for _ in 0..8 {
+                let start = DVec2::new(rng.range(0.0, 400.0), rng.range(0.0, 400.0));
+                let (plan, run) = (plan_with(&prepared, start), run_from(&prepared, start));
+                assert_eq!(
+                    run.outcome,
+                    plan.outcome,
+                    "{} from {start}",
+                    variant.label()
+                );
+                assert_eq!(run.iterations, plan.iterations, "{}", variant.label());
+                assert_eq!(Some(&run.end), plan.path.last(), "{}", variant.label());
+            }
+        }
+    }
+}
