@@ -174,9 +174,11 @@ pub(crate) fn evaluate_among(
     sum.total()
 }
 
-/// [`evaluate_among`] from bodies already measured at `q`, in the order it would visit them:
-/// each as (body, centre, signed distance, unit normal, ρ0), the geometric obstacles first, then
-/// the map's components within ρ0. The same terms in the same order, so the same sample.
+/// The forces of [`evaluate_among`] (F_a, F_r, F_v, F_t; the potentials left 0 where the sum
+/// would take them) from bodies already measured at `q`, in the order it would visit them: each
+/// as (body, centre, signed distance, unit normal, ρ0), the geometric obstacles first, then the
+/// map's components within ρ0. The same terms in the same order, so the same forces. The planner
+/// follows forces only; the quadratic pull's potential alone would cost a square root a step.
 pub(crate) fn evaluate_measured<'m>(
     scene: &Scene,
     measured: impl IntoIterator<Item = &'m Measured>,
@@ -186,7 +188,7 @@ pub(crate) fn evaluate_measured<'m>(
     if let Some(whole) = whole_field(scene, q) {
         return whole;
     }
-    let mut sum = BodySum::new(scene, q);
+    let mut sum = BodySum::forces(scene, q);
     for m in measured {
         sum.add(m.body, m.centre, (m.distance, m.away), m.rho0, &mut sign);
     }
@@ -238,6 +240,22 @@ struct BodySum<'a> {
 impl<'a> BodySum<'a> {
     fn new(scene: &'a Scene, q: DVec2) -> Self {
         let (u_a, f_a) = attractive(&scene.gains, scene.goal, q);
+        Self::with_pull(scene, q, u_a, f_a)
+    }
+
+    /// [`BodySum::new`] without U_a where a law's force needs no distance (the quadratic pull,
+    /// −k_a (q − q_g), the same number as [`attractive`] gives).
+    fn forces(scene: &'a Scene, q: DVec2) -> Self {
+        match scene.gains.attractive {
+            AttractiveLaw::Quadratic => {
+                let f_a = -scene.gains.k_a * (q - scene.goal);
+                Self::with_pull(scene, q, 0.0, f_a)
+            }
+            AttractiveLaw::Conic | AttractiveLaw::Hybrid => Self::new(scene, q),
+        }
+    }
+
+    fn with_pull(scene: &'a Scene, q: DVec2, u_a: f64, f_a: DVec2) -> Self {
         let s = Sample {
             u_a,
             f_a,
