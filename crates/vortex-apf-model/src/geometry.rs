@@ -111,7 +111,10 @@ fn polygon(vertices: &[DVec2], q: DVec2) -> (f64, DVec2) {
 #[inline]
 fn polygon_edges(edges: impl Iterator<Item = Edge>, q: DVec2) -> (f64, DVec2) {
     let mut inside = true;
-    let mut best_outside = f64::INFINITY;
+    // The nearest boundary point is kept by squared distance: the root is taken once, at the
+    // end, and where two squares are too close to order their roots by
+    // ([`crate::roots::nearer`]).
+    let mut best_squared = f64::INFINITY;
     let mut best_outside_offset = DVec2::ZERO;
     let mut best_inside = f64::INFINITY;
     let mut best_inside_normal = DVec2::ZERO;
@@ -128,9 +131,9 @@ fn polygon_edges(edges: impl Iterator<Item = Edge>, q: DVec2) -> (f64, DVec2) {
         }
         let t = ((q - a).dot(edge) / length_squared).clamp(0.0, 1.0);
         let offset = q - (a + edge * t);
-        let d = offset.length();
-        if d < best_outside {
-            best_outside = d;
+        let squared = offset.length_squared();
+        if crate::roots::nearer(squared, best_squared) {
+            best_squared = squared;
             best_outside_offset = offset;
         }
         if -height < best_inside {
@@ -138,6 +141,7 @@ fn polygon_edges(edges: impl Iterator<Item = Edge>, q: DVec2) -> (f64, DVec2) {
             best_inside_normal = outward;
         }
     }
+    let best_outside = best_squared.sqrt();
     // On the boundary itself (a vertex, by round-off "outside") the offset is zero and has no
     // direction: the nearest edge's normal does.
     if inside || best_outside == 0.0 {

@@ -68,6 +68,21 @@ pub fn sqrt_le_scaled(x: f64, c: f64, y: f64) -> bool {
     x.sqrt() <= c * y.sqrt()
 }
 
+/// Whether `x.sqrt() < best.sqrt()`, as the roots compare (equal roots are not nearer, so the
+/// first of two points at the same rounded distance stays the nearest), by the squares where
+/// they are far enough apart to decide.
+#[inline]
+pub fn nearer(x: f64, best: f64) -> bool {
+    if x >= best {
+        return false;
+    }
+    // Subnormal squares are too coarse for a relative margin: their roots decide.
+    if best >= f64::MIN_POSITIVE && x < best * (1.0 - 1e-12) {
+        return true;
+    }
+    x.sqrt() < best.sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,5 +147,23 @@ mod tests {
                 assert_eq!(sqrt_le_scaled(x, c, y), exact, "{x} against {c}·√{y}");
             }
         }
+    }
+
+    #[test]
+    fn nearer_orders_squares_as_their_roots() {
+        let mut rng = Rng::new(3);
+        for _ in 0..50_000 {
+            let best = 10f64.powf(rng.range(-320.0, 300.0));
+            let next = |x: f64, k: i64| f64::from_bits((x.to_bits() as i64 + k) as u64);
+            let close = [next(best, -1), next(best, -3), best, best * (1.0 - 1.5e-12)];
+            for x in close.into_iter().chain([best * rng.range(0.0, 2.0), 0.0]) {
+                assert_eq!(
+                    nearer(x, best),
+                    x.sqrt() < best.sqrt(),
+                    "{x} against {best}"
+                );
+            }
+        }
+        assert!(nearer(1.0, f64::INFINITY) && !nearer(f64::INFINITY, f64::INFINITY));
     }
 }

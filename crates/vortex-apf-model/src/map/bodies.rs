@@ -112,7 +112,8 @@ impl MapBodies {
     }
 
     /// [`MapBodies::near`] with `nearest` as its scratch list (emptied first), for a caller that
-    /// asks at every step and keeps one list instead of allocating one each time.
+    /// asks at every step and keeps one list instead of allocating one each time. The list holds
+    /// each component's nearest cell by squared distance, the root taken once per component.
     pub fn near_with(
         &self,
         q: DVec2,
@@ -143,16 +144,16 @@ impl MapBodies {
                     if !crate::roots::sqrt_le(squared, reach) {
                         continue;
                     }
-                    let d = squared.sqrt();
                     match nearest.iter_mut().find(|n| n.0 == c) {
-                        Some(n) if d < n.1 => *n = (c, d, closest),
+                        Some(n) if crate::roots::nearer(squared, n.1) => *n = (c, squared, closest),
                         Some(_) => {}
-                        None => nearest.push((c, d, closest)),
+                        None => nearest.push((c, squared, closest)),
                     }
                 }
             }
         }
-        for &(c, d, closest) in nearest.iter() {
+        for &(c, squared, closest) in nearest.iter() {
+            let d = squared.sqrt();
             let away = if d > 0.0 {
                 (q - closest) / d
             } else {
