@@ -62,6 +62,18 @@ pub(super) struct Tracer<'a> {
     sub_steps: usize,
 }
 
+/// Most runs this long fit without growing the path; longer ones grow it from there.
+const PATH_ROOM: usize = 4096;
+
+/// A path holding `start`, with room for a run of `max_iterations` steps (up to [`PATH_ROOM`]):
+/// a basin map starts one run per cell on every core at once, and growing each path by doubling
+/// had the cores queue for the allocator's lock.
+fn path_from(start: DVec2, max_iterations: usize) -> Vec<DVec2> {
+    let mut path = Vec::with_capacity(max_iterations.saturating_add(1).min(PATH_ROOM));
+    path.push(start);
+    path
+}
+
 /// The start's coordinates as one number, to tell robots' random streams apart.
 fn start_key(start: DVec2) -> u64 {
     start.x.to_bits() ^ start.y.to_bits().rotate_left(32)
@@ -82,7 +94,7 @@ impl<'a> Tracer<'a> {
                 scene.planner.step,
                 index.harmonic().map(|field| field.as_ref()),
             ),
-            path: vec![start],
+            path: path_from(start, scene.planner.max_iterations),
             path_length: 0.0,
             turning: 0.0,
             full,
