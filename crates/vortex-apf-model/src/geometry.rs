@@ -156,8 +156,17 @@ fn polygon_edges(edges: impl Iterator<Item = Edge>, q: DVec2) -> (f64, DVec2) {
 /// the planner asks it at every step, so a polygon's edge normals are not normalised again.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PreparedShape {
-    Radial { center: DVec2, radius: f64 },
-    Polygon { edges: Vec<Edge>, rounding: f64 },
+    Radial {
+        center: DVec2,
+        radius: f64,
+    },
+    /// With the centroid of its vertices and the radius about it that holds the body.
+    Polygon {
+        edges: Vec<Edge>,
+        rounding: f64,
+        centre: DVec2,
+        extent: f64,
+    },
 }
 
 impl PreparedShape {
@@ -171,24 +180,36 @@ impl PreparedShape {
                 center: *center,
                 radius: *radius,
             },
-            Shape::Polygon { vertices, rounding } => PreparedShape::Polygon {
-                edges: edges(vertices).collect(),
-                rounding: *rounding,
-            },
+            Shape::Polygon { vertices, rounding } => {
+                let centre = vertices.iter().copied().sum::<DVec2>() / vertices.len() as f64;
+                let corners = vertices.iter().map(|v| v.distance(centre));
+                PreparedShape::Polygon {
+                    edges: edges(vertices).collect(),
+                    rounding: *rounding,
+                    centre,
+                    extent: corners.fold(0.0, f64::max) + rounding,
+                }
+            }
         }
     }
 
     /// Whether the signed distance from `q` is surely more than `reach` (> 0): a body that far
-    /// neither holds, repels nor turns a robot there. Told from squares, without a square root,
-    /// for a disc or a point (whose distance comes from the same offset); false, not known, for
-    /// a polygon, or where it is close.
+    /// neither holds, repels nor turns a robot there. Told from squares, without a square root:
+    /// a disc's or a point's distance comes from the same offset; a polygon lies within its
+    /// extent of its centre, and is taken as reaching a billionth of the coordinates' size
+    /// farther, far more than its distance's round-off. False, not known, where it is close.
     #[inline]
     pub fn beyond(&self, q: DVec2, reach: f64) -> bool {
+        use crate::roots::sqrt_well_above;
         match self {
             PreparedShape::Radial { center, radius } => {
-                crate::roots::sqrt_well_above((q - *center).length_squared(), radius + reach)
+                sqrt_well_above((q - *center).length_squared(), radius + reach)
             }
-            PreparedShape::Polygon { .. } => false,
+            PreparedShape::Polygon { centre, extent, .. } => {
+                let size = q.abs().max_element() + centre.abs().max_element() + extent;
+                let slack = 1e-9 * size;
+                sqrt_well_above((q - *centre).length_squared(), extent + reach + slack)
+            }
         }
     }
 
@@ -196,7 +217,9 @@ impl PreparedShape {
     pub fn distance_and_normal(&self, q: DVec2) -> (f64, DVec2) {
         match self {
             PreparedShape::Radial { center, radius } => radial(q, *center, *radius),
-            PreparedShape::Polygon { edges, rounding } => {
+            PreparedShape::Polygon {
+                edges, rounding, ..
+            } => {
                 let (d, normal) = polygon_edges(edges.iter().copied(), q);
                 (d - rounding, normal)
             }

@@ -32,6 +32,11 @@ use crate::scene::{Obstacle, Scene};
 /// point are visited) without registering each obstacle in too many bins.
 const BINS_PER_SUPPORT: f64 = 2.0;
 
+/// Up to this many obstacles are not binned: every one is a candidate everywhere. Finding a
+/// position's bin costs more than ruling out a handful of discs by their squared distances
+/// ([`PreparedShape::beyond`]), and the results are the same either way.
+const FEW_OBSTACLES: usize = 4;
+
 /// A scene with its obstacles binned: evaluate, test containment and list candidates by the
 /// obstacles near a position.
 #[derive(Debug, Clone)]
@@ -55,6 +60,9 @@ impl<'a> ObstacleIndex<'a> {
     /// Bins `scene`'s geometric obstacles over the box that holds all their supports, so a
     /// position outside the box (outside the scene's bounds too) is correctly reached by none.
     pub fn new(scene: &'a Scene) -> ObstacleIndex<'a> {
+        if scene.obstacles.len() <= FEW_OBSTACLES {
+            return ObstacleIndex::exhaustive(scene);
+        }
         let mut supports: Vec<(DVec2, f64)> = scene
             .obstacles
             .iter()
@@ -123,7 +131,8 @@ impl<'a> ObstacleIndex<'a> {
         self.harmonic.as_ref()
     }
 
-    /// The bins, for tests and statistics (`None` for an exhaustive index).
+    /// The bins, for tests and statistics (`None` for an exhaustive index, and for a scene of
+    /// [`FEW_OBSTACLES`] or fewer).
     pub fn bins(&self) -> Option<&BinGrid> {
         self.bins.as_ref()
     }
@@ -421,6 +430,16 @@ mod tests {
     }
 
     #[test]
+    fn a_few_obstacles_are_candidates_everywhere() {
+        let scene = Scene::default_scene();
+        let index = ObstacleIndex::new(&scene);
+        assert!(scene.obstacles.len() <= FEW_OBSTACLES && index.bins().is_none());
+        let far = scene.bounds.max + DVec2::splat(1e6);
+        assert_eq!(index.near(far).count(), scene.obstacles.len());
+        assert_eq!(index.evaluate(far), field::evaluate(&scene, far));
+    }
+
+    #[test]
     fn a_single_point_path_and_no_obstacles() {
         let scene = Scene::default_scene();
         let got = closest_approaches(&scene.obstacles, &[scene.start]);
@@ -432,8 +451,11 @@ mod tests {
 
     #[test]
     fn positions_off_the_bins_are_reached_by_nothing() {
-        let scene = Scene::default_scene();
+        // More obstacles than are left unbinned.
+        let spec = RandomSceneSpec::new(2 * FEW_OBSTACLES, vec![ShapeKind::Discs], false);
+        let scene = spec.generate(&mut Rng::new(1));
         let index = ObstacleIndex::new(&scene);
+        assert!(index.bins().is_some());
         let far = scene.bounds.max + DVec2::splat(1e6);
         assert_eq!(index.near(far).count(), 0);
         assert_eq!(index.evaluate(far), field::evaluate(&scene, far));
