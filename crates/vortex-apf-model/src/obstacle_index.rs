@@ -22,8 +22,8 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use crate::bins::BinGrid;
-use crate::field::{self, Sample};
-use crate::geometry::{signed_distance, Bounds};
+use crate::field::{self, Measured, Sample};
+use crate::geometry::{signed_distance, Bounds, PreparedShape};
 use crate::harmonic::{self, HarmonicField};
 use crate::scene::{Obstacle, Scene};
 
@@ -31,6 +31,11 @@ use crate::scene::{Obstacle, Scene};
 /// evaluation, so moderately fine bins pay (about twice the obstacles that really reach a
 /// point are visited) without registering each obstacle in too many bins.
 const BINS_PER_SUPPORT: f64 = 2.0;
+
+/// Up to this many obstacles are not binned: every one is a candidate everywhere. Finding a
+/// position's bin costs more than ruling out a handful of discs by their squared distances
+/// ([`PreparedShape::beyond`]), and the results are the same either way.
+const FEW_OBSTACLES: usize = 4;
 
 /// A scene with its obstacles binned: evaluate, test containment and list candidates by the
 /// obstacles near a position.
@@ -44,12 +49,20 @@ pub struct ObstacleIndex<'a> {
     /// The solved field of a `harmonic` scene (from the solve cache), which every evaluation
     /// samples instead of summing obstacles.
     harmonic: Option<Arc<HarmonicField>>,
+    /// Each obstacle's shape prepared for distances, its centroid, and how far it can matter
+    /// beyond its body (ρ0, or its body margin if larger), in scene order.
+    shapes: Vec<PreparedShape>,
+    centroids: Vec<DVec2>,
+    reaches: Vec<f64>,
 }
 
 impl<'a> ObstacleIndex<'a> {
     /// Bins `scene`'s geometric obstacles over the box that holds all their supports, so a
     /// position outside the box (outside the scene's bounds too) is correctly reached by none.
     pub fn new(scene: &'a Scene) -> ObstacleIndex<'a> {
+        if scene.obstacles.len() <= FEW_OBSTACLES {
+            return ObstacleIndex::exhaustive(scene);
+        }
         let mut supports: Vec<(DVec2, f64)> = scene
             .obstacles
             .iter()
@@ -79,10 +92,9 @@ impl<'a> ObstacleIndex<'a> {
             .unwrap_or(scene.bounds);
         let bins = BinGrid::from_supports(&bounds, &supports, BINS_PER_SUPPORT);
         ObstacleIndex {
-            scene,
             bins: Some(bins),
             all: Vec::new(),
-            harmonic: solved(scene),
+            ..ObstacleIndex::exhaustive(scene)
         }
     }
 
@@ -95,6 +107,17 @@ impl<'a> ObstacleIndex<'a> {
             bins: None,
             all: (0..scene.obstacles.len() as u32).collect(),
             harmonic: solved(scene),
+            shapes: scene
+                .obstacles
+                .iter()
+                .map(|o| PreparedShape::new(&o.shape))
+                .collect(),
+            centroids: scene.obstacles.iter().map(Obstacle::centroid).collect(),
+            reaches: scene
+                .obstacles
+                .iter()
+                .map(|o| o.rho0.max(scene.body_margin(o)))
+                .collect(),
         }
     }
 
@@ -108,7 +131,8 @@ impl<'a> ObstacleIndex<'a> {
         self.harmonic.as_ref()
     }
 
-    /// The bins, for tests and statistics (`None` for an exhaustive index).
+    /// The bins, for tests and statistics (`None` for an exhaustive index, and for a scene of
+    /// [`FEW_OBSTACLES`] or fewer).
     pub fn bins(&self) -> Option<&BinGrid> {
         self.bins.as_ref()
     }
@@ -149,13 +173,36 @@ impl<'a> ObstacleIndex<'a> {
         let scene = self.scene;
         self.near(q)
             .find(|&i| {
-                let o = &scene.obstacles[i];
-                signed_distance(&o.shape, q) < scene.body_margin(o)
+                self.shapes[i].distance_and_normal(q).0 < scene.body_margin(&scene.obstacles[i])
             })
-            .or_else(|| {
-                let map = scene.map.as_ref()?;
-                Some(scene.obstacles.len() + map.bodies.component_at(q)?)
-            })
+            .or_else(|| self.map_component_containing(q))
+    }
+
+    /// The body number (after the geometric obstacles) of the map component holding `q`.
+    pub(crate) fn map_component_containing(&self, q: DVec2) -> Option<usize> {
+        let map = self.scene.map.as_ref()?;
+        Some(self.scene.obstacles.len() + map.bodies.component_at(q)?)
+    }
+
+    /// The candidates of [`ObstacleIndex::near`] at `q` that can matter there, ascending,
+    /// measured: each one's signed distance and normal (as
+    /// [`crate::geometry::distance_and_normal`] gives them), centroid and ρ0, appended to `out`.
+    /// A candidate surely beyond its reach ([`PreparedShape::beyond`]) is left out: it would add
+    /// no term to the field, hold no position and latch no turn.
+    pub(crate) fn measure(&self, q: DVec2, out: &mut Vec<Measured>) {
+        for i in self.near(q) {
+            if self.shapes[i].beyond(q, self.reaches[i]) {
+                continue;
+            }
+            let (distance, away) = self.shapes[i].distance_and_normal(q);
+            out.push(Measured {
+                body: i,
+                centre: self.centroids[i],
+                distance,
+                away,
+                rho0: self.scene.obstacles[i].rho0,
+            });
+        }
     }
 }
 
@@ -383,6 +430,16 @@ mod tests {
     }
 
     #[test]
+    fn a_few_obstacles_are_candidates_everywhere() {
+        let scene = Scene::default_scene();
+        let index = ObstacleIndex::new(&scene);
+        assert!(scene.obstacles.len() <= FEW_OBSTACLES && index.bins().is_none());
+        let far = scene.bounds.max + DVec2::splat(1e6);
+        assert_eq!(index.near(far).count(), scene.obstacles.len());
+        assert_eq!(index.evaluate(far), field::evaluate(&scene, far));
+    }
+
+    #[test]
     fn a_single_point_path_and_no_obstacles() {
         let scene = Scene::default_scene();
         let got = closest_approaches(&scene.obstacles, &[scene.start]);
@@ -394,8 +451,11 @@ mod tests {
 
     #[test]
     fn positions_off_the_bins_are_reached_by_nothing() {
-        let scene = Scene::default_scene();
+        // More obstacles than are left unbinned.
+        let spec = RandomSceneSpec::new(2 * FEW_OBSTACLES, vec![ShapeKind::Discs], false);
+        let scene = spec.generate(&mut Rng::new(1));
         let index = ObstacleIndex::new(&scene);
+        assert!(index.bins().is_some());
         let far = scene.bounds.max + DVec2::splat(1e6);
         assert_eq!(index.near(far).count(), 0);
         assert_eq!(index.evaluate(far), field::evaluate(&scene, far));
