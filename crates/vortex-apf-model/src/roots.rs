@@ -15,57 +15,46 @@ fn squares_apply(t: f64, tt: f64) -> bool {
     t > 0.0 && tt.is_finite() && tt >= 1e-290
 }
 
+/// Whether x lies below tt (the square of the positive bound t), where the squares alone say
+/// so: `Some(true)` below, `Some(false)` above, `None` within rounding of it or where squares do
+/// not apply (NaN compares as neither, so it is left to the root).
+#[inline]
+fn below_by_squares(x: f64, t: f64, tt: f64) -> Option<bool> {
+    if !squares_apply(t, tt) {
+        return None;
+    }
+    if x < tt * (1.0 - MARGIN) {
+        Some(true)
+    } else if x > tt * (1.0 + MARGIN) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// `x.sqrt() <= t` for x ≥ 0 (NaN gives false, as the root does).
 #[inline]
 pub fn sqrt_le(x: f64, t: f64) -> bool {
-    let tt = t * t;
-    if squares_apply(t, tt) {
-        if x < tt * (1.0 - MARGIN) {
-            return true;
-        }
-        if x > tt * (1.0 + MARGIN) {
-            return false;
-        }
-    }
-    x.sqrt() <= t
+    below_by_squares(x, t, t * t).unwrap_or_else(|| x.sqrt() <= t)
 }
 
 /// `x.sqrt() < t` for x ≥ 0 (NaN gives false, as the root does).
 #[inline]
 pub fn sqrt_lt(x: f64, t: f64) -> bool {
-    let tt = t * t;
-    if squares_apply(t, tt) {
-        if x < tt * (1.0 - MARGIN) {
-            return true;
-        }
-        if x > tt * (1.0 + MARGIN) {
-            return false;
-        }
-    }
-    x.sqrt() < t
+    below_by_squares(x, t, t * t).unwrap_or_else(|| x.sqrt() < t)
 }
 
 /// Whether `x.sqrt() > t` by far more than any rounding (a relative 5e-13 at least): true only
 /// when the squares show it, false when they do not (not known, rather than no).
 #[inline]
 pub fn sqrt_well_above(x: f64, t: f64) -> bool {
-    let tt = t * t;
-    squares_apply(t, tt) && x > tt * (1.0 + MARGIN)
+    below_by_squares(x, t, t * t) == Some(false)
 }
 
 /// `x.sqrt() <= c * y.sqrt()` for x, y ≥ 0: a length against a multiple of another length.
 #[inline]
 pub fn sqrt_le_scaled(x: f64, c: f64, y: f64) -> bool {
-    let tt = c * c * y;
-    if squares_apply(c, tt) {
-        if x < tt * (1.0 - MARGIN) {
-            return true;
-        }
-        if x > tt * (1.0 + MARGIN) {
-            return false;
-        }
-    }
-    x.sqrt() <= c * y.sqrt()
+    below_by_squares(x, c, c * c * y).unwrap_or_else(|| x.sqrt() <= c * y.sqrt())
 }
 
 /// Whether `x.sqrt() < best.sqrt()`, as the roots compare (equal roots are not nearer, so the
