@@ -35,29 +35,20 @@ pub(super) async fn lockstep_async(
     store: LatchStore,
 ) -> Result<GpuBasins, GpuError> {
     let device = &ctx.device;
-    let first = SceneData::new(&scene.at(scene.time), &spec.bounds)?;
+    let dt = vortex_apf_model::planner::period(scene);
+    let first = Snapshot::new(ctx, scene, spec, (scene.time, dt))?;
     let rounds = Rounds {
         steps: 1,
         count: scene.planner.max_iterations as u32,
-        ..super::plan_rounds(scene, &first, store, 1)?
+        ..super::plan_rounds(scene, &first.data, store, 1)?
     };
+    first.check_budget(scene, rounds.latch_words)?;
     let rows = super::band_rows(spec, rounds.saved_stride, &device.limits());
     let bytes = spec.cells() as u64 * size_of::<GpuCellResult>() as u64;
     let saved_bytes = (rows.min(spec.height) * spec.width) as u64 * rounds.saved_stride as u64 * 4;
     super::check_fits(spec, [bytes, saved_bytes, 0], &device.limits())?;
-    let dt = vortex_apf_model::planner::period(scene);
-    // A still scene stepped in time (a unicycle's, or one with velocity terms) is one snapshot
-    // for every step: uploaded once.
-    let still = match scene.moves() {
-        false => Some(Snapshot::new(
-            ctx,
-            scene,
-            spec,
-            (scene.time, dt),
-            rounds.latch_words,
-        )?),
-        true => None,
-    };
+    let runs = super::band_runs(scene, spec, &first.data, rounds, rows, None);
+    let origin = first.data.origin;
     let stepper = Stepper {
         ctx,
         layout,
@@ -65,7 +56,7 @@ pub(super) async fn lockstep_async(
         scene,
         spec,
         dt,
-        still,
+        first,
         results: kernel::output_buffer(device, "basin results", bytes),
         saved: device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("basin robots between steps"),
@@ -75,12 +66,11 @@ pub(super) async fn lockstep_async(
         }),
         staging: kernel::staging_buffer(device, "basin staging", bytes),
     };
-    let runs = super::band_runs(scene, spec, &first, rounds, rows, None);
     for band in runs.chunks(2) {
         stepper.band(band[0]).await?;
     }
     let cells = stepper.read().await?;
-    Ok(super::to_basin_map(scene, spec, first.origin, &cells))
+    Ok(super::to_basin_map(scene, spec, origin, &cells))
 }
 
 /// What every step of every band binds and writes.
@@ -91,8 +81,10 @@ struct Stepper<'a> {
     scene: &'a Scene,
     spec: GridSpec,
     dt: f64,
-    /// The one snapshot of a scene whose bodies and goal stand still.
-    still: Option<Snapshot>,
+    /// The snapshot at the scene's time: every step's in a scene whose bodies and goal stand
+    /// still (a unicycle's, or one with velocity terms), uploaded once; each band's first step's
+    /// otherwise.
+    first: Snapshot,
     results: wgpu::Buffer,
     saved: wgpu::Buffer,
     staging: wgpu::Buffer,
@@ -121,18 +113,12 @@ impl Stepper<'_> {
         let device = &self.ctx.device;
         let t = self.scene.time + k as f64 * self.dt;
         let moving;
-        let snapshot = match &self.still {
-            Some(still) => still,
-            None => {
-                moving = Snapshot::new(
-                    self.ctx,
-                    self.scene,
-                    self.spec,
-                    (t, self.dt),
-                    first.latch_words,
-                )?;
-                &moving
-            }
+        let snapshot = if k == 0 || !self.scene.moves() {
+            &self.first
+        } else {
+            moving = Snapshot::new(self.ctx, self.scene, self.spec, (t, self.dt))?;
+            moving.check_budget(self.scene, first.latch_words)?;
+            &moving
         };
         let data = &snapshot.data;
         let run = GpuRun {
@@ -194,21 +180,21 @@ struct Snapshot {
     buffers: [wgpu::Buffer; 4],
     /// Binding 7 ([`step_motion`]).
     motion: wgpu::Buffer,
+    /// The loop iterations the step's sweep costs one robot.
+    sweep_cost: u64,
 }
 
 impl Snapshot {
-    /// The snapshot of the step from `t` to `t + dt`, refused where its sweep would pass an
-    /// invocation's loop budget (with `latch_words` of latch bits to save and restore).
+    /// The snapshot of the step from `t` to `t + dt`, uploaded.
     fn new(
         ctx: &GpuContext,
         scene: &Scene,
         spec: GridSpec,
         (t, dt): (f64, f64),
-        latch_words: u32,
     ) -> Result<Snapshot, GpuError> {
         let data = SceneData::new(&scene.at(t), &spec.bounds)?;
         let motion = step_motion(scene, t, dt);
-        check_budget(scene, &data, latch_words, motion.loop_cost)?;
+        let sweep_cost = motion.loop_cost;
         let buffers = data.upload(&ctx.device)?;
         let motion = ctx
             .device
@@ -221,7 +207,14 @@ impl Snapshot {
             data,
             buffers,
             motion,
+            sweep_cost,
         })
+    }
+
+    /// Refuses a step whose sweep would pass an invocation's loop budget, with `latch_words` of
+    /// latch bits to save and restore ([`check_budget`]).
+    fn check_budget(&self, scene: &Scene, latch_words: u32) -> Result<(), GpuError> {
+        check_budget(scene, &self.data, latch_words, self.sweep_cost)
     }
 }
 
