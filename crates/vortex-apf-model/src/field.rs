@@ -195,6 +195,33 @@ pub(crate) fn evaluate_measured<'m>(
     sum.total()
 }
 
+/// `base`, a sample of `scene` at `q` (from [`evaluate_with_signs`]), with the terms of more
+/// bodies measured at `q` added by the same law: the other robots of a crowd, beside the
+/// world's bodies. Not for a mode that is not a sum over bodies.
+pub(crate) fn with_more_bodies(
+    scene: &Scene,
+    base: Sample,
+    q: DVec2,
+    measured: &[Measured],
+    mut sign: impl FnMut(usize, DVec2) -> f64,
+) -> Sample {
+    debug_assert!(
+        whole_field(scene, q).is_none(),
+        "a whole-field mode sums no bodies"
+    );
+    let goal = (scene.field.mode == FieldMode::GeCui)
+        .then(|| remedies::GoalPowers::new(&scene.gains, scene.goal, q));
+    let mut sum = BodySum {
+        scene,
+        s: base,
+        goal,
+    };
+    for m in measured {
+        sum.add(m.body, m.centre, (m.distance, m.away), m.rho0, &mut sign);
+    }
+    sum.total()
+}
+
 /// One body as seen from a position: which body (geometric obstacles first, then map components
 /// after them), its centre for the `auto` side rule, its signed distance and unit normal there,
 /// and its ρ0.

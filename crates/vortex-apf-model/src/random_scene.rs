@@ -124,6 +124,7 @@ impl RandomSceneSpec {
                 world: None,
             },
             robot: Robot::point(planner.speed, planner.step),
+            crowd: None,
             planner,
             obstacles,
             render: Default::default(),

@@ -23,6 +23,7 @@ use std::collections::HashMap;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+mod crowd;
 pub mod drive;
 mod guide;
 mod moving;
@@ -33,6 +34,7 @@ mod trace;
 use crate::field::{self, StationaryKind};
 use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Direction, Escape, FieldMode, Scene};
+pub use crowd::{plan_crowd, robot_scenes, CrowdPlan, Hit, RobotOutcome, RobotPlan};
 pub use guide::Guide;
 pub use moving::{behind_sign, period, stall_rule, velocity_attraction, velocity_repulsion};
 use trace::trace;

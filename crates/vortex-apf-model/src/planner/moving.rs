@@ -104,7 +104,7 @@ fn least_distance(
 }
 
 /// One run in a moving scene: the path with its times, the latched turns and the clearances.
-struct Run<'a> {
+pub(super) struct Run<'a> {
     scene: &'a Scene,
     dt: f64,
     path: Vec<DVec2>,
@@ -120,10 +120,31 @@ struct Run<'a> {
     trap: Option<Trap>,
     /// A unicycle's state along the path; `None` for the point robot.
     drive: Option<DriveTrace>,
+    /// The other robots of a crowd as this robot sees them this iteration; empty alone.
+    pub(super) others: Vec<Neighbour>,
+}
+
+/// Another robot as a moving disc: its body number for the latched turns (after every body of
+/// the world), its centre, the radius its centre must keep away from this robot's centre (the
+/// two radii's sum), and its velocity over its last step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Neighbour {
+    pub body: usize,
+    pub centre: DVec2,
+    pub reach: f64,
+    pub velocity: DVec2,
+}
+
+impl Neighbour {
+    /// The surface distance from a robot at `q` and the unit vector away from this disc.
+    fn measured(&self, q: DVec2) -> (f64, DVec2) {
+        let offset = q - self.centre;
+        (offset.length() - self.reach, offset.normalize_or_zero())
+    }
 }
 
 impl<'a> Run<'a> {
-    fn new(scene: &'a Scene, start: DVec2) -> Self {
+    pub(super) fn new(scene: &'a Scene, start: DVec2) -> Self {
         let t0 = scene.time;
         let now = scene.at(t0);
         let clearance: Vec<f64> = now
@@ -149,9 +170,31 @@ impl<'a> Run<'a> {
             collided_with: now.obstacle_containing(start),
             trap: None,
             drive,
+            others: Vec::new(),
         };
         run.follow_map(start, t0);
         run
+    }
+
+    /// The body the robot touched (or started inside), if any.
+    pub(super) fn collided_with(&self) -> Option<usize> {
+        self.collided_with
+    }
+
+    /// The robot's velocity over its last step; zero before the first.
+    pub(super) fn last_velocity(&self) -> DVec2 {
+        match self.path.len() {
+            0 | 1 => DVec2::ZERO,
+            n => (self.path[n - 1] - self.path[n - 2]) / self.dt,
+        }
+    }
+
+    pub(super) fn rho0(&self) -> f64 {
+        self.scene.gains.rho0
+    }
+
+    pub(super) fn start_time(&self) -> f64 {
+        self.times[0]
     }
 
     /// Notes a position's least distance to the map's blocked cells (within ρ0, as the still
@@ -176,11 +219,11 @@ impl<'a> Run<'a> {
         }
     }
 
-    fn q(&self) -> DVec2 {
+    pub(super) fn q(&self) -> DVec2 {
         *self.path.last().expect("the path holds the start")
     }
 
-    fn t(&self) -> f64 {
+    pub(super) fn t(&self) -> f64 {
         *self.times.last().expect("the times hold the start's")
     }
 
@@ -198,16 +241,42 @@ impl<'a> Run<'a> {
                     .or_insert_with(|| behind_sign(o.centroid(), body_velocity, q, now.goal));
             }
         }
+        for n in &self.others {
+            if n.measured(q).0 <= now.gains.rho0 {
+                self.signs
+                    .entry(n.body)
+                    .or_insert_with(|| behind_sign(n.centre, n.velocity, q, now.goal));
+            }
+        }
         super::latch_map_signs(now, q, &mut self.signs);
     }
 
     fn force(&self, now: &Scene, q: DVec2) -> field::Sample {
-        let mut sample = field::evaluate_with_signs(now, q, |i, centre| {
+        let sign = |i: usize, centre: DVec2| {
             self.signs
                 .get(&i)
                 .copied()
                 .unwrap_or_else(|| field::direction_sign(now.field.direction, centre, now.goal, q))
-        });
+        };
+        let mut sample = field::evaluate_with_signs(now, q, sign);
+        if !self.others.is_empty() {
+            let measured: Vec<field::Measured> = self
+                .others
+                .iter()
+                .map(|n| {
+                    let (distance, away) = n.measured(q);
+                    let (body, centre, rho0) = (n.body, n.centre, now.gains.rho0);
+                    field::Measured {
+                        body,
+                        centre,
+                        distance,
+                        away,
+                        rho0,
+                    }
+                })
+                .collect();
+            sample = field::with_more_bodies(now, sample, q, &measured, sign);
+        }
         sample.f_t += self.velocity_term(now, q);
         sample
     }
@@ -233,7 +302,16 @@ impl<'a> Run<'a> {
                 let relative = robot - moving.motion.velocity(t);
                 velocity_repulsion(g.k_v, (distance, away), o.rho0, relative)
             })
-            .sum();
+            .sum::<DVec2>()
+            + self
+                .others
+                .iter()
+                .map(|n| {
+                    let (distance, away) = n.measured(q);
+                    let distance = distance.max(g.rho_min);
+                    velocity_repulsion(g.k_v, (distance, away), g.rho0, robot - n.velocity)
+                })
+                .sum::<DVec2>();
         let goal_velocity = self.scene.goal_motion.velocity(t);
         repulsion + velocity_attraction(g.k_av, goal_velocity, robot)
     }
@@ -307,43 +385,60 @@ impl<'a> Run<'a> {
         self.trap = Some(trap);
     }
 
-    /// The step loop: what ended the run.
-    fn run(&mut self) -> Outcome {
-        let cfg = &self.scene.planner;
-        if self.collided_with.is_some() {
-            return Outcome::Collided;
+    /// One iteration: what ended the run, or `None` while it goes on.
+    pub(super) fn step(&mut self) -> Option<Outcome> {
+        let now = self.scene.at(self.t());
+        let q = self.q();
+        if q.distance(now.goal) <= self.scene.planner.goal_tolerance {
+            return Some(Outcome::Reached);
         }
-        while self.path.len() - 1 < cfg.max_iterations {
-            let now = self.scene.at(self.t());
-            let q = self.q();
-            if q.distance(now.goal) <= cfg.goal_tolerance {
-                return Outcome::Reached;
-            }
-            self.latch_signs(&now);
-            let sample = self.force(&now, q);
-            if sample.f_t.length() <= VANISHED_FORCE * sample.f_a.length() {
-                self.trap_at(&now, q);
-                return Outcome::Trapped;
-            }
-            let next = self.next_position(&now, sample.f_t);
-            if let Some(i) = self.advance(next) {
-                self.collided_with = Some(i);
-                return Outcome::Collided;
-            }
-            if let Some(centre) = self.stalled() {
-                self.trap_at(&self.scene.at(self.t()), centre);
-                return Outcome::Trapped;
-            }
+        self.latch_signs(&now);
+        let sample = self.force(&now, q);
+        if sample.f_t.length() <= VANISHED_FORCE * sample.f_a.length() {
+            self.trap_at(&now, q);
+            return Some(Outcome::Trapped);
         }
+        let next = self.next_position(&now, sample.f_t);
+        if let Some(i) = self.advance(next) {
+            self.collided_with = Some(i);
+            return Some(Outcome::Collided);
+        }
+        if let Some(centre) = self.stalled() {
+            self.trap_at(&self.scene.at(self.t()), centre);
+            return Some(Outcome::Trapped);
+        }
+        None
+    }
+
+    /// Whether the run may take another iteration.
+    pub(super) fn has_iterations_left(&self) -> bool {
+        self.path.len() - 1 < self.scene.planner.max_iterations
+    }
+
+    /// How a run that used every iteration ended: at its goal or not.
+    pub(super) fn out_of_iterations(&self) -> Outcome {
         let goal = self.scene.goal_at(self.t());
-        if self.q().distance(goal) <= cfg.goal_tolerance {
+        if self.q().distance(goal) <= self.scene.planner.goal_tolerance {
             Outcome::Reached
         } else {
             Outcome::IterationLimit
         }
     }
 
-    fn finish(self, outcome: Outcome) -> PlanResult {
+    /// The step loop: what ended the run.
+    fn run(&mut self) -> Outcome {
+        if self.collided_with.is_some() {
+            return Outcome::Collided;
+        }
+        while self.has_iterations_left() {
+            if let Some(outcome) = self.step() {
+                return outcome;
+            }
+        }
+        self.out_of_iterations()
+    }
+
+    pub(super) fn finish(self, outcome: Outcome) -> PlanResult {
         let end = self.q();
         let t = self.t();
         // A unicycle turning in place has steps of length 0, which turn nowhere.

@@ -47,6 +47,15 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         "sarog-moving",
         include_str!("../../../../assets/scenes/sarog-moving.toml"),
     ),
+    ("swap", include_str!("../../../../assets/scenes/swap.toml")),
+    (
+        "circle-8",
+        include_str!("../../../../assets/scenes/circle-8.toml"),
+    ),
+    (
+        "crossing-4",
+        include_str!("../../../../assets/scenes/crossing-4.toml"),
+    ),
 ];
 
 pub const DEFAULT_SCENE: &str = "sarog";

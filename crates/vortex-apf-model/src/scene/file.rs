@@ -6,13 +6,13 @@ use std::path::Path;
 
 use super::builtin::builtin_source_name;
 use super::check_motion::{raw_motion, MotionKeys};
-use super::check_robot;
 use super::overrides::apply_override;
 use super::syntax::syntax_error;
 use super::{
     builtin_text, check, is_map_file, load_grid, maps, names_builtin, raw, FieldConfig, Folder,
     MapFiles, NoFiles, Scene, SceneError, Shape, DEFAULT_SCENE, DEFAULT_SPEED,
 };
+use super::{check_crowd, check_robot};
 use crate::look::Look;
 use crate::map::UnknownAs;
 
@@ -127,8 +127,8 @@ impl Scene {
                 self.bounds.max.x,
                 self.bounds.max.y,
             ]),
-            start: Some(self.start.to_array()),
-            goal: Some(self.goal.to_array()),
+            start: self.crowd.is_none().then(|| self.start.to_array()),
+            goal: self.crowd.is_none().then(|| self.goal.to_array()),
             goal_velocity,
             goal_path,
             goal_repeat,
@@ -166,13 +166,14 @@ impl Scene {
                     .then(|| m.bodies.unknown.name().to_string()),
             }),
             robot: check_robot::raw_robot(&self.robot, &self.planner),
+            robots: check_crowd::raw_robots(self),
         }
     }
 
     /// Checks every section of the file as read and builds the scene, or names the first key
     /// that breaks a rule of the model.
     fn validate(
-        raw: raw::Scene,
+        mut raw: raw::Scene,
         source_name: &str,
         files: &dyn MapFiles,
     ) -> Result<Scene, SceneError> {
@@ -185,6 +186,7 @@ impl Scene {
         };
         let bodies = map.as_ref().map(|m| m.bodies.as_ref());
         let bounds = check.bounds(raw.bounds, bodies)?;
+        check.crowd_endpoints(&mut raw, &bounds)?;
         let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
         let goal_motion = check.motion(MotionKeys {
             velocity: ("goal_velocity", raw.goal_velocity),
@@ -222,9 +224,13 @@ impl Scene {
             render: Look::default(),
             map,
             robot,
+            crowd: None,
         };
         scene.grow_bodies();
-        check_endpoints_clear(&scene, &check)?;
+        scene.crowd = check.crowd(&raw.robots, &scene)?;
+        if scene.crowd.is_none() {
+            check_endpoints_clear(&scene, &check)?;
+        }
         // Checked last: a file with other faults too is still refused for those first.
         scene.render = Look::parse(&raw.render)
             .map_err(|e| check.invalid(&format!("render.{}", e.key), e.error.to_string()))?;

@@ -9,8 +9,10 @@ use glam::DVec2;
 mod body_space;
 mod builtin;
 mod check;
+mod check_crowd;
 mod check_motion;
 mod check_robot;
+mod crowd;
 mod file;
 pub mod harmonic_settings;
 mod maps;
@@ -29,6 +31,7 @@ use crate::geometry;
 pub use crate::geometry::{Bounds, Shape};
 use crate::look::Look;
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
+pub use crowd::{Crowd, CrowdRobot, OnArrival};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 pub use motion::{Motion, Repeat, TimedPath};
 pub use robot::{DriveLimits, Robot, RobotModel};
@@ -62,6 +65,9 @@ pub struct Scene {
     pub map: Option<SceneMap>,
     /// How the robot moves: `[robot]`, or the point robot.
     pub robot: Robot,
+    /// The robots of `[[robots]]`, for a scene with several; `start` and `goal` are then the
+    /// first robot's.
+    pub crowd: Option<Crowd>,
 }
 
 /// What went wrong while reading a scene. `Display` gives the one-line message users see.

@@ -260,9 +260,14 @@ impl Scene {
 
     /// Whether the scene is planned in time: something moves, the force depends on the robot's
     /// velocity (`gains.k_v`, `gains.k_av`), which only a run in time has, or the robot is a
-    /// unicycle, whose state carries from one control period to the next.
+    /// unicycle, whose state carries from one control period to the next, or there are several
+    /// robots, each the others' moving body.
     pub fn in_time(&self) -> bool {
-        self.moves() || self.gains.k_v > 0.0 || self.gains.k_av > 0.0 || self.robot.is_unicycle()
+        self.moves()
+            || self.gains.k_v > 0.0
+            || self.gains.k_av > 0.0
+            || self.robot.is_unicycle()
+            || self.crowd.is_some()
     }
 
     /// Where the goal is at time `t`.

@@ -4,7 +4,8 @@
 use super::SceneError;
 
 /// Applies one `section.key=value` (or `key=value` at the top level; `obstacles.N.key` indexes
-/// an array) to the parsed table. The value is read as TOML, and as a plain string if that fails,
+/// an array, and `robots.key` sets the key in every entry of an array of tables) to the parsed
+/// table. The value is read as TOML, and as a plain string if that fails,
 /// so `field.mode=vortex` needs no quotes.
 pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), SceneError> {
     let fail = |message: String| SceneError::Override {
@@ -42,6 +43,13 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
         match cursor {
             toml::Value::Table(t) => {
                 t.insert(last.to_string(), value);
+                Ok(())
+            }
+            // `robots.on_arrival=leave`: a key of an array of tables is set in every entry.
+            toml::Value::Array(a) if !a.is_empty() && a.iter().all(toml::Value::is_table) => {
+                for entry in a.iter_mut().filter_map(toml::Value::as_table_mut) {
+                    entry.insert(last.to_string(), value.clone());
+                }
                 Ok(())
             }
             _ => Err(fail(format!(

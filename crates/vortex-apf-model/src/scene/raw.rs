@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AttractiveLaw, Direction, Escape, FieldMode, Repeat, RobotModel};
+use super::{AttractiveLaw, Direction, Escape, FieldMode, OnArrival, Repeat, RobotModel};
 use crate::look::LookText;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -37,6 +37,26 @@ pub struct Scene {
     pub map: Option<Map>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot: Option<Robot>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robots: Vec<CrowdRobot>,
+}
+
+/// One `[[robots]]` entry: a robot of a scene with several.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrowdRobot {
+    pub start: [f64; 2],
+    pub goal: [f64; 2],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<FieldMode>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Direction>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub on_arrival: Option<OnArrival>,
 }
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]

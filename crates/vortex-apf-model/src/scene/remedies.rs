@@ -50,6 +50,8 @@ impl Scene {
             "this one moves"
         } else if self.robot.is_unicycle() {
             "a unicycle (robot.model) is driven in time"
+        } else if self.crowd.is_some() {
+            "several robots ([[robots]]) are planned in time"
         } else {
             return Ok(());
         };

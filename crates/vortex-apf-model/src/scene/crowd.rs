@@ -1,0 +1,85 @@
+//! Several robots in one scene (`[[robots]]`): each with its own start, goal, body radius,
+//! speed and field mode, each the others' moving obstacle.
+//!
+//! A scene holds either `[[robots]]` or the top-level `start` and `goal`. What a robot does
+//! once at its goal is the entry's `on_arrival` (`stay`, the default, or `leave`);
+//! `--set robots.on_arrival=leave` sets every entry at once. It is a key of each entry
+//! because TOML cannot hold a `robots` table beside the `[[robots]]` array.
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use super::{Direction, FieldMode, Scene};
+
+/// What a robot at its goal becomes for the others.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OnArrival {
+    /// It stays there, an obstacle to every other robot.
+    #[default]
+    Stay,
+    /// It is taken out of the scene.
+    Leave,
+}
+
+impl OnArrival {
+    pub fn name(self) -> &'static str {
+        match self {
+            OnArrival::Stay => "stay",
+            OnArrival::Leave => "leave",
+        }
+    }
+}
+
+/// One robot of a scene with several.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrowdRobot {
+    pub start: DVec2,
+    pub goal: DVec2,
+    /// The body's radius (`robot.radius` unless given).
+    pub radius: f64,
+    /// Its speed in units per second (`planner.speed` unless given): its step is this speed
+    /// times the shared period, so every robot steps at the same instants.
+    pub speed: f64,
+    pub mode: FieldMode,
+    pub direction: Direction,
+    pub on_arrival: OnArrival,
+}
+
+/// The robots of a scene, in the order of the file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crowd {
+    pub robots: Vec<CrowdRobot>,
+}
+
+impl Crowd {
+    /// The same robots with their numbers changed: robot `order[k]` becomes robot k.
+    pub fn reordered(&self, order: &[usize]) -> Crowd {
+        Crowd {
+            robots: order.iter().map(|&i| self.robots[i]).collect(),
+        }
+    }
+
+    /// The surface distance between robots `i` and `j` standing at `a` and `b`.
+    pub fn gap(&self, i: usize, j: usize, a: DVec2, b: DVec2) -> f64 {
+        a.distance(b) - self.robots[i].radius - self.robots[j].radius
+    }
+}
+
+impl Scene {
+    /// The scene with every robot in `mode` (and `direction`, if given): the field's own, and
+    /// each `[[robots]]` entry's.
+    pub fn with_every_robot_in(mut self, mode: FieldMode, direction: Option<Direction>) -> Scene {
+        self.field.mode = mode;
+        if let Some(direction) = direction {
+            self.field.direction = direction;
+        }
+        if let Some(crowd) = &mut self.crowd {
+            for r in &mut crowd.robots {
+                r.mode = mode;
+                r.direction = direction.unwrap_or(r.direction);
+            }
+        }
+        self
+    }
+}
