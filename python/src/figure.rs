@@ -61,6 +61,7 @@ fn request(scene: &Scene, args: FigureArgs) -> Result<FigureRequest, RenderError
         title: args.title,
         tile: DEFAULT_TILE,
         backend: args.backend,
+        robot: None,
     })
 }
 

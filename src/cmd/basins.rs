@@ -98,6 +98,7 @@ fn blocked_share(maps: &[(Scene, BasinMap)]) -> Option<f64> {
 pub fn run(global: &GlobalArgs, args: BasinsArgs) -> Result<()> {
     let (w, h) = parse_size("--size", &args.size, Unit::Cells)?;
     let scene = load_scene(global)?;
+    super::refuse_crowd(global, &scene, "basins")?;
     let spec = GridSpec::new(scene.bounds, w, h).map_err(|e| UsageError(e.to_string()))?;
     let modes = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
     super::check_modes(global, &scene, &modes)?;

@@ -114,6 +114,7 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     let options = options(&args)?;
     let specs = select(args.only.as_deref())?;
     let scene = load_snapshot(global)?;
+    super::refuse_crowd(global, &scene, "figures")?;
     prepare_output_dir(&args.out_dir)?;
     let painter = Painter::new(global.backend)?;
     let study = Study::new(&scene);

@@ -31,6 +31,7 @@ pub mod info;
 pub mod merge;
 pub mod movingai;
 pub mod plan;
+mod plan_crowd;
 pub mod progress;
 pub mod render;
 pub mod scenes;
@@ -106,6 +107,20 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
             "--lic-length {v}: expected a positive length in world units"
         ))),
         other => Ok(other),
+    }
+}
+
+/// Refuses a scene with `[[robots]]` for a command that plans or maps one robot (`basins`,
+/// `figures`): it would show the first robot alone, as if the others were not there.
+pub fn refuse_crowd(global: &GlobalArgs, scene: &Scene, command: &str) -> Result<(), UsageError> {
+    match &scene.crowd {
+        Some(crowd) => Err(UsageError(format!(
+            "--scene {}: `{command}` plans one robot, and this scene has {} ([[robots]]); plan, \
+             render, animate and view take several",
+            global.scene,
+            crowd.robots.len()
+        ))),
+        None => Ok(()),
     }
 }
 

@@ -1,4 +1,4 @@
-//! `plan`: trace one path and report how it ended.
+//! `plan`: trace one path and report how it ended (every robot's, for a scene with several).
 
 use std::io::Write;
 
@@ -58,6 +58,10 @@ pub fn run(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
         scene.field.mode = mode;
     } else if args.escape.is_some() {
         super::check_modes(global, &scene, &[scene.field.mode])?;
+    }
+    if scene.crowd.is_some() {
+        let runs = super::plan_crowd::variants(&scene, args.mode, args.direction);
+        return super::plan_crowd::run(&scene, runs, args.json);
     }
     if let Some(direction) = args.direction {
         scene.field.direction = direction;

@@ -58,6 +58,11 @@ pub struct RenderArgs {
     /// Largest tile drawn at once, in pixels; bigger figures are drawn in tiles.
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TILE)]
     pub tile: u32,
+    /// In a scene with several robots (`[[robots]]`), draw the field robot N sees (counted from
+    /// 0; the other robots as discs where they start) instead of the world's field toward the
+    /// first robot's goal. Every robot's path is drawn either way.
+    #[arg(long, value_name = "N")]
+    pub robot: Option<usize>,
 }
 
 pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
@@ -94,6 +99,7 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
         title: args.title,
         tile: args.tile,
         backend: global.backend,
+        robot: args.robot,
     };
     let written = write_field_figure(&scene, &request)?;
     let peak = vortex_apf_model::memory::peak_resident()

@@ -10,13 +10,14 @@ use std::path::PathBuf;
 use vortex_apf_gpu::evaluator::{Backend, Evaluator};
 use vortex_apf_gpu::GpuContext;
 use vortex_apf_model::grid::GridSpec;
+use vortex_apf_model::planner;
 use vortex_apf_model::scene::{FieldMode, Scene};
 use vortex_apf_render::draw_list::CellWindow;
 use vortex_apf_render::figure::{color_range, field_draw_list_in_range};
 use vortex_apf_render::png::check_output_path;
 use vortex_apf_render::streamed::{write_png_streamed, TileCells};
 use vortex_apf_render::{check_sides, offscreen, FigureRenderer, Layer, RenderError, Style};
-use vortex_apf_viewer::overlays::{plan_modes, scene_figure};
+use vortex_apf_viewer::overlays::{crowd_figure, plan_modes, scene_figure};
 
 /// Grid cells along the plot's longer side by default: about one per pixel, capped.
 const MAX_DEFAULT_GRID: u32 = 1024;
@@ -39,6 +40,9 @@ pub struct FigureRequest {
     pub tile: u32,
     /// Who computes the field grid.
     pub backend: Backend,
+    /// In a scene with several robots, the robot whose view of the field is drawn (the others
+    /// as discs where they start); `None` for the world's field toward the first robot's goal.
+    pub robot: Option<usize>,
 }
 
 /// What was written, for the command's closing line.
@@ -83,15 +87,22 @@ pub fn write_field_figure_on(
         .map_err(|e| RenderError::BadInput(e.to_string()))?;
     // The overview settles where the field is computed: every tile after it agrees.
     let evaluator = Evaluator::on(ctx, request.backend);
-    let plans = if shows_paths(&request.style) {
-        plan_modes(scene, &request.modes)
-    } else {
-        Vec::new()
+    let crowd_plan = scene.crowd.as_ref().map(|crowd| {
+        let shown = shows_paths(&request.style).then(|| planner::plan_crowd(scene));
+        (crowd, shown)
+    });
+    let plans = match crowd_plan {
+        None if shows_paths(&request.style) => plan_modes(scene, &request.modes),
+        _ => Vec::new(),
     };
-    let scene = &*scene.snapshot();
+    let view = crowd_view(scene, request.robot)?;
+    let scene = &*view.snapshot();
     let overview = evaluator.field(scene, overview_spec)?;
 
-    let mut figure = scene_figure(&overview, scene, &plans, &request.style);
+    let mut figure = match &crowd_plan {
+        Some((crowd, Some(plan))) => crowd_figure(&overview, scene, (crowd, plan), &request.style),
+        _ => scene_figure(&overview, scene, &plans, &request.style),
+    };
     if let Some(title) = &request.title {
         figure.title = title.clone();
     }
@@ -125,6 +136,29 @@ pub fn write_field_figure_on(
         backend: ctx.info.backend.clone(),
         placement: evaluator.placement(),
     })
+}
+
+/// The scene whose field is drawn: robot `robot`'s view of a crowd, the world toward the first
+/// robot's goal for a crowd without `robot`, or the scene itself.
+fn crowd_view(scene: &Scene, robot: Option<usize>) -> Result<Scene, RenderError> {
+    let Some(crowd) = &scene.crowd else {
+        return match robot {
+            Some(_) => Err(RenderError::BadInput(format!(
+                "--robot: scene {} has one robot (no [[robots]])",
+                scene.name
+            ))),
+            None => Ok(scene.clone()),
+        };
+    };
+    match robot {
+        Some(n) if n >= crowd.robots.len() => Err(RenderError::BadInput(format!(
+            "--robot {n}: scene {} has robots 0 to {}",
+            scene.name,
+            crowd.robots.len() - 1
+        ))),
+        Some(n) => Ok(planner::seen_by(scene, n)),
+        None => Ok(planner::robot_scenes(scene).swap_remove(0)),
+    }
 }
 
 /// Whether a figure in `style` draws the planners' paths (or their markers).

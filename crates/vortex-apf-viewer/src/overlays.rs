@@ -10,8 +10,8 @@ use vortex_apf_model::field::StationaryKind;
 use vortex_apf_model::grid::FieldGrid;
 use vortex_apf_model::map::{Occupancy, OccupancyGrid};
 use vortex_apf_model::planner::Outcome;
-use vortex_apf_model::planner::{self, PlanResult};
-use vortex_apf_model::scene::{Direction, FieldMode, Scene};
+use vortex_apf_model::planner::{self, CrowdPlan, PlanResult};
+use vortex_apf_model::scene::{Crowd, Direction, FieldMode, Scene};
 use vortex_apf_render::cells::CellOverlay;
 use vortex_apf_render::figure::{
     FieldFigure, Marker, MarkerKind, OrientedBody, PathOverlay, Raster,
@@ -101,6 +101,39 @@ pub fn scene_figure<'a>(
                 position: trap.position,
                 kind: MarkerKind::Trap,
                 label: "trap".into(),
+            });
+        }
+    }
+    figure
+}
+
+/// A figure of `grid` (the field `view` shows: one robot's, or the world's) with every robot's
+/// path of a crowd's run, each in its own colour with its body to scale, and its trap if any.
+pub fn crowd_figure<'a>(
+    grid: &'a FieldGrid,
+    view: &'a Scene,
+    (crowd, plan): (&Crowd, &CrowdPlan),
+    style: &Style,
+) -> FieldFigure<'a> {
+    let mut figure = scene_figure(grid, view, &[], style);
+    figure.title = format!(
+        "Total potential Uₜ — scene {}, {} robots",
+        view.name,
+        plan.robots.len()
+    );
+    for (i, robot) in plan.robots.iter().enumerate() {
+        let radius = Some(crowd.robots[i].radius);
+        figure.paths.push(PathOverlay {
+            label: format!("robot {i}: {}", robot.outcome.name().replace('_', " ")),
+            points: robot.plan.path.clone(),
+            color: SERIES_COLORS[i % SERIES_COLORS.len()],
+            body: oriented_body(&robot.plan, radius),
+        });
+        if let Some(trap) = robot.plan.trap {
+            figure.markers.push(Marker {
+                position: trap.position,
+                kind: MarkerKind::Trap,
+                label: robot.outcome.name().replace('_', " "),
             });
         }
     }

@@ -106,7 +106,7 @@ impl CrowdPlan {
         self.robots
             .iter()
             .filter_map(|r| r.plan.timing.as_ref().and_then(|t| t.arrival_time))
-            .sum()
+            .fold(0.0, |sum, t| sum + t)
     }
 
     /// Where every robot is at iteration k (where it stopped, after it stopped), robot by robot.
@@ -147,6 +147,27 @@ pub fn robot_scenes(scene: &Scene) -> Vec<Scene> {
             own
         })
         .collect()
+}
+
+/// The field robot `n` sees at the scene's start: its own view of the scene ([`robot_scenes`])
+/// with every other robot a still disc where it starts (a body grown by robot `n`'s radius, as
+/// every body of that view is).
+pub fn seen_by(scene: &Scene, n: usize) -> Scene {
+    let crowd = scene.crowd.as_ref().expect("a scene with robots");
+    let mut own = robot_scenes(scene).swap_remove(n);
+    let me = crowd.robots[n].radius;
+    for (_, other) in crowd.robots.iter().enumerate().filter(|&(j, _)| j != n) {
+        own.obstacles.push(crate::scene::Obstacle {
+            shape: crate::scene::Shape::Circle {
+                center: other.start,
+                radius: other.radius + me,
+            },
+            rho0: scene.gains.rho0,
+            rho0_overridden: false,
+            motion: Default::default(),
+        });
+    }
+    own
 }
 
 /// Plans every robot of a scene with `[[robots]]` together.

@@ -24,6 +24,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 mod crowd;
+mod crowd_report;
 pub mod drive;
 mod guide;
 mod moving;
@@ -34,7 +35,8 @@ mod trace;
 use crate::field::{self, StationaryKind};
 use crate::obstacle_index::ObstacleIndex;
 use crate::scene::{Direction, Escape, FieldMode, Scene};
-pub use crowd::{plan_crowd, robot_scenes, CrowdPlan, Hit, RobotOutcome, RobotPlan};
+pub use crowd::{plan_crowd, robot_scenes, seen_by, CrowdPlan, Hit, RobotOutcome, RobotPlan};
+pub use crowd_report::{CrowdReport, RobotReport};
 pub use guide::Guide;
 pub use moving::{behind_sign, period, stall_rule, velocity_attraction, velocity_repulsion};
 use trace::trace;

@@ -17,6 +17,14 @@ impl Scene {
     /// scene; a moving one is planned in the closed-form modes without an escape.
     pub fn check_mode(&self, mode: FieldMode, source_name: &str) -> Result<(), SceneError> {
         self.check_motion(mode, source_name)?;
+        if mode == FieldMode::Navigation && self.crowd.is_some() {
+            return Err(SceneError::Invalid {
+                source_name: source_name.to_string(),
+                key: "robots".into(),
+                message: "mode `navigation` is a product over still bodies and cannot add the other robots: use conventional, vortex, hybrid or ge-cui"
+                    .into(),
+            });
+        }
         if mode != FieldMode::Navigation {
             return Ok(());
         }
