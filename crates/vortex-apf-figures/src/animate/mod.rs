@@ -18,6 +18,7 @@ use tracers::Tracers;
 use vortex_apf_gpu::evaluator::{placement, Backend, Evaluator};
 use vortex_apf_gpu::GpuContext;
 use vortex_apf_model::obstacle_index::ObstacleIndex;
+use vortex_apf_model::planner;
 use vortex_apf_model::scene::{FieldMode, Scene};
 use vortex_apf_render::animation::{
     write_animation_atomic, AnimationFormat, AnimationSpec, MAX_FPS,
@@ -148,9 +149,8 @@ pub fn write_animation(
     let (format, frames) = check_request(request)?;
     let ctx = GpuContext::headless()?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
-    let plans = plan_modes(scene, &request.modes);
-    let radius = scene.robot.radius;
-    let timeline = Timeline::new(&plans, request.seconds, (radius > 0.0).then_some(radius));
+    let (timeline, view) = plan_timeline(scene, request);
+    let scene = &view;
     let mut backdrops = Backdrops::new(&ctx, &renderer, scene, request, &timeline)?;
     // A still scene's tracers move in one index; a moving scene's in each frame's snapshot.
     let still_index = (!scene.moves()).then(|| ObstacleIndex::new(scene));
@@ -201,6 +201,21 @@ pub fn write_animation(
         adapter: format!("{} ({})", ctx.info.name, ctx.info.backend),
         placement: placement(&ctx.info, request.backend),
     })
+}
+
+/// The robots' timeline, and the scene whose field the frames show: the scene's own, or for a
+/// crowd (every robot moving in time) the world toward the first robot's goal.
+fn plan_timeline(scene: &Scene, request: &AnimationRequest) -> (Timeline, Scene) {
+    if let Some(crowd) = &scene.crowd {
+        let plan = planner::plan_crowd(scene);
+        let speed = scene.planner.speed;
+        let timeline = Timeline::crowd(&plan, crowd, request.seconds, speed);
+        return (timeline, planner::robot_scenes(scene).swap_remove(0));
+    }
+    let plans = plan_modes(scene, &request.modes);
+    let radius = scene.robot.radius;
+    let timeline = Timeline::new(&plans, request.seconds, (radius > 0.0).then_some(radius));
+    (timeline, scene.clone())
 }
 
 /// The scene time that animation time `t` shows. The robots follow their paths at the

@@ -5,8 +5,10 @@
 
 use glam::DVec2;
 
-use vortex_apf_model::planner::{Outcome, PlanResult};
+use vortex_apf_model::planner::{CrowdPlan, Outcome, PlanResult, RobotPlan};
+use vortex_apf_model::scene::Crowd;
 use vortex_apf_render::motion::Mover;
+use vortex_apf_render::style::SERIES_COLORS;
 use vortex_apf_render::Rgba;
 use vortex_apf_viewer::overlays::{oriented_body, plan_color};
 
@@ -22,6 +24,8 @@ pub struct Track {
     pub name: String,
     pub color: Rgba,
     pub outcome: Outcome,
+    /// How the run ended, as the legend says it ("trapped", "deadlock").
+    ending: &'static str,
     /// The path's points: the start, then one per planner step.
     pub path: Vec<DVec2>,
     /// Distance along the path to each point.
@@ -53,10 +57,29 @@ impl Track {
             name,
             color: plan_color(plan.mode, plan.direction),
             outcome: plan.outcome,
+            ending: plan.outcome.name(),
             path: plan.path.clone(),
             arc,
             headings: oriented_body(plan, radius).map(|body| body.headings),
             radius,
+        }
+    }
+
+    /// Robot `i` of a crowd's run, followed in time rather than along its length: its
+    /// "distance" at each point is the time since the start times `speed`, so every robot of
+    /// the crowd is where it was at the same instant (and stays where it stopped).
+    fn timed(i: usize, robot: &RobotPlan, radius: f64, speed: f64) -> Track {
+        let plan = &robot.plan;
+        let times = &plan.timing.as_ref().expect("a crowd runs in time").times;
+        Track {
+            name: format!("robot {i}"),
+            color: SERIES_COLORS[i % SERIES_COLORS.len()],
+            outcome: plan.outcome,
+            ending: robot.outcome.name(),
+            path: plan.path.clone(),
+            arc: times.iter().map(|t| (t - times[0]) * speed).collect(),
+            headings: oriented_body(plan, Some(radius)).map(|body| body.headings),
+            radius: Some(radius),
         }
     }
 
@@ -131,6 +154,23 @@ impl Timeline {
     /// has a body.
     pub fn new(plans: &[PlanResult], seconds: f64, radius: Option<f64>) -> Timeline {
         let tracks: Vec<Track> = plans.iter().map(|p| Track::new(p, radius)).collect();
+        Timeline::of_tracks(tracks, seconds)
+    }
+
+    /// The timeline of a crowd's run over `seconds`: every robot where it was at the same
+    /// instant, `speed` world units of "distance" a second of the run ([`Track::timed`]).
+    pub fn crowd(plan: &CrowdPlan, crowd: &Crowd, seconds: f64, speed: f64) -> Timeline {
+        let tracks = plan
+            .robots
+            .iter()
+            .zip(&crowd.robots)
+            .enumerate()
+            .map(|(i, (robot, about))| Track::timed(i, robot, about.radius, speed))
+            .collect();
+        Timeline::of_tracks(tracks, seconds)
+    }
+
+    fn of_tracks(tracks: Vec<Track>, seconds: f64) -> Timeline {
         let longest = |ending: bool| {
             tracks
                 .iter()
@@ -163,7 +203,7 @@ impl Timeline {
             }
             (false, _) => format!("{}: step {steps}", track.name),
             (true, Outcome::Reached) => format!("{}: reached the goal, step {steps}", track.name),
-            (true, outcome) => format!("{}: {} at step {steps}", track.name, outcome.name()),
+            (true, _) => format!("{}: {} at step {steps}", track.name, track.ending),
         };
         Mover {
             label,
@@ -182,6 +222,28 @@ mod tests {
     use super::*;
     use vortex_apf_model::scene::{FieldMode, Scene};
     use vortex_apf_viewer::overlays::plan_modes;
+
+    #[test]
+    fn a_crowds_robots_are_shown_where_they_were_at_the_same_instant() {
+        let scene = Scene::builtin("circle-8").unwrap();
+        let crowd = scene.crowd.as_ref().unwrap();
+        let plan = vortex_apf_model::planner::plan_crowd(&scene);
+        let speed = scene.planner.speed;
+        let timeline = Timeline::crowd(&plan, crowd, 6.0, speed);
+        for k in [0, 40, 120, plan.iterations] {
+            // Animation time at which the run's iteration k is shown.
+            let t = k as f64 * plan.step_time * speed / timeline.speed;
+            for (i, expected) in plan.positions_at(k).into_iter().enumerate() {
+                let shown = timeline.mover(i, t).position;
+                assert!(
+                    shown.distance(expected) < 1e-6,
+                    "robot {i} at {k}: {shown} against {expected}"
+                );
+            }
+        }
+        let last = timeline.mover(0, 6.0);
+        assert!(last.label.starts_with("robot 0: reached"), "{}", last.label);
+    }
 
     #[test]
     fn robots_share_one_speed_and_follow_their_paths() {
@@ -261,6 +323,7 @@ mod tests {
             name: "t".into(),
             color: [1.0; 4],
             outcome: Outcome::Reached,
+            ending: "reached",
             path,
             arc,
             headings: None,
