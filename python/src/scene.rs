@@ -26,13 +26,40 @@ impl Scene {
         if let Some(d) = direction {
             scene.field.direction = parse_direction(d)?;
         }
-        if scene.moves() {
-            // A moving scene takes the closed-form modes only, as the CLI's `--mode` checks.
+        if scene.in_time() {
+            // A scene in time takes the closed-form modes only, as the CLI's `--mode` checks.
             scene
                 .check_mode(scene.field.mode, &scene.name)
                 .map_err(scene_error)?;
         }
         Ok(scene)
+    }
+
+    /// One run of every robot of a crowd scene, in `mode` (and `direction`) when given.
+    fn crowd_plan_json(
+        &self,
+        py: Python<'_>,
+        mode: Option<&str>,
+        direction: Option<&str>,
+    ) -> PyResult<String> {
+        let checked = self.with_field(mode, direction)?;
+        let (variant, scene) = match mode {
+            Some(m) => (
+                m.to_string(),
+                self.scene
+                    .clone()
+                    .with_every_robot_in(checked.field.mode, Some(checked.field.direction)),
+            ),
+            None => ("scene".to_string(), self.scene.clone()),
+        };
+        let scene = match (mode, direction) {
+            (None, Some(_)) => scene.with_every_robot_turning(checked.field.direction),
+            _ => scene,
+        };
+        detached(py, || {
+            let report = planner::plan_crowd(&scene).report(&scene, &variant);
+            serde_json::to_string(&report).map_err(crate::errors::runtime)
+        })
     }
 }
 
@@ -86,7 +113,8 @@ impl Scene {
         .to_string()
     }
 
-    /// The planner's run, as `plan --json` prints it.
+    /// The planner's run, as `plan --json` prints it; for a scene with `[[robots]]`, one run of
+    /// them all (every robot in `mode` when given), as one of `plan --json`'s `runs`.
     #[pyo3(signature = (mode=None, direction=None))]
     fn plan_json(
         &self,
@@ -94,6 +122,9 @@ impl Scene {
         mode: Option<&str>,
         direction: Option<&str>,
     ) -> PyResult<String> {
+        if self.scene.crowd.is_some() {
+            return self.crowd_plan_json(py, mode, direction);
+        }
         let scene = self.with_field(mode, direction)?;
         detached(py, || {
             let result = planner::plan(&scene);

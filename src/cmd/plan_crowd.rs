@@ -20,13 +20,10 @@ pub fn variants(
             scene.clone().with_every_robot_in(mode, direction),
         )];
     }
-    let mut written = scene.clone();
-    if let Some(direction) = direction {
-        written.field.direction = direction;
-        for r in written.crowd.iter_mut().flat_map(|c| c.robots.iter_mut()) {
-            r.direction = direction;
-        }
-    }
+    let written = match direction {
+        Some(direction) => scene.clone().with_every_robot_turning(direction),
+        None => scene.clone(),
+    };
     let mut runs = vec![("scene".to_string(), written)];
     let crowd = scene.crowd.as_ref().expect("a crowd scene");
     if crowd

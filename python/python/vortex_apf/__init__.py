@@ -17,7 +17,7 @@ Bad input raises ``ValueError`` with the CLI's one-line message, a missing file
 """
 
 from . import _core
-from .results import Basins, Field, Figure, Plan
+from .results import Basins, CrowdPlan, Field, Figure, Plan
 from .robotics import potential_field_planning
 from .scene import Scene
 from .study import movingai
@@ -43,6 +43,7 @@ def adapter():
 __all__ = [
     "Scene",
     "Field",
+    "CrowdPlan",
     "Plan",
     "Basins",
     "Figure",

@@ -120,6 +120,59 @@ class Plan:
         )
 
 
+class CrowdPlan:
+    """Every robot of a scene with ``[[robots]]``, planned together, as one of
+    ``plan --json``'s ``runs``: ``to_dict()`` is that object.
+
+    ``robots`` is a list of dicts, one per robot (``outcome`` — reached, collided, trapped,
+    deadlock or iteration_limit —, ``hit``, ``length``, ``arrival``, ``path``, ``times``, its
+    ``mode``, ``direction``, ``radius`` and ``speed``). ``positions`` is a ``(T, N, 2)`` array:
+    every robot's position at each of the run's ``T`` iterations (where it stopped, after it
+    stopped), ``times`` the ``(T,)`` times of those iterations. ``success``, ``collisions``,
+    ``deadlocks``, ``makespan`` (``None`` unless every robot arrived), ``arrival_sum`` and
+    ``least_separation`` (surface to surface, with ``least_separation_time``) are the run's.
+    """
+
+    def __init__(self, data: Dict[str, Any]):
+        self._data = data
+        self.robots: List[Dict[str, Any]] = data["robots"]
+        self.outcomes: List[str] = [r["outcome"] for r in self.robots]
+        self.success: float = data["success"]
+        self.collisions: int = data["collisions"]
+        self.deadlocks: int = data["deadlocks"]
+        self.makespan: Optional[float] = data.get("makespan")
+        self.arrival_sum: float = data["arrival_sum"]
+        self.least_separation: Optional[float] = data.get("least_separation")
+        self.least_separation_time: Optional[float] = data.get("least_separation_time")
+        self.steps: int = data["iterations"]
+        self.step_time: float = data["step_time"]
+        count = self.steps + 1
+        self.positions = np.stack(
+            [_held(np.asarray(r["path"], dtype=float).reshape(-1, 2), count) for r in self.robots],
+            axis=1,
+        )
+        start = self.robots[0]["times"][0] if self.robots[0]["times"] else 0.0
+        self.times = start + self.step_time * np.arange(count)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The run as ``vortex-apf plan --json`` prints it, one of its ``runs``."""
+        return dict(self._data)
+
+    def __repr__(self) -> str:
+        reached = self.outcomes.count("reached")
+        return (
+            f"CrowdPlan({self._data['variant']}: {reached}/{len(self.robots)} reached, "
+            f"{self.collisions} collisions, {self.deadlocks} deadlocks)"
+        )
+
+
+def _held(path: np.ndarray, count: int) -> np.ndarray:
+    """``path`` as ``count`` rows, its last row repeated after it ends."""
+    if len(path) >= count:
+        return path[:count]
+    return np.concatenate([path, np.repeat(path[-1:], count - len(path), axis=0)])
+
+
 def _array(data: Dict[str, Any], key: str) -> Optional[np.ndarray]:
     """``data[key]`` as a float array, or ``None`` when the plan has no such key."""
     values = data.get(key)

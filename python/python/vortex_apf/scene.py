@@ -9,7 +9,7 @@ import tempfile
 from typing import Any, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _core
-from .results import Basins, Field, Figure, Plan
+from .results import Basins, CrowdPlan, Field, Figure, Plan
 
 Size = Tuple[int, int]
 ModeList = Union[str, Sequence[str], None]
@@ -208,11 +208,13 @@ class Scene:
         mode: Optional[str] = None,
         direction: Optional[str] = None,
         time: Optional[float] = None,
-    ) -> Plan:
+    ) -> Union[Plan, CrowdPlan]:
         """The planner's run from the start, on the exact f64 field, as ``plan --json``; in a
         moving scene it starts at ``time`` (default: the scene's own) and its iterations see
-        the world as it is then."""
-        return Plan(json.loads(self._at(time).plan_json(mode, direction)))
+        the world as it is then. A scene with ``[[robots]]`` plans every robot together and
+        returns a ``CrowdPlan`` (every robot in ``mode`` when given, else each in its own)."""
+        data = json.loads(self._at(time).plan_json(mode, direction))
+        return CrowdPlan(data) if "success" in data else Plan(data)
 
     def basins(
         self,

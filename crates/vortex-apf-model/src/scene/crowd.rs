@@ -82,4 +82,13 @@ impl Scene {
         }
         self
     }
+
+    /// The scene with every robot turning `direction` (the field's own, and each entry's).
+    pub fn with_every_robot_turning(mut self, direction: Direction) -> Scene {
+        self.field.direction = direction;
+        for r in self.crowd.iter_mut().flat_map(|c| c.robots.iter_mut()) {
+            r.direction = direction;
+        }
+        self
+    }
 }
