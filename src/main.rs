@@ -38,7 +38,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Trace a path from start to goal and report how it ended.
+    /// Trace a path from start to goal and report how it ended. A scene with several robots
+    /// ([[robots]]) plans them all together, as written and with plain repulsion for every robot
+    /// (or once, every robot in --mode).
     Plan(plan::PlanArgs),
     /// List the built-in scenes, or print one as TOML.
     Scenes(scenes::ScenesArgs),

@@ -353,6 +353,7 @@ fn every_key_the_loader_takes_is_in_the_table() {
         "render",
         "map",
         "robot",
+        "robots",
     ];
     let mut keys = loader_keys("sarog", "");
     for section in ["gains", "field", "planner", "render"] {
@@ -361,6 +362,7 @@ fn every_key_the_loader_takes_is_in_the_table() {
     keys.extend(loader_keys("tb3-world", "map."));
     keys.extend(loader_keys("sarog", "obstacles.0."));
     keys.extend(loader_keys("sarog", "robot."));
+    keys.extend(loader_keys("swap", "robots.0."));
     let missing: Vec<&String> = keys
         .iter()
         .filter(|k| !sections.contains(&k.as_str()) && !documented.contains(k))
@@ -376,8 +378,10 @@ fn every_key_the_loader_takes_is_in_the_table() {
 fn shown_key(key: &str) -> String {
     let parts: Vec<&str> = key.split('.').collect();
     match parts.as_slice() {
-        ["obstacles", n, rest @ ..] if n.chars().all(|c| c.is_ascii_digit()) => {
-            let mut s = format!("obstacles[{n}]");
+        [list @ ("obstacles" | "robots"), n, rest @ ..]
+            if n.chars().all(|c| c.is_ascii_digit()) =>
+        {
+            let mut s = format!("{list}[{n}]");
             for r in rest {
                 s.push('.');
                 s.push_str(r);

@@ -11,7 +11,8 @@ use super::{load_scene, GlobalArgs};
 
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Field mode: conventional, vortex, hybrid or harmonic (default: the scene's `field.mode`).
+    /// Field mode: conventional, vortex, hybrid or harmonic (default: the scene's `field.mode`);
+    /// in a scene with several robots, every robot's.
     #[arg(long, value_parser = parse_mode)]
     mode: Option<FieldMode>,
     /// Vortex direction (default: the scene's `field.direction`).

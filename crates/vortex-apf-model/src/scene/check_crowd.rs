@@ -26,6 +26,10 @@ impl Check<'_> {
         for (i, r) in raw.robots.iter().enumerate() {
             self.crowd_point(&format!("robots[{i}].start"), r.start, bounds)?;
             self.crowd_point(&format!("robots[{i}].goal"), r.goal, bounds)?;
+            if r.start == r.goal {
+                let key = format!("robots[{i}].goal");
+                return Err(self.invalid(&key, "must differ from its start".into()));
+            }
         }
         raw.start = Some(first.start);
         raw.goal = Some(first.goal);
@@ -69,9 +73,6 @@ impl Check<'_> {
             direction: r.direction.unwrap_or(scene.field.direction),
             on_arrival: r.on_arrival.unwrap_or_default(),
         };
-        if robot.start == robot.goal {
-            return Err(self.invalid(&key("goal"), "must differ from its start".into()));
-        }
         self.crowd_radius(&key("radius"), robot.radius, scene)?;
         self.positive(&key("speed"), robot.speed)?;
         if matches!(robot.mode, FieldMode::Harmonic | FieldMode::Navigation) {
