@@ -6,6 +6,8 @@
 //!   ([`benchmark::MovingaiInputs`], [`benchmark::run_benchmark`], [`benchmark::Summary`]).
 //! - [`moving`]: the sweep's scenes with their obstacles moving at multiples of the robot's
 //!   speed ([`moving::MovingConfig`], [`moving::run_moving`]).
+//! - [`crowd`]: several robots in one scene, the potential field's variants side by side with
+//!   ORCA ([`crowd::CrowdConfig`], [`crowd::run_crowd`]).
 //! - [`traps`]: the census of stationary points and trapped starts that checks the paper's claim
 //!   ([`traps::TrapStudy`]).
 //! - [`shard`] and [`shard_file`]: a study split N ways, each part written as a file, and the
@@ -20,6 +22,7 @@
 //! `native` feature (the default) the runs use every core through the model's `par`.
 
 pub mod benchmark;
+pub mod crowd;
 pub mod moving;
 pub mod shard;
 pub mod shard_file;
