@@ -9,7 +9,7 @@
 //! - `vortex_apf_gpu` — [`gpu`], [`evaluator`];
 //! - `vortex_apf_render` — [`render`], [`output`];
 //! - `vortex_apf_viewer` — [`viewer`], [`overlays`];
-//! - `vortex_apf_study` — [`sweep`], [`moving`], [`benchmark`], [`traps`], [`shard`],
+//! - `vortex_apf_study` — [`sweep`], [`moving`], [`crowd`], [`benchmark`], [`traps`], [`shard`],
 //!   [`shard_file`], [`stats`], [`study_robot`];
 //! - `vortex_apf_figures` — [`figures`] (the figure set), [`report`], [`figure_file`],
 //!   [`animate`], [`export`];
@@ -45,7 +45,7 @@ pub use vortex_apf_model::{Scene, SceneError};
 pub use vortex_apf_render as render;
 pub use vortex_apf_render::output;
 pub use vortex_apf_study::{
-    benchmark, moving, shard, shard_file, stats, study_robot, sweep, traps,
+    benchmark, crowd, moving, shard, shard_file, stats, study_robot, sweep, traps,
 };
 pub use vortex_apf_viewer as viewer;
 pub use vortex_apf_viewer::overlays;

@@ -9,7 +9,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 use cmd::{
-    animate, basins, bench, compare, critical, export, figures, info, merge, movingai, plan,
+    animate, basins, bench, compare, critical, crowd, export, figures, info, merge, movingai, plan,
     render, scenes, sweep, traps, view, GlobalArgs, UsageError,
 };
 use vortex_apf::benchmark::InputError;
@@ -78,8 +78,14 @@ enum Command {
     /// Run every planner variant on a Moving AI benchmark map's scenarios and compare the paths
     /// with the optimal lengths (checked by our own grid A*).
     Movingai(movingai::MovingaiArgs),
-    /// Put the shards of a `sweep`, `sweep --moving` or `movingai` study (run with `--shard K/N`)
-    /// back together into what the unsharded run writes.
+    /// Several robots in one scene: antipodal circles and seeded swaps (with and without static
+    /// discs) of 2 to 128 robots, each planned by the potential field's crowd planner in every
+    /// variant asked and, beside them, by ORCA, under the same outcome rules.
+    ///
+    /// Always over its own scenes: `--scene` and `--set` do not apply.
+    Crowd(crowd::CrowdArgs),
+    /// Put the shards of a `sweep`, `sweep --moving`, `movingai` or `crowd` study (run with
+    /// `--shard K/N`) back together into what the unsharded run writes.
     Merge(merge::MergeArgs),
     /// Count the stationary points that attract a robot, and the share of starts trapped, for
     /// each mode over seeded random convex scenes (apart and overlapping) and the non-convex
@@ -199,6 +205,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures(args) => figures::run(global, args),
         Command::Compare(args) => compare::run(args),
         Command::Movingai(args) => movingai::run(global, args),
+        Command::Crowd(args) => crowd::run(global, args),
         Command::Merge(args) => merge::run(args),
         Command::Traps(args) => {
             cmd::refuse_scene_keys(global, "traps")?;

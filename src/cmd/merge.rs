@@ -1,4 +1,5 @@
-//! `merge`: the shards of one `sweep`, `sweep --moving` or `movingai` study, put back together.
+//! `merge`: the shards of one `sweep`, `sweep --moving`, `movingai` or `crowd` study, put back
+//! together.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -15,7 +16,8 @@ pub struct MergeArgs {
     /// it is read, and all of them must be the shards of one study.
     dir: PathBuf,
     /// Folder for what the study writes when it runs unsharded (created if missing): runs.csv,
-    /// summary.md and success.png, or for `sweep --moving` moving.csv and moving.md.
+    /// summary.md and success.png, for `sweep --moving` moving.csv and moving.md, for `crowd`
+    /// crowd.csv, crowd-summary.json, crowd.md and crowd.png.
     #[arg(long, value_name = "OUT")]
     out_dir: PathBuf,
 }

@@ -24,6 +24,7 @@ pub mod basins;
 pub mod bench;
 pub mod compare;
 pub mod critical;
+pub mod crowd;
 pub mod export;
 pub mod figures;
 pub mod grid;
@@ -172,7 +173,8 @@ pub fn parse_shard(text: &str) -> Result<Shard, String> {
 }
 
 /// Writes a study's files into `dir`, each atomically: its tables (`runs.csv` and `summary.md`,
-/// or `moving.csv` and `moving.md`) and, where it has a chart, `success.png`.
+/// `moving.csv` and `moving.md`, or the crowd study's) and, where it has a chart, its picture
+/// (`success.png`, `crowd.png`).
 pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
     for (name, text) in &files.texts {
         write_atomic(&dir.join(name), text.as_bytes())?;
@@ -181,9 +183,9 @@ pub fn write_study(dir: &Path, files: &StudyFiles) -> Result<()> {
         return Ok(());
     };
     // The plot needs a GPU adapter; without one the tables are still the study's result.
-    match vortex_apf_render::render_line_chart(chart, 1000, 640) {
-        Ok(image) => vortex_apf_render::write_png_atomic(&image, &dir.join("success.png"))?,
-        Err(e) => eprintln!("warning: success.png not drawn: {e}"),
+    match chart.draw() {
+        Ok(image) => vortex_apf_render::write_png_atomic(&image, &dir.join(chart.file))?,
+        Err(e) => eprintln!("warning: {} not drawn: {e}", chart.file),
     }
     Ok(())
 }

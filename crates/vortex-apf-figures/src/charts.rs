@@ -1,10 +1,14 @@
-//! The studies' output files with their charts: what `sweep`, `sweep --moving`, `movingai` and
-//! `merge` write to an output folder, built in one place so that a run in one process and a run
-//! merged from shards write the same bytes. The numbers come from the study crate; this module
-//! adds the chart of success that `success.png` draws.
+//! The studies' output files with their charts: what `sweep`, `sweep --moving`, `movingai`,
+//! `crowd` and `merge` write to an output folder, built in one place so that a run in one
+//! process and a run merged from shards write the same bytes. The numbers come from the study
+//! crate; this module adds the charts (`success.png`, `crowd.png`) and draws them.
 
-use vortex_apf_render::figure::LineChart;
+use vortex_apf_gpu::GpuContext;
+use vortex_apf_render::figure::{chart_draw_list, LineChart};
+use vortex_apf_render::{render_draw_list, RenderError};
 use vortex_apf_study::benchmark::{self, ScenarioResult, Summary};
+use vortex_apf_study::crowd::summary::{self as crowd_summary, CrowdCell};
+use vortex_apf_study::crowd::{CrowdConfig, CrowdRun, Kind};
 use vortex_apf_study::moving::{self, MovingConfig, MovingRun};
 use vortex_apf_study::shard_file::Merged;
 use vortex_apf_study::sweep::{self, Cell, Run, SweepConfig};
@@ -14,9 +18,53 @@ use vortex_apf_study::sweep::{self, Cell, Run, SweepConfig};
 pub struct StudyFiles {
     /// Each text file's name in the folder and its text, in the order they are written.
     pub texts: Vec<(&'static str, String)>,
-    /// Drawn to `success.png` where there is a GPU adapter to draw it; the moving study has no
-    /// chart (its table holds speeds against variants, with no axis of success to draw).
-    pub chart: Option<LineChart>,
+    /// Drawn where there is a GPU adapter to draw it; the moving study has no chart (its table
+    /// holds speeds against variants, with no axis of success to draw).
+    pub chart: Option<StudyChart>,
+}
+
+/// A study's picture: one line chart, or a grid of them, as one PNG file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyChart {
+    /// The file's name in the output folder.
+    pub file: &'static str,
+    /// The panels, row by row.
+    pub panels: Vec<LineChart>,
+    /// Panels in a row.
+    pub columns: usize,
+    /// Each panel's size in pixels.
+    pub panel_size: (u32, u32),
+}
+
+impl StudyChart {
+    /// One chart alone, drawn 1000×640 as `success.png`.
+    pub fn success(chart: LineChart) -> StudyChart {
+        StudyChart {
+            file: "success.png",
+            panels: vec![chart],
+            columns: 1,
+            panel_size: (1000, 640),
+        }
+    }
+
+    /// Every panel drawn on one device and laid out in its grid.
+    pub fn draw(&self) -> Result<image::RgbaImage, RenderError> {
+        let (w, h) = self.panel_size;
+        let columns = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(columns);
+        let ctx = GpuContext::headless()?;
+        let mut sheet = image::RgbaImage::from_pixel(
+            w * columns as u32,
+            h * rows as u32,
+            image::Rgba([255, 255, 255, 255]),
+        );
+        for (k, chart) in self.panels.iter().enumerate() {
+            let panel = render_draw_list(&ctx, &chart_draw_list(chart, w, h)?)?;
+            let (x, y) = ((k % columns) as u32 * w, (k / columns) as u32 * h);
+            image::imageops::replace(&mut sheet, &panel, i64::from(x), i64::from(y));
+        }
+        Ok(sheet)
+    }
 }
 
 impl StudyFiles {
@@ -37,7 +85,7 @@ pub fn sweep_files(cfg: &SweepConfig, runs: &[Run]) -> StudyFiles {
             ("runs.csv", sweep::runs_csv(cfg, runs)),
             ("summary.md", sweep::summary_markdown(cfg, &cells)),
         ],
-        chart: Some(sweep_chart(cfg, &cells)),
+        chart: Some(StudyChart::success(sweep_chart(cfg, &cells))),
     }
 }
 
@@ -49,7 +97,7 @@ pub fn movingai_files(summary: &Summary, results: &[ScenarioResult]) -> StudyFil
             ("runs.csv", benchmark::runs_csv(results)),
             ("summary.md", benchmark::summary_markdown(summary)),
         ],
-        chart: Some(movingai_chart(summary)),
+        chart: Some(StudyChart::success(movingai_chart(summary))),
     }
 }
 
@@ -72,6 +120,79 @@ pub fn merged_files(merged: &Merged) -> StudyFiles {
         Merged::Sweep { cfg, runs } => sweep_files(cfg, runs),
         Merged::Movingai { summary, results } => movingai_files(summary, results),
         Merged::Moving { cfg, runs } => moving_files(cfg, runs),
+        Merged::Crowd { cfg, runs } => crowd_files(cfg, runs),
+    }
+}
+
+/// The crowd study's files for `runs`, every scene's runs in the study's order: crowd.csv,
+/// crowd-summary.json, crowd.md and the chart crowd.png.
+pub fn crowd_files(cfg: &CrowdConfig, runs: &[CrowdRun]) -> StudyFiles {
+    let cells = crowd_summary::summarise(cfg, runs);
+    StudyFiles {
+        texts: vec![
+            ("crowd.csv", crowd_summary::crowd_csv(cfg, runs)),
+            (
+                "crowd-summary.json",
+                crowd_summary::summary_json(cfg, &cells),
+            ),
+            ("crowd.md", crowd_summary::summary_markdown(cfg, &cells)),
+        ],
+        chart: Some(crowd_chart(cfg, &cells)),
+    }
+}
+
+/// The crowd study's chart: per kind (a column each), the share of robots that arrived and the
+/// makespan over the straight-line time (median over the scenes where all arrived) against
+/// the robot count on a log2 axis, one line per variant.
+pub fn crowd_chart(cfg: &CrowdConfig, cells: &[CrowdCell]) -> StudyChart {
+    let panel = |kind: Kind, success: bool| {
+        let series = cfg
+            .variants
+            .iter()
+            .map(|&variant| {
+                let points = cells
+                    .iter()
+                    .filter(|c| c.kind == kind && c.variant == variant)
+                    .filter_map(|c| {
+                        let x = (c.robots as f64).log2();
+                        if success {
+                            Some((x, 100.0 * c.success()))
+                        } else {
+                            c.makespan_ratio.map(|m| (x, m))
+                        }
+                    })
+                    .collect();
+                (variant.label(), points)
+            })
+            .collect();
+        LineChart {
+            title: format!(
+                "{}: {}",
+                kind.name(),
+                if success {
+                    "robots arrived"
+                } else {
+                    "makespan / straight line"
+                }
+            ),
+            x_label: "log2 robots".into(),
+            y_label: if success {
+                "arrived (%)"
+            } else {
+                "makespan ratio (all arrived)"
+            }
+            .into(),
+            series,
+            y_range: success.then_some((0.0, 100.0)),
+        }
+    };
+    let mut panels: Vec<LineChart> = cfg.kinds.iter().map(|&k| panel(k, true)).collect();
+    panels.extend(cfg.kinds.iter().map(|&k| panel(k, false)));
+    StudyChart {
+        file: "crowd.png",
+        panels,
+        columns: cfg.kinds.len(),
+        panel_size: (560, 400),
     }
 }
 

@@ -26,9 +26,7 @@ use std::borrow::Cow;
 
 use dodgy_2d::{Agent, AvoidanceOptions, Obstacle, Vec2};
 use glam::DVec2;
-use vortex_apf_model::planner::{
-    period, stall_rule, RobotOutcome, STALL_DISPLACEMENT_IN_STEPS,
-};
+use vortex_apf_model::planner::{period, stall_rule, RobotOutcome, STALL_DISPLACEMENT_IN_STEPS};
 use vortex_apf_model::rng::Rng;
 use vortex_apf_model::roots::sqrt_lt;
 use vortex_apf_model::scene::{CrowdRobot, OnArrival, Scene, Shape};
@@ -112,7 +110,11 @@ struct Orca<'a> {
 
 impl<'a> Orca<'a> {
     fn new(scene: &'a Scene, seed: u64) -> Orca<'a> {
-        let robots = &scene.crowd.as_ref().expect("ORCA runs a crowd scene").robots;
+        let robots = &scene
+            .crowd
+            .as_ref()
+            .expect("ORCA runs a crowd scene")
+            .robots;
         let settings = OrcaSettings::scaled(robots[0].radius, robots[0].speed);
         let starts: Vec<DVec2> = robots.iter().map(|r| r.start).collect();
         let n = robots.len();
@@ -143,7 +145,10 @@ impl<'a> Orca<'a> {
     }
 
     fn positions(&self) -> Vec<DVec2> {
-        self.paths.iter().map(|p| *p.last().expect("a start")).collect()
+        self.paths
+            .iter()
+            .map(|p| *p.last().expect("a start"))
+            .collect()
     }
 
     /// Whether robot `j` is still in the scene (not arrived and gone).
@@ -273,7 +278,9 @@ impl<'a> Orca<'a> {
             Some(RobotOutcome::Reached)
         } else if self.stalled(i) {
             let crowded = (0..self.robots.len()).any(|j| {
-                j != i && self.present(j) && gap(self.robots, (i, j), before[i], before[j]) < self.scene.gains.rho0
+                j != i
+                    && self.present(j)
+                    && gap(self.robots, (i, j), before[i], before[j]) < self.scene.gains.rho0
             });
             Some(if crowded {
                 RobotOutcome::Deadlock
@@ -440,7 +447,10 @@ mod tests {
         let beside = [DVec2::new(5.0, 6.0), DVec2::new(-5.0, 0.0)];
         let g = swept_gap(&robots, (0, 1), (&before, &beside));
         assert!((g - (60.0 / 436.0_f64.sqrt() - 2.0)).abs() < 1e-12, "{g}");
-        assert_eq!(segment_distance(DVec2::ZERO, DVec2::X * 2.0, DVec2::new(1.0, 1.0)), 1.0);
+        assert_eq!(
+            segment_distance(DVec2::ZERO, DVec2::X * 2.0, DVec2::new(1.0, 1.0)),
+            1.0
+        );
     }
 
     #[test]

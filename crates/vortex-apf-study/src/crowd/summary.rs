@@ -77,7 +77,11 @@ fn cell(kind: Kind, robots: usize, variant: CrowdVariant, runs: &[&CrowdRun]) ->
     let makespans: Vec<f64> = runs.iter().filter_map(|r| r.makespan_ratio).collect();
     // Each run's mean weighted by its arrivals: the mean over every robot that arrived.
     let arrived = |r: &CrowdRun| r.count(RobotOutcome::Reached) as f64;
-    let weight: f64 = runs.iter().filter(|r| r.length_ratio.is_some()).map(|r| arrived(r)).sum();
+    let weight: f64 = runs
+        .iter()
+        .filter(|r| r.length_ratio.is_some())
+        .map(|r| arrived(r))
+        .sum();
     let length: f64 = runs
         .iter()
         .filter_map(|r| Some(r.length_ratio? * arrived(r)))

@@ -6,9 +6,11 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::crowd::CrowdRecord;
 use super::moving::MovingRecord;
 use super::{fail, MergeError, Results, ScenarioRecord, ShardFile, Study, SweepRecord, SweepStudy};
 use crate::benchmark::{self, ScenarioResult};
+use crate::crowd::{CrowdConfig, CrowdRun};
 use crate::moving::{MovingConfig, MovingRun};
 use crate::shard::Shard;
 use crate::study_robot::StudyRobot;
@@ -55,16 +57,21 @@ pub enum Merged {
         cfg: MovingConfig,
         runs: Vec<MovingRun>,
     },
+    Crowd {
+        cfg: CrowdConfig,
+        runs: Vec<CrowdRun>,
+    },
 }
 
 impl Merged {
-    /// "sweep", "movingai" or "moving", how many items the study holds, and what they are
+    /// "sweep", "movingai", "moving" or "crowd", how many items the study holds, and what they are
     /// ("scenes", "scenarios").
     pub fn describe(&self) -> (&'static str, usize, &'static str) {
         match self {
             Merged::Sweep { cfg, .. } => ("sweep", sweep::scene_count(cfg), "scenes"),
             Merged::Movingai { results, .. } => ("movingai", results.len(), "scenarios"),
             Merged::Moving { cfg, .. } => ("moving", sweep::scene_count(&cfg.sweep), "scenes"),
+            Merged::Crowd { cfg, .. } => ("crowd", cfg.scene_count(), "scenes"),
         }
     }
 }
@@ -90,6 +97,7 @@ pub fn merge(dir: &Path, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, Merg
             variants,
             ..
         } => merge_movingai(map, scen, &variant_list(first_path, variants)?, shards),
+        Study::Crowd(study) => merge_crowd(study.config(first_path)?, shards),
     }
 }
 
@@ -226,6 +234,17 @@ fn merge_moving(cfg: MovingConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Me
         |r| r.scene,
     )?;
     Ok(Merged::Moving { cfg, runs })
+}
+
+fn merge_crowd(cfg: CrowdConfig, shards: &[(PathBuf, ShardFile)]) -> Result<Merged, MergeError> {
+    let runs = read_back(
+        shards,
+        Results::crowd,
+        "holds other results in a crowd study",
+        |path: &Path, r: &CrowdRecord| r.run(path),
+        |r| r.item,
+    )?;
+    Ok(Merged::Crowd { cfg, runs })
 }
 
 fn merge_movingai(

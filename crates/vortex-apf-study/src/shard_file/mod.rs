@@ -1,4 +1,5 @@
-//! A shard's results, as `sweep --shard`, `sweep --moving --shard` and `movingai --shard` write
+//! A shard's results, as `sweep --shard`, `sweep --moving --shard`, `movingai --shard` and
+//! `crowd --shard` write
 //! them (one JSON file per shard, [`Shard::file_name`]), and `merge`, which puts the shards of one
 //! study back together into exactly what the unsharded run writes.
 //!
@@ -13,8 +14,11 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+mod crowd;
 mod merge;
 mod moving;
+
+pub use crowd::CrowdStudy;
 
 pub use merge::{merge, Merged};
 
@@ -104,6 +108,8 @@ pub enum Study {
         #[serde(default, skip_serializing_if = "is_zero")]
         k_v: f64,
     },
+    /// `crowd`: its kinds, robot counts, seeds and variants.
+    Crowd(CrowdStudy),
 }
 
 impl Study {
@@ -146,6 +152,7 @@ impl Study {
         match self {
             Study::Sweep(s) | Study::Moving { sweep: s, .. } => s.scenes * s.obstacles.len(),
             Study::Movingai { scenarios, .. } => *scenarios,
+            Study::Crowd(c) => c.kinds.len() * c.counts.len() * c.seeds,
         }
     }
 }
@@ -285,6 +292,7 @@ enum Results {
     Sweep(Vec<SweepRecord>),
     Movingai(Vec<ScenarioRecord>),
     Moving(Vec<moving::MovingRecord>),
+    Crowd(Vec<crowd::CrowdRecord>),
 }
 
 impl Results {
@@ -305,6 +313,13 @@ impl Results {
     fn moving(&self) -> Option<&Vec<moving::MovingRecord>> {
         match self {
             Results::Moving(runs) => Some(runs),
+            _ => None,
+        }
+    }
+
+    fn crowd(&self) -> Option<&Vec<crowd::CrowdRecord>> {
+        match self {
+            Results::Crowd(runs) => Some(runs),
             _ => None,
         }
     }
@@ -441,6 +456,7 @@ impl ShardFile {
         match &self.results {
             Results::Sweep(runs) => scenes(runs.iter().map(|r| r.scene)),
             Results::Moving(runs) => scenes(runs.iter().map(|r| r.scene)),
+            Results::Crowd(runs) => scenes(runs.iter().map(|r| r.scene)),
             Results::Movingai(scenarios) => scenarios.iter().map(|s| s.index).collect(),
         }
     }
