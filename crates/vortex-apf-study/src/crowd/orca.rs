@@ -49,9 +49,11 @@ pub struct OrcaSettings {
 }
 
 /// How much larger (a share of its radius) ORCA takes every robot to be than it is: ORCA's
-/// guarantee holds for velocities kept over the time horizon, and in discrete steps, in f32,
-/// robots that graze the edge of their constraints overlap by a few thousandths of a unit.
-pub const ORCA_MARGIN: f64 = 0.01;
+/// guarantee holds for velocities kept over the time horizon, and in discrete steps robots that
+/// graze the edge of their constraints overlap: by up to a few hundredths of a unit with 1%
+/// (two robots on circle-2 head-on did), by none in the same scenes with 5%, half a unit for
+/// the study's robots.
+pub const ORCA_MARGIN: f64 = 0.05;
 
 /// Sides of the polygon a static disc is given to ORCA as.
 const DISC_SIDES: usize = 16;
