@@ -51,6 +51,14 @@ impl Clock {
         self.time = self.start;
     }
 
+    /// Plays over again from the start once the time shown runs `length` seconds past it (a
+    /// crowd's run, replayed while the window is open).
+    pub fn wrap(&mut self, length: f64) {
+        if length > 0.0 && self.time > self.start + length {
+            self.time = self.start + (self.time - self.start) % length;
+        }
+    }
+
     /// "t = 7.50 s, ×2, playing", for the outcome box.
     pub fn describe(&self) -> String {
         let state = if self.playing { "playing" } else { "paused" };
@@ -80,5 +88,11 @@ mod tests {
         }
         assert_eq!(clock.rate, 1.0 / 16.0);
         assert!(!Clock::new(0.0, false).tick(1.0));
+        let mut run = Clock::new(1.0, true);
+        run.tick(2.5);
+        run.wrap(3.0);
+        assert_eq!(run.time, 3.5);
+        run.wrap(2.0);
+        assert_eq!(run.time, 1.5);
     }
 }

@@ -4,7 +4,8 @@
 use glam::DVec2;
 
 use vortex_apf_model::geometry::signed_distance;
-use vortex_apf_model::scene::{Obstacle, Scene, Shape};
+use vortex_apf_model::planner::robot_scenes;
+use vortex_apf_model::scene::{Crowd, Obstacle, OnArrival, Scene, Shape};
 
 /// Something the pointer can grab.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -12,6 +13,28 @@ pub enum Handle {
     Start,
     Goal,
     Obstacle(usize),
+    /// The start of robot i of a scene with several.
+    RobotStart(usize),
+    /// The goal of robot i of a scene with several.
+    RobotGoal(usize),
+}
+
+/// The robot's start or goal of `crowd` nearest `at`, if one is within `tolerance`. Where a
+/// goal sits on another robot's start (robots that swap places), the goal is taken: goals are
+/// what the frame marks, and once it is dragged aside the start is free to grab.
+pub fn hit_robot(crowd: &Crowd, at: DVec2, tolerance: f64) -> Option<Handle> {
+    let goals = crowd.robots.iter().enumerate();
+    let goals = goals.map(|(i, r)| (Handle::RobotGoal(i), r.goal));
+    let starts = crowd.robots.iter().enumerate();
+    let starts = starts.map(|(i, r)| (Handle::RobotStart(i), r.start));
+    let mut best: Option<(Handle, f64)> = None;
+    for (handle, p) in goals.chain(starts) {
+        let d = p.distance(at);
+        if d <= tolerance && best.is_none_or(|(_, nearest)| d < nearest) {
+            best = Some((handle, d));
+        }
+    }
+    best.map(|(handle, _)| handle)
 }
 
 /// The handle at `at`, if one is within `tolerance` world units: start and goal first (they are
@@ -36,6 +59,29 @@ pub fn position(scene: &Scene, handle: Handle) -> DVec2 {
         Handle::Start => scene.start,
         Handle::Goal => scene.goal,
         Handle::Obstacle(i) => scene.obstacles[i].centroid(),
+        Handle::RobotStart(i) => robot(scene, i).start,
+        Handle::RobotGoal(i) => robot(scene, i).goal,
+    }
+}
+
+fn robot(scene: &Scene, i: usize) -> &vortex_apf_model::scene::CrowdRobot {
+    &scene
+        .crowd
+        .as_ref()
+        .expect("a robot handle of a scene with robots")
+        .robots[i]
+}
+
+/// Moves robot i's start or goal; robot 0's are the scene's own start and goal too.
+fn move_robot(scene: &mut Scene, i: usize, goal: bool, to: DVec2) {
+    let robot = &mut scene.crowd.as_mut().expect("a scene with robots").robots[i];
+    let (mine, first) = match goal {
+        true => (&mut robot.goal, &mut scene.goal),
+        false => (&mut robot.start, &mut scene.start),
+    };
+    *mine = to;
+    if i == 0 {
+        *first = to;
     }
 }
 
@@ -57,18 +103,44 @@ pub(crate) fn move_to(scene: &mut Scene, handle: Handle, to: DVec2, t: f64) -> b
             let shift = to - moved.obstacles[i].at(t).centroid();
             moved.obstacles[i] = moved.obstacles[i].translated(shift);
         }
+        Handle::RobotStart(i) => move_robot(&mut moved, i, false, to),
+        Handle::RobotGoal(i) => move_robot(&mut moved, i, true, to),
     }
-    let now = moved.snapshot();
-    let valid = now.bounds.contains(now.start)
-        && now.bounds.contains(now.goal)
-        && now.start != now.goal
-        && now.obstacle_containing(now.start).is_none()
-        && now.obstacle_containing(now.goal).is_none();
-    drop(now);
+    let valid = match &moved.crowd {
+        Some(crowd) => crowd_valid(&moved, crowd),
+        None => endpoints_clear(&moved),
+    };
     if valid {
         *scene = moved;
     }
     valid
+}
+
+/// Start and goal inside the bounds, apart, and outside every body at the scene's time.
+fn endpoints_clear(scene: &Scene) -> bool {
+    let now = scene.snapshot();
+    now.bounds.contains(now.start)
+        && now.bounds.contains(now.goal)
+        && now.start != now.goal
+        && now.obstacle_containing(now.start).is_none()
+        && now.obstacle_containing(now.goal).is_none()
+}
+
+/// What a scene with robots must keep to load again: every robot's start and goal clear of
+/// the bodies as that robot sees them (grown by its radius), no two bodies overlapping at the
+/// start, and no two goals overlapping where a robot stays at its goal.
+fn crowd_valid(scene: &Scene, crowd: &Crowd) -> bool {
+    let robots = &crowd.robots;
+    let each_clear = robot_scenes(scene).iter().all(endpoints_clear);
+    let pairs_apart = (0..robots.len()).all(|j| {
+        (0..j).all(|i| {
+            let (a, b) = (&robots[i], &robots[j]);
+            let stays = a.on_arrival == OnArrival::Stay || b.on_arrival == OnArrival::Stay;
+            crowd.gap(i, j, a.start, b.start) >= 0.0
+                && (!stays || crowd.gap(i, j, a.goal, b.goal) >= 0.0)
+        })
+    });
+    each_clear && pairs_apart
 }
 
 /// Adds a point obstacle at `at` (the paper's kind) unless that would cover start or goal.
@@ -80,8 +152,15 @@ pub(crate) fn add_point_obstacle(scene: &mut Scene, at: DVec2) -> bool {
         motion: Default::default(),
     };
     let margin = scene.gains.rho_min;
-    let covers = |p: DVec2| signed_distance(&obstacle.shape, p) < margin;
-    if covers(scene.start) || covers(scene.goal) {
+    let covers = |p: DVec2, radius: f64| signed_distance(&obstacle.shape, p) < margin + radius;
+    if covers(scene.start, 0.0) || covers(scene.goal, 0.0) {
+        return false;
+    }
+    let robots = scene.crowd.iter().flat_map(|c| &c.robots);
+    if robots
+        .into_iter()
+        .any(|r| covers(r.start, r.radius) || covers(r.goal, r.radius))
+    {
         return false;
     }
     scene.obstacles.push(obstacle);

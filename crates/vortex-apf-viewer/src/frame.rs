@@ -2,16 +2,16 @@
 //! the grids the frame needs, and its draw list — the field figure, the outcome box and the help.
 
 use super::input::KEYMAP;
-use super::state::ViewerState;
-use crate::overlays::{add_basins, plan_label, scene_figure};
+use super::state::{animated, ViewerState};
+use crate::overlays::{add_basins, crowd_figure, plan_label, scene_figure};
 use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::{FieldGrid, GridError, GridSpec};
 use vortex_apf_model::scene::Bounds;
-use vortex_apf_render::draw_list::DrawList;
+use vortex_apf_render::draw_list::{DrawList, MarkerShape};
 use vortex_apf_render::figure::field_draw_list;
 use vortex_apf_render::layout::Rect;
 use vortex_apf_render::text::{Fonts, HAlign, TextItem, VAlign};
-use vortex_apf_render::RenderError;
+use vortex_apf_render::{RenderError, SERIES_COLORS};
 
 /// Grid cells per window pixel: the heatmap is smooth at half resolution and costs a quarter;
 /// while something is being dragged a coarser grid keeps the frame rate up, and the fine one
@@ -50,15 +50,20 @@ pub fn draw_list(
     width: u32,
     height: u32,
 ) -> Result<DrawList, RenderError> {
-    // A moving scene as it stands at the time shown, with its robot as far as it has got.
+    // A moving scene as it stands at the time shown, with its robot (or every robot of a
+    // crowd) as far as it has got.
     let now = state.now();
     let scene = &*now;
     let plans = [state.plan_now()];
-    let mut figure = scene_figure(grid, scene, &plans, &state.style);
+    let mut figure = match (&state.scene.crowd, state.crowd_now()) {
+        (Some(crowd), Some(run)) => crowd_figure(grid, scene, (crowd, &run), &state.style),
+        _ => scene_figure(grid, scene, &plans, &state.style),
+    };
     if let Some(map) = basins {
         add_basins(&mut figure, scene, map);
     }
     let mut list = field_draw_list(&figure, &state.style, width, height)?;
+    add_crowd_goals(&mut list, state);
     if state.show_status || state.notice.is_some() {
         add_status(&mut list, state);
     }
@@ -68,22 +73,54 @@ pub fn draw_list(
     Ok(list)
 }
 
+/// Every robot's goal but the first's (the figure draws that one), in the robot's colour,
+/// where the view shows it: a goal to aim for while the robot is on its way, and to drag.
+fn add_crowd_goals(list: &mut DrawList, state: &ViewerState) {
+    let (Some(plot), Some(crowd)) = (list.plot, &state.scene.crowd) else {
+        return;
+    };
+    let to_px = state.camera.transform(plot);
+    let view = state.camera.view;
+    for (i, robot) in crowd.robots.iter().enumerate().skip(1) {
+        if view.contains(robot.goal) {
+            let color = SERIES_COLORS[i % SERIES_COLORS.len()];
+            list.marker(
+                MarkerShape::Disc,
+                to_px.map(robot.goal),
+                11.0,
+                color,
+                [1.0; 4],
+            );
+        }
+    }
+}
+
+/// The lines of the outcome box: the plan's outcome and metrics, or a crowd's figures; the
+/// clock where there is one.
+fn status_lines(state: &ViewerState) -> Vec<String> {
+    let r = &state.plan;
+    let clearance = r.clearance().map_or("–".into(), |c| format!("{c:.1}"));
+    let mut lines = match &state.crowd {
+        Some(run) => crate::crowd::describe(run).to_vec(),
+        None => vec![
+            format!("{} in {} steps", plan_label(r), r.iterations),
+            format!(
+                "length {:.1}   to goal {:.1}   clearance {}   turning {:.2} rad",
+                r.path_length, r.distance_to_goal, clearance, r.turning
+            ),
+        ],
+    };
+    if animated(&state.scene) {
+        lines.push(state.clock.describe());
+    }
+    lines.push("? keys   t hide this box".to_string());
+    lines
+}
+
 /// The planner's outcome and metrics, in the plot's top-left corner.
 fn add_status(list: &mut DrawList, state: &ViewerState) {
     let Some(plot) = list.plot else { return };
-    let r = &state.plan;
-    let clearance = r.clearance().map_or("–".into(), |c| format!("{c:.1}"));
-    let mut lines = vec![
-        format!("{} in {} steps", plan_label(r), r.iterations),
-        format!(
-            "length {:.1}   to goal {:.1}   clearance {}   turning {:.2} rad",
-            r.path_length, r.distance_to_goal, clearance, r.turning
-        ),
-        "? keys   t hide this box".to_string(),
-    ];
-    if state.scene.moves() {
-        lines.insert(2, state.clock.describe());
-    }
+    let mut lines = status_lines(state);
     // The watched file's error stays on screen, over the last scene that loaded, until the
     // file is fixed.
     let notice_line = lines.len();

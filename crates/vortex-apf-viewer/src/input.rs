@@ -22,11 +22,17 @@ pub enum Input {
 
 /// What each key does, as the on-screen help shows it.
 pub(crate) const KEYMAP: &[(&str, &str)] = &[
-    ("drag", "move start, goal or an obstacle; empty space pans"),
+    (
+        "drag",
+        "move a start, a goal (any robot's) or an obstacle; empty space pans",
+    ),
     ("wheel", "zoom about the cursor"),
     ("ctrl/shift+click, n", "add a point obstacle"),
     ("x, delete", "remove the obstacle under the cursor"),
-    ("m", "next field mode (each the scene allows)"),
+    (
+        "m",
+        "next field mode (each the scene allows), for every robot",
+    ),
     ("e", "next planner escape (none, random walk, guided)"),
     ("u", "robot: point or unicycle (the scene's [robot] limits)"),
     ("d", "next direction (cw, ccw, auto)"),
@@ -35,9 +41,15 @@ pub(crate) const KEYMAP: &[(&str, &str)] = &[
         "h k a l o p",
         "heatmap, contours, arrows, streamlines, obstacles, paths",
     ),
-    ("b", "basin map: outcome from every start (after each edit)"),
-    ("r", "reset the view (and rewind a moving scene)"),
-    ("space, [ ]", "play or pause a moving scene; slower, faster"),
+    (
+        "b",
+        "basin map: outcome from every start (one robot's scenes)",
+    ),
+    ("r", "reset the view (and rewind the clock)"),
+    (
+        "space, [ ]",
+        "play or pause a moving scene or a crowd; slower, faster",
+    ),
     ("i / w", "save a screenshot / the scene (TOML)"),
     ("t", "show or hide the outcome box"),
     ("?", "this help"),

@@ -9,6 +9,7 @@
 
 pub mod camera;
 pub mod clock;
+pub mod crowd;
 pub mod edit;
 pub mod frame;
 pub mod input;

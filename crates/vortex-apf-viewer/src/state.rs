@@ -6,9 +6,10 @@ use std::borrow::Cow;
 
 use super::camera::Camera;
 use super::clock::Clock;
+use super::crowd;
 use super::edit::{self, Handle};
 use super::input::Input;
-use vortex_apf_model::planner::{plan, PlanResult};
+use vortex_apf_model::planner::{plan, plan_crowd, robot_scenes, CrowdPlan, PlanResult};
 use vortex_apf_model::scene::{Direction, Escape, FieldMode, RobotModel, Scene};
 use vortex_apf_render::layout::Rect;
 use vortex_apf_render::style::{Colormap, Layer, Scale, Style};
@@ -51,11 +52,14 @@ pub struct ViewerState {
     pub show_status: bool,
     /// The basin map in place of the heatmap.
     pub show_basins: bool,
-    /// The latest plan of the current scene, mode and direction.
+    /// The latest plan of the current scene, mode and direction (of the first robot, in a
+    /// scene with several).
     pub plan: PlanResult,
+    /// The latest run of every robot, in a scene with several.
+    pub crowd: Option<CrowdPlan>,
     /// A one-line message for the outcome box: why the watched scene file did not load.
     pub notice: Option<String>,
-    /// The time shown of a scene that moves.
+    /// The time shown of a scene that moves or has several robots.
     pub clock: Clock,
     cursor: DVec2,
     drag: Option<Drag>,
@@ -68,20 +72,27 @@ const WHEEL_ZOOM: f64 = 1.15;
 
 impl ViewerState {
     pub fn new(scene: Scene, style: Style) -> ViewerState {
-        let plan = plan(&scene);
+        let (plan, crowd) = plans(&scene);
         ViewerState {
             camera: Camera::fit(scene.bounds),
-            clock: Clock::new(scene.time, scene.moves()),
+            clock: Clock::new(scene.time, animated(&scene)),
             scene,
             style,
             show_help: false,
             show_status: true,
             show_basins: false,
             plan,
+            crowd,
             notice: None,
             cursor: DVec2::ZERO,
             drag: None,
         }
+    }
+
+    /// Plans the scene as it now stands: its robot, or every robot of a scene with several
+    /// (the first one's run is then [`ViewerState::plan`]).
+    pub fn replan(&mut self) {
+        (self.plan, self.crowd) = plans(&self.scene);
     }
 
     /// Applies one input, given where the plot sits in the window this frame.
@@ -115,7 +126,7 @@ impl ViewerState {
             Input::Key(key) => self.key(key, plot, &mut response),
         };
         if scene_changed {
-            self.plan = plan(&self.scene);
+            self.replan();
             response.field_changed = true;
         }
         response.redraw |= response.field_changed || scene_changed;
@@ -131,37 +142,59 @@ impl ViewerState {
         if let Some(style) = style {
             self.style = style;
         }
-        self.plan = plan(&scene);
-        if scene.moves() != self.scene.moves() || scene.time != self.scene.time {
-            self.clock = Clock::new(scene.time, scene.moves());
+        if animated(&scene) != animated(&self.scene) || scene.time != self.scene.time {
+            self.clock = Clock::new(scene.time, animated(&scene));
         }
         self.scene = scene;
+        self.replan();
+        // A basin map starts one robot from every cell: it has nothing to say of a crowd.
+        self.show_basins &= self.scene.crowd.is_none();
         self.drag = None;
         self.notice = None;
     }
 
-    /// The scene as it stands at the time shown: itself when nothing moves.
+    /// The scene as it stands at the time shown: itself when nothing moves. Of a scene with
+    /// several robots, the world as the first robot sees it (its bodies grown by that robot's
+    /// radius, its goal), without the others.
     pub fn now(&self) -> Cow<'_, Scene> {
-        if self.scene.moves() {
-            Cow::Owned(self.scene.at(self.clock.time))
+        let view = match self.scene.crowd {
+            Some(_) => Cow::Owned(robot_scenes(&self.scene).swap_remove(0)),
+            None => Cow::Borrowed(&self.scene),
+        };
+        if view.moves() {
+            Cow::Owned(view.at(self.clock.time))
         } else {
-            Cow::Borrowed(&self.scene)
+            view
         }
     }
 
-    /// Moves a moving scene's clock on by `seconds` of wall-clock time; true when the field
-    /// shown changed and must be computed again.
+    /// Moves the clock of a scene that moves or has several robots on by `seconds` of
+    /// wall-clock time, a crowd's run starting over after its end; true when the time shown
+    /// changed and the frame must be drawn again. The field itself changes only where
+    /// something in the scene moves ([`Scene::moves`]).
     pub fn tick(&mut self, seconds: f64) -> bool {
-        self.scene.moves() && self.clock.tick(seconds)
+        if !animated(&self.scene) || !self.clock.tick(seconds) {
+            return false;
+        }
+        if let Some(run) = &self.crowd {
+            self.clock.wrap(crowd::duration(run) + crowd::HOLD_AT_END);
+        }
+        true
     }
 
     /// The plan as far as it has got at the time shown.
     pub fn plan_now(&self) -> PlanResult {
         // A still scene planned in time (a unicycle, a velocity term) has no clock to follow.
-        if !self.scene.moves() {
+        if !animated(&self.scene) {
             return self.plan.clone();
         }
         self.plan.until(self.clock.time)
+    }
+
+    /// Every robot's run as far as it has got at the time shown, in a scene with several.
+    pub fn crowd_now(&self) -> Option<CrowdPlan> {
+        let run = self.crowd.as_ref()?;
+        Some(crowd::until(run, self.clock.time))
     }
 
     /// Whether the pointer is dragging a handle or the view.
@@ -180,7 +213,13 @@ impl ViewerState {
         }
         let tolerance = GRAB_PIXELS * self.camera.units_per_pixel(plot);
         let now = self.now();
-        self.drag = Some(match edit::hit(&now, at, tolerance) {
+        let robot = self.scene.crowd.as_ref();
+        let hit = robot.and_then(|crowd| edit::hit_robot(crowd, at, tolerance));
+        self.drag = Some(match hit.or_else(|| edit::hit(&now, at, tolerance)) {
+            Some(handle @ (Handle::RobotStart(_) | Handle::RobotGoal(_))) => Drag::Handle {
+                handle,
+                offset: edit::position(&self.scene, handle) - at,
+            },
             Some(handle) => Drag::Handle {
                 handle,
                 offset: edit::position(&now, handle) - at,
@@ -227,7 +266,8 @@ impl ViewerState {
             .into_iter()
             .filter(|&m| scene.check_mode(m, "").is_ok())
             .collect();
-        self.scene.field.mode = next(&modes, self.scene.field.mode);
+        let mode = next(&modes, self.scene.field.mode);
+        choose_mode(&mut self.scene, mode);
     }
 
     /// The next robot model ([`choose_robot`]).
@@ -259,8 +299,8 @@ impl ViewerState {
             'e' => self.scene.planner.escape = next(&Escape::ALL, self.scene.planner.escape),
             'u' => self.next_robot(),
             'd' => {
-                let field = &mut self.scene.field;
-                field.direction = next(&Direction::ALL, field.direction)
+                let direction = next(&Direction::ALL, self.scene.field.direction);
+                choose_direction(&mut self.scene, direction)
             }
             'n' => return edit::add_point_obstacle(&mut self.scene, cursor),
             'x' => return self.remove_under_cursor(plot),
@@ -299,7 +339,7 @@ impl ViewerState {
                 return false;
             }
             'b' => {
-                self.show_basins = !self.show_basins;
+                self.show_basins = !self.show_basins && self.scene.crowd.is_none();
                 response.field_changed = true;
                 return false;
             }
@@ -331,10 +371,50 @@ impl ViewerState {
     }
 }
 
+/// The scene's plan, and with several robots the run of them all (the plan is then the first
+/// robot's part of it).
+fn plans(scene: &Scene) -> (PlanResult, Option<CrowdPlan>) {
+    match &scene.crowd {
+        Some(_) => {
+            let run = plan_crowd(scene);
+            (run.robots[0].plan.clone(), Some(run))
+        }
+        None => (plan(scene), None),
+    }
+}
+
+/// Whether the scene has a clock to play: something in it moves, or it has several robots,
+/// whose run is in time even in a still world.
+pub fn animated(scene: &Scene) -> bool {
+    scene.moves() || scene.crowd.is_some()
+}
+
 /// The option after `current` in `options`, wrapping round.
 fn next<T: Copy + PartialEq>(options: &[T], current: T) -> T {
     let i = options.iter().position(|&o| o == current).unwrap_or(0);
     options[(i + 1) % options.len()]
+}
+
+/// Puts the scene's field in `mode`, and every robot of a scene with several (the window's
+/// `m`, the page's mode list). A scene with several robots keeps its mode where `mode` cannot
+/// add the others as bodies (harmonic, navigation).
+pub fn choose_mode(scene: &mut Scene, mode: FieldMode) {
+    if scene.crowd.is_some() && scene.check_mode(mode, "").is_err() {
+        return;
+    }
+    scene.field.mode = mode;
+    for robot in scene.crowd.iter_mut().flat_map(|c| &mut c.robots) {
+        robot.mode = mode;
+    }
+}
+
+/// Turns the scene's vortex `direction`, and every robot's of a scene with several (the
+/// window's `d`, the page's direction list).
+pub fn choose_direction(scene: &mut Scene, direction: Direction) {
+    scene.field.direction = direction;
+    for robot in scene.crowd.iter_mut().flat_map(|c| &mut c.robots) {
+        robot.direction = direction;
+    }
 }
 
 /// Plans `scene`'s robot as `model`: the point, or a unicycle with the scene's `[robot]` limits
