@@ -186,7 +186,8 @@ impl App {
         let seconds = (now - self.last_tick).as_secs_f64();
         self.last_tick = now;
         let moved = self.state.tick(seconds);
-        self.field_stale |= moved;
+        // A crowd in a still world moves its robots, not the field.
+        self.field_stale |= moved && self.state.scene.moves();
         moved
     }
 

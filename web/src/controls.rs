@@ -6,7 +6,7 @@ use glam::DVec2;
 use vortex_apf_model::scene::{Direction, Escape, FieldMode, RobotModel};
 use vortex_apf_model::Scene;
 use vortex_apf_viewer::input::Input;
-use vortex_apf_viewer::state::choose_robot;
+use vortex_apf_viewer::state::{choose_direction, choose_mode, choose_robot};
 use wasm_bindgen::JsCast;
 use web_sys::{
     DragEvent, EventTarget, HtmlCanvasElement, HtmlSelectElement, KeyboardEvent, PointerEvent,
@@ -133,12 +133,8 @@ fn toolbar(page: &Shared) -> Result<(), String> {
             Err(e) => dom::show_error(&e.to_string()),
         }
     })?;
-    on_scene_choice(page, "mode", FieldMode::parse, |s, mode| {
-        s.field.mode = mode
-    })?;
-    on_scene_choice(page, "direction", Direction::parse, |s, d| {
-        s.field.direction = d
-    })?;
+    on_scene_choice(page, "mode", FieldMode::parse, choose_mode)?;
+    on_scene_choice(page, "direction", Direction::parse, choose_direction)?;
     on_scene_choice(page, "escape", Escape::parse, |s, e| s.planner.escape = e)?;
     on_scene_choice(page, "robot", RobotModel::parse, choose_robot)?;
     // Every change writes the view into the address, so the address is the link.

@@ -103,14 +103,15 @@ impl Page {
     /// does every frame.
     fn tick(&mut self, seconds: f64) {
         if self.state.tick(seconds) {
-            self.field_stale = true;
+            // A crowd in a still world moves its robots, not the field.
+            self.field_stale |= self.state.scene.moves();
             self.redraw = true;
         }
     }
 
     /// Replans after a change made outside the state machine (the mode and direction lists).
     pub fn scene_edited(&mut self) {
-        self.state.plan = vortex_apf_model::plan(&self.state.scene);
+        self.state.replan();
         self.field_stale = true;
         self.redraw = true;
     }

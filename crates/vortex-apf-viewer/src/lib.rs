@@ -10,6 +10,8 @@
 pub mod camera;
 pub mod clock;
 pub mod crowd;
+#[cfg(test)]
+mod crowd_tests;
 pub mod edit;
 pub mod frame;
 pub mod input;
