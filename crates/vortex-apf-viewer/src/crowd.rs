@@ -1,7 +1,13 @@
 //! A scene with several robots in the viewer: how long its run lasts on the clock, every robot
 //! as far as it has got at the time shown, and the run's figures for the outcome box.
 
+use vortex_apf_model::grid::FieldGrid;
 use vortex_apf_model::planner::{CrowdPlan, RobotOutcome, RobotPlan};
+use vortex_apf_model::scene::{Crowd, Scene};
+use vortex_apf_render::figure::FieldFigure;
+use vortex_apf_render::Style;
+
+use crate::overlays::crowd_figure;
 
 /// Seconds the clock stays on the run's last instant before it starts again.
 pub const HOLD_AT_END: f64 = 1.0;
@@ -24,6 +30,24 @@ pub fn until(run: &CrowdPlan, t: f64) -> CrowdPlan {
             .collect(),
         ..run.clone()
     }
+}
+
+/// The figure of `shown` (the run cut at the time shown, [`until`]) over `grid`: every robot as
+/// far as it has got, a robot still on its way labelled so rather than with its outcome.
+pub fn figure_now<'a>(
+    grid: &'a FieldGrid,
+    view: &'a Scene,
+    (crowd, run, shown): (&Crowd, &CrowdPlan, &CrowdPlan),
+    style: &Style,
+) -> FieldFigure<'a> {
+    let mut figure = crowd_figure(grid, view, (crowd, shown), style);
+    let robots = run.robots.iter().zip(&shown.robots);
+    for (i, (path, (whole, now))) in figure.paths.iter_mut().zip(robots).enumerate() {
+        if now.plan.path.len() < whole.plan.path.len() {
+            path.label = format!("robot {i}: on its way");
+        }
+    }
+    figure
 }
 
 /// The run's figures, two lines: how many robots reached their goals, collided and stopped

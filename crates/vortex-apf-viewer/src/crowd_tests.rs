@@ -6,7 +6,7 @@ use vortex_apf_model::scene::{Scene, BUILTIN_SCENES};
 use vortex_apf_render::layout::Rect;
 use vortex_apf_render::Style;
 
-use crate::crowd::{describe, duration, HOLD_AT_END};
+use crate::crowd::{describe, duration, figure_now, HOLD_AT_END};
 use crate::frame::draw_list;
 use crate::input::Input;
 use crate::state::ViewerState;
@@ -116,6 +116,15 @@ fn the_frame_at_a_time_shows_every_robot_where_the_run_has_it() {
         &state.now(),
         GridSpec::new(state.scene.bounds, 40, 40).unwrap(),
     );
+    state.clock.time = times[1];
+    let (crowd, shown) = (
+        state.scene.crowd.as_ref().unwrap(),
+        state.crowd_now().unwrap(),
+    );
+    let view = state.now();
+    let figure = figure_now(&grid, &view, (crowd, &run, &shown), &state.style);
+    assert_eq!(figure.paths[0].label, "robot 0: on its way");
+    assert_eq!(figure.paths[0].points.len(), 2);
     draw_list(&state, &grid, None, 640, 480).unwrap();
 }
 

@@ -3,7 +3,7 @@
 
 use super::input::KEYMAP;
 use super::state::{animated, ViewerState};
-use crate::overlays::{add_basins, crowd_figure, plan_label, scene_figure};
+use crate::overlays::{add_basins, plan_label, scene_figure};
 use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::{FieldGrid, GridError, GridSpec};
 use vortex_apf_model::scene::Bounds;
@@ -55,8 +55,11 @@ pub fn draw_list(
     let now = state.now();
     let scene = &*now;
     let plans = [state.plan_now()];
-    let mut figure = match (&state.scene.crowd, state.crowd_now()) {
-        (Some(crowd), Some(run)) => crowd_figure(grid, scene, (crowd, &run), &state.style),
+    let shown = state.crowd_now();
+    let mut figure = match (&state.scene.crowd, &state.crowd, &shown) {
+        (Some(crowd), Some(run), Some(shown)) => {
+            crate::crowd::figure_now(grid, scene, (crowd, run, shown), &state.style)
+        }
         _ => scene_figure(grid, scene, &plans, &state.style),
     };
     if let Some(map) = basins {
