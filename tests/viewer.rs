@@ -169,6 +169,40 @@ fn a_scripted_drag_frees_the_conventional_robot() {
 }
 
 #[test]
+fn in_a_crowd_a_robots_goal_drags_and_the_saved_scene_loads() {
+    let dir = workdir("crowd");
+    let script = dir.join("drag.txt");
+    let saved = dir.join("edited.toml");
+    // Robot 2's goal, where robot 6 starts: the pointer takes the goal.
+    std::fs::write(&script, "0 drag 200 50 200 80\n50 key w\n").unwrap();
+    let out = viewer()
+        .args(["--scene", "circle-8", "view", "--size", "640x480"])
+        .args([
+            "--screenshot",
+            dir.join("after.png").to_str().unwrap(),
+            "--frames",
+            "2",
+        ])
+        .args([
+            "--script",
+            script.to_str().unwrap(),
+            "--scene-out",
+            saved.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    common::assert_succeeded(&out);
+    let edited = Scene::load(Some(saved.to_str().unwrap()), &[]).unwrap();
+    let robots = &edited.crowd.as_ref().expect("the robots are saved").robots;
+    assert!(
+        robots[2].goal.distance(glam::DVec2::new(200.0, 80.0)) < 1.0,
+        "robot 2's goal is at {}",
+        robots[2].goal
+    );
+    assert_eq!(robots[6].start, glam::DVec2::new(200.0, 50.0));
+}
+
+#[test]
 fn on_a_map_the_start_drags_and_the_path_follows() {
     let dir = workdir("map");
     let script = dir.join("drag.txt");
