@@ -59,6 +59,7 @@ mod remedies_tests;
 pub mod rng;
 pub mod roots;
 pub mod scene;
+pub mod swarm;
 
 pub use field::{evaluate, Sample};
 pub use planner::{plan, Outcome, PlanResult};
