@@ -185,7 +185,12 @@ struct Term {
 }
 
 fn attractive(q: vec2<f32>) -> Term {
-    let offset = q - model.goal;
+    return attractive_to(model.goal, q);
+}
+
+// field.rs attractive(gains, goal, q): the pull toward any goal (a swarm's robots each have one).
+fn attractive_to(goal: vec2<f32>, q: vec2<f32>) -> Term {
+    let offset = q - goal;
     let d = length(offset);
     if LAW == LAW_QUADRATIC {
         return quadratic(offset, d);

@@ -38,7 +38,7 @@ pub use vortex_apf_gpu as gpu;
 pub use vortex_apf_gpu::evaluator;
 pub use vortex_apf_model::{
     astar, basins, bins, critical, field, geometry, grid, harmonic, map, memory, obstacle_index,
-    par, planner, random_scene, remedies, rng, scene,
+    par, planner, random_scene, remedies, rng, scene, swarm,
 };
 pub use vortex_apf_model::{evaluate, plan, Direction, FieldMode, Outcome, PlanResult, Sample};
 pub use vortex_apf_model::{Scene, SceneError};

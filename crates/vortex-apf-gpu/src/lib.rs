@@ -2,11 +2,12 @@
 //! ([`model`]: the f32 twin of `vortex_apf_model::field`, prepended to every kernel), the field
 //! compute pipeline ([`field`]), the basin map ([`basins`]), the obstacle bins they read
 //! (`bins`, inside the crate) and the one switch between these kernels and the f64 CPU reference
-//! ([`evaluator`]). The WGSL sources live in the repository's top-level `shaders/`; the crate's
-//! `mirror` module and the naga tests ([`shader_check`]) tie every number both sides must agree on.
+//! ([`evaluator`]); beside them, a swarm of robots stepped together ([`swarm`]). The WGSL sources
+//! live in the repository's top-level `shaders/`; the crate's `mirror` module and the naga tests
+//! ([`shader_check`]) tie every number both sides must agree on.
 //!
 //! It depends on the model crate and on wgpu; it knows nothing of drawing or of the app.
-//! Main types: [`GpuContext`], [`FieldPipeline`], [`BasinPipeline`],
+//! Main types: [`GpuContext`], [`FieldPipeline`], [`BasinPipeline`], [`GpuSwarm`],
 //! [`Evaluator`](evaluator::Evaluator), [`GpuError`].
 
 pub mod basins;
@@ -25,10 +26,12 @@ pub mod model;
 pub mod shader_check;
 pub(crate) mod shaders;
 pub mod solved_grid;
+pub mod swarm;
 
 pub use basins::{basins_gpu, BasinPipeline, GpuBasins, LatchStore};
 pub use context::{AdapterSummary, GpuContext, Needs};
 pub use field::{FieldPipeline, Kernel};
+pub use swarm::{GpuSwarm, SwarmPipeline};
 
 /// Where to get a software adapter on a machine without a GPU.
 const MESA_HINT: &str =

@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 
 use super::mirror;
-use vortex_apf_model::scene::{Scene, Shape};
+use vortex_apf_model::scene::{AttractiveLaw, Direction, FieldMode, Scene, Shape};
 
 mod bindings;
 mod limits;
@@ -57,6 +57,19 @@ impl Variant {
                 .any(|o| matches!(o.shape, Shape::Polygon { .. })),
             map: scene.map.is_some(),
             moving: scene.in_time(),
+        }
+    }
+
+    /// The variant a swarm steps with: its mode, attraction law and fixed turn, and none of a
+    /// scene's bodies (no polygons, no map, nothing in time).
+    pub fn for_swarm(mode: FieldMode, law: AttractiveLaw, direction: Direction) -> Variant {
+        Variant {
+            mode: mirror::mode_code(mode),
+            law: mirror::law_code(law),
+            direction: mirror::direction_code(direction),
+            polygons: false,
+            map: false,
+            moving: false,
         }
     }
 
