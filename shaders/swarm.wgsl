@@ -10,8 +10,10 @@
 //   scatter       each robot writes its index at its cell's start plus its rank;
 //   sort_cells    each cell sorts its list by robot index, so the order in which a robot adds
 //                 its neighbours, and so the rounding of its sum, is the same on every run;
+//   gather        each robot's position is copied into `sorted`, in list order;
 // then step_robots sums, for each robot, its goal's pull and the repulsion of every robot in the
-// 3×3 cells around its own, and moves it. Cells are at least the repulsion's reach wide, so
+// 3×3 cells around its own, and moves it. It takes the robots in list order and reads the
+// neighbours from `sorted`, so nearby invocations read nearby memory. Cells are at least the repulsion's reach wide, so
 // nothing within reach lies further out. Positions are relative to a local origin (the centre of
 // the cell grid) so f32 keeps them precise.
 
@@ -44,6 +46,8 @@ struct Robot {
 // Robots per workgroup, and cells per block of the scan (one cell per invocation).
 const SWARM_WORKGROUP: u32 = 256u;
 const SCAN_BLOCK: u32 = 256u;
+// The most robots a cell's list is sorted for (sort_cells).
+const MAX_SORTED: u32 = 256u;
 // The largest finite f32: a force of this size or more (or NaN) moves no robot.
 const MAX_F32: f32 = 3.40282347e38;
 
@@ -54,6 +58,8 @@ const MAX_F32: f32 = 3.40282347e38;
 @group(0) @binding(7) var<storage, read_write> cells: array<atomic<u32>>;
 // Robot indices by cell [0, N), each robot's cell [N, 2N) and its rank in the cell [2N, 3N).
 @group(0) @binding(8) var<storage, read_write> lists: array<u32>;
+// The positions of the robots of lists[0 .. N], in the same order.
+@group(0) @binding(9) var<storage, read_write> sorted: array<vec2<f32>>;
 
 var<workgroup> partial: array<u32, SCAN_BLOCK>;
 
@@ -158,8 +164,9 @@ fn scatter(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 // Insertion sort of one cell's list: the ranks come from atomics, in whatever order the robots
-// reached them. (Were a cell's sort ever cut short by a driver's loop limit, the list would
-// still hold the same robots, only unsorted.)
+// reached them. A cell of more than MAX_SORTED robots (a crowd much denser than ρ0 apart) is
+// left in that order: its sort would cost the square of its size and could pass a software
+// driver's loop limit. Only the rounding of the sums then varies from run to run.
 @compute @workgroup_size(SWARM_WORKGROUP)
 fn sort_cells(@builtin(global_invocation_id) id: vec3<u32>) {
     let c = id.x;
@@ -168,6 +175,9 @@ fn sort_cells(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let begin = cell_start(c);
     let end = cell_start(c + 1u);
+    if end - begin > MAX_SORTED {
+        return;
+    }
     for (var k = begin + 1u; k < end; k++) {
         let robot = lists[k];
         var m = k;
@@ -179,15 +189,23 @@ fn sort_cells(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 }
 
-// The repulsion of every other robot listed in lists[first .. last] on the robot i at q.
-fn add_neighbours(s: ptr<function, Sample>, i: u32, q: vec2<f32>, first: u32, last: u32) {
+@compute @workgroup_size(SWARM_WORKGROUP)
+fn gather(@builtin(global_invocation_id) id: vec3<u32>) {
+    let k = id.x;
+    if k < swarm.count {
+        sorted[k] = robots_in[lists[k]].position;
+    }
+}
+
+// The repulsion on the robot at q, listed at `own`, of every other robot listed in
+// lists[first .. last].
+fn add_neighbours(s: ptr<function, Sample>, own: u32, q: vec2<f32>, first: u32, last: u32) {
     let sign = direction_sign(vec2<f32>(0.0), q);
     for (var k = first; k < last; k++) {
-        let j = lists[k];
-        if j == i {
+        if k == own {
             continue;
         }
-        let offset = q - robots_in[j].position;
+        let offset = q - sorted[k];
         let centre = length(offset);
         let distance = centre - swarm.diameter;
         if distance >= swarm.rho0 {
@@ -204,7 +222,7 @@ fn add_neighbours(s: ptr<function, Sample>, i: u32, q: vec2<f32>, first: u32, la
 
 // F at q: the pull to the robot's goal and the mode's share of each neighbour's repulsion,
 // from the 3×3 cells around q's (each row of three cells is one run of `lists`).
-fn swarm_force(i: u32, q: vec2<f32>, goal: vec2<f32>) -> vec2<f32> {
+fn swarm_force(own: u32, q: vec2<f32>, goal: vec2<f32>) -> vec2<f32> {
     let a = attractive_to(goal, q);
     var s = Sample(a.u, 0.0, a.f, vec2<f32>(0.0), vec2<f32>(0.0));
     let c = cell_of(q);
@@ -214,24 +232,25 @@ fn swarm_force(i: u32, q: vec2<f32>, goal: vec2<f32>) -> vec2<f32> {
     let y1 = min(c.y + 1u, swarm.cells_y - 1u);
     for (var y = y0; y <= y1; y++) {
         let row = y * swarm.cells_x;
-        add_neighbours(&s, i, q, cell_start(row + x0), cell_start(row + x1 + 1u));
+        add_neighbours(&s, own, q, cell_start(row + x0), cell_start(row + x1 + 1u));
     }
     return total_force(s);
 }
 
 @compute @workgroup_size(SWARM_WORKGROUP)
 fn step_robots(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    if i >= swarm.count {
+    let k = id.x;
+    if k >= swarm.count {
         return;
     }
+    let i = lists[k];
     var robot = robots_in[i];
     if robot.arrived != 0u || length(robot.position - robot.goal) <= swarm.goal_tolerance {
         robot.arrived = 1u;
         robots_out[i] = robot;
         return;
     }
-    let f = swarm_force(i, robot.position, robot.goal);
+    let f = swarm_force(k, robot.position, robot.goal);
     let size = length(f);
     if size > 0.0 && size <= MAX_F32 {
         robot.position += swarm.step * (f / size);

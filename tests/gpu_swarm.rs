@@ -192,3 +192,29 @@ fn robots_pushed_off_the_cell_grid_still_keep_apart() {
         "robots off the grid overlapped: {separation}"
     );
 }
+
+#[test]
+fn cells_too_crowded_to_sort_still_step_as_the_cpu_does() {
+    // With ρ0 = 50 a cell is 51 units wide and holds hundreds of robots, past the most a cell's
+    // list is sorted for: the sums are then added in the order the robots were binned in.
+    let mut gains = rule(FieldMode::Vortex, Direction::Cw).gains().to_owned();
+    gains.rho0 = 50.0;
+    gains.k_r = 1e-3;
+    let rule = SwarmRule::new(gains, FieldMode::Vortex, Direction::Cw, (0.1, 0.2), 0.5).unwrap();
+    let start = swarm(1000, 60.0, GoalRule::Opposite, 8);
+    let ctx = shared_gpu();
+    let pipeline = SwarmPipeline::new(ctx);
+    let mut gpu = GpuSwarm::new(ctx, &pipeline, &start, &rule).unwrap();
+    gpu.step(ctx, 1).unwrap();
+    let gpu = gpu.read(ctx).unwrap();
+    let mut cpu = start.clone();
+    cpu.step(&rule);
+    let error = gpu
+        .positions
+        .iter()
+        .zip(&cpu.positions)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(error <= MAX_STEP_ERROR, "{error}");
+    assert!(moved(&start, &gpu) > 900);
+}

@@ -4,7 +4,8 @@
 //! The robots stay on the GPU between steps, in two buffers that swap roles every step (one
 //! read, one written). Each step bins them by cell on the GPU — a counting sort over a fixed
 //! grid of cells at least the repulsion's reach wide, with each cell's list sorted by robot
-//! index so every run adds the same terms in the same order — and then moves each robot by its
+//! index (cells of up to [`MAX_SORTED`] robots) so every run adds the same terms in the same
+//! order — and then moves each robot by its
 //! 3×3 block of cells: the work per step grows with the robot count, not its square. The grid
 //! covers the starts and goals with a margin; a robot that wanders past it is kept in the edge
 //! cells, which stays correct and costs only those cells' extra visits.
@@ -28,6 +29,11 @@ pub const SWARM_SHADER: &str = include_str!("../../../shaders/swarm.wgsl");
 pub const SWARM_WORKGROUP: u32 = 256;
 /// Cells per block of the scan, one per invocation of a workgroup (mirrored in the shader).
 pub const SCAN_BLOCK: u32 = 256;
+/// The most robots a cell's list is sorted for (mirrored in the shader): past it the sort's
+/// cost, the square of the cell's size, could pass a software driver's loop limit
+/// (`kernel::MAX_LOOP_ITERATIONS`), so such a cell keeps the order its robots were binned in,
+/// and only the last bits of its robots' sums vary between runs.
+pub const MAX_SORTED: u32 = 256;
 
 /// How much wider than the repulsion's reach a cell is: f32 rounding of a position may move it
 /// by a few ten-thousandths of a cell, and must not put two robots within reach two cells apart.
@@ -43,12 +49,13 @@ const MAX_CELLS: usize = SCAN_BLOCK as usize * 65535;
 const ROBOT_STEPS_PER_SUBMISSION: usize = 1 << 24;
 
 /// The passes of one step, in order (entry points of swarm.wgsl).
-const PASSES: [&str; 6] = [
+const PASSES: [&str; 7] = [
     "count_cells",
     "scan_blocks",
     "scan_sums",
     "scatter",
     "sort_cells",
+    "gather",
     "step_robots",
 ];
 
@@ -99,6 +106,7 @@ impl SwarmPipeline {
                     storage_entry(6, false),
                     storage_entry(7, false),
                     storage_entry(8, false),
+                    storage_entry(9, false),
                 ],
             });
         let cache = PipelineCache::new(&ctx.device, "swarm.wgsl", SWARM_SHADER, &layout);
@@ -232,7 +240,7 @@ impl GpuSwarm {
         ctx.wait()
     }
 
-    /// One command buffer of `steps` steps: six dispatches each, the two robot buffers
+    /// One command buffer of `steps` steps: seven dispatches each, the two robot buffers
     /// swapping roles after every step.
     fn encode(&mut self, ctx: &GpuContext, steps: usize) -> wgpu::CommandBuffer {
         let mut encoder = ctx
@@ -253,6 +261,7 @@ impl GpuSwarm {
                     1,
                     self.robot_groups,
                     self.cell_groups,
+                    self.robot_groups,
                     self.robot_groups,
                 ];
                 for (pipeline, groups) in self.pipelines.iter().zip(groups) {
@@ -387,6 +396,8 @@ fn bind_groups(
     let cells = output_buffer(device, "swarm cells", 4 * cell_words);
     let list_words = 3 * robot_slots(robots) as u64;
     let lists = output_buffer(device, "swarm lists", 4 * list_words.max(3));
+    let sorted_bytes = (robot_slots(robots) * size_of::<[f32; 2]>()) as u64;
+    let sorted = output_buffer(device, "swarm positions by cell", sorted_bytes);
     [0, 1].map(|k| {
         let entries = [
             (0, &model),
@@ -395,6 +406,7 @@ fn bind_groups(
             (6, &robots[1 - k]),
             (7, &cells),
             (8, &lists),
+            (9, &sorted),
         ]
         .map(|(binding, buffer)| wgpu::BindGroupEntry {
             binding,
@@ -459,6 +471,7 @@ mod tests {
         for (name, value) in [
             ("SWARM_WORKGROUP", SWARM_WORKGROUP),
             ("SCAN_BLOCK", SCAN_BLOCK),
+            ("MAX_SORTED", MAX_SORTED),
         ] {
             assert_eq!(wgsl_constant(&module, name), value as f64, "{name}");
         }

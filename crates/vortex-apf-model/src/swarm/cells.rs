@@ -19,6 +19,9 @@ pub(super) struct Cells {
     /// Cell c's robots are `entries[starts[c] .. starts[c + 1]]`; cells row-major from `min`.
     starts: Vec<u32>,
     entries: Vec<u32>,
+    /// The position of each robot of `entries`, in the same order: a robot's candidates are
+    /// then read from a few runs of memory, not from all over the swarm.
+    points: Vec<DVec2>,
 }
 
 impl Cells {
@@ -49,6 +52,7 @@ impl Cells {
             rows: along(size.y, side),
             starts: Vec::new(),
             entries: Vec::new(),
+            points: Vec::new(),
         };
         cells.fill(positions);
         cells
@@ -69,6 +73,7 @@ impl Cells {
             entries[cursor[c] as usize] = i as u32;
             cursor[c] += 1;
         }
+        self.points = entries.iter().map(|&i| positions[i as usize]).collect();
         self.starts = starts;
         self.entries = entries;
     }
@@ -88,15 +93,24 @@ impl Cells {
         y * self.columns + x
     }
 
-    /// Calls `visit(j)` for every robot in the 3×3 block of cells around `q`'s: each row of
-    /// three cells is one run of `entries`.
-    pub fn around(&self, q: DVec2, visit: &mut dyn FnMut(u32)) {
+    /// The robots cell by cell: stepping them in this order keeps the cells a robot reads close
+    /// to the ones the robot before it read.
+    pub fn order(&self) -> &[u32] {
+        &self.entries
+    }
+
+    /// Calls `visit(j, position of j)` for every robot in the 3×3 block of cells around `q`'s:
+    /// each row of three cells is one run of `entries`.
+    pub fn around(&self, q: DVec2, visit: &mut dyn FnMut(u32, DVec2)) {
         let (x, y) = self.cell(q);
         let (x0, x1) = (x.saturating_sub(1), (x + 1).min(self.columns - 1));
         for row in y.saturating_sub(1)..=(y + 1).min(self.rows - 1) {
             let first = self.starts[row * self.columns + x0] as usize;
             let last = self.starts[row * self.columns + x1 + 1] as usize;
-            self.entries[first..last].iter().for_each(|&j| visit(j));
+            let run = self.entries[first..last]
+                .iter()
+                .zip(&self.points[first..last]);
+            run.for_each(|(&j, &p)| visit(j, p));
         }
     }
 }

@@ -44,13 +44,25 @@ impl Swarm {
     /// ascending index order.
     pub fn step(&mut self, rule: &SwarmRule) -> StepReport {
         let cells = Cells::build(&self.positions, rule.reach());
-        self.advance(rule, |q, visit| cells.around(q, visit))
+        let order = cells.order();
+        self.advance(
+            rule,
+            |k| order[k] as usize,
+            |q, visit| cells.around(q, visit),
+        )
     }
 
     /// One synchronous step visiting every pair: O(N²), the reference for [`Swarm::step`].
     pub fn step_all_pairs(&mut self, rule: &SwarmRule) -> StepReport {
-        let n = self.len() as u32;
-        self.advance(rule, |_, visit| (0..n).for_each(visit))
+        let positions = &self.positions.clone();
+        self.advance(
+            rule,
+            |k| k,
+            |_, visit| {
+                let all = positions.iter().enumerate();
+                all.for_each(|(j, &p)| visit(j as u32, p));
+            },
+        )
     }
 
     /// `steps` binned steps; the report of each.
@@ -72,19 +84,23 @@ impl Swarm {
     }
 
     /// Every robot stepped from the same positions, the candidates of each listed by
-    /// `candidates(position, visit)`; then all move.
+    /// `candidates(position, visit)`, the k-th robot stepped being `robot(k)`; then all move.
+    /// The order changes nothing but which memory is read when.
     fn advance(
         &mut self,
         rule: &SwarmRule,
-        candidates: impl Fn(DVec2, &mut dyn FnMut(u32)) + Sync,
+        robot: impl Fn(usize) -> usize + Sync + Send,
+        candidates: impl Fn(DVec2, &mut dyn FnMut(u32, DVec2)) + Sync,
     ) -> StepReport {
         let arrived = self.arrived_count();
-        let moved = par::map_indices(self.len(), |i| {
+        let moved = par::map_indices(self.len(), |k| {
+            let i = robot(k);
             let near = self.near(rule, i, &candidates);
             self.moved(rule, i, &near)
         });
         let min_separation = finite_min(moved.iter().map(|m| m.separation));
-        for (i, m) in moved.into_iter().enumerate() {
+        for (k, m) in moved.into_iter().enumerate() {
+            let i = robot(k);
             self.positions[i] = m.position;
             self.arrived[i] = m.arrived;
         }
@@ -100,17 +116,17 @@ impl Swarm {
         &self,
         rule: &SwarmRule,
         i: usize,
-        candidates: &(impl Fn(DVec2, &mut dyn FnMut(u32)) + ?Sized),
+        candidates: &(impl Fn(DVec2, &mut dyn FnMut(u32, DVec2)) + ?Sized),
     ) -> Vec<Near> {
         let q = self.positions[i];
         let diameter = 2.0 * rule.radius();
         let rho0 = rule.gains().rho0;
         let mut near = Vec::new();
-        candidates(q, &mut |j| {
+        candidates(q, &mut |j, p| {
             if j as usize == i {
                 return;
             }
-            let offset = q - self.positions[j as usize];
+            let offset = q - p;
             let centre = offset.length();
             let distance = centre - diameter;
             if distance < rho0 {
