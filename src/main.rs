@@ -54,7 +54,7 @@ enum Command {
     /// Write the field grid to .npz (NumPy) or CSV.
     Export(export::ExportArgs),
     /// Time the field evaluators (GPU binned, GPU all-pairs, CPU) on fixed scenes (the paper's,
-    /// random points, two maps), and the basin map on the GPU and the CPU.
+    /// random points, two maps), and the basin map and swarms of robots on the GPU and the CPU.
     Bench(bench::BenchArgs),
     /// Draw the field, the obstacles and the planner's paths as a PNG figure (on the GPU).
     Render(render::RenderArgs),

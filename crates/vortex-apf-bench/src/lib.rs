@@ -1,7 +1,8 @@
 //! The benchmarks behind `vortex-apf bench`, as a library: the field evaluators side by side on
 //! five fixed cases (the paper's scene, random points, two maps) and the basin map on the GPU
 //! and with the CPU planner, after a warm-up, median of several repetitions ([`run`],
-//! [`Table`]); and the harmonic solve on a maze at several sizes ([`harmonic`]).
+//! [`Table`]); swarms of 10³ to 10⁵ robots stepped on the GPU and on the CPU ([`swarm`]); and
+//! the harmonic solve on a maze at several sizes ([`harmonic`]).
 //!
 //! It depends on the model and GPU crates: timing the kernels is its job, so it is the one study
 //! that needs an adapter, and it stays apart from the GPU-free study crate.
@@ -13,6 +14,7 @@
 //! the extrapolation is never hidden.
 
 pub mod harmonic;
+pub mod swarm;
 
 use std::fmt;
 use std::time::Instant;
@@ -38,20 +40,23 @@ const BASIN_CPU_CELLS: usize = 512 * 8;
 const BASIN_SIDE: u32 = 512;
 
 /// Every case name, in the order they run (`--case` picks among them).
-pub const CASE_NAMES: [&str; 6] = [
+pub const CASE_NAMES: [&str; 9] = [
     "paper-2048",
     "random-1k-2048",
     "random-10k-4096",
     "tb3-map-1536",
     "map-4096",
     "basins-512",
+    "swarm-1000",
+    "swarm-10000",
+    "swarm-100000",
 ];
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Record {
     pub case: &'static str,
     pub evaluator: &'static str,
-    /// Cells of the case's grid.
+    /// Cells of the case's grid (robots, for a basin map or a swarm).
     pub cells: usize,
     pub obstacles: usize,
     /// Cells actually computed per repetition (fewer than `cells` when extrapolated).
@@ -66,9 +71,15 @@ pub struct Record {
     /// Basin map only: steps taken, summed over the grid's robots (scaled like `seconds`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub iterations: Option<f64>,
-    /// Basin map only: robot steps per second.
+    /// Basin map and swarm: robot steps per second.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cell_iterations_per_second: Option<f64>,
+    /// Swarm only: steps of the whole swarm in one timed run (`seconds` is that run's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps: Option<usize>,
+    /// Swarm only: steps of the whole swarm per second.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps_per_second: Option<f64>,
     /// The adapter for GPU records, "cpu (N threads)" for the reference.
     pub device: String,
 }
@@ -213,6 +224,11 @@ pub fn run(
     if wanted("basins-512") {
         records.extend(basin_records(gpu, repetitions)?);
     }
+    for (name, count) in swarm::SWARM_CASES {
+        if wanted(name) {
+            records.extend(swarm::swarm_records(gpu, name, count, repetitions)?);
+        }
+    }
     Ok(records)
 }
 
@@ -248,7 +264,7 @@ fn gpu_record(
     Ok(Some(record(case, name, band, with, Some(without), device)))
 }
 
-fn cpu_name() -> String {
+pub(crate) fn cpu_name() -> String {
     format!("cpu ({} threads)", vortex_apf_model::par::threads())
 }
 
@@ -360,7 +376,7 @@ fn centred_rows(spec: &GridSpec, rows: u32) -> GridSpec {
 }
 
 /// A warm-up run (when asked for), then the median of `repetitions` timed runs.
-fn median_seconds(
+pub(crate) fn median_seconds(
     repetitions: usize,
     warm_up: bool,
     mut f: impl FnMut() -> Result<(), GpuError>,
@@ -403,6 +419,8 @@ fn record(
         pairs_per_second: (cells * obstacles.max(1)) as f64 / seconds,
         iterations: None,
         cell_iterations_per_second: None,
+        steps: None,
+        steps_per_second: None,
         device: device.to_string(),
     }
 }
@@ -450,7 +468,7 @@ impl fmt::Display for Table<'_> {
         let basins: Vec<&Record> = self
             .0
             .iter()
-            .filter(|r| r.cell_iterations_per_second.is_some())
+            .filter(|r| r.cell_iterations_per_second.is_some() && r.steps.is_none())
             .collect();
         if !basins.is_empty() {
             writeln!(
@@ -473,8 +491,35 @@ impl fmt::Display for Table<'_> {
                 extrapolated(r)
             )?;
         }
-        Ok(())
+        swarm_table(f, self.0)
     }
+}
+
+/// The swarm records: steps of the whole swarm per second, and robot steps per second.
+fn swarm_table(f: &mut fmt::Formatter<'_>, records: &[Record]) -> fmt::Result {
+    let swarms: Vec<&Record> = records.iter().filter(|r| r.steps.is_some()).collect();
+    if !swarms.is_empty() {
+        writeln!(
+            f,
+            "\n{:<16} {:<14} {:>9} {:>7} {:>10} {:>10} {:>10}  device",
+            "case", "evaluator", "robots", "steps", "seconds", "steps/s", "Msteps/s"
+        )?;
+    }
+    for r in swarms {
+        writeln!(
+            f,
+            "{:<16} {:<14} {:>9} {:>7} {:>10.3} {:>10.1} {:>10.2}  {}",
+            r.case,
+            r.evaluator,
+            r.cells,
+            r.steps.unwrap_or(0),
+            r.seconds,
+            r.steps_per_second.unwrap_or(0.0),
+            r.cell_iterations_per_second.unwrap_or(0.0) / 1e6,
+            r.device,
+        )?;
+    }
+    Ok(())
 }
 
 fn extrapolated(r: &Record) -> &'static str {
