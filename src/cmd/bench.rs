@@ -16,7 +16,7 @@ pub struct BenchArgs {
     repetitions: usize,
     /// Only these cases (comma-separated or repeated): paper-2048, random-1k-2048,
     /// random-10k-4096, tb3-map-1536, map-4096, basins-512, swarm-1000, swarm-10000,
-    /// swarm-100000. Default: all of them.
+    /// swarm-100000, swarm-1000000. Default: all of them.
     #[arg(long = "case", value_name = "NAME", value_delimiter = ',', value_parser = parse_case)]
     cases: Vec<String>,
     /// Print a JSON list of records.

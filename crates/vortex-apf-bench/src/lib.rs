@@ -1,7 +1,7 @@
 //! The benchmarks behind `vortex-apf bench`, as a library: the field evaluators side by side on
 //! five fixed cases (the paper's scene, random points, two maps) and the basin map on the GPU
 //! and with the CPU planner, after a warm-up, median of several repetitions ([`run`],
-//! [`Table`]); swarms of 10³ to 10⁵ robots stepped on the GPU and on the CPU ([`swarm`]); and
+//! [`Table`]); swarms of 10³ to 10⁶ robots stepped on the GPU and on the CPU ([`swarm`]); and
 //! the harmonic solve on a maze at several sizes ([`harmonic`]).
 //!
 //! It depends on the model and GPU crates: timing the kernels is its job, so it is the one study
@@ -40,7 +40,7 @@ const BASIN_CPU_CELLS: usize = 512 * 8;
 const BASIN_SIDE: u32 = 512;
 
 /// Every case name, in the order they run (`--case` picks among them).
-pub const CASE_NAMES: [&str; 9] = [
+pub const CASE_NAMES: [&str; 10] = [
     "paper-2048",
     "random-1k-2048",
     "random-10k-4096",
@@ -50,6 +50,7 @@ pub const CASE_NAMES: [&str; 9] = [
     "swarm-1000",
     "swarm-10000",
     "swarm-100000",
+    "swarm-1000000",
 ];
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -430,23 +431,25 @@ pub struct Table<'a>(pub &'a [Record]);
 
 impl fmt::Display for Table<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
-            f,
-            "{:<16} {:<14} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10}  device",
-            "case",
-            "evaluator",
-            "cells",
-            "obstacles",
-            "seconds",
-            "no-readbk",
-            "Mcells/s",
-            "Gpairs/s"
-        )?;
-        for r in self
+        let fields = self
             .0
             .iter()
-            .filter(|r| r.cell_iterations_per_second.is_none())
-        {
+            .filter(|r| r.cell_iterations_per_second.is_none());
+        if fields.clone().next().is_some() {
+            writeln!(
+                f,
+                "{:<16} {:<14} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10}  device",
+                "case",
+                "evaluator",
+                "cells",
+                "obstacles",
+                "seconds",
+                "no-readbk",
+                "Mcells/s",
+                "Gpairs/s"
+            )?;
+        }
+        for r in fields {
             let without = r
                 .seconds_without_readback
                 .map_or("-".to_string(), |s| format!("{s:.4}"));
@@ -499,9 +502,15 @@ impl fmt::Display for Table<'_> {
 fn swarm_table(f: &mut fmt::Formatter<'_>, records: &[Record]) -> fmt::Result {
     let swarms: Vec<&Record> = records.iter().filter(|r| r.steps.is_some()).collect();
     if !swarms.is_empty() {
+        // A blank line sets the section apart from the tables above it, when there are any.
+        let gap = if swarms.len() < records.len() {
+            "\n"
+        } else {
+            ""
+        };
         writeln!(
             f,
-            "\n{:<16} {:<14} {:>9} {:>7} {:>10} {:>10} {:>10}  device",
+            "{gap}{:<16} {:<14} {:>9} {:>7} {:>10} {:>10} {:>10}  device",
             "case", "evaluator", "robots", "steps", "seconds", "steps/s", "Msteps/s"
         )?;
     }

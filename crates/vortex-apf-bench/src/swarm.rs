@@ -1,4 +1,4 @@
-//! The swarm cases of `vortex-apf bench`: 10³, 10⁴ and 10⁵ robots swapping places through the
+//! The swarm cases of `vortex-apf bench`: 10³ to 10⁶ robots swapping places through the
 //! middle of a square, stepped by the GPU kernel and by the f64 CPU reference, as steps per
 //! second of the whole swarm.
 //!
@@ -15,10 +15,11 @@ use vortex_apf_model::swarm::{GoalRule, Swarm, SwarmRule, SwarmSpec};
 use super::{cpu_name, median_seconds, Record};
 
 /// The swarm cases, with their robot counts.
-pub const SWARM_CASES: [(&str, usize); 3] = [
+pub const SWARM_CASES: [(&str, usize); 4] = [
     ("swarm-1000", 1_000),
     ("swarm-10000", 10_000),
     ("swarm-100000", 100_000),
+    ("swarm-1000000", 1_000_000),
 ];
 
 /// Robot steps one timed run covers (fewer steps for more robots, at least `MIN_STEPS`).
