@@ -354,6 +354,7 @@ fn every_key_the_loader_takes_is_in_the_table() {
         "map",
         "robot",
         "robots",
+        "swarm",
     ];
     let mut keys = loader_keys("sarog", "");
     for section in ["gains", "field", "planner", "render"] {
@@ -363,6 +364,7 @@ fn every_key_the_loader_takes_is_in_the_table() {
     keys.extend(loader_keys("sarog", "obstacles.0."));
     keys.extend(loader_keys("sarog", "robot."));
     keys.extend(loader_keys("swap", "robots.0."));
+    keys.extend(loader_keys("sarog", "swarm."));
     let missing: Vec<&String> = keys
         .iter()
         .filter(|k| !sections.contains(&k.as_str()) && !documented.contains(k))

@@ -73,6 +73,7 @@ pub fn run(global: &GlobalArgs, args: AnimateArgs) -> Result<()> {
     })?;
     let modes: Vec<FieldMode> = parse_mode_list(&args.modes).map_err(RenderError::BadInput)?;
     let scene = load_scene(global)?;
+    super::refuse_swarm(global, &scene, "animate")?;
     super::check_modes(global, &scene, &modes)?;
     let mut style = Style::from_look(&scene.render);
     style.layers = match &args.layers {

@@ -37,6 +37,7 @@ pub fn run(global: &GlobalArgs, args: ExportArgs) -> Result<()> {
     let started = Instant::now();
     // Every limit before any work: the size, the scene, the folder, the file's size on disk.
     let scene = load_snapshot(global)?;
+    super::refuse_swarm(global, &scene, "export")?;
     let spec = args.grid.spec(&scene)?;
     output::check_output_file(&args.out)?;
     let export = Export::new(&scene, spec, args.format, &args.out)?;

@@ -47,6 +47,7 @@ impl GridArgs {
 pub fn field_grid(global: &GlobalArgs, args: &GridArgs) -> Result<(Scene, FieldGrid)> {
     parse_size("--size", &args.size, Unit::Cells)?;
     let scene = load_snapshot(global)?;
+    super::refuse_swarm(global, &scene, "grid")?;
     let spec = args.spec(&scene)?;
     spec.check_memory().map_err(|e| UsageError(e.to_string()))?;
     let grid = open_evaluator(global)?.field_by(&scene, spec, args.kernel())?;

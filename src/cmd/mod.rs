@@ -33,6 +33,7 @@ pub mod merge;
 pub mod movingai;
 pub mod plan;
 mod plan_crowd;
+mod plan_swarm;
 pub mod progress;
 pub mod render;
 pub mod scenes;
@@ -114,12 +115,23 @@ pub fn check_lic_length(length: Option<f64>) -> Result<Option<f64>, UsageError> 
 /// Refuses a scene with `[[robots]]` for a command that plans or maps one robot (`basins`,
 /// `figures`): it would show the first robot alone, as if the others were not there.
 pub fn refuse_crowd(global: &GlobalArgs, scene: &Scene, command: &str) -> Result<(), UsageError> {
-    match &scene.crowd {
-        Some(crowd) => Err(UsageError(format!(
+    if let Some(crowd) = &scene.crowd {
+        return Err(UsageError(format!(
             "--scene {}: `{command}` plans one robot, and this scene has {} ([[robots]]); plan, \
              render, animate and view take several",
             global.scene,
             crowd.robots.len()
+        )));
+    }
+    refuse_swarm(global, scene, command)
+}
+
+/// Refuses a scene with `[swarm]` for a command that does not step one: `plan` does.
+pub fn refuse_swarm(global: &GlobalArgs, scene: &Scene, command: &str) -> Result<(), UsageError> {
+    match &scene.swarm {
+        Some(swarm) => Err(UsageError(format!(
+            "--scene {}: `{command}` does not take a swarm ([swarm], {} robots); `plan` steps it",
+            global.scene, swarm.spec.count
         ))),
         None => Ok(()),
     }

@@ -60,6 +60,9 @@ pub fn run(global: &GlobalArgs, args: PlanArgs) -> Result<()> {
     } else if args.escape.is_some() {
         super::check_modes(global, &scene, &[scene.field.mode])?;
     }
+    if let Some(swarm) = &scene.swarm {
+        return super::plan_swarm::run(global, &scene, swarm, args.json);
+    }
     if scene.crowd.is_some() {
         let runs = super::plan_crowd::variants(&scene, args.mode, args.direction);
         return super::plan_crowd::run(&scene, runs, args.json);

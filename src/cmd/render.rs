@@ -73,6 +73,7 @@ pub fn run(global: &GlobalArgs, args: RenderArgs) -> Result<()> {
         None => None,
     };
     let scene = load_scene(global)?;
+    super::refuse_swarm(global, &scene, "render")?;
     // The command line wins over the scene file's [render] section, key by key.
     let lic_length = check_lic_length(args.lic_length)?;
     let flags = Look::parse(&LookText {

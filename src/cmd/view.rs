@@ -45,6 +45,7 @@ pub struct ViewArgs {
 
 pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
     let scene = load_scene(global)?;
+    super::refuse_swarm(global, &scene, "view")?;
     let (width, height) = parse_size("--size", &args.size, Unit::Pixels)?;
     let script = match &args.script {
         Some(path) => {

@@ -23,6 +23,9 @@
 //! A basin map with a planner escape is the exception: always the CPU's (see
 //! [`Evaluator::basins`]).
 //!
+//! A swarm ([`Evaluator::swarm`]) is stepped by the same rule: the swarm kernel, or the f64
+//! reference beside a software adapter.
+//!
 //! Drawing is not the evaluator's: figures are drawn on the adapter whatever it is.
 
 use std::cell::Cell;
@@ -31,11 +34,13 @@ use std::str::FromStr;
 use std::sync::Arc;
 
 use crate::harmonic::HarmonicPipeline;
+use crate::swarm::{GpuSwarm, SwarmPipeline};
 use crate::{AdapterSummary, BasinPipeline, FieldPipeline, GpuContext, GpuError, Kernel};
 use vortex_apf_model::basins::{basins_cpu, basins_cpu_counted, BasinMap};
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::harmonic::{self, HarmonicField};
 use vortex_apf_model::scene::{Escape, Scene};
+use vortex_apf_model::swarm::{Swarm, SwarmRule};
 
 /// Which evaluator fills grids (`--backend`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -280,6 +285,24 @@ impl Evaluator {
         self.either(
             |gpu| gpu.basins.compute(&gpu.ctx, scene, spec),
             || self.basins_on_cpu(scene, spec),
+        )
+    }
+
+    /// `swarm` after `steps` synchronous steps by `rule`: on the GPU's swarm kernel (f32),
+    /// or by the f64 reference, by the fallback rule as for grids.
+    pub fn swarm(&self, swarm: &Swarm, rule: &SwarmRule, steps: usize) -> Result<Swarm, GpuError> {
+        self.either(
+            |gpu| {
+                let pipeline = SwarmPipeline::new(&gpu.ctx);
+                let mut on_gpu = GpuSwarm::new(&gpu.ctx, &pipeline, swarm, rule)?;
+                on_gpu.step(&gpu.ctx, steps)?;
+                on_gpu.read(&gpu.ctx)
+            },
+            || {
+                let mut stepped = swarm.clone();
+                stepped.run(rule, steps);
+                stepped
+            },
         )
     }
 

@@ -125,6 +125,7 @@ impl RandomSceneSpec {
             },
             robot: Robot::point(planner.speed, planner.step),
             crowd: None,
+            swarm: None,
             planner,
             obstacles,
             render: Default::default(),

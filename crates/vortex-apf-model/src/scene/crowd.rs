@@ -67,6 +67,11 @@ impl Crowd {
 }
 
 impl Scene {
+    /// Whether the scene plans one robot: neither `[[robots]]` nor `[swarm]`.
+    pub fn has_one_robot(&self) -> bool {
+        self.crowd.is_none() && self.swarm.is_none()
+    }
+
     /// The scene with every robot in `mode` (and `direction`, if given): the field's own, and
     /// each `[[robots]]` entry's.
     pub fn with_every_robot_in(mut self, mode: FieldMode, direction: Option<Direction>) -> Scene {

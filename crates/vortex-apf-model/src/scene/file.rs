@@ -127,8 +127,8 @@ impl Scene {
                 self.bounds.max.x,
                 self.bounds.max.y,
             ]),
-            start: self.crowd.is_none().then(|| self.start.to_array()),
-            goal: self.crowd.is_none().then(|| self.goal.to_array()),
+            start: self.has_one_robot().then(|| self.start.to_array()),
+            goal: self.has_one_robot().then(|| self.goal.to_array()),
             goal_velocity,
             goal_path,
             goal_repeat,
@@ -167,6 +167,7 @@ impl Scene {
             }),
             robot: check_robot::raw_robot(&self.robot, &self.planner),
             robots: check_crowd::raw_robots(self),
+            swarm: self.swarm.as_ref().map(|s| s.table.clone()),
         }
     }
 
@@ -187,6 +188,7 @@ impl Scene {
         let bodies = map.as_ref().map(|m| m.bodies.as_ref());
         let bounds = check.bounds(raw.bounds, bodies)?;
         check.crowd_endpoints(&mut raw, &bounds)?;
+        let swarm = check.swarm(&mut raw, &bounds)?;
         let (start, goal) = check.endpoints(&raw, &bounds, bodies)?;
         let goal_motion = check.motion(MotionKeys {
             velocity: ("goal_velocity", raw.goal_velocity),
@@ -225,16 +227,21 @@ impl Scene {
             map,
             robot,
             crowd: None,
+            swarm,
         };
         scene.grow_bodies();
         scene.crowd = check.crowd(&raw.robots, &scene)?;
-        if scene.crowd.is_none() {
+        if scene.has_one_robot() {
             check_endpoints_clear(&scene, &check)?;
         }
         // Checked last: a file with other faults too is still refused for those first.
         scene.render = Look::parse(&raw.render)
             .map_err(|e| check.invalid(&format!("render.{}", e.key), e.error.to_string()))?;
         scene.check_mode(scene.field.mode, source_name)?;
+        if let Some(swarm) = &scene.swarm {
+            crate::swarm::SwarmRule::from_scene(&scene, swarm.radius)
+                .map_err(|e| check.invalid("field", e))?;
+        }
         Ok(scene)
     }
 }

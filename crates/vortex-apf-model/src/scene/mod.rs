@@ -12,6 +12,7 @@ mod check;
 mod check_crowd;
 mod check_motion;
 mod check_robot;
+mod check_swarm;
 mod crowd;
 mod file;
 pub mod harmonic_settings;
@@ -31,6 +32,7 @@ use crate::geometry;
 pub use crate::geometry::{Bounds, Shape};
 use crate::look::Look;
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
+pub use check_swarm::SceneSwarm;
 pub use crowd::{Crowd, CrowdRobot, OnArrival};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 pub use motion::{Motion, Repeat, TimedPath};
@@ -68,6 +70,9 @@ pub struct Scene {
     /// The robots of `[[robots]]`, for a scene with several; `start` and `goal` are then the
     /// first robot's.
     pub crowd: Option<Crowd>,
+    /// The swarm of `[swarm]`, for a scene of many robots generated from a few keys; `start`
+    /// and `goal` are then its first robot's.
+    pub swarm: Option<SceneSwarm>,
 }
 
 /// What went wrong while reading a scene. `Display` gives the one-line message users see.

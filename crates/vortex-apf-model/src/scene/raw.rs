@@ -39,6 +39,8 @@ pub struct Scene {
     pub robot: Option<Robot>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robots: Vec<CrowdRobot>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swarm: Option<crate::swarm::SwarmTable>,
 }
 
 /// One `[[robots]]` entry: a robot of a scene with several.

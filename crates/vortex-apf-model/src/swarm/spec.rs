@@ -35,6 +35,14 @@ pub struct SwarmSpec {
 }
 
 impl SwarmSpec {
+    /// The goals' own region, for a rule that has one (the reflections stay in the start's).
+    pub fn goal_region(&self) -> Option<Bounds> {
+        match self.goal {
+            GoalRule::Region(region) => Some(region),
+            GoalRule::Opposite | GoalRule::MirrorX | GoalRule::MirrorY => None,
+        }
+    }
+
     /// The swarm for robots of `radius`: starts at distinct sites of a jittered lattice in the
     /// start region, no two closer than 2·radius·(1 + [`MIN_GAP`]) between centres; the same
     /// swarm for the same spec on every platform. Fails, saying how many fit, when `count`
