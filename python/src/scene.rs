@@ -125,6 +125,13 @@ impl Scene {
         if self.scene.crowd.is_some() {
             return self.crowd_plan_json(py, mode, direction);
         }
+        if self.scene.swarm.is_some() {
+            return Err(crate::errors::bad_input(format!(
+                "{}: a swarm scene ([swarm]) is stepped by the command line's `plan`, not planned \
+                 one robot at a time",
+                self.scene.name
+            )));
+        }
         let scene = self.with_field(mode, direction)?;
         detached(py, || {
             let result = planner::plan(&scene);
