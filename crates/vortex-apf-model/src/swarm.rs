@@ -19,16 +19,15 @@ mod cells;
 mod rule;
 mod spec;
 mod step;
-mod table;
 #[cfg(test)]
 mod tests;
 
 use glam::DVec2;
 
+pub use crate::scene::{GoalRule, GoalValue, SwarmSpec, SwarmTable};
 pub use rule::SwarmRule;
-pub use spec::{GoalRule, SwarmSpec, MIN_GAP};
+pub use spec::MIN_GAP;
 pub use step::StepReport;
-pub use table::{GoalValue, SwarmTable};
 
 /// The state of a swarm: robot i is at `positions[i]`, bound for `goals[i]`, and has arrived
 /// when `arrived[i]` (it then stays where it is, still in the way of the others).

@@ -4,7 +4,7 @@
 
 use super::check::Check;
 use super::{raw, Bounds, SceneError};
-use crate::swarm::{Swarm, SwarmSpec, SwarmTable};
+use super::{Direction, FieldMode, SwarmSpec, SwarmTable};
 
 /// A scene's `[swarm]`: the table as written (so the file writes it back), what it describes,
 /// and the robots' radius it was generated for.
@@ -13,15 +13,6 @@ pub struct SceneSwarm {
     pub table: SwarmTable,
     pub spec: SwarmSpec,
     pub radius: f64,
-}
-
-impl SceneSwarm {
-    /// The swarm at its start: every robot on its lattice site, bound for its goal.
-    pub fn generate(&self) -> Swarm {
-        self.spec
-            .generate(self.radius)
-            .expect("a scene's swarm was generated when it was read")
-    }
 }
 
 impl Check<'_> {
@@ -84,4 +75,24 @@ impl Check<'_> {
             radius,
         }))
     }
+}
+
+/// Why a swarm cannot be stepped in `mode` turning `direction`, if it cannot: only the modes
+/// whose field is a sum of per-robot terms step, and the vortex turn must be fixed, since `auto`
+/// picks a side of each body's line to the goal and a swarm's bodies are other robots moving
+/// every step.
+pub fn swarm_field_problem(mode: FieldMode, direction: Direction) -> Option<String> {
+    if !matches!(
+        mode,
+        FieldMode::Conventional | FieldMode::Vortex | FieldMode::Hybrid
+    ) {
+        return Some(format!(
+            "field.mode = \"{mode}\" cannot step a swarm (use conventional, vortex or hybrid)"
+        ));
+    }
+    (mode.has_vortex() && direction == Direction::Auto).then(|| {
+        "field.direction = \"auto\" cannot step a swarm: the other robots move every step, so \
+         there is no fixed side to turn to; use cw or ccw"
+            .to_string()
+    })
 }

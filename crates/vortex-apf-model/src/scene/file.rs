@@ -238,9 +238,12 @@ impl Scene {
         scene.render = Look::parse(&raw.render)
             .map_err(|e| check.invalid(&format!("render.{}", e.key), e.error.to_string()))?;
         scene.check_mode(scene.field.mode, source_name)?;
-        if let Some(swarm) = &scene.swarm {
-            crate::swarm::SwarmRule::from_scene(&scene, swarm.radius)
-                .map_err(|e| check.invalid("field", e))?;
+        if scene.swarm.is_some() {
+            if let Some(problem) =
+                super::swarm_field_problem(scene.field.mode, scene.field.direction)
+            {
+                return Err(check.invalid("field", problem));
+            }
         }
         Ok(scene)
     }

@@ -24,6 +24,8 @@ mod remedies;
 #[cfg(test)]
 mod render_tests;
 mod robot;
+mod swarm_spec;
+mod swarm_table;
 mod syntax;
 mod types;
 mod variant;
@@ -32,11 +34,13 @@ use crate::geometry;
 pub use crate::geometry::{Bounds, Shape};
 use crate::look::Look;
 pub use builtin::{builtin_text, names_builtin, source_name, BUILTIN_SCENES, DEFAULT_SCENE};
-pub use check_swarm::SceneSwarm;
+pub use check_swarm::{swarm_field_problem, SceneSwarm};
 pub use crowd::{Crowd, CrowdRobot, OnArrival};
 pub use maps::{is_map_file, load_grid, Folder, MapFiles, NoFiles, SceneMap};
 pub use motion::{Motion, Repeat, TimedPath};
 pub use robot::{DriveLimits, Robot, RobotModel};
+pub use swarm_spec::{GoalRule, SwarmSpec};
+pub use swarm_table::{GoalValue, SwarmTable};
 pub use types::{
     listed, parse_mode_list, AttractiveLaw, Direction, Escape, FieldConfig, FieldMode, Gains,
     Obstacle, PlannerConfig, DEFAULT_RHO_MIN, DEFAULT_SPEED,

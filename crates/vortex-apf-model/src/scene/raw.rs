@@ -40,7 +40,7 @@ pub struct Scene {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robots: Vec<CrowdRobot>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub swarm: Option<crate::swarm::SwarmTable>,
+    pub swarm: Option<super::SwarmTable>,
 }
 
 /// One `[[robots]]` entry: a robot of a scene with several.

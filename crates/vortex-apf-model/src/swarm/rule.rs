@@ -3,7 +3,7 @@
 //! robots' radius.
 
 use crate::field::{CCW, CW};
-use crate::scene::{Direction, FieldMode, Gains, Scene};
+use crate::scene::{swarm_field_problem, Direction, FieldMode, Gains, Scene};
 
 /// The rule a swarm is stepped by. Built by [`SwarmRule::new`] or [`SwarmRule::from_scene`],
 /// which refuse what a swarm cannot do, so a step never meets an unsupported mode.
@@ -42,20 +42,8 @@ impl SwarmRule {
         (step, goal_tolerance): (f64, f64),
         radius: f64,
     ) -> Result<SwarmRule, String> {
-        if !matches!(
-            mode,
-            FieldMode::Conventional | FieldMode::Vortex | FieldMode::Hybrid
-        ) {
-            return Err(format!(
-                "field.mode = \"{mode}\" cannot step a swarm (use conventional, vortex or hybrid)"
-            ));
-        }
-        if mode.has_vortex() && direction == Direction::Auto {
-            return Err(
-                "field.direction = \"auto\" cannot step a swarm: the other robots move every \
-                 step, so there is no fixed side to turn to; use cw or ccw"
-                    .into(),
-            );
+        if let Some(problem) = swarm_field_problem(mode, direction) {
+            return Err(problem);
         }
         let positive = |key: &str, v: f64| {
             (v.is_finite() && v > 0.0)

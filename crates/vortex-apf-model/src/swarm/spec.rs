@@ -5,44 +5,13 @@ use glam::DVec2;
 
 use super::Swarm;
 use crate::rng::Rng;
-use crate::scene::Bounds;
+use crate::scene::{Bounds, GoalRule, SceneSwarm, SwarmSpec};
 
 /// Free space kept between two robots' surfaces on the lattice, as a share of their radius:
 /// robots start apart, not touching, so the first step is not one of maximal repulsion.
 pub const MIN_GAP: f64 = 0.5;
 
-/// How each robot's goal follows from its start.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum GoalRule {
-    /// The start reflected through the region's centre: robots swap places across it, every
-    /// path crossing the middle (the antipodal swap).
-    Opposite,
-    /// The start reflected across the region's vertical centre line (x mirrored).
-    MirrorX,
-    /// The start reflected across the region's horizontal centre line (y mirrored).
-    MirrorY,
-    /// Goals on a jittered lattice of their own in this region, assigned at random.
-    Region(Bounds),
-}
-
-/// A swarm to generate: `count` robots starting in `start`, goals by `goal`, from `seed`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SwarmSpec {
-    pub count: usize,
-    pub start: Bounds,
-    pub goal: GoalRule,
-    pub seed: u64,
-}
-
 impl SwarmSpec {
-    /// The goals' own region, for a rule that has one (the reflections stay in the start's).
-    pub fn goal_region(&self) -> Option<Bounds> {
-        match self.goal {
-            GoalRule::Region(region) => Some(region),
-            GoalRule::Opposite | GoalRule::MirrorX | GoalRule::MirrorY => None,
-        }
-    }
-
     /// The swarm for robots of `radius`: starts at distinct sites of a jittered lattice in the
     /// start region, no two closer than 2·radius·(1 + [`MIN_GAP`]) between centres; the same
     /// swarm for the same spec on every platform. Fails, saying how many fit, when `count`
@@ -160,4 +129,13 @@ fn choose(n: usize, count: usize, rng: &mut Rng) -> Vec<usize> {
     }
     all.truncate(count);
     all
+}
+
+impl SceneSwarm {
+    /// The scene's swarm at its start: every robot on its lattice site, bound for its goal.
+    pub fn generate(&self) -> Swarm {
+        self.spec
+            .generate(self.radius)
+            .expect("a scene's swarm was generated when it was read")
+    }
 }

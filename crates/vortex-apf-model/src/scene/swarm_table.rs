@@ -12,8 +12,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use super::{GoalRule, SwarmSpec};
-use crate::scene::Bounds;
+use super::{Bounds, GoalRule, SwarmSpec};
 
 /// `[swarm]` as read from a scene file, before any check.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
