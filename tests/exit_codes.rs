@@ -9,6 +9,8 @@ fn cli() -> Command {
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("vortex-apf-exit-{}-{name}", std::process::id()));
+    // A process of an earlier run may have had this id and left its files: start empty.
+    let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
