@@ -203,6 +203,37 @@ fn in_a_crowd_a_robots_goal_drags_and_the_saved_scene_loads() {
 }
 
 #[test]
+fn a_swarm_plays_in_the_window() {
+    let dir = workdir("swarm");
+    let shot = dir.join("swarm.png");
+    let swarm = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/swarms/swarm-100k.toml");
+    let out = viewer()
+        .args(["--scene", swarm, "--set", "swarm.count=400"])
+        .args(["view", "--size", "640x480", "--frames", "6"])
+        .args(["--screenshot", shot.to_str().unwrap()])
+        .output()
+        .unwrap();
+    common::assert_succeeded(&out);
+    // The session ends with where the swarm got to: it was stepped while the frames played.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let steps: usize = stdout
+        .trim()
+        .strip_prefix("400 robots: arrived ")
+        .and_then(|rest| rest.split_whitespace().nth(1))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no swarm line in {stdout:?}"));
+    assert!(steps >= 1, "the swarm never stepped: {stdout}");
+    // Its robots are drawn: the plot is not one flat colour.
+    let image = read_image(&shot).unwrap();
+    let first = image.get_pixel(320, 240);
+    let differing = image.pixels().filter(|p| *p != first).count();
+    assert!(
+        differing > 1000,
+        "only {differing} pixels differ from the centre's"
+    );
+}
+
+#[test]
 fn on_a_map_the_start_drags_and_the_path_follows() {
     let dir = workdir("map");
     let script = dir.join("drag.txt");

@@ -126,11 +126,11 @@ pub fn refuse_crowd(global: &GlobalArgs, scene: &Scene, command: &str) -> Result
     refuse_swarm(global, scene, command)
 }
 
-/// Refuses a scene with `[swarm]` for a command that does not step one: `plan` does.
+/// Refuses a scene with `[swarm]` for a command that does not step one: `plan` and `view` do.
 pub fn refuse_swarm(global: &GlobalArgs, scene: &Scene, command: &str) -> Result<(), UsageError> {
     match &scene.swarm {
         Some(swarm) => Err(UsageError(format!(
-            "--scene {}: `{command}` does not take a swarm ([swarm], {} robots); `plan` steps it",
+            "--scene {}: `{command}` does not take a swarm ([swarm], {} robots); `plan` steps it and `view` plays it",
             global.scene, swarm.spec.count
         ))),
         None => Ok(()),

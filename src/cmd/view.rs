@@ -31,7 +31,8 @@ pub struct ViewArgs {
     /// Replay timed input events from this file (see README), then go on as usual.
     #[arg(long, value_name = "FILE")]
     script: Option<PathBuf>,
-    /// Drive N frames of a scripted obstacle drag, print frame-time percentiles, exit.
+    /// Drive N frames of a scripted obstacle drag (of a swarm playing, in a `[swarm]` scene),
+    /// print frame-time percentiles, exit.
     #[arg(long, value_name = "N", conflicts_with = "screenshot")]
     bench_frames: Option<u32>,
     /// Where the `w` key saves the edited scene (default: SCENE-edited.toml).
@@ -45,7 +46,6 @@ pub struct ViewArgs {
 
 pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
     let scene = load_scene(global)?;
-    super::refuse_swarm(global, &scene, "view")?;
     let (width, height) = parse_size("--size", &args.size, Unit::Pixels)?;
     let script = match &args.script {
         Some(path) => {
@@ -91,7 +91,12 @@ pub fn run(global: &GlobalArgs, args: ViewArgs) -> Result<()> {
             1e3 / mean
         );
     }
-    // The last plan, so scripted sessions can be checked from their output.
+    // Where the swarm got to, or the last plan, so scripted sessions can be checked from their
+    // output.
+    if let Some(swarm) = &session.swarm {
+        println!("{swarm}");
+        return Ok(());
+    }
     let r = &session.plan;
     println!(
         "{} after {} iterations, path length {:.2}",

@@ -157,7 +157,10 @@ impl App {
         if self.options.bench_frames.is_some() {
             // Count the GPU's work in the frame time, not just its recording.
             g.ctx.wait()?;
-            self.frame_times.push(begun.elapsed().as_secs_f64() * 1e3);
+            // And the tick before it: a swarm's step is part of what a frame costs.
+            let tick = std::mem::take(&mut self.tick_ms);
+            self.frame_times
+                .push(begun.elapsed().as_secs_f64() * 1e3 + tick);
         }
         // A validation error or a lost device ends the session with its message.
         g.ctx.check()?;

@@ -90,6 +90,8 @@ impl ViewerError {
 pub struct Session {
     pub scene: vortex_apf_model::scene::Scene,
     pub plan: vortex_apf_model::planner::PlanResult,
+    /// Where a swarm got to: robots, arrived and steps (of a scene with `[swarm]`).
+    pub swarm: Option<String>,
     pub frame_times: FrameTimes,
 }
 
@@ -113,6 +115,7 @@ pub fn run(state: ViewerState, options: ViewOptions) -> Result<Session, ViewerEr
     times.sort_by(f64::total_cmp);
     Ok(Session {
         scene: app.state.scene,
+        swarm: app.state.swarm.as_ref().map(|s| s.describe()),
         plan: app.state.plan,
         frame_times: FrameTimes(times),
     })
@@ -149,6 +152,8 @@ struct App {
     bench_home: Option<DVec2>,
     /// When a moving scene's clock last moved on.
     last_tick: Instant,
+    /// Milliseconds the last tick took (a swarm's step): counted in the next frame's time.
+    tick_ms: f64,
     error: Option<ViewerError>,
 }
 
@@ -175,6 +180,7 @@ impl App {
             frame_times: Vec::new(),
             bench_home: None,
             last_tick: Instant::now(),
+            tick_ms: 0.0,
             error: None,
         }
     }
@@ -186,6 +192,7 @@ impl App {
         let seconds = (now - self.last_tick).as_secs_f64();
         self.last_tick = now;
         let moved = self.state.tick(seconds);
+        self.tick_ms = now.elapsed().as_secs_f64() * 1e3;
         // A crowd in a still world moves its robots, not the field.
         self.field_stale |= moved && self.state.scene.moves();
         moved

@@ -143,8 +143,13 @@ fn crowd_valid(scene: &Scene, crowd: &Crowd) -> bool {
     each_clear && pairs_apart
 }
 
-/// Adds a point obstacle at `at` (the paper's kind) unless that would cover start or goal.
+/// Adds a point obstacle at `at` (the paper's kind) unless that would cover start or goal, or
+/// the scene is a swarm's.
 pub(crate) fn add_point_obstacle(scene: &mut Scene, at: DVec2) -> bool {
+    // A swarm's step sums the other robots alone: a body would not be felt.
+    if scene.swarm.is_some() {
+        return false;
+    }
     let obstacle = Obstacle {
         shape: Shape::Point { center: at },
         rho0: scene.gains.rho0,

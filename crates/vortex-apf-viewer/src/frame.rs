@@ -60,7 +60,10 @@ pub fn draw_list(
         (Some(crowd), Some(run), Some(shown)) => {
             crate::crowd::figure_now(grid, scene, (crowd, run, shown), &state.style)
         }
-        _ => scene_figure(grid, scene, &plans, &state.style),
+        _ => match &state.swarm {
+            Some(swarm) => swarm.figure(grid, scene),
+            None => scene_figure(grid, scene, &plans, &state.style),
+        },
     };
     if let Some(map) = basins {
         add_basins(&mut figure, scene, map);
@@ -98,14 +101,15 @@ fn add_crowd_goals(list: &mut DrawList, state: &ViewerState) {
     }
 }
 
-/// The lines of the outcome box: the plan's outcome and metrics, or a crowd's figures; the
-/// clock where there is one.
+/// The lines of the outcome box: the plan's outcome and metrics, or a crowd's or a swarm's
+/// figures; the clock where there is one.
 fn status_lines(state: &ViewerState) -> Vec<String> {
     let r = &state.plan;
     let clearance = r.clearance().map_or("–".into(), |c| format!("{c:.1}"));
-    let mut lines = match &state.crowd {
-        Some(run) => crate::crowd::describe(run).to_vec(),
-        None => vec![
+    let mut lines = match (&state.crowd, &state.swarm) {
+        (Some(run), _) => crate::crowd::describe(run).to_vec(),
+        (None, Some(swarm)) => vec![swarm.describe()],
+        (None, None) => vec![
             format!("{} in {} steps", plan_label(r), r.iterations),
             format!(
                 "length {:.1}   to goal {:.1}   clearance {}   turning {:.2} rad",

@@ -5,6 +5,7 @@
 //! Beside the viewer proper: [`overlays`] turns scenes, plans and basin maps into draw lists, and
 //! [`watch`] follows a scene file on disk. It depends on the model, GPU and render crates; no
 //! winit, no file dialogs, no terminal.
+//! A swarm scene is played by [`swarm::SwarmView`].
 //! Main types: [`state::ViewerState`], [`input::Input`], [`camera::Camera`].
 
 pub mod camera;
@@ -18,4 +19,5 @@ pub mod input;
 pub mod overlays;
 pub mod script;
 pub mod state;
+pub mod swarm;
 pub mod watch;

@@ -9,6 +9,7 @@ use super::clock::Clock;
 use super::crowd;
 use super::edit::{self, Handle};
 use super::input::Input;
+use super::swarm::SwarmView;
 use vortex_apf_model::planner::{plan, plan_crowd, robot_scenes, CrowdPlan, PlanResult};
 use vortex_apf_model::scene::{Direction, Escape, FieldMode, RobotModel, Scene};
 use vortex_apf_render::layout::Rect;
@@ -57,6 +58,8 @@ pub struct ViewerState {
     pub plan: PlanResult,
     /// The latest run of every robot, in a scene with several.
     pub crowd: Option<CrowdPlan>,
+    /// The swarm as it stands, in a scene with `[swarm]`: stepped once a frame while playing.
+    pub swarm: Option<SwarmView>,
     /// A one-line message for the outcome box: why the watched scene file did not load.
     pub notice: Option<String>,
     /// The time shown of a scene that moves or has several robots.
@@ -73,6 +76,11 @@ const WHEEL_ZOOM: f64 = 1.15;
 impl ViewerState {
     pub fn new(scene: Scene, style: Style) -> ViewerState {
         let (plan, crowd) = plans(&scene);
+        let swarm = SwarmView::new(&scene);
+        let style = match swarm {
+            Some(_) => super::swarm::plain(style),
+            None => style,
+        };
         ViewerState {
             camera: Camera::fit(scene.bounds),
             clock: Clock::new(scene.time, animated(&scene)),
@@ -83,6 +91,7 @@ impl ViewerState {
             show_basins: false,
             plan,
             crowd,
+            swarm,
             notice: None,
             cursor: DVec2::ZERO,
             drag: None,
@@ -90,9 +99,13 @@ impl ViewerState {
     }
 
     /// Plans the scene as it now stands: its robot, or every robot of a scene with several
-    /// (the first one's run is then [`ViewerState::plan`]).
+    /// (the first one's run is then [`ViewerState::plan`]). A swarm stays where it stands and
+    /// goes on by the scene's new rule.
     pub fn replan(&mut self) {
         (self.plan, self.crowd) = plans(&self.scene);
+        if let Some(swarm) = &mut self.swarm {
+            swarm.follow(&self.scene);
+        }
     }
 
     /// Applies one input, given where the plot sits in the window this frame.
@@ -146,9 +159,10 @@ impl ViewerState {
             self.clock = Clock::new(scene.time, animated(&scene));
         }
         self.scene = scene;
+        self.swarm = SwarmView::new(&self.scene);
         self.replan();
         // A basin map starts one robot from every cell: it has nothing to say of a crowd.
-        self.show_basins &= self.scene.crowd.is_none();
+        self.show_basins &= self.scene.has_one_robot();
         self.drag = None;
         self.notice = None;
     }
@@ -169,15 +183,18 @@ impl ViewerState {
     }
 
     /// Moves the clock of a scene that moves or has several robots on by `seconds` of
-    /// wall-clock time, a crowd's run starting over after its end; true when the time shown
-    /// changed and the frame must be drawn again. The field itself changes only where
-    /// something in the scene moves ([`Scene::moves`]).
+    /// wall-clock time, a crowd's run starting over after its end, a swarm one step further;
+    /// true when the time shown changed and the frame must be drawn again. The field itself
+    /// changes only where something in the scene moves ([`Scene::moves`]).
     pub fn tick(&mut self, seconds: f64) -> bool {
         if !animated(&self.scene) || !self.clock.tick(seconds) {
             return false;
         }
         if let Some(run) = &self.crowd {
             self.clock.wrap(crowd::duration(run) + crowd::HOLD_AT_END);
+        }
+        if let Some(swarm) = &mut self.swarm {
+            swarm.step();
         }
         true
     }
@@ -215,7 +232,10 @@ impl ViewerState {
         let now = self.now();
         let robot = self.scene.crowd.as_ref();
         let hit = robot.and_then(|crowd| edit::hit_robot(crowd, at, tolerance));
-        self.drag = Some(match hit.or_else(|| edit::hit(&now, at, tolerance)) {
+        let hit = hit.or_else(|| edit::hit(&now, at, tolerance));
+        // A swarm has nothing to drag (robot 0's start and goal are not its own): it pans.
+        let hit = hit.filter(|_| self.swarm.is_none());
+        self.drag = Some(match hit {
             Some(handle @ (Handle::RobotStart(_) | Handle::RobotGoal(_))) => Drag::Handle {
                 handle,
                 offset: edit::position(&self.scene, handle) - at,
@@ -276,17 +296,28 @@ impl ViewerState {
         choose_robot(&mut self.scene, model);
     }
 
-    /// Space plays or pauses a moving scene, `[` and `]` halve and double its speed; true when
-    /// the key was one of these.
+    /// Space plays or pauses a moving scene, `[` and `]` halve and double its speed, `r`
+    /// rewinds it and fits the view; true when the key was one of these.
     fn clock_key(&mut self, key: char, response: &mut Response) -> bool {
         match key {
             ' ' => self.clock.toggle(),
             '[' => self.clock.slower(),
             ']' => self.clock.faster(),
+            'r' => self.rewind(response),
             _ => return false,
         }
         response.redraw = true;
         true
+    }
+
+    /// The view fitted to the scene, its clock back at the start and a swarm generated afresh.
+    fn rewind(&mut self, response: &mut Response) {
+        self.camera = Camera::fit(self.scene.bounds);
+        self.clock.rewind();
+        if self.swarm.is_some() {
+            self.swarm = SwarmView::new(&self.scene);
+        }
+        response.field_changed = true;
     }
 
     fn key(&mut self, key: char, plot: Rect, response: &mut Response) -> bool {
@@ -332,14 +363,8 @@ impl ViewerState {
                 response.redraw = true;
                 return false;
             }
-            'r' => {
-                self.camera = Camera::fit(self.scene.bounds);
-                self.clock.rewind();
-                response.field_changed = true;
-                return false;
-            }
             'b' => {
-                self.show_basins = !self.show_basins && self.scene.crowd.is_none();
+                self.show_basins = !self.show_basins && self.scene.has_one_robot();
                 response.field_changed = true;
                 return false;
             }
@@ -383,10 +408,10 @@ fn plans(scene: &Scene) -> (PlanResult, Option<CrowdPlan>) {
     }
 }
 
-/// Whether the scene has a clock to play: something in it moves, or it has several robots,
-/// whose run is in time even in a still world.
+/// Whether the scene has a clock to play: something in it moves, or it has several robots
+/// (a crowd or a swarm), whose run is in time even in a still world.
 pub fn animated(scene: &Scene) -> bool {
-    scene.moves() || scene.crowd.is_some()
+    scene.moves() || scene.crowd.is_some() || scene.swarm.is_some()
 }
 
 /// The option after `current` in `options`, wrapping round.
