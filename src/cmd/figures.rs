@@ -10,7 +10,7 @@ use clap::Args;
 use vortex_apf::animate::{write_animation, AnimationRequest};
 use vortex_apf::figures::study::Study;
 use vortex_apf::figures::{
-    draw_figure, select, DrawnFigure, FigureOptions, FigureSpec, Painter, WrittenFigure,
+    draw_figure, select, DrawnFigure, FigureOptions, FigureSpec, Painter, Section, WrittenFigure,
 };
 use vortex_apf::report;
 use vortex_apf_render::output::prepare_output_dir;
@@ -110,54 +110,62 @@ fn options(args: &FiguresArgs) -> Result<FigureOptions> {
 /// grids come from `--backend`; the drawing always needs a GPU adapter (a software one will do).
 pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     let started = Instant::now();
-    let mut timings = Timings::default();
     let options = options(&args)?;
     let specs = select(args.only.as_deref())?;
     let scene = load_snapshot(global)?;
     super::refuse_crowd(global, &scene, "figures")?;
     prepare_output_dir(&args.out_dir)?;
+    let mut progress = Progress::new(specs.len() as u64 + 2 * u64::from(args.report));
     let painter = Painter::new(global.backend)?;
     let study = Study::new(&scene);
+    progress.lap("(the adapter and the scene)");
 
-    // The report adds its animation and its page.
-    let steps = specs.len() as u64 + 2 * u64::from(args.report);
-    let bar = indicatif::ProgressBar::new(steps).with_style(
-        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
-            .expect("the progress template is valid")
-            .progress_chars("=> "),
-    );
-    timings.lap("(the adapter and the scene)");
-    let figure = |spec: &FigureSpec| {
-        bar.set_message(spec.file);
-        let drawn = draw_figure(&painter, &study, &options, spec);
-        timings.lap(spec.file);
-        bar.inc(1);
-        drawn
-    };
-    let written = draw_and_save(&specs, figure, &args.out_dir)?;
+    // The remedies' study runs from the start, beside the figures that do not need it (and
+    // the animation); the remedies' figures are drawn last, then put back in catalog order.
+    let (remedies, others): (Vec<FigureSpec>, Vec<FigureSpec>) = specs
+        .iter()
+        .cloned()
+        .partition(|spec| spec.section == Section::Remedies);
+    let mut written = std::thread::scope(|scope| -> Result<Vec<WrittenFigure>> {
+        if !remedies.is_empty() {
+            study.start_remedies(scope, &painter.ctx, global.backend);
+        }
+        let draw = |specs: &[FigureSpec], progress: &mut Progress| {
+            draw_and_save(specs, &args.out_dir, |spec| {
+                progress.bar.set_message(spec.file);
+                let drawn = draw_figure(&painter, &study, &options, spec);
+                progress.lap(spec.file);
+                drawn
+            })
+        };
+        let mut written = draw(&others, &mut progress)?;
+        if args.report {
+            progress.bar.set_message(report::ANIMATION_FILE);
+            let animation = AnimationRequest::preview(
+                args.out_dir.join(report::ANIMATION_FILE),
+                options.size,
+                global.backend,
+            );
+            write_animation(&scene, &animation, &mut |_| {})?;
+            progress.lap(report::ANIMATION_FILE);
+        }
+        written.extend(draw(&remedies, &mut progress)?);
+        Ok(written)
+    })?;
+    written.sort_by_key(|w| specs.iter().position(|spec| spec.file == w.file));
     if args.report {
-        bar.set_message(report::ANIMATION_FILE);
-        let animation = AnimationRequest::preview(
-            args.out_dir.join(report::ANIMATION_FILE),
-            options.size,
-            global.backend,
-        );
-        write_animation(&scene, &animation, &mut |_| {})?;
-        timings.lap(report::ANIMATION_FILE);
-        bar.inc(1);
-        bar.set_message(report::FILE_NAME);
+        progress.bar.set_message(report::FILE_NAME);
         let about = report::About {
             adapter: format!("{} ({})", painter.ctx.info.name, painter.ctx.info.backend),
             options,
             animation: Some(report::ANIMATION_FILE.to_string()),
         };
         report::write(&args.out_dir, &study, &written, &about)?;
-        timings.lap(report::FILE_NAME);
-        bar.inc(1);
+        progress.lap(report::FILE_NAME);
     }
-    bar.finish_and_clear();
+    progress.bar.finish_and_clear();
     if args.timings {
-        timings.print();
+        progress.timings.print();
     }
     eprintln!(
         "wrote {} figure{}{} to {} in {:.1} s on {} ({}){}",
@@ -177,14 +185,44 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     Ok(())
 }
 
+/// The progress bar over the pieces of a figure set, and the seconds each took.
+struct Progress {
+    bar: indicatif::ProgressBar,
+    timings: Timings,
+}
+
+impl Progress {
+    fn new(steps: u64) -> Progress {
+        let bar = indicatif::ProgressBar::new(steps).with_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {pos}/{len} {msg}",
+            )
+            .expect("the progress template is valid")
+            .progress_chars("=> "),
+        );
+        Progress {
+            bar,
+            timings: Timings::default(),
+        }
+    }
+
+    /// One piece done: its time noted, the bar one step on (the set-up is not a step).
+    fn lap(&mut self, name: &'static str) {
+        if !self.timings.laps.is_empty() {
+            self.bar.inc(1);
+        }
+        self.timings.lap(name);
+    }
+}
+
 /// Draws each of `specs` with `draw` and writes it into `dir`, the PNG of one figure encoded on
 /// a thread of its own while the next is drawn (one at a time, so at most two figures' pixels
 /// are held): encoding is serial work, drawing and planning keep the other core busy. The files
 /// are the same bytes as encoded in turn.
 fn draw_and_save(
     specs: &[FigureSpec],
-    mut draw: impl FnMut(&FigureSpec) -> Result<DrawnFigure, RenderError>,
     dir: &Path,
+    mut draw: impl FnMut(&FigureSpec) -> Result<DrawnFigure, RenderError>,
 ) -> Result<Vec<WrittenFigure>> {
     std::thread::scope(|scope| {
         let mut written = Vec::new();

@@ -2,7 +2,7 @@
 
 use image::RgbaImage;
 
-use crate::basins::{basin_maps, basin_spec, basins_image};
+use crate::basins::{basin_maps, basin_spec, basins_image_on};
 use crate::options::FigureOptions;
 use crate::painter::Painter;
 use crate::study::Study;
@@ -24,7 +24,7 @@ const PAPER_MODES: [FieldMode; 3] = [
 pub(crate) fn basins(p: &Painter, s: &Study, o: &FigureOptions) -> Result<RgbaImage, RenderError> {
     let spec = basin_spec(s.scene.bounds, BASIN_CELLS)?;
     let maps = basin_maps(&p.evaluator, &s.scene, spec, &PAPER_MODES)?;
-    basins_image(&p.ctx, &maps, o.size.1 * 2 / 3)
+    basins_image_on(&p.ctx, p.renderer(), &maps, o.size.1 * 2 / 3)
 }
 
 pub(crate) fn basins_caption(s: &Study) -> String {

@@ -9,7 +9,9 @@ use vortex_apf_model::basins::BasinMap;
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::scene::{Bounds, FieldMode, Scene};
 use vortex_apf_render::panels::side_by_side;
-use vortex_apf_render::{render_field, Layer, Layers, RenderError, Scale, Style};
+use vortex_apf_render::{
+    offscreen, render_field_on, FigureRenderer, Layer, Layers, RenderError, Scale, Style,
+};
 use vortex_apf_viewer::overlays::basin_figure;
 
 /// The basin map of `scene` in each of `modes` (in the scene's direction), with the scene each
@@ -37,6 +39,17 @@ pub fn basins_image(
     maps: &[(Scene, BasinMap)],
     panel: u32,
 ) -> Result<RgbaImage, RenderError> {
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    basins_image_on(ctx, &renderer, maps, panel)
+}
+
+/// [`basins_image`] drawn by a renderer already built (a figure set's).
+pub fn basins_image_on(
+    ctx: &GpuContext,
+    renderer: &FigureRenderer,
+    maps: &[(Scene, BasinMap)],
+    panel: u32,
+) -> Result<RgbaImage, RenderError> {
     if maps.is_empty() {
         return Err(RenderError::BadInput("no basin maps to draw".into()));
     }
@@ -45,13 +58,9 @@ pub fn basins_image(
         .map(|(s, map)| {
             let extent = extent_of(s.bounds)?;
             // Every robot starts at the scene's time: its bodies are drawn where they are then.
-            render_field(
-                ctx,
-                &basin_figure(&extent, &s.snapshot(), map),
-                &basin_style(),
-                panel,
-                panel,
-            )
+            let snapshot = s.snapshot();
+            let figure = basin_figure(&extent, &snapshot, map);
+            render_field_on(ctx, renderer, &figure, &basin_style(), panel, panel)
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(side_by_side(&panels))

@@ -82,6 +82,11 @@ impl Painter {
             .render(&self.ctx, &self.figures, figure, size.0, size.1)
     }
 
+    /// The figures' renderer, for drawing code that takes one.
+    pub fn renderer(&self) -> &FigureRenderer {
+        &self.figures
+    }
+
     fn list(&self, list: &DrawList) -> Result<RgbaImage, RenderError> {
         let frame = self
             .figures

@@ -11,7 +11,7 @@ use crate::remedies::{RemedyRun, RemedyStudy, REMEDIES, REMEDY_BASIN_CELLS, REME
 use crate::study::Study;
 use vortex_apf_model::planner::Outcome;
 use vortex_apf_render::panels::{side_by_side, stacked};
-use vortex_apf_render::{render_field, Layer, Layers, RenderError, Style};
+use vortex_apf_render::{Layer, Layers, RenderError, Style};
 use vortex_apf_viewer::overlays::{basin_figure, scene_figure};
 
 /// One square panel's side: half the figure height asked for, so a row of seven stays legible.
@@ -43,7 +43,7 @@ pub(crate) fn remedies_basins(
             let mut figure = basin_figure(&extent, &run.scene, &result.basins);
             figure.title = format!("{scene} — {}", run.variant.label());
             let side = panel_side(o);
-            render_field(&p.ctx, &figure, &basin_style(), side, side)
+            p.field(&figure, &basin_style(), (side, side))
         }
         Err(_) => not_applicable(p, o, scene, run),
     })

@@ -43,6 +43,7 @@ impl Section {
 }
 
 /// One figure of the set.
+#[derive(Clone, Copy)]
 pub struct FigureSpec {
     /// The PNG's name in the output folder.
     pub file: &'static str,

@@ -2,12 +2,14 @@
 //! for every mode and direction, and the variants of the scene that isolate one term of the
 //! model (attraction alone, repulsion alone, one obstacle's vortex).
 
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
+use std::thread::Scope;
 
 use glam::DVec2;
 
 use crate::remedies::RemedyStudy;
-use vortex_apf_gpu::evaluator::Evaluator;
+use vortex_apf_gpu::evaluator::{Backend, Evaluator};
+use vortex_apf_gpu::GpuContext;
 use vortex_apf_render::RenderError;
 
 use vortex_apf_model::planner::{self, PlanResult};
@@ -42,6 +44,9 @@ pub struct Study {
     pub plans: Vec<PlanResult>,
     /// The remedies on their own scenes (not this one), run when a figure first needs them.
     pub remedies: OnceLock<RemedyStudy>,
+    /// Held while the remedies' study runs, so a second caller waits for it instead of running
+    /// it again.
+    running_remedies: Mutex<()>,
 }
 
 impl Study {
@@ -54,16 +59,42 @@ impl Study {
             scene: scene.clone(),
             plans,
             remedies: OnceLock::new(),
+            running_remedies: Mutex::new(()),
         }
     }
 
-    /// The remedies' study, run on `evaluator` the first time it is asked for.
+    /// The remedies' study, run on `evaluator` the first time it is asked for; a caller that
+    /// finds it running waits for that run.
     pub fn remedies(&self, evaluator: &Evaluator) -> Result<&RemedyStudy, RenderError> {
+        if let Some(study) = self.remedies.get() {
+            return Ok(study);
+        }
+        // A run that panicked left nothing behind: the next caller simply runs it again.
+        let _running = self
+            .running_remedies
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         if let Some(study) = self.remedies.get() {
             return Ok(study);
         }
         let study = RemedyStudy::new(evaluator)?;
         Ok(self.remedies.get_or_init(|| study))
+    }
+
+    /// Starts the remedies' study on a thread of `scope`, on an evaluator of its own on `ctx`,
+    /// so that it runs while the figures that do not need it are drawn: the study is most of a
+    /// figure set's work and parallel, the drawing largely serial. [`Study::remedies`] then
+    /// waits for it; should it fail, that call runs it again and reports the error.
+    pub fn start_remedies<'scope, 'env>(
+        &'env self,
+        scope: &'scope Scope<'scope, 'env>,
+        ctx: &'env GpuContext,
+        backend: Backend,
+    ) {
+        scope.spawn(move || {
+            let evaluator = Evaluator::on(ctx, backend);
+            let _ = self.remedies(&evaluator);
+        });
     }
 
     /// The result of one set-up (a mode without vortex ignores the direction).

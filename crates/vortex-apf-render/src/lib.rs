@@ -190,6 +190,22 @@ pub fn render_field(
     render_draw_list(ctx, &field_draw_list(figure, style, width, height)?)
 }
 
+/// [`render_field`] on a renderer already built: building one compiles every pipeline, the
+/// slow part of a small figure on a software adapter, so figures drawn in numbers share one.
+pub fn render_field_on(
+    ctx: &GpuContext,
+    renderer: &FigureRenderer,
+    figure: &FieldFigure,
+    style: &Style,
+    width: u32,
+    height: u32,
+) -> Result<RgbaImage, RenderError> {
+    check_size(width, height)?;
+    let list = field_draw_list(figure, style, width, height)?;
+    let frame = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
+    offscreen::render_tiled(ctx, renderer, &frame, DEFAULT_TILE)
+}
+
 /// A line chart, `width`×`height` pixels, on a device of its own.
 pub fn render_line_chart(
     chart: &LineChart,
