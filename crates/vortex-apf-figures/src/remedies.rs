@@ -10,7 +10,7 @@
 use crate::basins::basin_spec;
 use vortex_apf_gpu::evaluator::Evaluator;
 use vortex_apf_model::astar::{reference_length, AstarConfig};
-use vortex_apf_model::basins::BasinMap;
+use vortex_apf_model::basins::{basins_cpu_walking_on, BasinMap};
 use vortex_apf_model::planner::{self, Outcome, PlanResult};
 use vortex_apf_model::scene::{Direction, Escape, FieldMode, Scene, Variant};
 use vortex_apf_render::RenderError;
@@ -105,30 +105,45 @@ fn remedy_scene(
     let spec = basin_spec(scene.bounds, REMEDY_BASIN_CELLS)?;
     let starts = ratio_starts(spec.cells());
     let references = reference_lengths(scene, spec, &starts);
-    let runs = REMEDIES
-        .iter()
-        .map(|&variant| {
-            let mut s = scene.clone();
-            variant.apply_to(&mut s);
-            let result = match s.check_mode(variant.mode, name) {
-                Err(e) => Err(e.to_string()),
-                Ok(()) => {
-                    let basins = evaluator.basins(&s, spec)?;
-                    let median_ratio = median_ratio(&s, &basins, &starts, &references);
-                    Ok(RemedyResult {
-                        plan: planner::plan(&s),
-                        basins,
-                        median_ratio,
-                    })
+    // The maps without an escape that the f64 planner drew: the same variant's random walk
+    // goes on from their traps rather than tracing every robot again.
+    let mut plain: Vec<(Variant, BasinMap)> = Vec::new();
+    let mut runs = Vec::with_capacity(REMEDIES.len());
+    for variant in REMEDIES {
+        let mut s = scene.clone();
+        variant.apply_to(&mut s);
+        let result = match s.check_mode(variant.mode, name) {
+            Err(e) => Err(e.to_string()),
+            Ok(()) => {
+                let on_cpu = !evaluator.on_gpu();
+                let without_escape = Variant {
+                    escape: Escape::None,
+                    ..variant
+                };
+                let walked_from = plain
+                    .iter()
+                    .find(|(v, _)| variant.escape == Escape::RandomWalk && *v == without_escape);
+                let basins = match walked_from {
+                    Some((_, map)) => basins_cpu_walking_on(&s, map),
+                    None => evaluator.basins(&s, spec)?,
+                };
+                if on_cpu && variant.escape == Escape::None {
+                    plain.push((variant, basins.clone()));
                 }
-            };
-            Ok(RemedyRun {
-                variant,
-                scene: s,
-                result,
-            })
-        })
-        .collect::<Result<_, RenderError>>()?;
+                let median_ratio = median_ratio(&s, &basins, &starts, &references);
+                Ok(RemedyResult {
+                    plan: planner::plan(&s),
+                    basins,
+                    median_ratio,
+                })
+            }
+        };
+        runs.push(RemedyRun {
+            variant,
+            scene: s,
+            result,
+        });
+    }
     Ok(RemedyScene { name, runs })
 }
 

@@ -6,7 +6,7 @@
 use glam::DVec2;
 
 use crate::grid::GridSpec;
-use crate::planner::{run_from, Outcome};
+use crate::planner::{run_from, walk_on_from, Outcome, RunEnd};
 use crate::scene::Scene;
 
 /// Per-cell results, row-major with row index = y index, as every grid in the crate.
@@ -71,6 +71,31 @@ pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
     basins_cpu_counted(scene, spec, &|_| {})
 }
 
+/// [`basins_cpu`] of a scene that escapes by random walks, from `plain`: the map [`basins_cpu`]
+/// drew of the same scene over the same grid without an escape. A walking robot's run is the
+/// plain one until its first trap, so only the robots `plain` saw trapped are traced, each from
+/// its trap on: the same map for a fraction of the steps where both are drawn.
+pub fn basins_cpu_walking_on(scene: &Scene, plain: &BasinMap) -> BasinMap {
+    let spec = plain.spec;
+    let prepared = crate::planner::Prepared::new(scene);
+    let runs: Vec<RunEnd> = crate::par::map_indices(spec.cells(), |index| {
+        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+        let before = RunEnd {
+            outcome: plain.outcomes[index],
+            iterations: plain.iterations[index] as usize,
+            end: plain.ends[index],
+        };
+        walk_on_from(&prepared, spec.position(i, j), &before)
+    });
+    BasinMap {
+        spec,
+        outcomes: runs.iter().map(|r| r.outcome).collect(),
+        iterations: runs.iter().map(|r| r.iterations as u32).collect(),
+        ends: runs.iter().map(|r| r.end).collect(),
+        blocked: plain.blocked.clone(),
+    }
+}
+
 /// [`basins_cpu`], calling `robots_done(n)` as each run of n robots ends (from any thread): a map
 /// of a dense scene takes seconds to minutes on the CPU, and a shell can show how far it is.
 pub fn basins_cpu_counted(
@@ -91,5 +116,64 @@ pub fn basins_cpu_counted(
         iterations: runs.iter().map(|r| r.1).collect(),
         ends: runs.iter().map(|r| r.2).collect(),
         blocked: blocked_starts(scene, spec),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random_scene::{RandomSceneSpec, ShapeKind};
+    use crate::rng::Rng;
+    use crate::scene::{Direction, Escape, FieldMode};
+
+    /// `scene` in conventional mode, without an escape and with random walks of `tries`.
+    fn plain_and_walking(scene: &Scene, tries: usize) -> (Scene, Scene) {
+        let mut plain = scene.clone();
+        plain.field.mode = FieldMode::Conventional;
+        plain.field.direction = Direction::Auto;
+        plain.planner.escape = Escape::None;
+        let mut walking = plain.clone();
+        walking.planner.escape = Escape::RandomWalk;
+        walking.planner.walk_tries = tries;
+        (plain, walking)
+    }
+
+    #[test]
+    fn walking_on_from_the_plain_map_draws_the_walking_map() {
+        let mut scenes: Vec<Scene> = ["sarog", "u-trap", "near-goal", "tb3-world"]
+            .iter()
+            .map(|name| Scene::builtin(name).unwrap())
+            .collect();
+        let spec = RandomSceneSpec::new(12, ShapeKind::ALL.to_vec(), false);
+        let mut rng = Rng::new(7);
+        scenes.extend((0..3).map(|_| spec.generate(&mut rng)));
+        let (mut trapped, mut escaped) = (0, 0);
+        for scene in &scenes {
+            for tries in [0, 1, 10] {
+                let (plain, walking) = plain_and_walking(scene, tries);
+                let grid = GridSpec::new(scene.bounds, 36, 30).unwrap();
+                let before = basins_cpu(&plain, grid);
+                let expected = basins_cpu(&walking, grid);
+                assert_eq!(
+                    basins_cpu_walking_on(&walking, &before),
+                    expected,
+                    "{} with {tries} walks",
+                    scene.name
+                );
+                trapped += before
+                    .outcomes
+                    .iter()
+                    .filter(|&&o| o == Outcome::Trapped)
+                    .count();
+                escaped += (before.outcomes.iter().zip(&expected.outcomes))
+                    .filter(|(a, b)| a != b)
+                    .count();
+            }
+        }
+        // Robots were trapped, and walking changed how some of them ended.
+        assert!(
+            trapped > 100 && escaped > 50,
+            "{trapped} trapped, {escaped} escaped"
+        );
     }
 }

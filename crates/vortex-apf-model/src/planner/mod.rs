@@ -333,6 +333,21 @@ pub fn run_from(prepared: &Prepared, start: DVec2) -> RunEnd {
     trace(prepared, start, false).run_end()
 }
 
+/// [`run_from`] of a scene that escapes by random walks, given `plain`: the run from the same
+/// start of the same scene without an escape, by this f64 planner. Only a run `plain` ended
+/// trapped is traced, from its trap on ([`trace::walk_on`]); any other ends as `plain` did. A
+/// scene in time is run from the start.
+pub fn walk_on_from(prepared: &Prepared, start: DVec2, plain: &RunEnd) -> RunEnd {
+    let scene = prepared.index.scene();
+    if scene.in_time() || scene.planner.escape != Escape::RandomWalk {
+        return run_from(prepared, start);
+    }
+    match plain.outcome {
+        Outcome::Trapped => trace::walk_on(prepared, start, plain.iterations, plain.end).run_end(),
+        _ => *plain,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -24,6 +24,30 @@ pub(super) fn trace<'a>(prepared: &'a Prepared<'a>, start: DVec2, full: bool) ->
     tracer
 }
 
+/// The run from `start` of a scene that escapes by random walks, taken up at `at` after
+/// `steps` steps, where the same scene without an escape was trapped: until its first trap a
+/// walking robot's run is that run step for step (nothing is drawn, no sign latched in the
+/// conventional field), so it goes on from there with its first walk.
+pub(super) fn walk_on<'a>(
+    prepared: &'a Prepared<'a>,
+    start: DVec2,
+    steps: usize,
+    at: DVec2,
+) -> Tracer<'a> {
+    let mut tracer = Tracer::new(prepared, start, false);
+    // Past the first walk only the path's length and its last position are read.
+    tracer.path.resize(steps + 1, at);
+    if !tracer.walks_left() {
+        // No walk to take: the run ends trapped where the plain one did.
+        tracer.outcome = Some(Outcome::Trapped);
+        return tracer;
+    }
+    let q = tracer.random_walk(at);
+    tracer.here.measure(tracer.index, q);
+    while tracer.step() {}
+    tracer
+}
+
 /// Whether `f_t` vanished against an attraction of squared size `pull_squared`: |F_t| at most
 /// [`VANISHED_FORCE`] times |F_a|, exactly as the lengths compare.
 fn vanished(f_t: DVec2, pull_squared: f64) -> bool {
