@@ -35,23 +35,27 @@ fn folder_of(path: &Path) -> PathBuf {
     }
 }
 
+/// The fast encoder ([`png::Compression::Fast`]): files that are written often or large.
+const FAST: png::DeflateCompression = png::DeflateCompression::FdeflateUltraFast;
+
 /// Writes `image` to `path` as PNG; an existing file is replaced only once the new one is
 /// complete (through [`crate::output::write_atomic_try`]).
 pub fn write_png_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    encode_png(path, image.dimensions(), png::Compression::Fast, |write| {
+    encode_png(path, image.dimensions(), FAST, |write| {
         write(image.as_raw())
     })
 }
 
-/// [`write_png_atomic`] with zlib's default level rather than the fast encoder: for figures that
-/// are kept and shared, whose smooth colour gradients compress poorly. zlib's best level gave
-/// files 2.6% smaller for 2.6 times the encoding time (4.2 s of `figures --report`'s 13
-/// figures on this project's 2-core machine, against 1.6 s).
+/// [`write_png_atomic`] with zlib's level 3 rather than the fast encoder: for figures that are
+/// kept and shared, whose smooth colour gradients compress poorly. On a figure set and report
+/// (16 figures, this project's 2-core machine) the fast encoder wrote 15.6 MB in 0.17 s, level
+/// 3 8.7 MB in 0.87 s, zlib's default level 6 8.2 MB in 1.86 s: level 3 keeps nearly all of
+/// the default's compression for under half its time.
 pub fn write_png_compact_atomic(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
     encode_png(
         path,
         image.dimensions(),
-        png::Compression::Balanced,
+        png::DeflateCompression::Level(3),
         |write| write(image.as_raw()),
     )
 }
@@ -65,7 +69,7 @@ pub(crate) fn write_png_streamed_atomic(
     height: u32,
     produce: impl FnOnce(&mut dyn FnMut(&[u8]) -> Result<(), RenderError>) -> Result<(), RenderError>,
 ) -> Result<(), RenderError> {
-    encode_png(path, (width, height), png::Compression::Fast, produce)
+    encode_png(path, (width, height), FAST, produce)
 }
 
 /// The one PNG encoder every writer above goes through: RGBA8 rows from `produce`, adaptive
@@ -73,7 +77,7 @@ pub(crate) fn write_png_streamed_atomic(
 fn encode_png(
     path: &Path,
     (width, height): (u32, u32),
-    compression: png::Compression,
+    compression: png::DeflateCompression,
     produce: impl FnOnce(&mut dyn FnMut(&[u8]) -> Result<(), RenderError>) -> Result<(), RenderError>,
 ) -> Result<(), RenderError> {
     check_output_path(path)?;
@@ -88,7 +92,7 @@ fn encode_png(
             let mut encoder = png::Encoder::new(out, width, height);
             encoder.set_color(png::ColorType::Rgba);
             encoder.set_depth(png::BitDepth::Eight);
-            encoder.set_compression(compression);
+            encoder.set_deflate_compression(compression);
             // Adaptive filters whatever the effort: they pay off on smooth gradients.
             encoder.set_filter(png::Filter::Adaptive);
             let mut writer = encoder.write_header().map_err(png_error)?;
