@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
-use vortex_apf::animate::{write_animation, AnimationRequest};
+use vortex_apf::animate::{write_animation_on, AnimationRequest};
 use vortex_apf::figures::study::Study;
 use vortex_apf::figures::{
     draw_figure, select, DrawnFigure, FigureOptions, FigureSpec, Painter, Section, WrittenFigure,
@@ -146,7 +146,13 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
                 options.size,
                 global.backend,
             );
-            write_animation(&scene, &animation, &mut |_| {})?;
+            write_animation_on(
+                &painter.ctx,
+                painter.renderer(),
+                &scene,
+                &animation,
+                &mut |_| {},
+            )?;
             progress.lap(report::ANIMATION_FILE);
         }
         written.extend(draw(&remedies, &mut progress)?);

@@ -146,12 +146,25 @@ pub fn write_animation(
     request: &AnimationRequest,
     progress: &mut dyn FnMut(u32),
 ) -> Result<AnimationWritten, RenderError> {
-    let (format, frames) = check_request(request)?;
+    check_request(request)?;
     let ctx = GpuContext::headless()?;
     let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    write_animation_on(&ctx, &renderer, scene, request, progress)
+}
+
+/// [`write_animation`] on a device and renderer already open (a figure set's): opening a device
+/// and building the pipelines again would cost a software adapter a good part of a second.
+pub fn write_animation_on(
+    ctx: &GpuContext,
+    renderer: &FigureRenderer,
+    scene: &Scene,
+    request: &AnimationRequest,
+    progress: &mut dyn FnMut(u32),
+) -> Result<AnimationWritten, RenderError> {
+    let (format, frames) = check_request(request)?;
     let (timeline, view) = plan_timeline(scene, request);
     let scene = &view;
-    let mut backdrops = Backdrops::new(&ctx, &renderer, scene, request, &timeline)?;
+    let mut backdrops = Backdrops::new(ctx, renderer, scene, request, &timeline)?;
     // A still scene's tracers move in one index; a moving scene's in each frame's snapshot.
     let still_index = (!scene.moves()).then(|| ObstacleIndex::new(scene));
     let first = scene.snapshot();
@@ -173,7 +186,7 @@ pub fn write_animation(
             let motion = frame_motion(&timeline, request.style.layers, &tracers, t);
             let list = motion_draw_list(backdrop, &motion);
             let frame = renderer.prepare(&ctx.device, &ctx.queue, &list)?;
-            let image = offscreen::render_tiled(&ctx, &renderer, &frame, DEFAULT_TILE)?;
+            let image = offscreen::render_tiled(ctx, renderer, &frame, DEFAULT_TILE)?;
             let encoded = Instant::now();
             drawing += encoded - drawn;
             push(&image)?;
