@@ -13,9 +13,11 @@ use vortex_apf::figures::{
     draw_figure, select, DrawnFigure, FigureOptions, FigureSpec, Painter, Section, WrittenFigure,
 };
 use vortex_apf::report;
+use vortex_apf::Scene;
+use vortex_apf_gpu::GpuContext;
 use vortex_apf_render::output::prepare_output_dir;
 use vortex_apf_render::surface::{Clip, View};
-use vortex_apf_render::{check_size, RenderError, Scale};
+use vortex_apf_render::{check_size, offscreen, FigureRenderer, RenderError, Scale};
 
 use super::size::{parse_size, Unit};
 use super::{check_lic_length, load_snapshot, placement_suffix, GlobalArgs, UsageError};
@@ -120,8 +122,9 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     let study = Study::new(&scene);
     progress.lap("(the adapter and the scene)");
 
-    // The remedies' study runs from the start, beside the figures that do not need it (and
-    // the animation); the remedies' figures are drawn last, then put back in catalog order.
+    // The remedies' study and the report's animation run from the start, each on a thread of
+    // its own beside the figures that need neither; the remedies' figures are drawn last, then
+    // put back in catalog order.
     let (remedies, others): (Vec<FigureSpec>, Vec<FigureSpec>) = specs
         .iter()
         .cloned()
@@ -130,6 +133,15 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
         if !remedies.is_empty() {
             study.start_remedies(scope, &painter.ctx, global.backend);
         }
+        let animation = args.report.then(|| {
+            let request = AnimationRequest::preview(
+                args.out_dir.join(report::ANIMATION_FILE),
+                options.size,
+                global.backend,
+            );
+            let (ctx, scene) = (&painter.ctx, &scene);
+            scope.spawn(move || animate_beside(ctx, scene, &request))
+        });
         let draw = |specs: &[FigureSpec], progress: &mut Progress| {
             draw_and_save(specs, &args.out_dir, |spec| {
                 progress.bar.set_message(spec.file);
@@ -139,23 +151,12 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
             })
         };
         let mut written = draw(&others, &mut progress)?;
-        if args.report {
-            progress.bar.set_message(report::ANIMATION_FILE);
-            let animation = AnimationRequest::preview(
-                args.out_dir.join(report::ANIMATION_FILE),
-                options.size,
-                global.backend,
-            );
-            write_animation_on(
-                &painter.ctx,
-                painter.renderer(),
-                &scene,
-                &animation,
-                &mut |_| {},
-            )?;
-            progress.lap(report::ANIMATION_FILE);
-        }
         written.extend(draw(&remedies, &mut progress)?);
+        if let Some(animation) = animation {
+            progress.bar.set_message(report::ANIMATION_FILE);
+            let seconds = animation.join().expect("the animation does not panic")?;
+            progress.beside(report::ANIMATION_FILE, seconds);
+        }
         Ok(written)
     })?;
     written.sort_by_key(|w| specs.iter().position(|spec| spec.file == w.file));
@@ -191,6 +192,19 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     Ok(())
 }
 
+/// Draws the report's animation on `ctx` with a renderer of its own (the figures' renderer is
+/// busy on the other thread): the seconds it took.
+fn animate_beside(
+    ctx: &GpuContext,
+    scene: &Scene,
+    request: &AnimationRequest,
+) -> Result<f64, RenderError> {
+    let started = Instant::now();
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    write_animation_on(ctx, &renderer, scene, request, &mut |_| {})?;
+    Ok(started.elapsed().as_secs_f64())
+}
+
 /// The progress bar over the pieces of a figure set, and the seconds each took.
 struct Progress {
     bar: indicatif::ProgressBar,
@@ -210,6 +224,15 @@ impl Progress {
             bar,
             timings: Timings::default(),
         }
+    }
+
+    /// A piece done on a thread of its own, in `seconds`: noted apart from the laps, whose
+    /// time it overlapped.
+    fn beside(&mut self, name: &'static str, seconds: f64) {
+        self.bar.inc(1);
+        self.timings.beside.push((name, seconds));
+        self.timings
+            .lap("(waiting for the pieces beside the figures)");
     }
 
     /// One piece done: its time noted, the bar one step on (the set-up is not a step).
@@ -252,6 +275,8 @@ fn draw_and_save(
 struct Timings {
     last: Instant,
     laps: Vec<(&'static str, f64)>,
+    /// Pieces drawn on threads of their own, whose time overlapped the laps.
+    beside: Vec<(&'static str, f64)>,
 }
 
 impl Default for Timings {
@@ -259,6 +284,7 @@ impl Default for Timings {
         Timings {
             last: Instant::now(),
             laps: Vec::new(),
+            beside: Vec::new(),
         }
     }
 }
@@ -273,6 +299,9 @@ impl Timings {
     fn print(&self) {
         for (name, seconds) in &self.laps {
             eprintln!("{seconds:7.2} s  {name}");
+        }
+        for (name, seconds) in &self.beside {
+            eprintln!("{seconds:7.2} s  {name} (on a thread of its own, beside the figures)");
         }
     }
 }
