@@ -78,7 +78,7 @@ pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
 pub fn basins_cpu_walking_on(scene: &Scene, plain: &BasinMap) -> BasinMap {
     let spec = plain.spec;
     let prepared = crate::planner::Prepared::new(scene);
-    let runs: Vec<RunEnd> = crate::par::map_indices(spec.cells(), |index| {
+    let runs: Vec<RunEnd> = crate::par::map_indices_uneven(spec.cells(), |index| {
         let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
         let before = RunEnd {
             outcome: plain.outcomes[index],
@@ -104,7 +104,7 @@ pub fn basins_cpu_counted(
     robots_done: &(dyn Fn(u64) + Sync),
 ) -> BasinMap {
     let prepared = crate::planner::Prepared::new(scene);
-    let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices(spec.cells(), |index| {
+    let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices_uneven(spec.cells(), |index| {
         let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
         let r = run_from(&prepared, spec.position(i, j));
         robots_done(1);

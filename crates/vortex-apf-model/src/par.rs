@@ -13,6 +13,25 @@ pub fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> V
     return (0..n).map(f).collect();
 }
 
+/// [`map_indices`] for items whose costs differ widely (robots of a basin map: one collides at
+/// its first step, its neighbour circles to the iteration limit), handed out in runs of at
+/// most [`UNEVEN_RUN`]: rayon's own split leaves each thread a last run of up to a quarter of
+/// the items, which no other thread can take over, so one core idled while the other finished
+/// a slow band.
+pub fn map_indices_uneven<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(feature = "native")]
+    return (0..n)
+        .into_par_iter()
+        .with_max_len(UNEVEN_RUN)
+        .map(f)
+        .collect();
+    #[cfg(not(feature = "native"))]
+    return (0..n).map(f).collect();
+}
+
+/// The most items of [`map_indices_uneven`] one thread takes at a time.
+pub const UNEVEN_RUN: usize = 64;
+
 /// `f(item)` for every item of `items`, in order.
 pub fn map_slice<S: Sync, T: Send>(items: &[S], f: impl Fn(&S) -> T + Sync + Send) -> Vec<T> {
     #[cfg(feature = "native")]
@@ -96,6 +115,8 @@ mod tests {
     #[test]
     fn results_keep_the_input_order() {
         assert_eq!(map_indices(5, |i| i * i), [0, 1, 4, 9, 16]);
+        let squares: Vec<usize> = (0..1000).map(|i| i * i).collect();
+        assert_eq!(map_indices_uneven(1000, |i| i * i), squares);
         assert_eq!(map_slice(&[3, 1, 2], |x| x + 1), [4, 2, 3]);
         let mut plane = vec![0; 6];
         for_each_row(2, &mut plane, |j, row| {
