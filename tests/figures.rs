@@ -145,6 +145,16 @@ fn the_command_writes_every_figure_and_a_self_contained_report() {
         1
     );
     assert!(page.contains("The flow: conventional against vortex"));
+    // In catalog order, though the remedies' figures are drawn after the others.
+    let places: Vec<usize> = catalog()
+        .iter()
+        .map(|spec| {
+            let title = spec.title.replace('&', "&amp;");
+            page.find(&title)
+                .unwrap_or_else(|| panic!("no {title:?} in the report"))
+        })
+        .collect();
+    assert!(places.windows(2).all(|w| w[0] < w[1]), "{places:?}");
     remedies_table_holds_every_remedy(&page);
     std::fs::remove_dir_all(root).unwrap();
 }

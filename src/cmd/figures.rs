@@ -174,10 +174,16 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
     if args.timings {
         progress.timings.print();
     }
-    eprintln!(
+    eprintln!("{}", summary(&args, written.len(), started, &painter));
+    Ok(())
+}
+
+/// The line that ends a figure set: what was written where, how long it took and on what.
+fn summary(args: &FiguresArgs, figures: usize, started: Instant, painter: &Painter) -> String {
+    format!(
         "wrote {} figure{}{} to {} in {:.1} s on {} ({}){}",
-        written.len(),
-        if written.len() == 1 { "" } else { "s" },
+        figures,
+        if figures == 1 { "" } else { "s" },
         if args.report {
             " and report.html (with animation.gif)"
         } else {
@@ -188,8 +194,7 @@ pub fn run(global: &GlobalArgs, args: FiguresArgs) -> Result<()> {
         painter.ctx.info.name,
         painter.ctx.info.backend,
         placement_suffix(painter.evaluator.placement())
-    );
-    Ok(())
+    )
 }
 
 /// Draws the report's animation on `ctx` with a renderer of its own (the figures' renderer is
