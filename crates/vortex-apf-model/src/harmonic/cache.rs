@@ -15,8 +15,9 @@ use super::sample::{HarmonicField, SharedField};
 use super::{solve, HarmonicSettings, Solution};
 use crate::scene::{Scene, Shape};
 
-/// Solved fields kept at once.
-const KEPT: usize = 4;
+/// Solved fields kept at once: more than a figure set's four scenes, whose figures and study
+/// now ask for them in no fixed order (each field is a few arrays of its grid).
+const KEPT: usize = 8;
 
 type Slot = Arc<OnceLock<SharedField>>;
 
