@@ -65,9 +65,9 @@ pub struct FiguresArgs {
     /// scene's longer side).
     #[arg(long, value_name = "LENGTH", allow_negative_numbers = true)]
     pub lic_length: Option<f64>,
-    /// Print how long each figure, the animation and the report took, in the order drawn (a
-    /// figure that shares work with one before it, such as the remedies' basin maps with their
-    /// paths, takes only its own share).
+    /// Print how long each figure and the report took, in the order drawn, and the report's
+    /// animation (drawn on a thread of its own beside them) apart. The remedies' study runs
+    /// beside them too, so the remedies' figures show only their own drawing.
     #[arg(long)]
     pub timings: bool,
 }
