@@ -351,7 +351,7 @@ impl<'a> Stepping<'a> {
                 if !(self.present(i) && self.present(j)) {
                     continue;
                 }
-                let (gap, s) = swept_gap(self.crowd, (i, j), before, after);
+                let (gap, s) = self.crowd.swept_gap(i, j, before, after);
                 let t = self.runs[i].start_time() + t0 + s * self.dt;
                 if self.least_separation.is_none_or(|(least, _)| gap < least) {
                     self.least_separation = Some((gap, t));
@@ -414,26 +414,4 @@ impl RobotOutcome {
             RobotOutcome::IterationLimit => Outcome::IterationLimit,
         }
     }
-}
-
-/// The least surface distance between robots `i` and `j` while each moves linearly from
-/// `before` to `after` over the same interval, and where in it (0 to 1) it falls: the least
-/// length of a linear relative offset, found in closed form.
-fn swept_gap(
-    crowd: &Crowd,
-    (i, j): (usize, usize),
-    before: &[DVec2],
-    after: &[DVec2],
-) -> (f64, f64) {
-    let offset = before[i] - before[j];
-    let change = (after[i] - before[i]) - (after[j] - before[j]);
-    let span = change.length_squared();
-    let s = if span > 0.0 {
-        (-offset.dot(change) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let closest = offset + s * change;
-    let gap = crowd.gap(i, j, closest, DVec2::ZERO);
-    (gap, s)
 }

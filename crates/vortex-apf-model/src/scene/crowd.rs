@@ -64,6 +64,22 @@ impl Crowd {
     pub fn gap(&self, i: usize, j: usize, a: DVec2, b: DVec2) -> f64 {
         a.distance(b) - self.robots[i].radius - self.robots[j].radius
     }
+
+    /// The least surface distance between robots `i` and `j` while each moves linearly from
+    /// `before` to `after` over the same interval, and where in it (0 to 1) it falls: their
+    /// offset changes linearly, and its least length is where its derivative vanishes,
+    /// clamped to the interval.
+    pub fn swept_gap(&self, i: usize, j: usize, before: &[DVec2], after: &[DVec2]) -> (f64, f64) {
+        let offset = before[i] - before[j];
+        let change = (after[i] - before[i]) - (after[j] - before[j]);
+        let span = change.length_squared();
+        let s = if span > 0.0 {
+            (-offset.dot(change) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (self.gap(i, j, offset + s * change, DVec2::ZERO), s)
+    }
 }
 
 impl Scene {
@@ -95,5 +111,34 @@ impl Scene {
             r.direction = direction;
         }
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_swept_pair_that_passes_through_each_other_touches() {
+        let robot = CrowdRobot {
+            start: DVec2::ZERO,
+            goal: DVec2::X,
+            radius: 1.0,
+            speed: 1.0,
+            mode: FieldMode::Vortex,
+            direction: Direction::Cw,
+            on_arrival: OnArrival::Stay,
+        };
+        let crowd = Crowd {
+            robots: vec![robot, robot],
+        };
+        let before = [DVec2::new(-5.0, 0.0), DVec2::new(5.0, 0.0)];
+        let after = [DVec2::new(5.0, 0.0), DVec2::new(-5.0, 0.0)];
+        // At both ends 8 apart, in the middle of the step on top of each other.
+        assert_eq!(crowd.swept_gap(0, 1, &before, &after), (-2.0, 0.5));
+        // The offset runs from (-10, 0) to (10, 6): 60 / |(20, 6)| from the origin at the closest.
+        let beside = [DVec2::new(5.0, 6.0), DVec2::new(-5.0, 0.0)];
+        let (g, _) = crowd.swept_gap(0, 1, &before, &beside);
+        assert!((g - (60.0 / 436.0_f64.sqrt() - 2.0)).abs() < 1e-12, "{g}");
     }
 }

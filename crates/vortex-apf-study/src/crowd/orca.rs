@@ -29,7 +29,7 @@ use glam::DVec2;
 use vortex_apf_model::planner::{period, stall_rule, RobotOutcome, STALL_DISPLACEMENT_IN_STEPS};
 use vortex_apf_model::rng::Rng;
 use vortex_apf_model::roots::sqrt_lt;
-use vortex_apf_model::scene::{CrowdRobot, OnArrival, Scene, Shape};
+use vortex_apf_model::scene::{Crowd, OnArrival, Scene, Shape};
 
 use super::{Measured, RobotEnd};
 
@@ -94,7 +94,7 @@ fn to_f32(v: DVec2) -> Vec2 {
 /// The run in progress.
 struct Orca<'a> {
     scene: &'a Scene,
-    robots: &'a [CrowdRobot],
+    crowd: &'a Crowd,
     settings: OrcaSettings,
     /// Each static disc as written (centre, radius) and as ORCA's polygon.
     discs: Vec<(DVec2, f64, Vec<DVec2>)>,
@@ -112,17 +112,14 @@ struct Orca<'a> {
 
 impl<'a> Orca<'a> {
     fn new(scene: &'a Scene, seed: u64) -> Orca<'a> {
-        let robots = &scene
-            .crowd
-            .as_ref()
-            .expect("ORCA runs a crowd scene")
-            .robots;
+        let crowd = scene.crowd.as_ref().expect("ORCA runs a crowd scene");
+        let robots = &crowd.robots;
         let settings = OrcaSettings::scaled(robots[0].radius, robots[0].speed);
         let starts: Vec<DVec2> = robots.iter().map(|r| r.start).collect();
         let n = robots.len();
         let mut sim = Orca {
             scene,
-            robots,
+            crowd,
             settings,
             discs: discs(scene),
             dt: period(scene),
@@ -143,7 +140,7 @@ impl<'a> Orca<'a> {
     }
 
     fn moving(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.robots.len()).filter(|&i| self.ended[i].is_none())
+        (0..self.crowd.robots.len()).filter(|&i| self.ended[i].is_none())
     }
 
     fn positions(&self) -> Vec<DVec2> {
@@ -156,7 +153,7 @@ impl<'a> Orca<'a> {
     /// Whether robot `j` is still in the scene (not arrived and gone).
     fn present(&self, j: usize) -> bool {
         !(self.ended[j] == Some(RobotOutcome::Reached)
-            && self.robots[j].on_arrival == OnArrival::Leave)
+            && self.crowd.robots[j].on_arrival == OnArrival::Leave)
     }
 
     /// One synchronous iteration: every moving robot's new velocity from where all stand now,
@@ -185,7 +182,7 @@ impl<'a> Orca<'a> {
     /// The preferred velocity of robot `i`: straight at its goal, at its speed or less, so a
     /// step does not pass the goal, with its seeded nudge.
     fn preferred_velocity(&mut self, i: usize, at: DVec2) -> DVec2 {
-        let r = &self.robots[i];
+        let r = &self.crowd.robots[i];
         let to_goal = r.goal - at;
         let distance = to_goal.length();
         let straight = if distance > 0.0 {
@@ -203,7 +200,7 @@ impl<'a> Orca<'a> {
     fn avoiding_velocity(&mut self, i: usize, at: &[DVec2]) -> DVec2 {
         let me = at[i];
         let preferred = self.preferred_velocity(i, me);
-        let r = self.robots[i];
+        let r = self.crowd.robots[i];
         let radius = r.radius * (1.0 + ORCA_MARGIN);
         let agent = Agent {
             position: Vec2::ZERO,
@@ -225,7 +222,7 @@ impl<'a> Orca<'a> {
                 Cow::Owned(Agent {
                     position: to_f32(at[j] - me),
                     velocity: to_f32(self.velocities[j]),
-                    radius: (self.robots[j].radius * (1.0 + ORCA_MARGIN)) as f32,
+                    radius: (self.crowd.robots[j].radius * (1.0 + ORCA_MARGIN)) as f32,
                     // A robot that stopped does not make way: the moving one avoids it alone.
                     avoidance_responsibility: if self.ended[j].is_none() { 1.0 } else { 0.0 },
                 })
@@ -257,7 +254,7 @@ impl<'a> Orca<'a> {
     /// to centre), ties by number, at most `max_neighbours`.
     fn neighbours(&self, i: usize, at: &[DVec2]) -> Vec<usize> {
         let range = self.settings.neighbour_distance;
-        let mut near: Vec<(f64, usize)> = (0..self.robots.len())
+        let mut near: Vec<(f64, usize)> = (0..self.crowd.robots.len())
             .filter(|&j| j != i && self.present(j))
             .map(|j| (at[j].distance_squared(at[i]), j))
             .filter(|&(d2, _)| d2 < range * range)
@@ -272,17 +269,17 @@ impl<'a> Orca<'a> {
         let path = &self.paths[i];
         let here = *path.last().expect("a start");
         let from = path[path.len().saturating_sub(2)];
-        let r = self.robots[i];
+        let r = self.crowd.robots[i];
         let outcome = if self.touches_disc(i, from, here) {
             Some(RobotOutcome::Collided)
         } else if here.distance(r.goal) <= self.scene.planner.goal_tolerance {
             self.arrivals[i] = Some(self.iterations as f64 * self.dt);
             Some(RobotOutcome::Reached)
         } else if self.stalled(i) {
-            let crowded = (0..self.robots.len()).any(|j| {
+            let crowded = (0..self.crowd.robots.len()).any(|j| {
                 j != i
                     && self.present(j)
-                    && gap(self.robots, (i, j), before[i], before[j]) < self.scene.gains.rho0
+                    && self.crowd.gap(i, j, before[i], before[j]) < self.scene.gains.rho0
             });
             Some(if crowded {
                 RobotOutcome::Deadlock
@@ -304,7 +301,7 @@ impl<'a> Orca<'a> {
 
     /// Whether robot `i`'s body touched a static disc while it moved from `a` to `b`.
     fn touches_disc(&self, i: usize, a: DVec2, b: DVec2) -> bool {
-        let reach = self.robots[i].radius;
+        let reach = self.crowd.robots[i].radius;
         self.discs
             .iter()
             .any(|(c, radius, _)| segment_distance(a, b, *c) < radius + reach)
@@ -318,7 +315,7 @@ impl<'a> Orca<'a> {
         if n <= self.window {
             return false;
         }
-        let step = self.robots[i].speed * self.dt;
+        let step = self.crowd.robots[i].speed * self.dt;
         let displacement = path[n - 1].distance_squared(path[n - 1 - self.window]);
         sqrt_lt(displacement, STALL_DISPLACEMENT_IN_STEPS * step)
     }
@@ -326,13 +323,13 @@ impl<'a> Orca<'a> {
     /// Every pair of present robots over the step from `before` to `after`: the least
     /// separation of the run, and a collision for each moving robot of a pair that touched.
     fn note_separations(&mut self, before: &[DVec2], after: &[DVec2]) {
-        let n = self.robots.len();
+        let n = self.crowd.robots.len();
         for j in 1..n {
             for i in 0..j {
                 if !(self.present(i) && self.present(j)) {
                     continue;
                 }
-                let g = swept_gap(self.robots, (i, j), (before, after));
+                let g = self.crowd.swept_gap(i, j, before, after).0;
                 if self.least_separation.is_none_or(|least| g < least) {
                     self.least_separation = Some(g);
                 }
@@ -348,7 +345,7 @@ impl<'a> Orca<'a> {
     }
 
     fn finish(self) -> Measured {
-        let ends: Vec<RobotEnd> = (0..self.robots.len())
+        let ends: Vec<RobotEnd> = (0..self.crowd.robots.len())
             .map(|i| {
                 let path = &self.paths[i];
                 let length = path.windows(2).map(|w| w[0].distance(w[1])).sum();
@@ -356,7 +353,10 @@ impl<'a> Orca<'a> {
                     outcome: self.ended[i].unwrap_or(RobotOutcome::IterationLimit),
                     arrival: self.arrivals[i],
                     path_length: length,
-                    distance_to_goal: path.last().expect("a start").distance(self.robots[i].goal),
+                    distance_to_goal: path
+                        .last()
+                        .expect("a start")
+                        .distance(self.crowd.robots[i].goal),
                 }
             })
             .collect();
@@ -388,30 +388,6 @@ fn discs(scene: &Scene) -> Vec<(DVec2, f64, Vec<DVec2>)> {
         .collect()
 }
 
-/// The surface distance between robots `i` and `j` standing at `a` and `b`.
-fn gap(robots: &[CrowdRobot], (i, j): (usize, usize), a: DVec2, b: DVec2) -> f64 {
-    a.distance(b) - robots[i].radius - robots[j].radius
-}
-
-/// The least surface distance between robots `i` and `j` while both move linearly over the
-/// same step: their offset changes linearly, and its least length is where its derivative
-/// vanishes, clamped to the step.
-fn swept_gap(
-    robots: &[CrowdRobot],
-    (i, j): (usize, usize),
-    (before, after): (&[DVec2], &[DVec2]),
-) -> f64 {
-    let offset = before[i] - before[j];
-    let change = (after[i] - before[i]) - (after[j] - before[j]);
-    let span = change.length_squared();
-    let s = if span > 0.0 {
-        (-offset.dot(change) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    gap(robots, (i, j), offset + s * change, DVec2::ZERO)
-}
-
 /// The distance from `c` to the segment from `a` to `b`.
 fn segment_distance(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     let along = b - a;
@@ -427,28 +403,9 @@ fn segment_distance(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use vortex_apf_model::scene::{Direction, FieldMode};
 
     #[test]
-    fn a_swept_pair_that_passes_through_each_other_touches() {
-        let robot = CrowdRobot {
-            start: DVec2::ZERO,
-            goal: DVec2::X,
-            radius: 1.0,
-            speed: 1.0,
-            mode: FieldMode::Vortex,
-            direction: Direction::Cw,
-            on_arrival: OnArrival::Stay,
-        };
-        let robots = [robot, robot];
-        let before = [DVec2::new(-5.0, 0.0), DVec2::new(5.0, 0.0)];
-        let after = [DVec2::new(5.0, 0.0), DVec2::new(-5.0, 0.0)];
-        // At both ends 8 apart, in the middle of the step on top of each other.
-        assert_eq!(swept_gap(&robots, (0, 1), (&before, &after)), -2.0);
-        // The offset runs from (-10, 0) to (10, 6): 60 / |(20, 6)| from the origin at the closest.
-        let beside = [DVec2::new(5.0, 6.0), DVec2::new(-5.0, 0.0)];
-        let g = swept_gap(&robots, (0, 1), (&before, &beside));
-        assert!((g - (60.0 / 436.0_f64.sqrt() - 2.0)).abs() < 1e-12, "{g}");
+    fn the_distance_to_a_segment_is_to_its_nearest_point() {
         assert_eq!(
             segment_distance(DVec2::ZERO, DVec2::X * 2.0, DVec2::new(1.0, 1.0)),
             1.0
