@@ -186,8 +186,8 @@ pub fn render_field(
     width: u32,
     height: u32,
 ) -> Result<RgbaImage, RenderError> {
-    check_size(width, height)?;
-    render_draw_list(ctx, &field_draw_list(figure, style, width, height)?)
+    let renderer = FigureRenderer::new(&ctx.device, offscreen::FORMAT);
+    render_field_on(ctx, &renderer, figure, style, width, height)
 }
 
 /// [`render_field`] on a renderer already built: building one compiles every pipeline, the

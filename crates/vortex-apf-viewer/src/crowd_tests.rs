@@ -12,7 +12,8 @@ use crate::input::Input;
 use crate::state::ViewerState;
 use vortex_apf_model::planner::RobotOutcome;
 
-fn plot() -> Rect {
+/// The plot every viewer test draws into: 400 pixels square at the window's corner.
+pub(crate) fn plot() -> Rect {
     Rect {
         x: 0.0,
         y: 0.0,

@@ -458,16 +458,8 @@ pub fn choose_robot(scene: &mut Scene, model: RobotModel) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::crowd_tests::plot;
     use vortex_apf_model::planner::Outcome;
-
-    fn plot() -> Rect {
-        Rect {
-            x: 0.0,
-            y: 0.0,
-            w: 400.0,
-            h: 400.0,
-        }
-    }
 
     /// Pixel of a world point in the test plot (world 0..400, y up).
     fn px(x: f64, y: f64) -> DVec2 {

@@ -110,23 +110,14 @@ impl SwarmView {
 
 #[cfg(test)]
 mod tests {
+    use crate::crowd_tests::plot;
     use crate::input::Input;
     use crate::state::ViewerState;
     use glam::DVec2;
     use vortex_apf_model::scene::Scene;
-    use vortex_apf_render::layout::Rect;
     use vortex_apf_render::Style;
 
     const SWARM: &str = include_str!("../../../assets/swarms/swarm-100k.toml");
-
-    fn plot() -> Rect {
-        Rect {
-            x: 0.0,
-            y: 0.0,
-            w: 400.0,
-            h: 400.0,
-        }
-    }
 
     #[test]
     fn a_swarm_scene_steps_its_swarm_on_each_tick() {
