@@ -105,8 +105,8 @@ fn remedy_scene(
     let spec = basin_spec(scene.bounds, REMEDY_BASIN_CELLS)?;
     let starts = ratio_starts(spec.cells());
     let references = reference_lengths(scene, spec, &starts);
-    // The maps without an escape that the f64 planner drew: the same variant's random walk
-    // goes on from their traps rather than tracing every robot again.
+    // The maps without an escape that the f64 planner drew and that a random walk of the same
+    // variant follows: it goes on from their traps rather than tracing every robot again.
     let mut plain: Vec<(Variant, BasinMap)> = Vec::new();
     let mut runs = Vec::with_capacity(REMEDIES.len());
     for variant in REMEDIES {
@@ -127,7 +127,11 @@ fn remedy_scene(
                     Some((_, map)) => basins_cpu_walking_on(&s, map),
                     None => evaluator.basins(&s, spec)?,
                 };
-                if on_cpu && variant.escape == Escape::None {
+                let walking = Variant {
+                    escape: Escape::RandomWalk,
+                    ..variant
+                };
+                if on_cpu && variant.escape == Escape::None && REMEDIES.contains(&walking) {
                     plain.push((variant, basins.clone()));
                 }
                 let median_ratio = median_ratio(&s, &basins, &starts, &references);
