@@ -76,24 +76,15 @@ pub fn basins_cpu(scene: &Scene, spec: GridSpec) -> BasinMap {
 /// plain one until its first trap, so only the robots `plain` saw trapped are traced, each from
 /// its trap on: the same map for a fraction of the steps where both are drawn.
 pub fn basins_cpu_walking_on(scene: &Scene, plain: &BasinMap) -> BasinMap {
-    let spec = plain.spec;
     let prepared = crate::planner::Prepared::new(scene);
-    let runs: Vec<RunEnd> = crate::par::map_indices_uneven(spec.cells(), |index| {
-        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+    traced(plain.spec, plain.blocked.clone(), |index, start| {
         let before = RunEnd {
             outcome: plain.outcomes[index],
             iterations: plain.iterations[index] as usize,
             end: plain.ends[index],
         };
-        walk_on_from(&prepared, spec.position(i, j), &before)
-    });
-    BasinMap {
-        spec,
-        outcomes: runs.iter().map(|r| r.outcome).collect(),
-        iterations: runs.iter().map(|r| r.iterations as u32).collect(),
-        ends: runs.iter().map(|r| r.end).collect(),
-        blocked: plain.blocked.clone(),
-    }
+        walk_on_from(&prepared, start, &before)
+    })
 }
 
 /// [`basins_cpu`], calling `robots_done(n)` as each run of n robots ends (from any thread): a map
@@ -104,18 +95,29 @@ pub fn basins_cpu_counted(
     robots_done: &(dyn Fn(u64) + Sync),
 ) -> BasinMap {
     let prepared = crate::planner::Prepared::new(scene);
-    let runs: Vec<(Outcome, u32, DVec2)> = crate::par::map_indices_uneven(spec.cells(), |index| {
-        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
-        let r = run_from(&prepared, spec.position(i, j));
+    traced(spec, blocked_starts(scene, spec), |_, start| {
+        let r = run_from(&prepared, start);
         robots_done(1);
-        (r.outcome, r.iterations as u32, r.end)
+        r
+    })
+}
+
+/// The map of `run(cell, its centre)` over every cell of `spec`, on all cores.
+fn traced(
+    spec: GridSpec,
+    blocked: Vec<bool>,
+    run: impl Fn(usize, DVec2) -> RunEnd + Sync + Send,
+) -> BasinMap {
+    let runs = crate::par::map_indices_uneven(spec.cells(), |index| {
+        let (i, j) = (index as u32 % spec.width, index as u32 / spec.width);
+        run(index, spec.position(i, j))
     });
     BasinMap {
         spec,
-        outcomes: runs.iter().map(|r| r.0).collect(),
-        iterations: runs.iter().map(|r| r.1).collect(),
-        ends: runs.iter().map(|r| r.2).collect(),
-        blocked: blocked_starts(scene, spec),
+        outcomes: runs.iter().map(|r| r.outcome).collect(),
+        iterations: runs.iter().map(|r| r.iterations as u32).collect(),
+        ends: runs.iter().map(|r| r.end).collect(),
+        blocked,
     }
 }
 
