@@ -3,24 +3,14 @@
 use glam::DVec2;
 use vortex_apf_model::grid::{FieldGrid, GridSpec};
 use vortex_apf_model::scene::{Scene, BUILTIN_SCENES};
-use vortex_apf_render::layout::Rect;
 use vortex_apf_render::Style;
 
 use crate::crowd::{describe, duration, figure_now, HOLD_AT_END};
 use crate::frame::draw_list;
 use crate::input::Input;
 use crate::state::ViewerState;
+use crate::test_plot::plot;
 use vortex_apf_model::planner::RobotOutcome;
-
-/// The plot every viewer test draws into: 400 pixels square at the window's corner.
-pub(crate) fn plot() -> Rect {
-    Rect {
-        x: 0.0,
-        y: 0.0,
-        w: 400.0,
-        h: 400.0,
-    }
-}
 
 /// Pixel of a world point in the test plot (world 0..400, y up).
 fn px(p: DVec2) -> DVec2 {

@@ -20,4 +20,6 @@ pub mod overlays;
 pub mod script;
 pub mod state;
 pub mod swarm;
+#[cfg(test)]
+mod test_plot;
 pub mod watch;

@@ -458,7 +458,7 @@ pub fn choose_robot(scene: &mut Scene, model: RobotModel) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::crowd_tests::plot;
+    use crate::test_plot::plot;
     use vortex_apf_model::planner::Outcome;
 
     /// Pixel of a world point in the test plot (world 0..400, y up).

@@ -110,9 +110,9 @@ impl SwarmView {
 
 #[cfg(test)]
 mod tests {
-    use crate::crowd_tests::plot;
     use crate::input::Input;
     use crate::state::ViewerState;
+    use crate::test_plot::plot;
     use glam::DVec2;
     use vortex_apf_model::scene::Scene;
     use vortex_apf_render::Style;
